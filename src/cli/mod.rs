@@ -1,0 +1,56 @@
+//! Command line: one file per subcommand. Errors that are the user's to fix
+//! (a bad scenario, a missing network, SUMO not installed) are [`BadInput`]
+//! and exit with code 2.
+
+mod check;
+mod run;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// An error in what the user gave: exit code 2.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct BadInput(pub String);
+
+/// Wraps any displayable error as [`BadInput`].
+pub fn bad_input(e: impl std::fmt::Display) -> anyhow::Error {
+    anyhow::Error::new(BadInput(e.to_string()))
+}
+
+/// The exit code for an error returned by [`run`].
+pub fn exit_code_of(e: &anyhow::Error) -> ExitCode {
+    if e.downcast_ref::<BadInput>().is_some() {
+        ExitCode::from(2)
+    } else {
+        ExitCode::from(1)
+    }
+}
+
+/// Merge an autonomous car into dense traffic by game-tree decision making,
+/// co-simulated with Eclipse SUMO (libsumo, in-process, headless).
+///
+/// A scenario file (TOML, see scenarios/ and the README) fixes the network, the
+/// traffic density, the policy and every model parameter. Results are CSV rows,
+/// one per episode.
+#[derive(Debug, Parser)]
+#[command(name = "densemerge", version, propagate_version = true)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    Run(run::RunArgs),
+    Check(check::CheckArgs),
+}
+
+/// Parses the process arguments and runs the subcommand.
+pub fn run() -> anyhow::Result<ExitCode> {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Run(a) => run::run(a),
+        Command::Check(a) => check::run(a),
+    }
+}

@@ -1,0 +1,85 @@
+//! `densemerge run`: one headless SUMO episode of a scenario, one CSV row.
+
+use super::bad_input;
+use crate::report::atomic::AtomicFile;
+use crate::report::row::{to_csv, EpisodeRow};
+use crate::runner::{make_policy, run_in_sumo, RunOptions};
+use crate::scenario;
+use crate::simulator::SimError;
+use anyhow::Context;
+use clap::Args;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// Run one headless SUMO episode of a scenario and write its CSV row.
+///
+/// SUMO simulates the network and the target-lane traffic; the ego is integrated
+/// in Rust (kinematic bicycle model) and placed into SUMO every step. Prints a
+/// one-line summary. Output files are written atomically: they appear complete
+/// or not at all.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// Scenario file (TOML).
+    scenario: PathBuf,
+    /// Seed (overrides the scenario's `seed`).
+    #[arg(long)]
+    seed: Option<u64>,
+    /// CSV file for the episode's row (header + one row); printed to stdout if omitted.
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+    /// SUMO FCD output (SUMO's own trajectory XML, readable by SUMO's tools).
+    #[arg(long, value_name = "FILE")]
+    fcd: Option<PathBuf>,
+}
+
+fn check_parent(path: &Path, flag: &str) -> anyhow::Result<()> {
+    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    if !dir.is_dir() {
+        return Err(bad_input(format!("{}: {flag}: the folder {} does not exist", path.display(), dir.display())));
+    }
+    Ok(())
+}
+
+pub(super) fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
+    let sc = scenario::load(&args.scenario).map_err(bad_input)?;
+    let seed = args.seed.unwrap_or(sc.seed);
+    for (p, flag) in [(&args.out, "--out"), (&args.fcd, "--fcd")] {
+        if let Some(p) = p {
+            check_parent(p, flag)?;
+        }
+    }
+    let fcd = args
+        .fcd
+        .as_deref()
+        .map(AtomicFile::create)
+        .transpose()
+        .context("cannot create the FCD file")?;
+    let opts = RunOptions {
+        fcd_output: fcd.as_ref().map(|f| f.temp_path().to_path_buf()),
+        observe_range_m: None,
+    };
+    let mut policy = make_policy(&sc);
+    let report = run_in_sumo(&sc, seed, &opts, policy.as_mut(), &mut ()).map_err(|e| match e {
+        SimError::Setup(_) => bad_input(e),
+        SimError::Command(_) => anyhow::Error::new(e),
+    })?;
+    let row = EpisodeRow::new(&sc, &report);
+    let bytes = to_csv(std::slice::from_ref(&row)).context("cannot format the CSV row")?;
+    if let Some(f) = fcd {
+        f.commit().context("cannot write the FCD file")?;
+    }
+    match &args.out {
+        Some(path) => {
+            let mut f = AtomicFile::create(path).with_context(|| format!("cannot create {}", path.display()))?;
+            f.write_all(&bytes)?;
+            f.commit().with_context(|| format!("cannot write {}", path.display()))?;
+            eprintln!("{}", row.summary());
+        }
+        None => {
+            eprintln!("{}", row.summary());
+            std::io::stdout().write_all(&bytes)?;
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,18 @@
+//! Geometry shared by every module: oriented boxes (collision checks and box
+//! distances) and the road frame `(s, d)` built from lane geometry.
+
+pub mod obb;
+pub mod road_frame;
+
+pub use obb::OrientedBox;
+pub use road_frame::RoadFrame;
+
+/// Wraps an angle, rad, into (−π, π].
+pub fn wrap_angle_rad(a: f64) -> f64 {
+    let two_pi = std::f64::consts::TAU;
+    let mut w = a.rem_euclid(two_pi);
+    if w > std::f64::consts::PI {
+        w -= two_pi;
+    }
+    w
+}

@@ -1,0 +1,21 @@
+//! densemerge: an autonomous car merging into dense traffic by game-tree
+//! decision making (Isele), co-simulated with Eclipse SUMO through libsumo.
+//!
+//! Pure modules (`geom`, `vehicle`, `traffic`, `policy`, `world`) know nothing
+//! of SUMO; `sumo` is the only module that touches Python; `episode` runs the
+//! step loop over the [`simulator::Simulator`] trait.
+
+pub mod cli;
+pub mod episode;
+pub mod geom;
+pub mod network;
+pub mod policy;
+pub mod report;
+pub mod runner;
+pub mod scenario;
+pub mod seeds;
+pub mod simulator;
+pub mod sumo;
+pub mod traffic;
+pub mod vehicle;
+pub mod world;

@@ -1,0 +1,338 @@
+//! Reads a SUMO configuration and its `.net.xml` (plain XML, no SUMO needed) and
+//! checks that it is a merge: the ego lane ends, the target lane is adjacent on
+//! the same edge and continues. Yields the lane chain the traffic drives on and
+//! the road frame built from its geometry.
+
+use crate::geom::RoadFrame;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// Lane widths a network may have, m.
+pub const LANE_WIDTH_RANGE_M: (f64, f64) = (2.5, 5.0);
+
+/// A lane as the network file describes it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Lane {
+    /// Lane id, e.g. `merge_1`.
+    pub id: String,
+    /// Edge id, e.g. `merge`.
+    pub edge: String,
+    /// Index on its edge (0 = rightmost).
+    pub index: u32,
+    /// Length, m.
+    pub length_m: f64,
+    /// Width, m.
+    pub width_m: f64,
+    /// Centre line, m.
+    pub shape: Vec<(f64, f64)>,
+}
+
+/// A validated merge network.
+#[derive(Debug, Clone)]
+pub struct MergeNetwork {
+    /// The `.net.xml` file.
+    pub net_file: PathBuf,
+    /// The lane that ends.
+    pub ego_lane: Lane,
+    /// Lanes the target-lane traffic drives on, upstream to downstream; the
+    /// target lane beside the ego lane is `chain[target_index]`.
+    pub chain: Vec<Lane>,
+    /// Position of the target lane in `chain`.
+    pub target_index: usize,
+    /// Road frame along the chain, `s = 0` at the start of the target lane.
+    pub frame: RoadFrame,
+    /// `s` where the ego lane starts, m.
+    pub ego_lane_start_s_m: f64,
+    /// `s` where the ego lane ends, m.
+    pub ego_lane_end_s_m: f64,
+}
+
+/// Where a point of the chain lies in SUMO terms.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LanePosition<'a> {
+    /// Lane of the chain.
+    pub lane: &'a Lane,
+    /// Index of that lane in the chain.
+    pub chain_index: usize,
+    /// Distance from the lane's start, m.
+    pub pos_m: f64,
+}
+
+/// A network that cannot be used, with the file and what was expected.
+#[derive(Debug, thiserror::Error)]
+#[error("{}: {message}", file.display())]
+pub struct NetworkError {
+    /// The offending file.
+    pub file: PathBuf,
+    /// What was wrong or expected.
+    pub message: String,
+}
+
+fn err(file: &Path, message: impl Into<String>) -> NetworkError {
+    NetworkError {
+        file: file.to_path_buf(),
+        message: message.into(),
+    }
+}
+
+/// The `.net.xml` a `.sumocfg` names, resolved relative to the configuration.
+pub fn net_file_of_config(sumocfg: &Path) -> Result<PathBuf, NetworkError> {
+    let text = std::fs::read_to_string(sumocfg)
+        .map_err(|e| err(sumocfg, format!("cannot read SUMO configuration: {e}")))?;
+    let doc = roxmltree::Document::parse(&text)
+        .map_err(|e| err(sumocfg, format!("not valid XML: {e}")))?;
+    let value = doc
+        .descendants()
+        .find(|n| n.has_tag_name("net-file"))
+        .and_then(|n| n.attribute("value"))
+        .ok_or_else(|| err(sumocfg, "expected <net-file value=\"…\"/> in <input>"))?;
+    let dir = sumocfg.parent().unwrap_or(Path::new("."));
+    Ok(dir.join(value))
+}
+
+fn parse_shape(file: &Path, id: &str, shape: &str) -> Result<Vec<(f64, f64)>, NetworkError> {
+    shape
+        .split_whitespace()
+        .map(|pair| {
+            let mut it = pair.split(',');
+            let x = it.next().and_then(|v| v.parse::<f64>().ok());
+            let y = it.next().and_then(|v| v.parse::<f64>().ok());
+            match (x, y) {
+                (Some(x), Some(y)) => Ok((x, y)),
+                _ => Err(err(file, format!("lane '{id}': shape point '{pair}' is not x,y"))),
+            }
+        })
+        .collect()
+}
+
+fn num(file: &Path, node: roxmltree::Node, attr: &str, what: &str) -> Result<f64, NetworkError> {
+    node.attribute(attr)
+        .and_then(|v| v.parse::<f64>().ok())
+        .ok_or_else(|| err(file, format!("{what}: expected a number in attribute '{attr}'")))
+}
+
+/// Lanes and lane-to-lane connections of a network file.
+struct NetFile {
+    lanes: BTreeMap<String, Lane>,
+    /// from lane id → to lane ids
+    successors: BTreeMap<String, Vec<String>>,
+    predecessors: BTreeMap<String, Vec<String>>,
+}
+
+fn read_net(file: &Path) -> Result<NetFile, NetworkError> {
+    let text = std::fs::read_to_string(file)
+        .map_err(|e| err(file, format!("cannot read network: {e}")))?;
+    let doc = roxmltree::Document::parse(&text)
+        .map_err(|e| err(file, format!("not a valid SUMO network (XML error: {e})")))?;
+    if !doc.root_element().has_tag_name("net") {
+        return Err(err(file, "not a SUMO network: expected a <net> root element"));
+    }
+    let mut lanes = BTreeMap::new();
+    for edge in doc.root_element().children().filter(|n| n.has_tag_name("edge")) {
+        if edge.attribute("function") == Some("internal") {
+            continue;
+        }
+        let edge_id = edge.attribute("id").unwrap_or_default().to_string();
+        for lane in edge.children().filter(|n| n.has_tag_name("lane")) {
+            let id = lane
+                .attribute("id")
+                .ok_or_else(|| err(file, format!("edge '{edge_id}': a lane without id")))?
+                .to_string();
+            let what = format!("lane '{id}'");
+            let shape = parse_shape(file, &id, lane.attribute("shape").unwrap_or_default())?;
+            lanes.insert(
+                id.clone(),
+                Lane {
+                    index: num(file, lane, "index", &what)? as u32,
+                    length_m: num(file, lane, "length", &what)?,
+                    width_m: lane
+                        .attribute("width")
+                        .map_or(Ok(3.2), |_| num(file, lane, "width", &what))?,
+                    edge: edge_id.clone(),
+                    id,
+                    shape,
+                },
+            );
+        }
+    }
+    let mut successors: BTreeMap<String, Vec<String>> = BTreeMap::new();
+    let mut predecessors: BTreeMap<String, Vec<String>> = BTreeMap::new();
+    for c in doc.root_element().children().filter(|n| n.has_tag_name("connection")) {
+        let (Some(from), Some(to), Some(fl), Some(tl)) = (
+            c.attribute("from"),
+            c.attribute("to"),
+            c.attribute("fromLane"),
+            c.attribute("toLane"),
+        ) else {
+            continue;
+        };
+        if from.starts_with(':') || to.starts_with(':') {
+            continue;
+        }
+        let a = format!("{from}_{fl}");
+        let b = format!("{to}_{tl}");
+        successors.entry(a.clone()).or_default().push(b.clone());
+        predecessors.entry(b).or_default().push(a);
+    }
+    Ok(NetFile {
+        lanes,
+        successors,
+        predecessors,
+    })
+}
+
+impl MergeNetwork {
+    /// Loads `net_file` and checks it as a merge of `ego_lane` into `target_lane`.
+    pub fn load(net_file: &Path, ego_lane: &str, target_lane: &str) -> Result<Self, NetworkError> {
+        let net = read_net(net_file)?;
+        let lane = |id: &str, role: &str| {
+            net.lanes.get(id).cloned().ok_or_else(|| {
+                err(net_file, format!("expected the {role} lane '{id}', but the network has no such lane"))
+            })
+        };
+        let ego = lane(ego_lane, "ego")?;
+        let target = lane(target_lane, "target")?;
+        for l in net.lanes.values() {
+            let (lo, hi) = LANE_WIDTH_RANGE_M;
+            if !(lo..=hi).contains(&l.width_m) {
+                return Err(err(
+                    net_file,
+                    format!("lane '{}' is {:.2} m wide; expected a width in {lo}–{hi} m", l.id, l.width_m),
+                ));
+            }
+        }
+        if ego.edge != target.edge || ego.index.abs_diff(target.index) != 1 {
+            return Err(err(
+                net_file,
+                format!("expected target lane '{target_lane}' beside ego lane '{ego_lane}' on the same edge"),
+            ));
+        }
+        if net.successors.get(ego_lane).is_some_and(|s| !s.is_empty()) {
+            return Err(err(
+                net_file,
+                format!("expected ego lane '{ego_lane}' to end (a lane drop), but it continues"),
+            ));
+        }
+        if net.successors.get(target_lane).is_none_or(|s| s.is_empty()) {
+            return Err(err(
+                net_file,
+                format!("expected target lane '{target_lane}' to continue after the merge zone, but it ends"),
+            ));
+        }
+        let walk = |start: &str, links: &BTreeMap<String, Vec<String>>| -> Result<Vec<Lane>, NetworkError> {
+            let mut out = Vec::new();
+            let mut cur = start.to_string();
+            while let Some(next) = links.get(&cur) {
+                if next.len() != 1 {
+                    return Err(err(net_file, format!("lane '{cur}' branches; expected one lane chain for the target traffic")));
+                }
+                cur = next[0].clone();
+                if out.iter().any(|l: &Lane| l.id == cur) || cur == target_lane {
+                    return Err(err(net_file, format!("lane chain loops at '{cur}'")));
+                }
+                out.push(lane(&cur, "chain")?);
+            }
+            Ok(out)
+        };
+        let mut chain: Vec<Lane> = walk(target_lane, &net.predecessors)?;
+        chain.reverse();
+        let target_index = chain.len();
+        chain.push(target.clone());
+        chain.extend(walk(target_lane, &net.successors)?);
+        for l in &chain {
+            if l.shape.len() < 2 {
+                return Err(err(net_file, format!("lane '{}' has no shape", l.id)));
+            }
+        }
+        let points: Vec<(f64, f64)> = chain.iter().flat_map(|l| l.shape.iter().copied()).collect();
+        let origin: f64 = chain[..target_index].iter().map(|l| shape_length(&l.shape)).sum();
+        let frame = RoadFrame::new(points, origin, target.index > ego.index, target.width_m)
+            .map_err(|e| err(net_file, format!("target lane chain: {e}")))?;
+        let (ego_lane_start_s_m, _) = frame.to_road(ego.shape[0].0, ego.shape[0].1);
+        let last = ego.shape[ego.shape.len() - 1];
+        let (ego_lane_end_s_m, _) = frame.to_road(last.0, last.1);
+        Ok(Self {
+            net_file: net_file.to_path_buf(),
+            ego_lane: ego,
+            chain,
+            target_index,
+            frame,
+            ego_lane_start_s_m,
+            ego_lane_end_s_m,
+        })
+    }
+
+    /// Length of the merge zone (the ego lane), m.
+    pub fn merge_zone_m(&self) -> f64 {
+        self.ego_lane_end_s_m - self.ego_lane_start_s_m
+    }
+
+    /// The target lane.
+    pub fn target_lane(&self) -> &Lane {
+        &self.chain[self.target_index]
+    }
+
+    /// The chain lane and lane position of the road-frame point `s_m`
+    /// (clamped into the chain).
+    pub fn locate(&self, s_m: f64) -> LanePosition<'_> {
+        let mut start = -self.chain[..self.target_index]
+            .iter()
+            .map(|l| shape_length(&l.shape))
+            .sum::<f64>();
+        for (i, l) in self.chain.iter().enumerate() {
+            let len = shape_length(&l.shape);
+            if s_m < start + len || i + 1 == self.chain.len() {
+                return LanePosition {
+                    lane: l,
+                    chain_index: i,
+                    pos_m: (s_m - start).clamp(0.0, len),
+                };
+            }
+            start += len;
+        }
+        unreachable!("chain is never empty")
+    }
+}
+
+fn shape_length(shape: &[(f64, f64)]) -> f64 {
+    shape
+        .windows(2)
+        .map(|w| (w[1].0 - w[0].0).hypot(w[1].1 - w[0].1))
+        .sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn bundled() -> MergeNetwork {
+        let cfg = Path::new(env!("CARGO_MANIFEST_DIR")).join("sumo_nets/merge/merge.sumocfg");
+        let net = net_file_of_config(&cfg).expect("net file");
+        MergeNetwork::load(&net, "merge_0", "merge_1").expect("valid merge")
+    }
+
+    #[test]
+    fn bundled_network_is_a_200_m_merge_with_3_7_m_lanes() {
+        let n = bundled();
+        assert!((n.merge_zone_m() - 200.0).abs() < 1e-9);
+        assert!(n.ego_lane_start_s_m.abs() < 1e-9);
+        assert_eq!(n.chain.iter().map(|l| l.id.as_str()).collect::<Vec<_>>(), ["upstream_0", "merge_1", "downstream_0"]);
+        assert!(n.chain.iter().all(|l| (l.width_m - 3.7).abs() < 1e-9));
+        let p = n.locate(-10.0);
+        assert_eq!((p.lane.id.as_str(), p.pos_m), ("upstream_0", 990.0));
+        let p = n.locate(250.0);
+        assert_eq!((p.lane.id.as_str(), p.pos_m), ("downstream_0", 50.0));
+        let (_, d) = n.frame.to_road(100.0, -5.55);
+        assert!((d + 1.85).abs() < 1e-9);
+    }
+
+    #[test]
+    fn swapped_lanes_are_refused() {
+        let cfg = Path::new(env!("CARGO_MANIFEST_DIR")).join("sumo_nets/merge/merge.sumocfg");
+        let net = net_file_of_config(&cfg).expect("net file");
+        let e = MergeNetwork::load(&net, "merge_1", "merge_0").expect_err("ego lane continues");
+        assert!(e.to_string().contains("to end"), "{e}");
+        let e = MergeNetwork::load(&net, "merge_7", "merge_1").expect_err("no such lane");
+        assert!(e.to_string().contains("no such lane"), "{e}");
+    }
+}

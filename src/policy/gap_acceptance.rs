@@ -1,0 +1,190 @@
+//! Gap acceptance, the paper's "wait indefinitely" baseline: drive in the ego
+//! lane at traffic speed; when a gap of ego length plus margins is visible, line
+//! up with it; merge only while that gap is alongside; otherwise stop before
+//! the end of the ego lane and wait.
+
+use super::EgoPolicy;
+use crate::vehicle::bicycle::{BicycleInput, BicycleParams};
+use crate::vehicle::tracking::{self, TrackingGains};
+use crate::world::{CarState, WorldView};
+use serde::{Deserialize, Serialize};
+
+/// Parameters of gap acceptance.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct GapAcceptanceParams {
+    /// Free space wanted ahead of the ego's front bumper, m.
+    pub front_margin_m: f64,
+    /// Free space wanted behind the ego's rear bumper, m.
+    pub rear_margin_m: f64,
+    /// Distance of the waiting position's front bumper from the ego lane's end, m
+    /// (room left to merge from standstill).
+    pub stop_margin_m: f64,
+}
+
+impl Default for GapAcceptanceParams {
+    fn default() -> Self {
+        Self {
+            front_margin_m: 1.0,
+            rear_margin_m: 1.0,
+            stop_margin_m: 15.0,
+        }
+    }
+}
+
+/// The free stretch between two consecutive target-lane cars, with margins taken off.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct FreeStretch {
+    rear_s_m: f64,
+    front_s_m: f64,
+    speed_mps: f64,
+}
+
+impl FreeStretch {
+    fn centre_s_m(&self) -> f64 {
+        (self.rear_s_m + self.front_s_m) / 2.0
+    }
+}
+
+/// The gap-acceptance policy.
+#[derive(Debug, Clone)]
+pub struct GapAcceptance {
+    params: GapAcceptanceParams,
+    bike: BicycleParams,
+    gains: TrackingGains,
+}
+
+impl GapAcceptance {
+    /// A policy for an ego with bicycle limits `bike`.
+    pub fn new(params: GapAcceptanceParams, bike: BicycleParams) -> Self {
+        Self {
+            params,
+            bike,
+            gains: TrackingGains::default(),
+        }
+    }
+
+    fn stretches(&self, cars: &[CarState], ego_length_m: f64) -> Vec<FreeStretch> {
+        cars.windows(2)
+            .map(|w| FreeStretch {
+                rear_s_m: w[0].front_s_m() + self.params.rear_margin_m,
+                front_s_m: w[1].rear_s_m() - self.params.front_margin_m,
+                speed_mps: (w[0].speed_mps + w[1].speed_mps) / 2.0,
+            })
+            .filter(|g| g.front_s_m - g.rear_s_m >= ego_length_m)
+            .collect()
+    }
+}
+
+impl EgoPolicy for GapAcceptance {
+    fn act(&mut self, view: &WorldView) -> BicycleInput {
+        let ego = view.ego;
+        let half = view.ego_length_m / 2.0;
+        let stretches = self.stretches(view.cars, view.ego_length_m);
+        let stop_centre_s = view.road.ego_lane_end_s_m - self.params.stop_margin_m - half;
+        let alongside = stretches
+            .iter()
+            .find(|g| g.rear_s_m <= ego.s_m - half && ego.s_m + half <= g.front_s_m);
+        let nearest = stretches.iter().min_by(|a, b| {
+            (a.centre_s_m() - ego.s_m)
+                .abs()
+                .total_cmp(&(b.centre_s_m() - ego.s_m).abs())
+        });
+        let (target_d, mut accel) = match (alongside, nearest) {
+            (Some(g), _) => (
+                view.road.target_lane_d_m,
+                tracking::accel_towards_point(&self.gains, ego.s_m, ego.speed_mps, g.centre_s_m(), g.speed_mps),
+            ),
+            (None, Some(g)) => (
+                view.road.ego_lane_d_m,
+                tracking::accel_towards_point(
+                    &self.gains,
+                    ego.s_m,
+                    ego.speed_mps,
+                    g.centre_s_m().min(stop_centre_s),
+                    g.speed_mps,
+                ),
+            ),
+            (None, None) => (
+                view.road.ego_lane_d_m,
+                tracking::accel_towards_speed(&self.gains, ego.speed_mps, view.road.traffic_speed_mps),
+            ),
+        };
+        // Never run into the end of the ego lane while any of the body is still in it.
+        if ego.d_m - view.ego_width_m / 2.0 < 0.0 {
+            if let Some(brake) = tracking::accel_to_stop_at(ego.s_m, ego.speed_mps, stop_centre_s, 1.0) {
+                accel = accel.min(brake);
+            }
+        }
+        BicycleInput {
+            accel_mps2: accel,
+            steer_rad: tracking::steer_towards_offset(
+                &self.bike,
+                &self.gains,
+                ego.d_m,
+                ego.heading_rad,
+                ego.speed_mps,
+                target_d,
+            ),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::world::{EgoState, RoadInfo};
+
+    fn car(index: u32, s: f64) -> CarState {
+        CarState {
+            index,
+            s_m: s,
+            d_m: 1.85,
+            speed_mps: 5.0,
+            accel_mps2: 0.0,
+            length_m: 4.8,
+            width_m: 1.9,
+        }
+    }
+
+    fn view(cars: &[CarState], s: f64) -> WorldView<'_> {
+        WorldView {
+            time_s: 0.0,
+            ego: EgoState {
+                s_m: s,
+                d_m: -1.85,
+                speed_mps: 5.0,
+                ..Default::default()
+            },
+            ego_length_m: 4.8,
+            ego_width_m: 1.9,
+            cars,
+            road: RoadInfo {
+                ego_lane_d_m: -1.85,
+                target_lane_d_m: 1.85,
+                ego_lane_end_s_m: 200.0,
+                traffic_speed_mps: 5.0,
+            },
+        }
+    }
+
+    #[test]
+    fn steers_over_only_when_a_big_enough_gap_is_alongside() {
+        let mut p = GapAcceptance::new(GapAcceptanceParams::default(), BicycleParams::default());
+        // Gap of 9.6 m between cars centred at 40 and 54.4: free 45.4+1 .. 49.6-1.
+        let open = [car(1, 40.0), car(0, 54.4)];
+        let cmd = p.act(&view(&open, 47.2));
+        assert!(cmd.steer_rad > 0.0, "merges into the open gap");
+        // Dense: 2.4 m gaps everywhere: never steers towards the target lane.
+        let dense: Vec<CarState> = (0..8).map(|i| car(i, 100.0 - 7.2 * f64::from(i))).rev().collect();
+        let cmd = p.act(&view(&dense, 70.0));
+        assert!(cmd.steer_rad <= 0.0);
+    }
+
+    #[test]
+    fn stops_before_the_lane_end() {
+        let mut p = GapAcceptance::new(GapAcceptanceParams::default(), BicycleParams::default());
+        let cmd = p.act(&view(&[], 175.0));
+        assert!(cmd.accel_mps2 < -1.0, "brakes, got {}", cmd.accel_mps2);
+    }
+}

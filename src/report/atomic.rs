@@ -1,0 +1,72 @@
+//! Files appear whole or not at all: written to a temporary file in the target's
+//! folder, then renamed over the target.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// A file being written; [`AtomicFile::commit`] makes it appear at its target.
+/// Dropped without commit, nothing is left behind.
+pub struct AtomicFile {
+    target: PathBuf,
+    temp: tempfile::NamedTempFile,
+}
+
+impl AtomicFile {
+    /// Starts writing `target` (its folder must exist).
+    pub fn create(target: &Path) -> std::io::Result<Self> {
+        let dir = match target.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p,
+            _ => Path::new("."),
+        };
+        let name = target.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        let temp = tempfile::Builder::new()
+            .prefix(&format!(".{name}."))
+            .suffix(".tmp")
+            .tempfile_in(dir)?;
+        Ok(Self {
+            target: target.to_path_buf(),
+            temp,
+        })
+    }
+
+    /// The temporary file's path (for writers that want a path, such as SUMO).
+    pub fn temp_path(&self) -> &Path {
+        self.temp.path()
+    }
+
+    /// Renames the temporary file over the target.
+    pub fn commit(self) -> std::io::Result<()> {
+        self.temp.as_file().sync_all()?;
+        self.temp.persist(&self.target).map(|_| ()).map_err(|e| e.error)
+    }
+}
+
+impl Write for AtomicFile {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        self.temp.write(buf)
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.temp.flush()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nothing_appears_without_commit() {
+        let dir = tempfile::tempdir().expect("dir");
+        let target = dir.path().join("out.csv");
+        {
+            let mut f = AtomicFile::create(&target).expect("create");
+            f.write_all(b"half").expect("write");
+        }
+        assert!(!target.exists());
+        assert_eq!(std::fs::read_dir(dir.path()).expect("list").count(), 0);
+        let mut f = AtomicFile::create(&target).expect("create");
+        f.write_all(b"whole").expect("write");
+        f.commit().expect("commit");
+        assert_eq!(std::fs::read_to_string(&target).expect("read"), "whole");
+    }
+}

@@ -1,0 +1,4 @@
+//! Outputs: the per-episode CSV row, and writing files atomically.
+
+pub mod atomic;
+pub mod row;

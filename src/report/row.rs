@@ -1,0 +1,116 @@
+//! One CSV row per episode. Columns are documented in the README; wall-clock
+//! columns are named `wall_*` and are the only ones that differ between two
+//! runs of the same scenario and seed.
+
+use crate::episode::median;
+use crate::runner::EpisodeReport;
+use crate::scenario::Scenario;
+use serde::Serialize;
+
+/// A row of the episode CSV.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct EpisodeRow {
+    /// Scenario name.
+    pub scenario: String,
+    /// Master seed.
+    pub seed: u64,
+    /// Policy name.
+    pub policy: String,
+    /// Planner depth.
+    pub depth: u32,
+    /// Configured mean gap, m.
+    pub gap_mean_m: f64,
+    /// Configured gap noise half-width, m.
+    pub gap_noise_m: f64,
+    /// Traffic speed, m/s.
+    pub traffic_speed_mps: f64,
+    /// merged | collision | timeout.
+    pub outcome: String,
+    /// Merge time, s (empty unless merged).
+    pub merge_time_s: String,
+    /// Smallest ego–car box distance, m (empty if no car was ever observed).
+    pub min_distance_m: String,
+    /// Own-check contacts.
+    pub collisions_own: u32,
+    /// SUMO-reported collisions involving the ego.
+    pub collisions_sumo: u32,
+    /// Steps simulated.
+    pub sim_steps: u64,
+    /// SUMO version.
+    pub sumo_version: String,
+    /// densemerge version.
+    pub densemerge_version: String,
+    /// Wall time of the episode including SUMO start-up, s.
+    pub wall_episode_s: String,
+    /// Median wall time of SUMO's step, µs.
+    pub wall_sumo_step_us: String,
+    /// Median wall time of the observation, µs.
+    pub wall_observe_us: String,
+    /// Median wall time of Rust control per step, µs.
+    pub wall_control_us: String,
+}
+
+impl EpisodeRow {
+    /// The row of `report` for `scenario`.
+    pub fn new(scenario: &Scenario, report: &EpisodeReport) -> Self {
+        let r = &report.result;
+        Self {
+            scenario: scenario.name.clone(),
+            seed: report.seed,
+            policy: scenario.policy.name().to_string(),
+            depth: scenario.depth,
+            gap_mean_m: scenario.traffic.gap_mean_m,
+            gap_noise_m: scenario.traffic.gap_noise_m,
+            traffic_speed_mps: scenario.traffic.speed_mps,
+            outcome: r.outcome.name().to_string(),
+            merge_time_s: r.merge_time_s.map(|t| format!("{t:.1}")).unwrap_or_default(),
+            min_distance_m: if r.min_distance_m.is_finite() {
+                format!("{:.3}", r.min_distance_m)
+            } else {
+                String::new()
+            },
+            collisions_own: r.collisions_own,
+            collisions_sumo: r.collisions_sim,
+            sim_steps: r.sim_steps,
+            sumo_version: report.sumo_version.clone(),
+            densemerge_version: env!("CARGO_PKG_VERSION").to_string(),
+            wall_episode_s: format!("{:.3}", report.wall_s),
+            wall_sumo_step_us: format!("{:.1}", median(&r.timings.sim_step_us)),
+            wall_observe_us: format!("{:.1}", median(&r.timings.observe_us)),
+            wall_control_us: format!("{:.1}", median(&r.timings.control_us)),
+        }
+    }
+
+    /// One-line human summary.
+    pub fn summary(&self) -> String {
+        let time = if self.merge_time_s.is_empty() {
+            String::new()
+        } else {
+            format!(" in {} s", self.merge_time_s)
+        };
+        format!(
+            "{} seed {} [{}]: {}{time}; min distance {} m; collisions own {} / SUMO {}; {} steps in {} s (SUMO step {} µs, observe {} µs, control {} µs median)",
+            self.scenario,
+            self.seed,
+            self.policy,
+            self.outcome,
+            if self.min_distance_m.is_empty() { "-" } else { &self.min_distance_m },
+            self.collisions_own,
+            self.collisions_sumo,
+            self.sim_steps,
+            self.wall_episode_s,
+            self.wall_sumo_step_us,
+            self.wall_observe_us,
+            self.wall_control_us
+        )
+    }
+}
+
+/// CSV bytes of `rows` with a header line.
+pub fn to_csv(rows: &[EpisodeRow]) -> Result<Vec<u8>, csv::Error> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for r in rows {
+        w.serialize(r)?;
+    }
+    w.into_inner().map_err(|e| csv::Error::from(e.into_error()))
+}

@@ -1,0 +1,61 @@
+//! Errors of loading a scenario: each names the file, and the key and what was
+//! expected where there is one, on one line.
+
+use std::path::PathBuf;
+
+/// A scenario that cannot be used.
+#[derive(Debug, thiserror::Error)]
+pub enum ScenarioError {
+    /// The file could not be read.
+    #[error("{}: cannot read scenario: {source}", file.display())]
+    Unreadable {
+        /// The scenario file.
+        file: PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// The file is not valid TOML of the scenario's shape.
+    #[error("{}: {message}", file.display())]
+    Syntax {
+        /// The scenario file.
+        file: PathBuf,
+        /// Line, key and what the parser expected.
+        message: String,
+    },
+    /// A key has a value outside its range.
+    #[error("{}: key '{key}': {expected}", file.display())]
+    Invalid {
+        /// The scenario file.
+        file: PathBuf,
+        /// Dotted key, e.g. `traffic.gap_noise_m`.
+        key: String,
+        /// What was expected, with the value found.
+        expected: String,
+    },
+    /// The network the scenario names is missing or not a merge.
+    #[error("{}: key 'network.sumocfg': {source}", file.display())]
+    Network {
+        /// The scenario file.
+        file: PathBuf,
+        /// The network's own error (it names the network file).
+        source: crate::network::NetworkError,
+    },
+}
+
+impl ScenarioError {
+    /// Turns a TOML error into one line: `line N: key 'k': message`.
+    pub(crate) fn from_toml(file: PathBuf, text: &str, e: &toml::de::Error) -> Self {
+        let mut message = e.message().replace('\n', " ");
+        if let Some(span) = e.span() {
+            let line_no = text[..span.start.min(text.len())].matches('\n').count() + 1;
+            let line = text.lines().nth(line_no - 1).unwrap_or_default();
+            let key = line.split('=').next().unwrap_or_default().trim();
+            message = if line.contains('=') && !key.is_empty() && !message.contains(key) {
+                format!("line {line_no}: key '{key}': {message}")
+            } else {
+                format!("line {line_no}: {message}")
+            };
+        }
+        Self::Syntax { file, message }
+    }
+}

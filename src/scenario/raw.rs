@@ -1,0 +1,176 @@
+//! The scenario file as written: serde structs that refuse unknown keys. Every
+//! field has the default from `shared/design/PLANNER.md`, so a scenario names
+//! only what it changes. Ranges are checked later, in `validate`.
+
+use crate::policy::gap_acceptance::GapAcceptanceParams;
+use crate::vehicle::bicycle::BicycleParams;
+use serde::{Deserialize, Serialize};
+use std::path::PathBuf;
+
+/// Top level of a scenario TOML file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RawScenario {
+    /// Name written into every CSV row; defaults to the file stem.
+    pub name: Option<String>,
+    /// Master seed; split into named streams (traffic, cars, planner, SUMO).
+    pub seed: u64,
+    /// Ego policy: "gap-acceptance".
+    pub policy: String,
+    /// Planner tree depth (1..=3); recorded for every policy.
+    pub depth: u32,
+    /// Episode timeout, s.
+    pub timeout_s: f64,
+    /// Simulation and control step, s.
+    pub step_s: f64,
+    /// Range within which the ego sees target-lane cars, m (centre to centre along s).
+    pub sensing_range_m: f64,
+    /// Length of the merge zone the network must have, m.
+    pub merge_zone_m: f64,
+    pub network: NetworkSpec,
+    pub traffic: TrafficSpec,
+    pub ego: EgoSpec,
+    pub gap_acceptance: GapAcceptanceParams,
+}
+
+impl Default for RawScenario {
+    fn default() -> Self {
+        Self {
+            name: None,
+            seed: 1,
+            policy: "gap-acceptance".into(),
+            depth: 2,
+            timeout_s: 120.0,
+            step_s: 0.1,
+            sensing_range_m: 50.0,
+            merge_zone_m: 200.0,
+            network: NetworkSpec::default(),
+            traffic: TrafficSpec::default(),
+            ego: EgoSpec::default(),
+            gap_acceptance: GapAcceptanceParams::default(),
+        }
+    }
+}
+
+/// `[network]`: which SUMO files and lanes make the merge.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct NetworkSpec {
+    /// SUMO configuration naming the `.net.xml`, relative to the scenario file.
+    pub sumocfg: PathBuf,
+    /// Lane id of the ego lane (it must end at the end of the merge zone).
+    pub ego_lane: String,
+    /// Lane id of the target lane beside it (it must continue).
+    pub target_lane: String,
+}
+
+impl Default for NetworkSpec {
+    fn default() -> Self {
+        Self {
+            sumocfg: PathBuf::from("../sumo_nets/merge/merge.sumocfg"),
+            ego_lane: "merge_0".into(),
+            target_lane: "merge_1".into(),
+        }
+    }
+}
+
+/// `[traffic]`: the target-lane queue and its SUMO IDM parameters.
+#[derive(Debug, Clone, Copy, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TrafficSpec {
+    /// Mean bumper-to-bumper gap, m.
+    pub gap_mean_m: f64,
+    /// Half-width of the uniform noise on each gap, m.
+    pub gap_noise_m: f64,
+    /// Speed at which the queue travels, m/s.
+    pub speed_mps: f64,
+    /// IDM desired speed of every car but the queue's leader, m/s.
+    pub desired_speed_mps: f64,
+    /// Car length, m.
+    pub car_length_m: f64,
+    /// Car width, m.
+    pub car_width_m: f64,
+    /// IDM minimum gap `s0`, m.
+    pub idm_min_gap_m: f64,
+    /// IDM maximum acceleration, m/s².
+    pub idm_accel_mps2: f64,
+    /// IDM comfortable deceleration, m/s².
+    pub idm_decel_mps2: f64,
+    /// IDM acceleration exponent δ.
+    pub idm_delta: f64,
+}
+
+impl Default for TrafficSpec {
+    fn default() -> Self {
+        Self {
+            gap_mean_m: 4.8,
+            gap_noise_m: 0.8,
+            speed_mps: 5.0,
+            desired_speed_mps: 10.0,
+            car_length_m: 4.8,
+            car_width_m: 1.9,
+            idm_min_gap_m: 1.0,
+            idm_accel_mps2: 1.5,
+            idm_decel_mps2: 2.0,
+            idm_delta: 4.0,
+        }
+    }
+}
+
+/// `[ego]`: body and kinematic bicycle limits.
+#[derive(Debug, Clone, Copy, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct EgoSpec {
+    /// Body length, m.
+    pub length_m: f64,
+    /// Body width, m.
+    pub width_m: f64,
+    /// Centre of gravity to front axle, m.
+    pub lf_m: f64,
+    /// Centre of gravity to rear axle, m.
+    pub lr_m: f64,
+    /// Largest acceleration, m/s².
+    pub max_accel_mps2: f64,
+    /// Largest braking deceleration (positive), m/s².
+    pub max_brake_mps2: f64,
+    /// Largest front-wheel steering angle, rad.
+    pub max_steer_rad: f64,
+    /// Largest steering rate, rad/s.
+    pub max_steer_rate_radps: f64,
+    /// Largest speed, m/s.
+    pub max_speed_mps: f64,
+    /// Distance of the ego's rear bumper from the start of the merge zone at t = 0, m.
+    pub start_offset_m: f64,
+}
+
+impl Default for EgoSpec {
+    fn default() -> Self {
+        Self {
+            length_m: 4.8,
+            width_m: 1.9,
+            lf_m: 1.4,
+            lr_m: 1.4,
+            max_accel_mps2: 2.0,
+            max_brake_mps2: 6.0,
+            max_steer_rad: 0.5,
+            max_steer_rate_radps: 0.8,
+            max_speed_mps: 15.0,
+            start_offset_m: 0.0,
+        }
+    }
+}
+
+impl EgoSpec {
+    /// The kinematic bicycle limits of this ego.
+    pub fn bicycle(&self) -> BicycleParams {
+        BicycleParams {
+            lf_m: self.lf_m,
+            lr_m: self.lr_m,
+            max_accel_mps2: self.max_accel_mps2,
+            max_brake_mps2: self.max_brake_mps2,
+            max_steer_rad: self.max_steer_rad,
+            max_steer_rate_radps: self.max_steer_rate_radps,
+            max_speed_mps: self.max_speed_mps,
+        }
+    }
+}

@@ -1,0 +1,264 @@
+//! [`LibsumoSimulator`]: one SUMO simulation inside this process through the
+//! `libsumo` Python module. libsumo is a process-wide singleton, so a simulator
+//! holds a global lock for its whole life; a second one waits for the first.
+//! Function objects are looked up once and cached.
+
+use super::frame;
+use super::python::check_installation;
+use super::routes::EGO_ID;
+use crate::simulator::{CarSnapshot, Commands, SimError, Simulator, WorldSnapshot};
+use crate::traffic::queue::{car_id, car_index};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use std::path::PathBuf;
+use std::sync::{Mutex, MutexGuard};
+
+static LIBSUMO: Mutex<()> = Mutex::new(());
+
+/// How to start SUMO for an episode.
+#[derive(Debug, Clone)]
+pub struct SumoOptions {
+    /// Base configuration (`.sumocfg`).
+    pub sumocfg: PathBuf,
+    /// Step length, s.
+    pub step_s: f64,
+    /// SUMO's `--seed`.
+    pub seed: u32,
+    /// Where SUMO writes its FCD output, if anywhere.
+    pub fcd_output: Option<PathBuf>,
+    /// Radius around the ego within which cars are reported, m.
+    pub observe_range_m: f64,
+    /// Ego length, m (front bumper ↔ centre).
+    pub ego_length_m: f64,
+    /// Traffic car length, m.
+    pub car_length_m: f64,
+}
+
+struct Api {
+    step: Py<PyAny>,
+    close: Py<PyAny>,
+    get_time: Py<PyAny>,
+    get_collisions: Py<PyAny>,
+    move_to_xy: Py<PyAny>,
+    set_speed: Py<PyAny>,
+    set_acceleration: Py<PyAny>,
+    get_position: Py<PyAny>,
+    get_angle: Py<PyAny>,
+    context_results: Py<PyAny>,
+    var_position: i32,
+    var_angle: i32,
+    var_speed: i32,
+    var_accel: i32,
+}
+
+/// A running SUMO episode.
+pub struct LibsumoSimulator {
+    api: Api,
+    opts: SumoOptions,
+    version: String,
+    closed: bool,
+    _route_dir: tempfile::TempDir,
+    _lock: MutexGuard<'static, ()>,
+}
+
+fn cmd_err(what: &str) -> impl Fn(PyErr) -> SimError + '_ {
+    move |e| SimError::Command(format!("{what}: {e}"))
+}
+
+impl LibsumoSimulator {
+    /// Starts SUMO with `opts` and the route file `routes_xml`, performs the
+    /// insertion step (t = 0 → one step) and subscribes to the ego's surroundings.
+    pub fn start(opts: SumoOptions, routes_xml: &str) -> Result<Self, SimError> {
+        check_installation()?;
+        let lock = LIBSUMO.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+        let route_dir = tempfile::Builder::new()
+            .prefix("densemerge-")
+            .tempdir()
+            .map_err(|e| SimError::Setup(format!("cannot create a temporary folder: {e}")))?;
+        let route_file = route_dir.path().join("episode.rou.xml");
+        std::fs::write(&route_file, routes_xml)
+            .map_err(|e| SimError::Setup(format!("cannot write {}: {e}", route_file.display())))?;
+        let mut args: Vec<String> = vec![
+            "sumo".into(),
+            "-c".into(),
+            opts.sumocfg.to_string_lossy().into_owned(),
+            "--route-files".into(),
+            route_file.to_string_lossy().into_owned(),
+            "--step-length".into(),
+            format!("{}", opts.step_s),
+            "--seed".into(),
+            opts.seed.to_string(),
+            "--no-warnings".into(),
+            "true".into(),
+            "--no-step-log".into(),
+            "true".into(),
+        ];
+        if let Some(fcd) = &opts.fcd_output {
+            args.push("--fcd-output".into());
+            args.push(fcd.to_string_lossy().into_owned());
+        }
+        let (api, version) = Python::attach(|py| -> Result<(Api, String), SimError> {
+            let ls = py.import("libsumo").map_err(cmd_err("import libsumo"))?;
+            ls.getattr("start")
+                .and_then(|f| f.call1((args.clone(),)))
+                .map_err(|e| SimError::Command(format!("SUMO did not start with {}: {e}", opts.sumocfg.display())))?;
+            let get = |path: &str| -> PyResult<Py<PyAny>> {
+                let mut obj = ls.clone().into_any();
+                for part in path.split('.') {
+                    obj = obj.getattr(part)?;
+                }
+                Ok(obj.unbind())
+            };
+            let constant = |name: &str| -> PyResult<i32> { ls.getattr("constants")?.getattr(name)?.extract() };
+            let build = || -> PyResult<Api> {
+                Ok(Api {
+                    step: get("simulationStep")?,
+                    close: get("close")?,
+                    get_time: get("simulation.getTime")?,
+                    get_collisions: get("simulation.getCollisions")?,
+                    move_to_xy: get("vehicle.moveToXY")?,
+                    set_speed: get("vehicle.setSpeed")?,
+                    set_acceleration: get("vehicle.setAcceleration")?,
+                    get_position: get("vehicle.getPosition")?,
+                    get_angle: get("vehicle.getAngle")?,
+                    context_results: get("vehicle.getContextSubscriptionResults")?,
+                    var_position: constant("VAR_POSITION")?,
+                    var_angle: constant("VAR_ANGLE")?,
+                    var_speed: constant("VAR_SPEED")?,
+                    var_accel: constant("VAR_ACCELERATION")?,
+                })
+            };
+            let api = build().map_err(cmd_err("libsumo API"))?;
+            let setup = || -> PyResult<String> {
+                api.step.call0(py)?;
+                let vehicle = ls.getattr("vehicle")?;
+                vehicle.getattr("setSpeedMode")?.call1((EGO_ID, 0))?;
+                vehicle.getattr("setLaneChangeMode")?.call1((EGO_ID, 0))?;
+                let c = ls.getattr("constants")?;
+                let vars = vec![api.var_position, api.var_angle, api.var_speed, api.var_accel];
+                vehicle.getattr("subscribeContext")?.call1((
+                    EGO_ID,
+                    c.getattr("CMD_GET_VEHICLE_VARIABLE")?,
+                    opts.observe_range_m,
+                    vars,
+                ))?;
+                let (_, v): (i32, String) = ls.getattr("simulation")?.getattr("getVersion")?.call0()?.extract()?;
+                Ok(v.trim_start_matches("SUMO ").to_string())
+            };
+            let version = setup().map_err(|e| {
+                let _ = api.close.call0(py);
+                SimError::Command(format!("episode setup: {e}"))
+            })?;
+            Ok((api, version))
+        })?;
+        Ok(Self {
+            api,
+            opts,
+            version,
+            closed: false,
+            _route_dir: route_dir,
+            _lock: lock,
+        })
+    }
+
+    /// SUMO's version as it reports itself, e.g. `1.28.0`.
+    pub fn sumo_version(&self) -> &str {
+        &self.version
+    }
+
+    /// Ends the simulation (one last step first: a pending `moveToXY` at
+    /// `close()` crashes the next simulation), flushing its outputs.
+    pub fn close(mut self) -> Result<(), SimError> {
+        self.shutdown()
+    }
+
+    fn shutdown(&mut self) -> Result<(), SimError> {
+        if self.closed {
+            return Ok(());
+        }
+        self.closed = true;
+        Python::attach(|py| {
+            let stepped = self.api.step.call0(py);
+            let closed = self.api.close.call0(py);
+            stepped.and(closed).map(|_| ()).map_err(cmd_err("close"))
+        })
+    }
+}
+
+impl Drop for LibsumoSimulator {
+    fn drop(&mut self) {
+        let _ = self.shutdown();
+    }
+}
+
+impl Simulator for LibsumoSimulator {
+    fn observe(&mut self) -> Result<WorldSnapshot, SimError> {
+        let api = &self.api;
+        Python::attach(|py| -> PyResult<WorldSnapshot> {
+            let time_s: f64 = api.get_time.call0(py)?.extract(py)?;
+            let ego = match api.get_position.call1(py, (EGO_ID,)) {
+                Ok(p) => {
+                    let (x, y): (f64, f64) = p.extract(py)?;
+                    let angle: f64 = api.get_angle.call1(py, (EGO_ID,))?.extract(py)?;
+                    Some(frame::from_sumo(x, y, angle, self.opts.ego_length_m))
+                }
+                Err(_) => None,
+            };
+            let results = api.context_results.call1(py, (EGO_ID,))?;
+            let results = results.bind(py).cast::<PyDict>()?;
+            let mut cars = Vec::with_capacity(results.len());
+            for (id, vars) in results.iter() {
+                let id: String = id.extract()?;
+                let Some(index) = car_index(&id) else { continue };
+                let vars = vars.cast::<PyDict>()?;
+                let var = |k: i32| -> PyResult<Bound<PyAny>> {
+                    vars.get_item(k)?
+                        .ok_or_else(|| pyo3::exceptions::PyKeyError::new_err(format!("{id}: variable {k}")))
+                };
+                let (x, y): (f64, f64) = var(api.var_position)?.extract()?;
+                let angle: f64 = var(api.var_angle)?.extract()?;
+                cars.push(CarSnapshot {
+                    index,
+                    pose: frame::from_sumo(x, y, angle, self.opts.car_length_m),
+                    speed_mps: var(api.var_speed)?.extract()?,
+                    accel_mps2: var(api.var_accel)?.extract()?,
+                });
+            }
+            cars.sort_by_key(|c| c.index);
+            let mut reported_collisions = Vec::new();
+            for c in api.get_collisions.call0(py)?.bind(py).try_iter()? {
+                let c = c?;
+                reported_collisions.push((c.getattr("collider")?.extract()?, c.getattr("victim")?.extract()?));
+            }
+            Ok(WorldSnapshot {
+                time_s,
+                ego,
+                cars,
+                reported_collisions,
+            })
+        })
+        .map_err(cmd_err("observe"))
+    }
+
+    fn apply(&mut self, cmd: &Commands) -> Result<(), SimError> {
+        let api = &self.api;
+        let (fx, fy, deg) = frame::to_sumo(&cmd.ego_pose, self.opts.ego_length_m);
+        let step_s = self.opts.step_s;
+        Python::attach(|py| -> PyResult<()> {
+            api.move_to_xy.call1(py, (EGO_ID, "", -1, fx, fy, deg, 2))?;
+            api.set_speed.call1(py, (EGO_ID, cmd.ego_speed_mps))?;
+            for &(index, accel) in &cmd.car_accelerations {
+                api.set_acceleration.call1(py, (car_id(index), accel, step_s))?;
+            }
+            for &index in &cmd.car_releases {
+                api.set_speed.call1(py, (car_id(index), -1.0))?;
+            }
+            Ok(())
+        })
+        .map_err(cmd_err("apply"))
+    }
+
+    fn step(&mut self) -> Result<(), SimError> {
+        Python::attach(|py| self.api.step.call0(py).map(|_| ())).map_err(cmd_err("simulationStep"))
+    }
+}

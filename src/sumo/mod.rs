@@ -1,0 +1,11 @@
+//! The only place that touches Python: libsumo embedded through pyo3, the
+//! conversions at SUMO's boundary (front bumper and navigation degrees), and
+//! the per-episode route file. `Bound<PyAny>` never leaves this module.
+
+pub mod bridge;
+pub mod frame;
+mod python;
+pub mod routes;
+
+pub use bridge::{LibsumoSimulator, SumoOptions};
+pub use python::{check_installation, PINNED_SUMO_VERSION};

@@ -1,0 +1,72 @@
+//! Embedded CPython: makes the pinned SUMO venv importable, points `SUMO_HOME`
+//! at it (libsumo keeps a stale value otherwise), imports `libsumo` and checks
+//! its version.
+
+use crate::simulator::SimError;
+use pyo3::prelude::*;
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+/// The SUMO version densemerge is pinned to (`requirements-sumo.txt`).
+pub const PINNED_SUMO_VERSION: &str = "1.28.0";
+
+/// Environment variable naming the venv that holds the pinned SUMO.
+pub const VENV_VAR: &str = "DENSEMERGE_VENV";
+
+/// The venv: `$DENSEMERGE_VENV`, else `.venv` in the source tree.
+fn venv_dir() -> PathBuf {
+    std::env::var_os(VENV_VAR)
+        .map(PathBuf::from)
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join(".venv"))
+}
+
+fn site_packages(venv: &Path) -> Option<PathBuf> {
+    let lib = venv.join("lib");
+    let mut found: Vec<PathBuf> = std::fs::read_dir(&lib)
+        .ok()?
+        .filter_map(|e| e.ok())
+        .map(|e| e.path().join("site-packages"))
+        .filter(|p| p.is_dir())
+        .collect();
+    found.sort();
+    found.pop()
+}
+
+fn missing(venv: &Path, what: &str) -> SimError {
+    SimError::Setup(format!(
+        "libsumo {what}: expected the pinned SUMO (libsumo {PINNED_SUMO_VERSION}) in the venv {} \
+         (run scripts/ensure-sumo.sh, or set {VENV_VAR} to a venv with requirements-sumo.txt installed)",
+        venv.display()
+    ))
+}
+
+fn prepare(py: Python<'_>) -> Result<String, SimError> {
+    let venv = venv_dir();
+    let site_dir = site_packages(&venv).ok_or_else(|| missing(&venv, "not found"))?;
+    let py_err = |e: PyErr| missing(&venv, &format!("not importable ({e})"));
+    py.import("site")
+        .and_then(|site| site.getattr("addsitedir")?.call1((site_dir.to_string_lossy().as_ref(),)))
+        .map_err(py_err)?;
+    let sumo_home = site_dir.join("sumo");
+    py.import("os")
+        .and_then(|os| os.getattr("environ")?.set_item("SUMO_HOME", sumo_home.to_string_lossy().as_ref()))
+        .map_err(py_err)?;
+    let version: String = py
+        .import("importlib.metadata")
+        .and_then(|m| m.getattr("version")?.call1(("libsumo",))?.extract())
+        .map_err(py_err)?;
+    if version != PINNED_SUMO_VERSION {
+        return Err(SimError::Setup(format!(
+            "libsumo {version} found in {}, expected {PINNED_SUMO_VERSION} (run scripts/ensure-sumo.sh)",
+            site_dir.display()
+        )));
+    }
+    py.import("libsumo").map_err(py_err)?;
+    Ok(version)
+}
+
+/// Makes libsumo importable (once per process) and returns its version, or why not.
+pub fn check_installation() -> Result<String, SimError> {
+    static READY: OnceLock<Result<String, SimError>> = OnceLock::new();
+    READY.get_or_init(|| Python::attach(prepare)).clone()
+}

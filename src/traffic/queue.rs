@@ -1,0 +1,102 @@
+//! The initial target-lane queue. Each car's bumper-to-bumper gap to its leader
+//! is drawn from `U(mean − noise, mean + noise)` and made that car's IDM
+//! equilibrium by its own headway `T`; the queue's leader drives at exactly the
+//! traffic speed (its desired speed), so every gap holds while nobody interacts.
+
+use crate::scenario::{traffic_idm, TrafficSpec};
+use crate::vehicle::idm::{equilibrium_headway_s, IdmParams};
+use rand::Rng;
+
+/// One car of the initial queue.
+#[derive(Debug, Clone, PartialEq)]
+pub struct QueuedCar {
+    /// Index; the SUMO id is [`car_id`] of it. 0 is the queue's leader.
+    pub index: u32,
+    /// Road-frame `s` of the front bumper at t = 0, m.
+    pub front_s_m: f64,
+    /// Drawn gap to the car ahead, m (`None` for the leader).
+    pub gap_ahead_m: Option<f64>,
+    /// This car's IDM parameters.
+    pub idm: IdmParams,
+}
+
+/// The SUMO vehicle id of traffic car `index`.
+pub fn car_id(index: u32) -> String {
+    format!("car{index:04}")
+}
+
+/// Traffic car index of a SUMO vehicle id, if it is one.
+pub fn car_index(id: &str) -> Option<u32> {
+    id.strip_prefix("car")?.parse().ok()
+}
+
+/// Builds the queue covering `[back_s_m, front_s_m]`, leader first. The leader's
+/// front is placed at `front_s_m` minus a random phase in `[0, mean gap + length)`,
+/// so that the ego's position relative to the gaps differs between seeds.
+pub fn build_queue<R: Rng>(spec: &TrafficSpec, front_s_m: f64, back_s_m: f64, rng: &mut R) -> Vec<QueuedCar> {
+    let pitch = spec.gap_mean_m + spec.car_length_m;
+    let mut front = front_s_m - rng.random_range(0.0..pitch);
+    let mut cars = vec![QueuedCar {
+        index: 0,
+        front_s_m: front,
+        gap_ahead_m: None,
+        idm: traffic_idm(spec, spec.speed_mps, 1.0),
+    }];
+    loop {
+        let gap = if spec.gap_noise_m > 0.0 {
+            rng.random_range(spec.gap_mean_m - spec.gap_noise_m..=spec.gap_mean_m + spec.gap_noise_m)
+        } else {
+            spec.gap_mean_m
+        };
+        front -= spec.car_length_m + gap;
+        if front - spec.car_length_m < back_s_m {
+            break;
+        }
+        let base = traffic_idm(spec, spec.desired_speed_mps, 1.0);
+        // Validation guarantees a positive headway for the smallest gap.
+        let headway = equilibrium_headway_s(&base, spec.speed_mps, gap).unwrap_or(base.time_headway_s);
+        cars.push(QueuedCar {
+            index: cars.len() as u32,
+            front_s_m: front,
+            gap_ahead_m: Some(gap),
+            idm: IdmParams {
+                time_headway_s: headway,
+                ..base
+            },
+        });
+    }
+    cars
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::seeds;
+
+    #[test]
+    fn gaps_follow_the_spec_and_positions_match_them() {
+        let spec = TrafficSpec {
+            gap_mean_m: 2.4,
+            gap_noise_m: 0.4,
+            ..TrafficSpec::default()
+        };
+        let cars = build_queue(&spec, 300.0, -700.0, &mut seeds::stream(3, "traffic"));
+        assert!(cars.len() > 100);
+        let gaps: Vec<f64> = cars.iter().filter_map(|c| c.gap_ahead_m).collect();
+        assert!(gaps.iter().all(|g| (2.0..=2.8).contains(g)));
+        let mean = gaps.iter().sum::<f64>() / gaps.len() as f64;
+        assert!((mean - 2.4).abs() < 0.1, "mean {mean}");
+        for w in cars.windows(2) {
+            let gap = w[0].front_s_m - spec.car_length_m - w[1].front_s_m;
+            assert!((gap - w[1].gap_ahead_m.unwrap_or_default()).abs() < 1e-9);
+        }
+        assert_eq!(cars[0].idm.desired_speed_mps, spec.speed_mps);
+        assert!(cars.last().is_some_and(|c| c.front_s_m - spec.car_length_m >= -700.0));
+    }
+
+    #[test]
+    fn ids_round_trip() {
+        assert_eq!(car_index(&car_id(17)), Some(17));
+        assert_eq!(car_index("ego"), None);
+    }
+}

@@ -1,0 +1,205 @@
+//! The kinematic bicycle model (Kong et al. 2015) with bounded inputs.
+//!
+//! State `(x, y, ψ, v)` of the centre of gravity plus the current front-wheel
+//! angle `δ_f`; inputs are an acceleration and a steering-angle command, which
+//! is followed at the bounded steering rate. Slip `β = atan(l_r/(l_f+l_r) tan δ_f)`,
+//! `ẋ = v cos(ψ+β)`, `ẏ = v sin(ψ+β)`, `ψ̇ = (v/l_r) sin β`, `v̇ = a`.
+//! Integrated with RK4 over each step, inputs held constant within a step.
+
+use serde::{Deserialize, Serialize};
+
+/// Geometry and input limits of the bicycle model.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
+pub struct BicycleParams {
+    /// Centre of gravity to front axle, m.
+    pub lf_m: f64,
+    /// Centre of gravity to rear axle, m.
+    pub lr_m: f64,
+    /// Largest acceleration, m/s².
+    pub max_accel_mps2: f64,
+    /// Largest braking deceleration (positive), m/s².
+    pub max_brake_mps2: f64,
+    /// Largest front-wheel angle magnitude, rad.
+    pub max_steer_rad: f64,
+    /// Largest steering rate magnitude, rad/s.
+    pub max_steer_rate_radps: f64,
+    /// Largest speed, m/s (the model never reverses).
+    pub max_speed_mps: f64,
+}
+
+impl Default for BicycleParams {
+    fn default() -> Self {
+        Self {
+            lf_m: 1.4,
+            lr_m: 1.4,
+            max_accel_mps2: 2.0,
+            max_brake_mps2: 6.0,
+            max_steer_rad: 0.5,
+            max_steer_rate_radps: 0.8,
+            max_speed_mps: 15.0,
+        }
+    }
+}
+
+/// State of the centre of gravity in a Cartesian frame.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct BicycleState {
+    /// Position, m.
+    pub x_m: f64,
+    /// Position, m.
+    pub y_m: f64,
+    /// Heading, rad, counter-clockwise from the x axis.
+    pub heading_rad: f64,
+    /// Speed, m/s (≥ 0).
+    pub speed_mps: f64,
+    /// Current front-wheel angle, rad (positive turns towards +y).
+    pub steer_rad: f64,
+}
+
+/// One step's inputs.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct BicycleInput {
+    /// Acceleration command, m/s² (clamped to the limits).
+    pub accel_mps2: f64,
+    /// Front-wheel angle command, rad (reached at the bounded steering rate).
+    pub steer_rad: f64,
+}
+
+impl BicycleParams {
+    /// The input actually applied: acceleration clamped, steering angle moved
+    /// towards the command at most `max_steer_rate · dt` and clamped.
+    pub fn limit(&self, current_steer_rad: f64, input: BicycleInput, dt_s: f64) -> BicycleInput {
+        let max_step = self.max_steer_rate_radps * dt_s;
+        let steer = current_steer_rad
+            + (input.steer_rad - current_steer_rad).clamp(-max_step, max_step);
+        BicycleInput {
+            accel_mps2: input
+                .accel_mps2
+                .clamp(-self.max_brake_mps2, self.max_accel_mps2),
+            steer_rad: steer.clamp(-self.max_steer_rad, self.max_steer_rad),
+        }
+    }
+
+    /// Slip angle β, rad, for front-wheel angle `steer_rad`.
+    pub fn slip_rad(&self, steer_rad: f64) -> f64 {
+        (self.lr_m / (self.lf_m + self.lr_m) * steer_rad.tan()).atan()
+    }
+
+    /// Advances `state` by `dt_s` seconds under `input` (limited first).
+    pub fn step(&self, state: &BicycleState, input: BicycleInput, dt_s: f64) -> BicycleState {
+        let applied = self.limit(state.steer_rad, input, dt_s);
+        let beta = self.slip_rad(applied.steer_rad);
+        // Speed is piecewise linear: integrate to the stop (or the speed cap) exactly.
+        let a = applied.accel_mps2;
+        let v0 = state.speed_mps;
+        let deriv = |heading: f64, v: f64| -> [f64; 3] {
+            [
+                v * (heading + beta).cos(),
+                v * (heading + beta).sin(),
+                v / self.lr_m * beta.sin(),
+            ]
+        };
+        let speed_at = |t: f64| (v0 + a * t).clamp(0.0, self.max_speed_mps);
+        let h = dt_s;
+        let k1 = deriv(state.heading_rad, speed_at(0.0));
+        let k2 = deriv(state.heading_rad + 0.5 * h * k1[2], speed_at(0.5 * h));
+        let k3 = deriv(state.heading_rad + 0.5 * h * k2[2], speed_at(0.5 * h));
+        let k4 = deriv(state.heading_rad + h * k3[2], speed_at(h));
+        let comb = |i: usize| h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        BicycleState {
+            x_m: state.x_m + comb(0),
+            y_m: state.y_m + comb(1),
+            heading_rad: state.heading_rad + comb(2),
+            speed_mps: speed_at(h),
+            steer_rad: applied.steer_rad,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn params() -> BicycleParams {
+        BicycleParams::default()
+    }
+
+    #[test]
+    fn straight_line_at_constant_speed() {
+        let p = params();
+        let mut s = BicycleState {
+            speed_mps: 5.0,
+            heading_rad: 0.3,
+            ..Default::default()
+        };
+        for _ in 0..100 {
+            s = p.step(&s, BicycleInput::default(), 0.1);
+        }
+        let dist = 5.0 * 10.0;
+        assert!((s.x_m - dist * 0.3f64.cos()).abs() < 1e-9);
+        assert!((s.y_m - dist * 0.3f64.sin()).abs() < 1e-9);
+        assert!((s.heading_rad - 0.3).abs() < 1e-12);
+    }
+
+    #[test]
+    fn constant_steer_follows_a_circle_of_the_model_radius() {
+        let p = params();
+        let steer = 0.2;
+        let beta = p.slip_rad(steer);
+        // Radius of the centre-of-gravity path: R = l_r / sin β.
+        let radius = p.lr_m / beta.sin();
+        let mut s = BicycleState {
+            speed_mps: 4.0,
+            steer_rad: steer,
+            ..Default::default()
+        };
+        // Centre of the circle: perpendicular to the velocity direction ψ+β.
+        let (cx, cy) = (-radius * beta.sin(), radius * beta.cos());
+        let input = BicycleInput {
+            accel_mps2: 0.0,
+            steer_rad: steer,
+        };
+        for _ in 0..200 {
+            s = p.step(&s, input, 0.1);
+            let r = ((s.x_m - cx).powi(2) + (s.y_m - cy).powi(2)).sqrt();
+            assert!((r - radius).abs() < 1e-4, "r = {r}, R = {radius}");
+        }
+        let expected_heading = 4.0 * 20.0 / p.lr_m * beta.sin();
+        assert!((s.heading_rad - expected_heading).abs() < 1e-9);
+    }
+
+    #[test]
+    fn input_limits_are_respected() {
+        let p = params();
+        let mut s = BicycleState {
+            speed_mps: 3.0,
+            ..Default::default()
+        };
+        let wild = BicycleInput {
+            accel_mps2: 50.0,
+            steer_rad: 3.0,
+        };
+        let mut prev = s;
+        for _ in 0..50 {
+            s = p.step(&s, wild, 0.1);
+            assert!(s.steer_rad <= p.max_steer_rad + 1e-12);
+            assert!(s.steer_rad - prev.steer_rad <= p.max_steer_rate_radps * 0.1 + 1e-12);
+            assert!(s.speed_mps - prev.speed_mps <= p.max_accel_mps2 * 0.1 + 1e-12);
+            assert!(s.speed_mps <= p.max_speed_mps);
+            prev = s;
+        }
+        assert!((s.steer_rad - p.max_steer_rad).abs() < 1e-12);
+        let brake = BicycleInput {
+            accel_mps2: -100.0,
+            steer_rad: 0.0,
+        };
+        let before = s.speed_mps;
+        s = p.step(&s, brake, 0.1);
+        assert!((before - s.speed_mps - p.max_brake_mps2 * 0.1).abs() < 1e-12);
+        for _ in 0..100 {
+            s = p.step(&s, brake, 0.1);
+            assert!(s.speed_mps >= 0.0, "never reverses");
+        }
+        assert_eq!(s.speed_mps, 0.0);
+    }
+}
