@@ -299,7 +299,9 @@ pub fn run_episode(
             snapshot: &snapshot,
         });
         let t4 = Instant::now();
-        timings.control_us.push(((t1 - t0) + (t4 - t3)).as_secs_f64() * 1e6);
+        timings
+            .control_us
+            .push(((t1 - t0) + (t4 - t3)).as_secs_f64() * 1e6);
         timings.sim_step_us.push((t2 - t1).as_secs_f64() * 1e6);
         timings.observe_us.push((t3 - t2).as_secs_f64() * 1e6);
 
@@ -323,5 +325,14 @@ pub fn run_episode(
                 timings,
             });
         }
+    }
+}
+
+/// An observer made of a closure.
+pub struct FnObserver<F: FnMut(&StepRecord)>(pub F);
+
+impl<F: FnMut(&StepRecord)> StepObserver for FnObserver<F> {
+    fn on_step(&mut self, record: &StepRecord) {
+        (self.0)(record)
     }
 }

@@ -99,7 +99,10 @@ fn parse_shape(file: &Path, id: &str, shape: &str) -> Result<Vec<(f64, f64)>, Ne
             let y = it.next().and_then(|v| v.parse::<f64>().ok());
             match (x, y) {
                 (Some(x), Some(y)) => Ok((x, y)),
-                _ => Err(err(file, format!("lane '{id}': shape point '{pair}' is not x,y"))),
+                _ => Err(err(
+                    file,
+                    format!("lane '{id}': shape point '{pair}' is not x,y"),
+                )),
             }
         })
         .collect()
@@ -108,7 +111,12 @@ fn parse_shape(file: &Path, id: &str, shape: &str) -> Result<Vec<(f64, f64)>, Ne
 fn num(file: &Path, node: roxmltree::Node, attr: &str, what: &str) -> Result<f64, NetworkError> {
     node.attribute(attr)
         .and_then(|v| v.parse::<f64>().ok())
-        .ok_or_else(|| err(file, format!("{what}: expected a number in attribute '{attr}'")))
+        .ok_or_else(|| {
+            err(
+                file,
+                format!("{what}: expected a number in attribute '{attr}'"),
+            )
+        })
 }
 
 /// Lanes and lane-to-lane connections of a network file.
@@ -125,10 +133,17 @@ fn read_net(file: &Path) -> Result<NetFile, NetworkError> {
     let doc = roxmltree::Document::parse(&text)
         .map_err(|e| err(file, format!("not a valid SUMO network (XML error: {e})")))?;
     if !doc.root_element().has_tag_name("net") {
-        return Err(err(file, "not a SUMO network: expected a <net> root element"));
+        return Err(err(
+            file,
+            "not a SUMO network: expected a <net> root element",
+        ));
     }
     let mut lanes = BTreeMap::new();
-    for edge in doc.root_element().children().filter(|n| n.has_tag_name("edge")) {
+    for edge in doc
+        .root_element()
+        .children()
+        .filter(|n| n.has_tag_name("edge"))
+    {
         if edge.attribute("function") == Some("internal") {
             continue;
         }
@@ -157,7 +172,11 @@ fn read_net(file: &Path) -> Result<NetFile, NetworkError> {
     }
     let mut successors: BTreeMap<String, Vec<String>> = BTreeMap::new();
     let mut predecessors: BTreeMap<String, Vec<String>> = BTreeMap::new();
-    for c in doc.root_element().children().filter(|n| n.has_tag_name("connection")) {
+    for c in doc
+        .root_element()
+        .children()
+        .filter(|n| n.has_tag_name("connection"))
+    {
         let (Some(from), Some(to), Some(fl), Some(tl)) = (
             c.attribute("from"),
             c.attribute("to"),
@@ -187,7 +206,10 @@ impl MergeNetwork {
         let net = read_net(net_file)?;
         let lane = |id: &str, role: &str| {
             net.lanes.get(id).cloned().ok_or_else(|| {
-                err(net_file, format!("expected the {role} lane '{id}', but the network has no such lane"))
+                err(
+                    net_file,
+                    format!("expected the {role} lane '{id}', but the network has no such lane"),
+                )
             })
         };
         let ego = lane(ego_lane, "ego")?;
@@ -197,7 +219,10 @@ impl MergeNetwork {
             if !(lo..=hi).contains(&l.width_m) {
                 return Err(err(
                     net_file,
-                    format!("lane '{}' is {:.2} m wide; expected a width in {lo}–{hi} m", l.id, l.width_m),
+                    format!(
+                        "lane '{}' is {:.2} m wide; expected a width in {lo}–{hi} m",
+                        l.id, l.width_m
+                    ),
                 ));
             }
         }
@@ -219,12 +244,19 @@ impl MergeNetwork {
                 format!("expected target lane '{target_lane}' to continue after the merge zone, but it ends"),
             ));
         }
-        let walk = |start: &str, links: &BTreeMap<String, Vec<String>>| -> Result<Vec<Lane>, NetworkError> {
+        let walk = |start: &str,
+                    links: &BTreeMap<String, Vec<String>>|
+         -> Result<Vec<Lane>, NetworkError> {
             let mut out = Vec::new();
             let mut cur = start.to_string();
             while let Some(next) = links.get(&cur) {
                 if next.len() != 1 {
-                    return Err(err(net_file, format!("lane '{cur}' branches; expected one lane chain for the target traffic")));
+                    return Err(err(
+                        net_file,
+                        format!(
+                            "lane '{cur}' branches; expected one lane chain for the target traffic"
+                        ),
+                    ));
                 }
                 cur = next[0].clone();
                 if out.iter().any(|l: &Lane| l.id == cur) || cur == target_lane {
@@ -245,7 +277,10 @@ impl MergeNetwork {
             }
         }
         let points: Vec<(f64, f64)> = chain.iter().flat_map(|l| l.shape.iter().copied()).collect();
-        let origin: f64 = chain[..target_index].iter().map(|l| shape_length(&l.shape)).sum();
+        let origin: f64 = chain[..target_index]
+            .iter()
+            .map(|l| shape_length(&l.shape))
+            .sum();
         let frame = RoadFrame::new(points, origin, target.index > ego.index, target.width_m)
             .map_err(|e| err(net_file, format!("target lane chain: {e}")))?;
         let (ego_lane_start_s_m, _) = frame.to_road(ego.shape[0].0, ego.shape[0].1);
@@ -316,7 +351,10 @@ mod tests {
         let n = bundled();
         assert!((n.merge_zone_m() - 200.0).abs() < 1e-9);
         assert!(n.ego_lane_start_s_m.abs() < 1e-9);
-        assert_eq!(n.chain.iter().map(|l| l.id.as_str()).collect::<Vec<_>>(), ["upstream_0", "merge_1", "downstream_0"]);
+        assert_eq!(
+            n.chain.iter().map(|l| l.id.as_str()).collect::<Vec<_>>(),
+            ["upstream_0", "merge_1", "downstream_0"]
+        );
         assert!(n.chain.iter().all(|l| (l.width_m - 3.7).abs() < 1e-9));
         let p = n.locate(-10.0);
         assert_eq!((p.lane.id.as_str(), p.pos_m), ("upstream_0", 990.0));

@@ -53,18 +53,30 @@ pub fn routes_for(scenario: &Scenario, seed: u64) -> String {
         length_m: scenario.ego.length_m,
         width_m: scenario.ego.width_m,
     };
-    route_xml(&scenario.network, &scenario.traffic, &traffic_queue(scenario, seed), &ego)
+    route_xml(
+        &scenario.network,
+        &scenario.traffic,
+        &traffic_queue(scenario, seed),
+        &ego,
+    )
 }
 
 /// The scenario's own policy.
 pub fn make_policy(scenario: &Scenario) -> Box<dyn EgoPolicy> {
     match scenario.policy {
-        PolicyKind::GapAcceptance => Box::new(GapAcceptance::new(scenario.gap_acceptance, scenario.ego.bicycle())),
+        PolicyKind::GapAcceptance => Box::new(GapAcceptance::new(
+            scenario.gap_acceptance,
+            scenario.ego.bicycle(),
+        )),
     }
 }
 
 /// Starts SUMO for `scenario` under `seed`.
-pub fn start_sumo(scenario: &Scenario, seed: u64, opts: &RunOptions) -> Result<LibsumoSimulator, SimError> {
+pub fn start_sumo(
+    scenario: &Scenario,
+    seed: u64,
+    opts: &RunOptions,
+) -> Result<LibsumoSimulator, SimError> {
     LibsumoSimulator::start(
         SumoOptions {
             sumocfg: scenario.sumocfg.clone(),

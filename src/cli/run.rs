@@ -34,9 +34,16 @@ pub struct RunArgs {
 }
 
 fn check_parent(path: &Path, flag: &str) -> anyhow::Result<()> {
-    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
     if !dir.is_dir() {
-        return Err(bad_input(format!("{}: {flag}: the folder {} does not exist", path.display(), dir.display())));
+        return Err(bad_input(format!(
+            "{}: {flag}: the folder {} does not exist",
+            path.display(),
+            dir.display()
+        )));
     }
     Ok(())
 }
@@ -71,9 +78,11 @@ pub(super) fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     }
     match &args.out {
         Some(path) => {
-            let mut f = AtomicFile::create(path).with_context(|| format!("cannot create {}", path.display()))?;
+            let mut f = AtomicFile::create(path)
+                .with_context(|| format!("cannot create {}", path.display()))?;
             f.write_all(&bytes)?;
-            f.commit().with_context(|| format!("cannot write {}", path.display()))?;
+            f.commit()
+                .with_context(|| format!("cannot write {}", path.display()))?;
             eprintln!("{}", row.summary());
         }
         None => {

@@ -156,8 +156,13 @@ mod tests {
 
     fn straight() -> RoadFrame {
         // Target lane centre at y = -1.85 from x = -1000 to 1200; zone starts at x = 0.
-        RoadFrame::new(vec![(-1000.0, -1.85), (0.0, -1.85), (1200.0, -1.85)], 1000.0, true, 3.7)
-            .expect("frame")
+        RoadFrame::new(
+            vec![(-1000.0, -1.85), (0.0, -1.85), (1200.0, -1.85)],
+            1000.0,
+            true,
+            3.7,
+        )
+        .expect("frame")
     }
 
     #[test]
@@ -179,7 +184,10 @@ mod tests {
             for (s, d) in [(-10.0, 0.3), (20.0, -1.75), (90.0, 2.0), (150.0, -1.0)] {
                 let (x, y) = f.to_world(s, d);
                 let (s2, d2) = f.to_road(x, y);
-                assert!((s - s2).abs() < 1e-9 && (d - d2).abs() < 1e-9, "{s},{d} -> {s2},{d2}");
+                assert!(
+                    (s - s2).abs() < 1e-9 && (d - d2).abs() < 1e-9,
+                    "{s},{d} -> {s2},{d2}"
+                );
                 let h = f.heading_to_world(s, 0.1);
                 assert!((f.heading_to_road(s, h) - 0.1).abs() < 1e-12);
             }

@@ -18,7 +18,10 @@ impl AtomicFile {
             Some(p) if !p.as_os_str().is_empty() => p,
             _ => Path::new("."),
         };
-        let name = target.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        let name = target
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
         let temp = tempfile::Builder::new()
             .prefix(&format!(".{name}."))
             .suffix(".tmp")
@@ -37,7 +40,10 @@ impl AtomicFile {
     /// Renames the temporary file over the target.
     pub fn commit(self) -> std::io::Result<()> {
         self.temp.as_file().sync_all()?;
-        self.temp.persist(&self.target).map(|_| ()).map_err(|e| e.error)
+        self.temp
+            .persist(&self.target)
+            .map(|_| ())
+            .map_err(|e| e.error)
     }
 }
 

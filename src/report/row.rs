@@ -63,7 +63,10 @@ impl EpisodeRow {
             gap_noise_m: scenario.traffic.gap_noise_m,
             traffic_speed_mps: scenario.traffic.speed_mps,
             outcome: r.outcome.name().to_string(),
-            merge_time_s: r.merge_time_s.map(|t| format!("{t:.1}")).unwrap_or_default(),
+            merge_time_s: r
+                .merge_time_s
+                .map(|t| format!("{t:.1}"))
+                .unwrap_or_default(),
             min_distance_m: if r.min_distance_m.is_finite() {
                 format!("{:.3}", r.min_distance_m)
             } else {

@@ -49,9 +49,16 @@ impl ScenarioError {
         if let Some(span) = e.span() {
             let line_no = text[..span.start.min(text.len())].matches('\n').count() + 1;
             let line = text.lines().nth(line_no - 1).unwrap_or_default();
+            let table = text
+                .lines()
+                .take(line_no - 1)
+                .filter_map(|l| l.trim().strip_prefix('[').and_then(|l| l.split(']').next()))
+                .last()
+                .map(|t| format!("{}.", t.trim_matches(['[', ']', ' '])))
+                .unwrap_or_default();
             let key = line.split('=').next().unwrap_or_default().trim();
-            message = if line.contains('=') && !key.is_empty() && !message.contains(key) {
-                format!("line {line_no}: key '{key}': {message}")
+            message = if line.contains('=') && !key.is_empty() {
+                format!("line {line_no}: key '{table}{key}': {message}")
             } else {
                 format!("line {line_no}: {message}")
             };

@@ -100,13 +100,23 @@ impl Checker<'_> {
     }
 
     /// `lo < v <= hi` (with `lo` exclusive when `open_lo`).
-    fn range(&self, key: &str, v: f64, lo: f64, hi: f64, open_lo: bool) -> Result<(), ScenarioError> {
+    fn range(
+        &self,
+        key: &str,
+        v: f64,
+        lo: f64,
+        hi: f64,
+        open_lo: bool,
+    ) -> Result<(), ScenarioError> {
         let ok = v.is_finite() && (if open_lo { v > lo } else { v >= lo }) && v <= hi;
         if ok {
             Ok(())
         } else {
             let bracket = if open_lo { "(" } else { "[" };
-            Err(self.fail(key, format!("expected a value in {bracket}{lo}, {hi}], got {v}")))
+            Err(self.fail(
+                key,
+                format!("expected a value in {bracket}{lo}, {hi}], got {v}"),
+            ))
         }
     }
 
@@ -119,7 +129,14 @@ impl Checker<'_> {
 pub fn validate(file: &Path, raw: RawScenario) -> Result<Scenario, ScenarioError> {
     let c = Checker { file };
     let policy = PolicyKind::parse(&raw.policy).ok_or_else(|| {
-        c.fail("policy", format!("expected one of {:?}, got {:?}", PolicyKind::NAMES, raw.policy))
+        c.fail(
+            "policy",
+            format!(
+                "expected one of {:?}, got {:?}",
+                PolicyKind::NAMES,
+                raw.policy
+            ),
+        )
     })?;
     if !(1..=3).contains(&raw.depth) {
         return Err(c.fail("depth", format!("expected 1, 2 or 3, got {}", raw.depth)));
@@ -127,7 +144,13 @@ pub fn validate(file: &Path, raw: RawScenario) -> Result<Scenario, ScenarioError
     c.positive("timeout_s", raw.timeout_s)?;
     c.range("step_s", raw.step_s, 0.0, 1.0, true)?;
     if raw.timeout_s < raw.step_s {
-        return Err(c.fail("timeout_s", format!("expected at least one step ({} s), got {}", raw.step_s, raw.timeout_s)));
+        return Err(c.fail(
+            "timeout_s",
+            format!(
+                "expected at least one step ({} s), got {}",
+                raw.step_s, raw.timeout_s
+            ),
+        ));
     }
     c.range("sensing_range_m", raw.sensing_range_m, 5.0, 500.0, false)?;
     c.positive("merge_zone_m", raw.merge_zone_m)?;
@@ -138,14 +161,20 @@ pub fn validate(file: &Path, raw: RawScenario) -> Result<Scenario, ScenarioError
     if t.gap_noise_m >= t.gap_mean_m {
         return Err(c.fail(
             "traffic.gap_noise_m",
-            format!("expected noise below the mean gap {} m, got {}", t.gap_mean_m, t.gap_noise_m),
+            format!(
+                "expected noise below the mean gap {} m, got {}",
+                t.gap_mean_m, t.gap_noise_m
+            ),
         ));
     }
     c.positive("traffic.speed_mps", t.speed_mps)?;
     if t.desired_speed_mps <= t.speed_mps {
         return Err(c.fail(
             "traffic.desired_speed_mps",
-            format!("expected more than traffic.speed_mps = {}, got {}", t.speed_mps, t.desired_speed_mps),
+            format!(
+                "expected more than traffic.speed_mps = {}, got {}",
+                t.speed_mps, t.desired_speed_mps
+            ),
         ));
     }
     c.range("traffic.car_length_m", t.car_length_m, 1.0, 20.0, false)?;
@@ -155,7 +184,13 @@ pub fn validate(file: &Path, raw: RawScenario) -> Result<Scenario, ScenarioError
     c.positive("traffic.idm_decel_mps2", t.idm_decel_mps2)?;
     c.range("traffic.idm_delta", t.idm_delta, 1.0, 10.0, false)?;
     let smallest_gap = t.gap_mean_m - t.gap_noise_m;
-    if idm::equilibrium_headway_s(&traffic_idm(t, t.desired_speed_mps, 1.0), t.speed_mps, smallest_gap).is_none() {
+    if idm::equilibrium_headway_s(
+        &traffic_idm(t, t.desired_speed_mps, 1.0),
+        t.speed_mps,
+        smallest_gap,
+    )
+    .is_none()
+    {
         return Err(c.fail(
             "traffic.idm_min_gap_m",
             format!(
@@ -175,14 +210,44 @@ pub fn validate(file: &Path, raw: RawScenario) -> Result<Scenario, ScenarioError
     c.range("ego.max_steer_rad", e.max_steer_rad, 0.0, 1.2, true)?;
     c.positive("ego.max_steer_rate_radps", e.max_steer_rate_radps)?;
     if e.max_speed_mps < t.speed_mps {
-        return Err(c.fail("ego.max_speed_mps", format!("expected at least traffic.speed_mps = {}, got {}", t.speed_mps, e.max_speed_mps)));
+        return Err(c.fail(
+            "ego.max_speed_mps",
+            format!(
+                "expected at least traffic.speed_mps = {}, got {}",
+                t.speed_mps, e.max_speed_mps
+            ),
+        ));
     }
-    c.range("ego.start_offset_m", e.start_offset_m, 0.0, raw.merge_zone_m / 2.0, false)?;
+    c.range(
+        "ego.start_offset_m",
+        e.start_offset_m,
+        0.0,
+        raw.merge_zone_m / 2.0,
+        false,
+    )?;
 
     let g = &raw.gap_acceptance;
-    c.range("gap_acceptance.front_margin_m", g.front_margin_m, 0.0, 50.0, false)?;
-    c.range("gap_acceptance.rear_margin_m", g.rear_margin_m, 0.0, 50.0, false)?;
-    c.range("gap_acceptance.stop_margin_m", g.stop_margin_m, 0.0, 50.0, false)?;
+    c.range(
+        "gap_acceptance.front_margin_m",
+        g.front_margin_m,
+        0.0,
+        50.0,
+        false,
+    )?;
+    c.range(
+        "gap_acceptance.rear_margin_m",
+        g.rear_margin_m,
+        0.0,
+        50.0,
+        false,
+    )?;
+    c.range(
+        "gap_acceptance.stop_margin_m",
+        g.stop_margin_m,
+        0.0,
+        50.0,
+        false,
+    )?;
 
     let base = file.parent().unwrap_or(Path::new("."));
     let sumocfg = base.join(&raw.network.sumocfg);
@@ -191,11 +256,17 @@ pub fn validate(file: &Path, raw: RawScenario) -> Result<Scenario, ScenarioError
         source,
     };
     let net_file = net_file_of_config(&sumocfg).map_err(net_err)?;
-    let network = MergeNetwork::load(&net_file, &raw.network.ego_lane, &raw.network.target_lane).map_err(net_err)?;
+    let network = MergeNetwork::load(&net_file, &raw.network.ego_lane, &raw.network.target_lane)
+        .map_err(net_err)?;
     if (network.merge_zone_m() - raw.merge_zone_m).abs() > 0.5 {
         return Err(c.fail(
             "merge_zone_m",
-            format!("expected the network's merge zone of {:.1} m ({}), got {}", network.merge_zone_m(), net_file.display(), raw.merge_zone_m),
+            format!(
+                "expected the network's merge zone of {:.1} m ({}), got {}",
+                network.merge_zone_m(),
+                net_file.display(),
+                raw.merge_zone_m
+            ),
         ));
     }
     // Traffic must cover the zone for the whole episode: the network must be long
@@ -225,7 +296,9 @@ pub fn validate(file: &Path, raw: RawScenario) -> Result<Scenario, ScenarioError
     }
 
     let name = raw.name.clone().unwrap_or_else(|| {
-        file.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default()
+        file.file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default()
     });
     Ok(Scenario {
         file: file.to_path_buf(),

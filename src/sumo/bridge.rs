@@ -70,7 +70,9 @@ impl LibsumoSimulator {
     /// insertion step (t = 0 → one step) and subscribes to the ego's surroundings.
     pub fn start(opts: SumoOptions, routes_xml: &str) -> Result<Self, SimError> {
         check_installation()?;
-        let lock = LIBSUMO.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+        let lock = LIBSUMO
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner());
         let route_dir = tempfile::Builder::new()
             .prefix("densemerge-")
             .tempdir()
@@ -101,7 +103,12 @@ impl LibsumoSimulator {
             let ls = py.import("libsumo").map_err(cmd_err("import libsumo"))?;
             ls.getattr("start")
                 .and_then(|f| f.call1((args.clone(),)))
-                .map_err(|e| SimError::Command(format!("SUMO did not start with {}: {e}", opts.sumocfg.display())))?;
+                .map_err(|e| {
+                    SimError::Command(format!(
+                        "SUMO did not start with {}: {e}",
+                        opts.sumocfg.display()
+                    ))
+                })?;
             let get = |path: &str| -> PyResult<Py<PyAny>> {
                 let mut obj = ls.clone().into_any();
                 for part in path.split('.') {
@@ -109,7 +116,8 @@ impl LibsumoSimulator {
                 }
                 Ok(obj.unbind())
             };
-            let constant = |name: &str| -> PyResult<i32> { ls.getattr("constants")?.getattr(name)?.extract() };
+            let constant =
+                |name: &str| -> PyResult<i32> { ls.getattr("constants")?.getattr(name)?.extract() };
             let build = || -> PyResult<Api> {
                 Ok(Api {
                     step: get("simulationStep")?,
@@ -135,14 +143,23 @@ impl LibsumoSimulator {
                 vehicle.getattr("setSpeedMode")?.call1((EGO_ID, 0))?;
                 vehicle.getattr("setLaneChangeMode")?.call1((EGO_ID, 0))?;
                 let c = ls.getattr("constants")?;
-                let vars = vec![api.var_position, api.var_angle, api.var_speed, api.var_accel];
+                let vars = vec![
+                    api.var_position,
+                    api.var_angle,
+                    api.var_speed,
+                    api.var_accel,
+                ];
                 vehicle.getattr("subscribeContext")?.call1((
                     EGO_ID,
                     c.getattr("CMD_GET_VEHICLE_VARIABLE")?,
                     opts.observe_range_m,
                     vars,
                 ))?;
-                let (_, v): (i32, String) = ls.getattr("simulation")?.getattr("getVersion")?.call0()?.extract()?;
+                let (_, v): (i32, String) = ls
+                    .getattr("simulation")?
+                    .getattr("getVersion")?
+                    .call0()?
+                    .extract()?;
                 Ok(v.trim_start_matches("SUMO ").to_string())
             };
             let version = setup().map_err(|e| {
@@ -209,11 +226,14 @@ impl Simulator for LibsumoSimulator {
             let mut cars = Vec::with_capacity(results.len());
             for (id, vars) in results.iter() {
                 let id: String = id.extract()?;
-                let Some(index) = car_index(&id) else { continue };
+                let Some(index) = car_index(&id) else {
+                    continue;
+                };
                 let vars = vars.cast::<PyDict>()?;
                 let var = |k: i32| -> PyResult<Bound<PyAny>> {
-                    vars.get_item(k)?
-                        .ok_or_else(|| pyo3::exceptions::PyKeyError::new_err(format!("{id}: variable {k}")))
+                    vars.get_item(k)?.ok_or_else(|| {
+                        pyo3::exceptions::PyKeyError::new_err(format!("{id}: variable {k}"))
+                    })
                 };
                 let (x, y): (f64, f64) = var(api.var_position)?.extract()?;
                 let angle: f64 = var(api.var_angle)?.extract()?;
@@ -228,7 +248,10 @@ impl Simulator for LibsumoSimulator {
             let mut reported_collisions = Vec::new();
             for c in api.get_collisions.call0(py)?.bind(py).try_iter()? {
                 let c = c?;
-                reported_collisions.push((c.getattr("collider")?.extract()?, c.getattr("victim")?.extract()?));
+                reported_collisions.push((
+                    c.getattr("collider")?.extract()?,
+                    c.getattr("victim")?.extract()?,
+                ));
             }
             Ok(WorldSnapshot {
                 time_s,
@@ -248,7 +271,8 @@ impl Simulator for LibsumoSimulator {
             api.move_to_xy.call1(py, (EGO_ID, "", -1, fx, fy, deg, 2))?;
             api.set_speed.call1(py, (EGO_ID, cmd.ego_speed_mps))?;
             for &(index, accel) in &cmd.car_accelerations {
-                api.set_acceleration.call1(py, (car_id(index), accel, step_s))?;
+                api.set_acceleration
+                    .call1(py, (car_id(index), accel, step_s))?;
             }
             for &index in &cmd.car_releases {
                 api.set_speed.call1(py, (car_id(index), -1.0))?;

@@ -45,11 +45,17 @@ fn prepare(py: Python<'_>) -> Result<String, SimError> {
     let site_dir = site_packages(&venv).ok_or_else(|| missing(&venv, "not found"))?;
     let py_err = |e: PyErr| missing(&venv, &format!("not importable ({e})"));
     py.import("site")
-        .and_then(|site| site.getattr("addsitedir")?.call1((site_dir.to_string_lossy().as_ref(),)))
+        .and_then(|site| {
+            site.getattr("addsitedir")?
+                .call1((site_dir.to_string_lossy().as_ref(),))
+        })
         .map_err(py_err)?;
     let sumo_home = site_dir.join("sumo");
     py.import("os")
-        .and_then(|os| os.getattr("environ")?.set_item("SUMO_HOME", sumo_home.to_string_lossy().as_ref()))
+        .and_then(|os| {
+            os.getattr("environ")?
+                .set_item("SUMO_HOME", sumo_home.to_string_lossy().as_ref())
+        })
         .map_err(py_err)?;
     let version: String = py
         .import("importlib.metadata")

@@ -70,8 +70,8 @@ impl BicycleParams {
     /// towards the command at most `max_steer_rate · dt` and clamped.
     pub fn limit(&self, current_steer_rad: f64, input: BicycleInput, dt_s: f64) -> BicycleInput {
         let max_step = self.max_steer_rate_radps * dt_s;
-        let steer = current_steer_rad
-            + (input.steer_rad - current_steer_rad).clamp(-max_step, max_step);
+        let steer =
+            current_steer_rad + (input.steer_rad - current_steer_rad).clamp(-max_step, max_step);
         BicycleInput {
             accel_mps2: input
                 .accel_mps2

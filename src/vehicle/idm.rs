@@ -47,9 +47,8 @@ pub struct Leader {
 pub fn desired_gap_m(p: &IdmParams, v: f64, v_leader: f64) -> f64 {
     let dv = v - v_leader;
     p.min_gap_m
-        + (v * p.time_headway_s
-            + v * dv / (2.0 * (p.max_accel_mps2 * p.comfort_decel_mps2).sqrt()))
-        .max(0.0)
+        + (v * p.time_headway_s + v * dv / (2.0 * (p.max_accel_mps2 * p.comfort_decel_mps2).sqrt()))
+            .max(0.0)
 }
 
 /// IDM acceleration, m/s², of a car at speed `v` m/s behind `leader` (free road

@@ -97,7 +97,8 @@ mod tests {
         };
         let mut max_d: f64 = -10.0;
         for _ in 0..100 {
-            let steer = steer_towards_offset(&bike, &gains, st.y_m, st.heading_rad, st.speed_mps, 1.85);
+            let steer =
+                steer_towards_offset(&bike, &gains, st.y_m, st.heading_rad, st.speed_mps, 1.85);
             st = bike.step(
                 &st,
                 BicycleInput {

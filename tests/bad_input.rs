@@ -1,0 +1,192 @@
+//! Every kind of bad input gives a one-line error naming the file and the key
+//! (or what was expected), exit code 2, and leaves no output file.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn run_to(scenario: &Path, out: &Path, env: &[(&str, &str)]) -> Output {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_densemerge"));
+    cmd.arg("run").arg(scenario).arg("--out").arg(out);
+    for (k, v) in env {
+        cmd.env(k, v);
+    }
+    cmd.output().expect("binary runs")
+}
+
+fn assert_refused(out: &Output, csv: &Path, needles: &[&str]) {
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "exit code; stderr: {stderr}");
+    assert_eq!(stderr.trim_end().lines().count(), 1, "one line: {stderr}");
+    for n in needles {
+        assert!(stderr.contains(n), "{n:?} not in: {stderr}");
+    }
+    assert!(!csv.exists(), "no output file may be left");
+    let dir = csv.parent().expect("dir");
+    let leftovers: Vec<_> = std::fs::read_dir(dir)
+        .expect("list")
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().contains(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty(), "temporary files left: {leftovers:?}");
+}
+
+fn cfg() -> String {
+    format!(
+        "{:?}",
+        common::root()
+            .join("sumo_nets/merge/merge.sumocfg")
+            .to_string_lossy()
+    )
+}
+
+fn scenario_with(dir: &Path, body: &str) -> PathBuf {
+    let text = if body.contains("[network]") {
+        body.to_string()
+    } else {
+        format!("{body}\n[network]\nsumocfg = {}\n", cfg())
+    };
+    common::write(dir, "bad.toml", &text)
+}
+
+#[test]
+fn invalid_values_name_file_and_key() {
+    let cases: &[(&str, &[&str])] = &[
+        ("unknown_key = 3", &["bad.toml", "unknown_key"]),
+        (
+            "[traffic]\ngap_mean_m = -1.0",
+            &["bad.toml", "traffic.gap_mean_m"],
+        ),
+        (
+            "[traffic]\ngap_mean_m = 2.4\ngap_noise_m = 2.4",
+            &["bad.toml", "traffic.gap_noise_m", "below the mean"],
+        ),
+        ("step_s = 0.0", &["bad.toml", "step_s"]),
+        ("timeout_s = -5.0", &["bad.toml", "timeout_s"]),
+        ("timeout_s = \"long\"", &["bad.toml", "timeout_s"]),
+        (
+            "policy = \"teleport\"",
+            &["bad.toml", "policy", "gap-acceptance"],
+        ),
+        (
+            "merge_zone_m = 300.0",
+            &["bad.toml", "merge_zone_m", "200.0"],
+        ),
+        (
+            "[traffic]\nspeed_mps = 9.0",
+            &["bad.toml", "timeout_s", "upstream"],
+        ),
+    ];
+    for (body, needles) in cases {
+        let dir = tempfile::tempdir().expect("dir");
+        let sc = scenario_with(dir.path(), body);
+        let csv = dir.path().join("out.csv");
+        assert_refused(&run_to(&sc, &csv, &[]), &csv, needles);
+    }
+}
+
+#[test]
+fn missing_or_unreadable_scenario() {
+    let dir = tempfile::tempdir().expect("dir");
+    let csv = dir.path().join("out.csv");
+    let missing = dir.path().join("nope.toml");
+    assert_refused(
+        &run_to(&missing, &csv, &[]),
+        &csv,
+        &["nope.toml", "cannot read"],
+    );
+    let not_toml = common::write(dir.path(), "garbage.toml", "this is [ not toml");
+    assert_refused(
+        &run_to(&not_toml, &csv, &[]),
+        &csv,
+        &["garbage.toml", "line 1"],
+    );
+}
+
+#[test]
+fn missing_network_and_network_without_the_lanes() {
+    let dir = tempfile::tempdir().expect("dir");
+    let csv = dir.path().join("out.csv");
+    common::write(
+        dir.path(),
+        "nonet.sumocfg",
+        "<configuration><input><net-file value=\"absent.net.xml\"/></input></configuration>",
+    );
+    let sc = scenario_with(dir.path(), "[network]\nsumocfg = \"nonet.sumocfg\"");
+    assert_refused(
+        &run_to(&sc, &csv, &[]),
+        &csv,
+        &["bad.toml", "network.sumocfg", "absent.net.xml"],
+    );
+
+    let sc = scenario_with(
+        dir.path(),
+        &format!("[network]\nsumocfg = {}\nego_lane = \"merge_5\"", cfg()),
+    );
+    assert_refused(
+        &run_to(&sc, &csv, &[]),
+        &csv,
+        &["merge.net.xml", "ego lane 'merge_5'"],
+    );
+
+    let sc = scenario_with(dir.path(), "[network]\nsumocfg = \"missing.sumocfg\"");
+    assert_refused(&run_to(&sc, &csv, &[]), &csv, &["missing.sumocfg"]);
+}
+
+#[test]
+fn check_refuses_what_run_refuses() {
+    let dir = tempfile::tempdir().expect("dir");
+    let sc = scenario_with(dir.path(), "[traffic]\ngap_noise_m = 9.0");
+    let out = Command::new(env!("CARGO_BIN_EXE_densemerge"))
+        .arg("check")
+        .arg(&sc)
+        .output()
+        .expect("runs");
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("traffic.gap_noise_m"));
+    let ok = Command::new(env!("CARGO_BIN_EXE_densemerge"))
+        .arg("check")
+        .arg(common::root().join("scenarios/gap-4.8.toml"))
+        .output()
+        .expect("runs");
+    assert!(ok.status.success());
+}
+
+#[test]
+fn missing_libsumo_and_wrong_version() {
+    let dir = tempfile::tempdir().expect("dir");
+    let csv = dir.path().join("out.csv");
+    let sc = common::root().join("scenarios/gap-9.6.toml");
+    let empty = dir.path().join("empty-venv");
+    std::fs::create_dir(&empty).expect("dir");
+    let empty_s = empty.to_string_lossy().into_owned();
+    let out = run_to(
+        &sc,
+        &csv,
+        &[("DENSEMERGE_VENV", &empty_s), ("PYTHONPATH", "")],
+    );
+    assert_refused(&out, &csv, &["libsumo", "1.28.0", "empty-venv"]);
+
+    // A venv whose libsumo claims another version.
+    let site = dir.path().join("old-venv/lib/python3.11/site-packages");
+    let info = site.join("libsumo-1.19.0.dist-info");
+    std::fs::create_dir_all(&info).expect("dirs");
+    std::fs::write(
+        info.join("METADATA"),
+        "Metadata-Version: 2.1\nName: libsumo\nVersion: 1.19.0\n",
+    )
+    .expect("write");
+    let old = dir.path().join("old-venv").to_string_lossy().into_owned();
+    let out = run_to(&sc, &csv, &[("DENSEMERGE_VENV", &old), ("PYTHONPATH", "")]);
+    assert_refused(&out, &csv, &["libsumo 1.19.0", "expected 1.28.0"]);
+}
+
+#[test]
+fn output_folder_that_does_not_exist() {
+    let dir = tempfile::tempdir().expect("dir");
+    let csv = dir.path().join("no/such/dir/out.csv");
+    let out = run_to(&common::root().join("scenarios/gap-9.6.toml"), &csv, &[]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--out"));
+}

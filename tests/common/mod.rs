@@ -1,0 +1,29 @@
+//! Helpers shared by the integration tests: paths and scenario loading.
+#![allow(dead_code)]
+
+use densemerge::scenario::{self, Scenario};
+use std::path::{Path, PathBuf};
+
+/// The repository root.
+pub fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// A bundled scenario by file name, e.g. `gap-2.4.toml`.
+pub fn bundled(name: &str) -> Scenario {
+    scenario::load(&root().join("scenarios").join(name)).expect("bundled scenario loads")
+}
+
+/// A bundled scenario with a shorter timeout, s.
+pub fn bundled_with_timeout(name: &str, timeout_s: f64) -> Scenario {
+    let mut sc = bundled(name);
+    sc.timeout_s = timeout_s;
+    sc
+}
+
+/// Writes `text` as `name` into `dir` and returns the path.
+pub fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).expect("write test file");
+    p
+}

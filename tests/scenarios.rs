@@ -1,0 +1,60 @@
+//! Every bundled scenario parses and validates, and the three paper densities are there.
+
+mod common;
+
+use densemerge::scenario;
+
+#[test]
+fn every_bundled_scenario_parses_and_validates() {
+    let dir = common::root().join("scenarios");
+    let mut n = 0;
+    for entry in std::fs::read_dir(&dir).expect("scenarios/") {
+        let path = entry.expect("entry").path();
+        if path.extension().and_then(|e| e.to_str()) != Some("toml") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&path).expect("read");
+        if text.contains("[[cells]]")
+            || path
+                .file_name()
+                .is_some_and(|n| n.to_string_lossy().starts_with("ablation"))
+        {
+            continue; // batch specs, not scenarios
+        }
+        scenario::load(&path).unwrap_or_else(|e| panic!("{e}"));
+        n += 1;
+    }
+    assert!(n >= 3, "found {n} scenarios");
+}
+
+#[test]
+fn paper_densities_are_bundled() {
+    for (file, mean, noise) in [
+        ("gap-2.4.toml", 2.4, 0.4),
+        ("gap-4.8.toml", 4.8, 0.8),
+        ("gap-9.6.toml", 9.6, 1.6),
+    ] {
+        let sc = common::bundled(file);
+        assert_eq!(
+            (sc.traffic.gap_mean_m, sc.traffic.gap_noise_m),
+            (mean, noise),
+            "{file}"
+        );
+        assert_eq!(sc.timeout_s, 120.0);
+        assert_eq!(sc.step_s, 0.1);
+        assert!((sc.network.ego_lane.width_m - 3.7).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn omitted_keys_take_the_documented_defaults() {
+    let dir = tempfile::tempdir().expect("dir");
+    let cfg = common::root().join("sumo_nets/merge/merge.sumocfg");
+    let text = format!("[network]\nsumocfg = {:?}\n", cfg.to_string_lossy());
+    let path = common::write(dir.path(), "minimal.toml", &text);
+    let sc = scenario::load(&path).expect("minimal scenario");
+    assert_eq!(sc.name, "minimal");
+    assert_eq!(sc.timeout_s, 120.0);
+    assert_eq!(sc.sensing_range_m, 50.0);
+    assert_eq!(sc.traffic.car_length_m, 4.8);
+}

@@ -1,0 +1,204 @@
+//! Episodes in the real SUMO through libsumo: traffic gaps, ego placement,
+//! collision detection, the gap-acceptance baseline and determinism.
+
+mod common;
+
+use densemerge::episode::{FnObserver, Outcome};
+use densemerge::policy::Scripted;
+use densemerge::runner::{make_policy, run_in_sumo, RunOptions};
+use densemerge::vehicle::bicycle::BicycleInput;
+use densemerge::vehicle::tracking::{steer_towards_offset, TrackingGains};
+use std::process::Command;
+
+#[test]
+fn each_density_holds_its_gaps_in_the_merge_zone() {
+    for file in ["gap-2.4.toml", "gap-4.8.toml", "gap-9.6.toml"] {
+        let sc = common::bundled_with_timeout(file, 30.0);
+        let zone_end = sc.network.ego_lane_end_s_m;
+        let mut gaps = Vec::new();
+        let mut obs = FnObserver(|r: &densemerge::episode::StepRecord| {
+            let in_zone: Vec<_> = r
+                .cars
+                .iter()
+                .filter(|c| c.rear_s_m() >= 0.0 && c.front_s_m() <= zone_end)
+                .collect();
+            for w in in_zone.windows(2) {
+                gaps.push(w[1].rear_s_m() - w[0].front_s_m());
+            }
+        });
+        // Keep the ego in its lane, at traffic speed: nothing interacts.
+        let mut hold = Scripted(|_: &densemerge::world::WorldView| BicycleInput::default());
+        let opts = RunOptions {
+            observe_range_m: Some(400.0),
+            ..RunOptions::default()
+        };
+        let report = run_in_sumo(&sc, 11, &opts, &mut hold, &mut obs).expect("episode runs");
+        assert_eq!(report.result.outcome, Outcome::Timeout, "{file}");
+        let n = gaps.len() as f64;
+        let mean = gaps.iter().sum::<f64>() / n;
+        let sd = (gaps.iter().map(|g| (g - mean).powi(2)).sum::<f64>() / n).sqrt();
+        let (m, noise) = (sc.traffic.gap_mean_m, sc.traffic.gap_noise_m);
+        assert!(
+            (mean - m).abs() <= 0.1 * m,
+            "{file}: measured mean gap {mean:.3} vs {m}"
+        );
+        // Uniform noise of half-width `noise` has sd noise/sqrt(3); the spread must show.
+        let expected_sd = noise / 3f64.sqrt();
+        assert!(
+            sd > 0.5 * expected_sd && sd < 1.5 * expected_sd,
+            "{file}: sd {sd:.3} vs {expected_sd:.3}"
+        );
+        let (lo, hi) = gaps
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &g| {
+                (a.min(g), b.max(g))
+            });
+        assert!(
+            lo >= m - noise - 0.05 && hi <= m + noise + 0.05,
+            "{file}: gaps in [{lo:.3}, {hi:.3}]"
+        );
+    }
+}
+
+#[test]
+fn the_ego_is_where_rust_put_it_every_step() {
+    let sc = common::bundled_with_timeout("gap-9.6.toml", 20.0);
+    let mut worst: f64 = 0.0;
+    let mut steps = 0;
+    let mut obs = FnObserver(|r: &densemerge::episode::StepRecord| {
+        let got = r.ego_reported.expect("SUMO has the ego");
+        worst = worst.max((got.x_m - r.ego_pose.x_m).hypot(got.y_m - r.ego_pose.y_m));
+        steps += 1;
+    });
+    let mut policy = make_policy(&sc);
+    run_in_sumo(&sc, 3, &RunOptions::default(), policy.as_mut(), &mut obs).expect("episode runs");
+    assert!(steps > 10);
+    assert!(worst < 0.01, "largest placement error {worst} m");
+}
+
+#[test]
+fn a_scripted_side_swipe_is_a_collision_by_the_own_check() {
+    let sc = common::bundled_with_timeout("gap-2.4.toml", 30.0);
+    let bike = sc.ego.bicycle();
+    let gains = TrackingGains::default();
+    // Steer straight into the dense target lane at traffic speed.
+    let mut swipe = Scripted(move |v: &densemerge::world::WorldView| BicycleInput {
+        accel_mps2: 0.0,
+        steer_rad: steer_towards_offset(
+            &bike,
+            &gains,
+            v.ego.d_m,
+            v.ego.heading_rad,
+            v.ego.speed_mps,
+            1.85,
+        ),
+    });
+    let report =
+        run_in_sumo(&sc, 5, &RunOptions::default(), &mut swipe, &mut ()).expect("episode runs");
+    let r = report.result;
+    assert_eq!(r.outcome, Outcome::Collision);
+    assert!(r.collisions_own >= 1);
+    assert_eq!(r.min_distance_m, 0.0);
+    assert!(
+        r.sim_steps < 60,
+        "contact within a few seconds, took {} steps",
+        r.sim_steps
+    );
+    eprintln!(
+        "side swipe: own check {} contact(s), SUMO reported {}",
+        r.collisions_own, r.collisions_sim
+    );
+}
+
+#[test]
+fn gap_acceptance_merges_at_9_6_m_and_times_out_at_2_4_m() {
+    let sparse = common::bundled("gap-9.6.toml");
+    for seed in 1..=5 {
+        let mut policy = make_policy(&sparse);
+        let r = run_in_sumo(
+            &sparse,
+            seed,
+            &RunOptions::default(),
+            policy.as_mut(),
+            &mut (),
+        )
+        .expect("runs")
+        .result;
+        assert_eq!(r.outcome, Outcome::Merged, "seed {seed}");
+        assert_eq!((r.collisions_own, r.collisions_sim), (0, 0));
+        assert!(r.merge_time_s.is_some_and(|t| t > 0.0 && t < 60.0));
+    }
+    let dense = common::bundled("gap-2.4.toml");
+    let mut policy = make_policy(&dense);
+    let r = run_in_sumo(&dense, 1, &RunOptions::default(), policy.as_mut(), &mut ())
+        .expect("runs")
+        .result;
+    assert_eq!(
+        r.outcome,
+        Outcome::Timeout,
+        "the baseline waits indefinitely in dense traffic"
+    );
+    assert_eq!(r.sim_steps, 1200);
+    assert_eq!(r.collisions_own, 0);
+}
+
+fn csv_without_wall_columns(path: &std::path::Path) -> String {
+    let text = std::fs::read_to_string(path).expect("csv");
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    let keep: Vec<usize> = (0..header.len())
+        .filter(|&i| !header[i].starts_with("wall_"))
+        .collect();
+    std::iter::once(header.join(","))
+        .chain(lines.map(|l| {
+            let cells: Vec<&str> = l.split(',').collect();
+            keep.iter().map(|&i| cells[i]).collect::<Vec<_>>().join(",")
+        }))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+#[test]
+fn same_scenario_and_seed_give_identical_csv() {
+    let dir = tempfile::tempdir().expect("dir");
+    let scenario = common::root().join("scenarios/gap-9.6.toml");
+    let mut outs = Vec::new();
+    for i in 0..2 {
+        let out = dir.path().join(format!("run{i}.csv"));
+        let status = Command::new(env!("CARGO_BIN_EXE_densemerge"))
+            .arg("run")
+            .arg(&scenario)
+            .args(["--seed", "7", "--out"])
+            .arg(&out)
+            .status()
+            .expect("binary runs");
+        assert!(status.success());
+        outs.push(csv_without_wall_columns(&out));
+    }
+    assert_eq!(outs[0], outs[1]);
+    assert!(outs[0].contains("gap-9.6,7,gap-acceptance"));
+}
+
+#[test]
+fn fcd_output_is_sumo_xml_with_the_ego() {
+    let dir = tempfile::tempdir().expect("dir");
+    let fcd = dir.path().join("fcd.xml");
+    let status = Command::new(env!("CARGO_BIN_EXE_densemerge"))
+        .arg("run")
+        .arg(common::root().join("scenarios/gap-9.6.toml"))
+        .arg("--fcd")
+        .arg(&fcd)
+        .arg("--out")
+        .arg(dir.path().join("row.csv"))
+        .status()
+        .expect("binary runs");
+    assert!(status.success());
+    let text = std::fs::read_to_string(&fcd).expect("fcd written");
+    let doc = roxmltree::Document::parse(&text).expect("valid XML");
+    assert!(doc.root_element().has_tag_name("fcd-export"));
+    let ego_points = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("vehicle") && n.attribute("id") == Some("ego"))
+        .count();
+    assert!(ego_points > 10, "{ego_points} ego samples");
+}
