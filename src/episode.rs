@@ -9,6 +9,7 @@ use crate::geom::{OrientedBox, RoadFrame};
 use crate::policy::EgoPolicy;
 use crate::scenario::Scenario;
 use crate::simulator::{Commands, Pose, SimError, Simulator, WorldSnapshot};
+use crate::traffic::rear_car::{TrafficModel, TrafficStep};
 use crate::vehicle::bicycle::{BicycleParams, BicycleState};
 use crate::world::{CarState, EgoState, RoadInfo, WorldView};
 use std::collections::BTreeSet;
@@ -200,8 +201,23 @@ pub struct StepRecord<'a> {
     pub snapshot: &'a WorldSnapshot,
 }
 
+/// What was decided at the start of a step, from the world at `time_s`.
+#[derive(Debug, Clone, Copy)]
+pub struct DecisionRecord<'a> {
+    /// Episode time of the observation the decisions were made on, s.
+    pub time_s: f64,
+    /// The ego then.
+    pub ego: EgoState,
+    /// The cars the ego could see then, sorted by `s`.
+    pub visible: &'a [CarState],
+    /// The traffic model's overrides for the coming step.
+    pub traffic: &'a TrafficStep,
+}
+
 /// Receives every step; `()` ignores them.
 pub trait StepObserver {
+    /// Called before each step, once the policy and the traffic model have decided.
+    fn on_decision(&mut self, _record: &DecisionRecord) {}
     /// Called after each step's checks.
     fn on_step(&mut self, _record: &StepRecord) {}
 }
@@ -212,6 +228,7 @@ impl StepObserver for () {}
 pub fn run_episode(
     sim: &mut dyn Simulator,
     policy: &mut dyn EgoPolicy,
+    traffic: &mut dyn TrafficModel,
     setup: &EpisodeSetup,
     observer: &mut dyn StepObserver,
 ) -> Result<EpisodeResult, SimError> {
@@ -239,12 +256,20 @@ pub fn run_episode(
             road: setup.road,
         };
         let input = policy.act(&view);
+        let decided = traffic.control(&view.ego, setup.ego_length_m, &visible, setup.step_s);
+        observer.on_decision(&DecisionRecord {
+            time_s: view.time_s,
+            ego: view.ego,
+            visible: &visible,
+            traffic: &decided,
+        });
         ego = setup.bike.step(&ego, input, setup.step_s);
         let ego_pose = setup.world_pose(&ego);
         sim.apply(&Commands {
             ego_pose,
             ego_speed_mps: ego.speed_mps,
-            ..Commands::default()
+            car_accelerations: decided.accelerations,
+            car_releases: decided.releases,
         })?;
         let t1 = Instant::now();
         sim.step()?;
@@ -328,11 +353,32 @@ pub fn run_episode(
     }
 }
 
-/// An observer made of a closure.
+/// An observer of steps made of a closure.
 pub struct FnObserver<F: FnMut(&StepRecord)>(pub F);
 
 impl<F: FnMut(&StepRecord)> StepObserver for FnObserver<F> {
     fn on_step(&mut self, record: &StepRecord) {
         (self.0)(record)
+    }
+}
+
+/// An observer of decisions made of a closure.
+pub struct FnDecisionObserver<F: FnMut(&DecisionRecord)>(pub F);
+
+impl<F: FnMut(&DecisionRecord)> StepObserver for FnDecisionObserver<F> {
+    fn on_decision(&mut self, record: &DecisionRecord) {
+        (self.0)(record)
+    }
+}
+
+/// Two observers in one.
+impl<A: StepObserver, B: StepObserver> StepObserver for (A, B) {
+    fn on_decision(&mut self, record: &DecisionRecord) {
+        self.0.on_decision(record);
+        self.1.on_decision(record);
+    }
+    fn on_step(&mut self, record: &StepRecord) {
+        self.0.on_step(record);
+        self.1.on_step(record);
     }
 }

@@ -4,12 +4,13 @@
 use crate::episode::{run_episode, EpisodeResult, EpisodeSetup, StepObserver};
 use crate::policy::gap_acceptance::GapAcceptance;
 use crate::policy::EgoPolicy;
-use crate::scenario::{PolicyKind, Scenario};
+use crate::scenario::{PolicyKind, Scenario, TrafficModelKind};
 use crate::seeds;
 use crate::simulator::SimError;
 use crate::sumo::routes::{route_xml, EgoDeparture};
 use crate::sumo::{LibsumoSimulator, SumoOptions};
 use crate::traffic::queue::{build_queue, QueuedCar};
+use crate::traffic::rear_car::{ThresholdSource, ThresholdTraffic, TrafficModel};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -71,6 +72,23 @@ pub fn make_policy(scenario: &Scenario) -> Box<dyn EgoPolicy> {
     }
 }
 
+/// The threshold model of `scenario` under `seed`, thresholds from each car's own stream.
+pub fn threshold_traffic(scenario: &Scenario, seed: u64) -> ThresholdTraffic {
+    let source = ThresholdSource::PerCar {
+        seed,
+        params: scenario.threshold,
+    };
+    ThresholdTraffic::new(scenario.threshold, source, &traffic_queue(scenario, seed))
+}
+
+/// The scenario's own traffic model.
+pub fn make_traffic(scenario: &Scenario, seed: u64) -> Box<dyn TrafficModel> {
+    match scenario.traffic.model {
+        TrafficModelKind::Threshold => Box::new(threshold_traffic(scenario, seed)),
+        TrafficModelKind::Idm => Box::new(()),
+    }
+}
+
 /// Starts SUMO for `scenario` under `seed`.
 pub fn start_sumo(
     scenario: &Scenario,
@@ -99,12 +117,13 @@ pub fn run_in_sumo(
     seed: u64,
     opts: &RunOptions,
     policy: &mut dyn EgoPolicy,
+    traffic: &mut dyn TrafficModel,
     observer: &mut dyn StepObserver,
 ) -> Result<EpisodeReport, SimError> {
     let started = Instant::now();
     let mut sim = start_sumo(scenario, seed, opts)?;
     let setup = EpisodeSetup::from_scenario(scenario);
-    let result = run_episode(&mut sim, policy, &setup, observer)?;
+    let result = run_episode(&mut sim, policy, traffic, &setup, observer)?;
     let sumo_version = sim.sumo_version().to_string();
     sim.close()?;
     Ok(EpisodeReport {

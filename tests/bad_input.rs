@@ -190,3 +190,27 @@ fn output_folder_that_does_not_exist() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--out"));
 }
+
+#[test]
+fn threshold_ranges_are_checked_at_load() {
+    let cases: &[(&str, &[&str])] = &[
+        (
+            "[threshold]\nreaction_min_m = 0.5\nreaction_max_m = 0.4",
+            &["threshold.reaction_min_m", "at most"],
+        ),
+        (
+            "[threshold]\nyield_max_m = 4.0",
+            &["threshold.yield_max_m", "3.7"],
+        ),
+        (
+            "[threshold]\nyield_min_m = -5.0",
+            &["threshold.yield_min_m", "-3.7"],
+        ),
+    ];
+    for (body, needles) in cases {
+        let dir = tempfile::tempdir().expect("dir");
+        let sc = scenario_with(dir.path(), body);
+        let csv = dir.path().join("out.csv");
+        assert_refused(&run_to(&sc, &csv, &[]), &csv, needles);
+    }
+}

@@ -5,7 +5,7 @@ mod common;
 
 use densemerge::episode::{FnObserver, Outcome};
 use densemerge::policy::Scripted;
-use densemerge::runner::{make_policy, run_in_sumo, RunOptions};
+use densemerge::runner::{make_policy, make_traffic, run_in_sumo, RunOptions};
 use densemerge::vehicle::bicycle::BicycleInput;
 use densemerge::vehicle::tracking::{steer_towards_offset, TrackingGains};
 use std::process::Command;
@@ -32,7 +32,8 @@ fn each_density_holds_its_gaps_in_the_merge_zone() {
             observe_range_m: Some(400.0),
             ..RunOptions::default()
         };
-        let report = run_in_sumo(&sc, 11, &opts, &mut hold, &mut obs).expect("episode runs");
+        let report =
+            run_in_sumo(&sc, 11, &opts, &mut hold, &mut (), &mut obs).expect("episode runs");
         assert_eq!(report.result.outcome, Outcome::Timeout, "{file}");
         let n = gaps.len() as f64;
         let mean = gaps.iter().sum::<f64>() / n;
@@ -71,7 +72,15 @@ fn the_ego_is_where_rust_put_it_every_step() {
         steps += 1;
     });
     let mut policy = make_policy(&sc);
-    run_in_sumo(&sc, 3, &RunOptions::default(), policy.as_mut(), &mut obs).expect("episode runs");
+    run_in_sumo(
+        &sc,
+        3,
+        &RunOptions::default(),
+        policy.as_mut(),
+        make_traffic(&sc, 3).as_mut(),
+        &mut obs,
+    )
+    .expect("episode runs");
     assert!(steps > 10);
     assert!(worst < 0.01, "largest placement error {worst} m");
 }
@@ -93,8 +102,8 @@ fn a_scripted_side_swipe_is_a_collision_by_the_own_check() {
             1.85,
         ),
     });
-    let report =
-        run_in_sumo(&sc, 5, &RunOptions::default(), &mut swipe, &mut ()).expect("episode runs");
+    let report = run_in_sumo(&sc, 5, &RunOptions::default(), &mut swipe, &mut (), &mut ())
+        .expect("episode runs");
     let r = report.result;
     assert_eq!(r.outcome, Outcome::Collision);
     assert!(r.collisions_own >= 1);
@@ -120,6 +129,7 @@ fn gap_acceptance_merges_at_9_6_m_and_times_out_at_2_4_m() {
             seed,
             &RunOptions::default(),
             policy.as_mut(),
+            make_traffic(&sparse, seed).as_mut(),
             &mut (),
         )
         .expect("runs")
@@ -130,9 +140,16 @@ fn gap_acceptance_merges_at_9_6_m_and_times_out_at_2_4_m() {
     }
     let dense = common::bundled("gap-2.4.toml");
     let mut policy = make_policy(&dense);
-    let r = run_in_sumo(&dense, 1, &RunOptions::default(), policy.as_mut(), &mut ())
-        .expect("runs")
-        .result;
+    let r = run_in_sumo(
+        &dense,
+        1,
+        &RunOptions::default(),
+        policy.as_mut(),
+        make_traffic(&dense, 1).as_mut(),
+        &mut (),
+    )
+    .expect("runs")
+    .result;
     assert_eq!(
         r.outcome,
         Outcome::Timeout,

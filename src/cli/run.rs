@@ -3,8 +3,9 @@
 use super::bad_input;
 use crate::report::atomic::AtomicFile;
 use crate::report::row::{to_csv, EpisodeRow};
-use crate::runner::{make_policy, run_in_sumo, RunOptions};
-use crate::scenario;
+use crate::report::trace::TraceWriter;
+use crate::runner::{make_policy, make_traffic, run_in_sumo, threshold_traffic, RunOptions};
+use crate::scenario::{self, TrafficModelKind};
 use crate::simulator::SimError;
 use anyhow::Context;
 use clap::Args;
@@ -31,6 +32,10 @@ pub struct RunArgs {
     /// SUMO FCD output (SUMO's own trajectory XML, readable by SUMO's tools).
     #[arg(long, value_name = "FILE")]
     fcd: Option<PathBuf>,
+    /// Per-step CSV of the traffic model: time, car, role (rear/other), mode,
+    /// thresholds ρ and η, ego offset, position, gap, speed, acceleration.
+    #[arg(long, value_name = "FILE")]
+    trace: Option<PathBuf>,
 }
 
 fn check_parent(path: &Path, flag: &str) -> anyhow::Result<()> {
@@ -51,7 +56,11 @@ fn check_parent(path: &Path, flag: &str) -> anyhow::Result<()> {
 pub(super) fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     let sc = scenario::load(&args.scenario).map_err(bad_input)?;
     let seed = args.seed.unwrap_or(sc.seed);
-    for (p, flag) in [(&args.out, "--out"), (&args.fcd, "--fcd")] {
+    for (p, flag) in [
+        (&args.out, "--out"),
+        (&args.fcd, "--fcd"),
+        (&args.trace, "--trace"),
+    ] {
         if let Some(p) = p {
             check_parent(p, flag)?;
         }
@@ -67,10 +76,28 @@ pub(super) fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         observe_range_m: None,
     };
     let mut policy = make_policy(&sc);
-    let report = run_in_sumo(&sc, seed, &opts, policy.as_mut(), &mut ()).map_err(|e| match e {
+    let mut traffic = make_traffic(&sc, seed);
+    let thresholds = match sc.traffic.model {
+        TrafficModelKind::Threshold => Some(threshold_traffic(&sc, seed).source().clone()),
+        TrafficModelKind::Idm => None,
+    };
+    let mut trace = args
+        .trace
+        .as_deref()
+        .map(|p| TraceWriter::create(p, thresholds))
+        .transpose()
+        .context("cannot create the trace file")?;
+    let report = match trace.as_mut() {
+        Some(t) => run_in_sumo(&sc, seed, &opts, policy.as_mut(), traffic.as_mut(), t),
+        None => run_in_sumo(&sc, seed, &opts, policy.as_mut(), traffic.as_mut(), &mut ()),
+    }
+    .map_err(|e| match e {
         SimError::Setup(_) => bad_input(e),
         SimError::Command(_) => anyhow::Error::new(e),
     })?;
+    if let Some(t) = trace {
+        t.finish().context("cannot write the trace file")?;
+    }
     let row = EpisodeRow::new(&sc, &report);
     let bytes = to_csv(std::slice::from_ref(&row)).context("cannot format the CSV row")?;
     if let Some(f) = fcd {

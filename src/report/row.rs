@@ -24,6 +24,14 @@ pub struct EpisodeRow {
     pub gap_noise_m: f64,
     /// Traffic speed, m/s.
     pub traffic_speed_mps: f64,
+    /// What drives the rear car: threshold | idm.
+    pub traffic_model: String,
+    /// Range of the reaction threshold ρ, m (`min:max`).
+    pub reaction_range_m: String,
+    /// Range of the yield threshold η, m (`min:max`).
+    pub yield_range_m: String,
+    /// Block-mode IDM `s0`, m / `T`, s / `a_max`, m/s² (`s0:T:a`).
+    pub block_idm: String,
     /// merged | collision | timeout.
     pub outcome: String,
     /// Merge time, s (empty unless merged).
@@ -54,6 +62,7 @@ impl EpisodeRow {
     /// The row of `report` for `scenario`.
     pub fn new(scenario: &Scenario, report: &EpisodeReport) -> Self {
         let r = &report.result;
+        let th = &scenario.threshold;
         Self {
             scenario: scenario.name.clone(),
             seed: report.seed,
@@ -62,6 +71,13 @@ impl EpisodeRow {
             gap_mean_m: scenario.traffic.gap_mean_m,
             gap_noise_m: scenario.traffic.gap_noise_m,
             traffic_speed_mps: scenario.traffic.speed_mps,
+            traffic_model: scenario.traffic.model.name().to_string(),
+            reaction_range_m: format!("{}:{}", th.reaction_min_m, th.reaction_max_m),
+            yield_range_m: format!("{}:{}", th.yield_min_m, th.yield_max_m),
+            block_idm: format!(
+                "{}:{}:{}",
+                th.block_min_gap_m, th.block_time_headway_s, th.block_accel_mps2
+            ),
             outcome: r.outcome.name().to_string(),
             merge_time_s: r
                 .merge_time_s

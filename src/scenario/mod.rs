@@ -6,10 +6,11 @@ mod error;
 mod raw;
 
 pub use error::ScenarioError;
-pub use raw::{EgoSpec, NetworkSpec, RawScenario, TrafficSpec};
+pub use raw::{EgoSpec, NetworkSpec, RawScenario, TrafficModelKind, TrafficSpec};
 
 use crate::network::{net_file_of_config, MergeNetwork};
 use crate::policy::gap_acceptance::GapAcceptanceParams;
+use crate::traffic::threshold::ThresholdParams;
 use crate::vehicle::idm;
 use std::path::{Path, PathBuf};
 
@@ -70,6 +71,8 @@ pub struct Scenario {
     pub ego: EgoSpec,
     /// Gap-acceptance parameters.
     pub gap_acceptance: GapAcceptanceParams,
+    /// Threshold traffic model parameters.
+    pub threshold: ThresholdParams,
 }
 
 /// Phase one: text → raw structs. Unknown keys and wrong types are refused.
@@ -249,6 +252,48 @@ pub fn validate(file: &Path, raw: RawScenario) -> Result<Scenario, ScenarioError
         false,
     )?;
 
+    let th = &raw.threshold;
+    for (lo_key, lo, hi_key, hi) in [
+        (
+            "threshold.reaction_min_m",
+            th.reaction_min_m,
+            "threshold.reaction_max_m",
+            th.reaction_max_m,
+        ),
+        (
+            "threshold.yield_min_m",
+            th.yield_min_m,
+            "threshold.yield_max_m",
+            th.yield_max_m,
+        ),
+    ] {
+        c.range(lo_key, lo, -3.7, 3.7, false)?;
+        c.range(hi_key, hi, -3.7, 3.7, false)?;
+        if lo > hi {
+            return Err(c.fail(
+                lo_key,
+                format!("expected at most {hi_key} = {hi}, got {lo}"),
+            ));
+        }
+    }
+    c.range(
+        "threshold.block_min_gap_m",
+        th.block_min_gap_m,
+        0.0,
+        10.0,
+        false,
+    )?;
+    c.positive("threshold.block_time_headway_s", th.block_time_headway_s)?;
+    c.positive("threshold.block_accel_mps2", th.block_accel_mps2)?;
+    c.range(
+        "threshold.yield_min_gap_m",
+        th.yield_min_gap_m,
+        0.0,
+        10.0,
+        false,
+    )?;
+    c.positive("threshold.max_decel_mps2", th.max_decel_mps2)?;
+
     let base = file.parent().unwrap_or(Path::new("."));
     let sumocfg = base.join(&raw.network.sumocfg);
     let net_err = |source| ScenarioError::Network {
@@ -315,6 +360,7 @@ pub fn validate(file: &Path, raw: RawScenario) -> Result<Scenario, ScenarioError
         traffic: raw.traffic,
         ego: raw.ego,
         gap_acceptance: raw.gap_acceptance,
+        threshold: raw.threshold,
     })
 }
 

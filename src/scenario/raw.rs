@@ -3,6 +3,7 @@
 //! only what it changes. Ranges are checked later, in `validate`.
 
 use crate::policy::gap_acceptance::GapAcceptanceParams;
+use crate::traffic::threshold::ThresholdParams;
 use crate::vehicle::bicycle::BicycleParams;
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
@@ -31,6 +32,7 @@ pub struct RawScenario {
     pub traffic: TrafficSpec,
     pub ego: EgoSpec,
     pub gap_acceptance: GapAcceptanceParams,
+    pub threshold: ThresholdParams,
 }
 
 impl Default for RawScenario {
@@ -48,6 +50,7 @@ impl Default for RawScenario {
             traffic: TrafficSpec::default(),
             ego: EgoSpec::default(),
             gap_acceptance: GapAcceptanceParams::default(),
+            threshold: ThresholdParams::default(),
         }
     }
 }
@@ -78,6 +81,8 @@ impl Default for NetworkSpec {
 #[derive(Debug, Clone, Copy, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct TrafficSpec {
+    /// What drives the rear car: the paper's threshold model, or SUMO's IDM alone.
+    pub model: TrafficModelKind,
     /// Mean bumper-to-bumper gap, m.
     pub gap_mean_m: f64,
     /// Half-width of the uniform noise on each gap, m.
@@ -103,6 +108,7 @@ pub struct TrafficSpec {
 impl Default for TrafficSpec {
     fn default() -> Self {
         Self {
+            model: TrafficModelKind::Threshold,
             gap_mean_m: 4.8,
             gap_noise_m: 0.8,
             speed_mps: 5.0,
@@ -113,6 +119,26 @@ impl Default for TrafficSpec {
             idm_accel_mps2: 1.5,
             idm_decel_mps2: 2.0,
             idm_delta: 4.0,
+        }
+    }
+}
+
+/// Which model drives the rear car.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TrafficModelKind {
+    /// The stochastic threshold model overrides the rear car (paper section IV).
+    Threshold,
+    /// Every car stays under SUMO's IDM; nobody reacts to a straddling ego.
+    Idm,
+}
+
+impl TrafficModelKind {
+    /// Name in CSV rows.
+    pub fn name(self) -> &'static str {
+        match self {
+            TrafficModelKind::Threshold => "threshold",
+            TrafficModelKind::Idm => "idm",
         }
     }
 }

@@ -10,6 +10,7 @@ use crate::simulator::{CarSnapshot, Commands, SimError, Simulator, WorldSnapshot
 use crate::traffic::queue::{car_id, car_index};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use std::collections::BTreeSet;
 use std::path::PathBuf;
 use std::sync::{Mutex, MutexGuard};
 
@@ -42,6 +43,7 @@ struct Api {
     move_to_xy: Py<PyAny>,
     set_speed: Py<PyAny>,
     set_acceleration: Py<PyAny>,
+    set_speed_mode: Py<PyAny>,
     get_position: Py<PyAny>,
     get_angle: Py<PyAny>,
     context_results: Py<PyAny>,
@@ -51,12 +53,19 @@ struct Api {
     var_accel: i32,
 }
 
+/// SUMO's default speed mode: all safety checks on.
+const SPEED_MODE_DEFAULT: i32 = 31;
+/// No checks: the commanded acceleration is applied as it is (Rust bounds it).
+const SPEED_MODE_OVERRIDE: i32 = 0;
+
 /// A running SUMO episode.
 pub struct LibsumoSimulator {
     api: Api,
     opts: SumoOptions,
     version: String,
     closed: bool,
+    /// Cars currently under Rust's acceleration control.
+    overridden: BTreeSet<u32>,
     _route_dir: tempfile::TempDir,
     _lock: MutexGuard<'static, ()>,
 }
@@ -127,6 +136,7 @@ impl LibsumoSimulator {
                     move_to_xy: get("vehicle.moveToXY")?,
                     set_speed: get("vehicle.setSpeed")?,
                     set_acceleration: get("vehicle.setAcceleration")?,
+                    set_speed_mode: get("vehicle.setSpeedMode")?,
                     get_position: get("vehicle.getPosition")?,
                     get_angle: get("vehicle.getAngle")?,
                     context_results: get("vehicle.getContextSubscriptionResults")?,
@@ -173,6 +183,7 @@ impl LibsumoSimulator {
             opts,
             version,
             closed: false,
+            overridden: BTreeSet::new(),
             _route_dir: route_dir,
             _lock: lock,
         })
@@ -267,15 +278,26 @@ impl Simulator for LibsumoSimulator {
         let api = &self.api;
         let (fx, fy, deg) = frame::to_sumo(&cmd.ego_pose, self.opts.ego_length_m);
         let step_s = self.opts.step_s;
+        let overridden = &mut self.overridden;
         Python::attach(|py| -> PyResult<()> {
             api.move_to_xy.call1(py, (EGO_ID, "", -1, fx, fy, deg, 2))?;
             api.set_speed.call1(py, (EGO_ID, cmd.ego_speed_mps))?;
-            for &(index, accel) in &cmd.car_accelerations {
-                api.set_acceleration
-                    .call1(py, (car_id(index), accel, step_s))?;
-            }
             for &index in &cmd.car_releases {
-                api.set_speed.call1(py, (car_id(index), -1.0))?;
+                if overridden.remove(&index) {
+                    let id = car_id(index);
+                    api.set_speed_mode
+                        .call1(py, (id.as_str(), SPEED_MODE_DEFAULT))?;
+                    api.set_speed.call1(py, (id.as_str(), -1.0))?;
+                }
+            }
+            for &(index, accel) in &cmd.car_accelerations {
+                let id = car_id(index);
+                if overridden.insert(index) {
+                    api.set_speed_mode
+                        .call1(py, (id.as_str(), SPEED_MODE_OVERRIDE))?;
+                }
+                api.set_acceleration
+                    .call1(py, (id.as_str(), accel, step_s))?;
             }
             Ok(())
         })

@@ -1,0 +1,320 @@
+//! Applying the threshold model each step: find the rear car (the target-lane
+//! car behind the ego while the ego is aligned between it and its leader), give
+//! it the acceleration of its mode, and hand a car that stops being the rear car
+//! back to SUMO's own IDM. Every other car is left to SUMO.
+
+use super::queue::QueuedCar;
+use super::threshold::{self, Mode, RearSituation, ThresholdParams, Thresholds};
+use crate::seeds;
+use crate::vehicle::idm::{IdmParams, Leader};
+use crate::world::{CarState, EgoState};
+use std::collections::{BTreeMap, BTreeSet};
+
+/// What the traffic model decided for the rear car this step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RearDecision {
+    /// The rear car.
+    pub index: u32,
+    /// Its leader.
+    pub leader_index: u32,
+    /// Its mode.
+    pub mode: Mode,
+    /// Its thresholds.
+    pub thresholds: Thresholds,
+    /// Commanded acceleration, m/s².
+    pub accel_mps2: f64,
+}
+
+/// One step of traffic control.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct TrafficStep {
+    /// Accelerations to impose this step: (car index, m/s²).
+    pub accelerations: Vec<(u32, f64)>,
+    /// Cars to hand back to SUMO.
+    pub releases: Vec<u32>,
+    /// Former rear cars still driven by their own IDM from Rust until they settle.
+    pub handing_back: Vec<u32>,
+    /// The rear car's decision, if there is a rear car.
+    pub rear: Option<RearDecision>,
+}
+
+/// A traffic model applied on top of SUMO's.
+pub trait TrafficModel {
+    /// Decides this step's overrides from the ego and the observed cars (sorted by `s`).
+    fn control(
+        &mut self,
+        ego: &EgoState,
+        ego_length_m: f64,
+        cars: &[CarState],
+        dt_s: f64,
+    ) -> TrafficStep;
+}
+
+/// SUMO's IDM alone: no overrides.
+impl TrafficModel for () {
+    fn control(&mut self, _: &EgoState, _: f64, _: &[CarState], _: f64) -> TrafficStep {
+        TrafficStep::default()
+    }
+}
+
+/// Where a car's thresholds come from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ThresholdSource {
+    /// Drawn from each car's own stream under this master seed.
+    PerCar {
+        /// Master seed.
+        seed: u64,
+        /// Ranges.
+        params: ThresholdParams,
+    },
+    /// The same thresholds for every car (scripted experiments and tests).
+    Fixed(Thresholds),
+}
+
+impl ThresholdSource {
+    /// The thresholds of car `index` (a pure function of the source and the index).
+    pub fn of(&self, index: u32) -> Thresholds {
+        match self {
+            ThresholdSource::PerCar { seed, params } => {
+                Thresholds::sample(params, &mut seeds::car_stream(*seed, index))
+            }
+            ThresholdSource::Fixed(t) => *t,
+        }
+    }
+}
+
+/// Indices `(rear, leader)` in `cars` (sorted by `s`) of the car behind the ego
+/// and the car ahead of it, when the ego is aligned between two cars.
+pub fn rear_pair(cars: &[CarState], ego_s_m: f64) -> Option<(usize, usize)> {
+    let ahead = cars.iter().position(|c| c.s_m > ego_s_m)?;
+    (ahead > 0).then(|| (ahead - 1, ahead))
+}
+
+/// The threshold model over a queue of cars.
+#[derive(Debug, Clone)]
+pub struct ThresholdTraffic {
+    params: ThresholdParams,
+    source: ThresholdSource,
+    own_idm: BTreeMap<u32, IdmParams>,
+    thresholds: BTreeMap<u32, Thresholds>,
+    controlled: Option<u32>,
+    handing_back: BTreeSet<u32>,
+}
+
+impl ThresholdTraffic {
+    /// The model for `queue`, thresholds from `source`.
+    pub fn new(params: ThresholdParams, source: ThresholdSource, queue: &[QueuedCar]) -> Self {
+        Self {
+            params,
+            source,
+            own_idm: queue.iter().map(|c| (c.index, c.idm)).collect(),
+            thresholds: BTreeMap::new(),
+            controlled: None,
+            handing_back: BTreeSet::new(),
+        }
+    }
+
+    /// Where thresholds come from (for traces).
+    pub fn source(&self) -> &ThresholdSource {
+        &self.source
+    }
+
+    fn thresholds_of(&mut self, index: u32) -> Thresholds {
+        let source = &self.source;
+        *self
+            .thresholds
+            .entry(index)
+            .or_insert_with(|| source.of(index))
+    }
+}
+
+impl ThresholdTraffic {
+    /// Former rear cars: their own IDM from Rust until it asks for little
+    /// acceleration, then back to SUMO. A car no longer observed goes back at once.
+    fn hand_back(&mut self, cars: &[CarState], dt_s: f64, step: &mut TrafficStep) {
+        let pending: Vec<u32> = self.handing_back.iter().copied().collect();
+        for index in pending {
+            let at = cars.iter().position(|c| c.index == index);
+            let accel = at.and_then(|i| {
+                let own = self.own_idm.get(&index).copied().unwrap_or_default();
+                let (f, leader) = (cars[i], cars.get(i + 1)?);
+                let sit = RearSituation {
+                    speed_mps: f.speed_mps,
+                    leader: Leader {
+                        gap_m: leader.rear_s_m() - f.front_s_m(),
+                        speed_mps: leader.speed_mps,
+                    },
+                    gap_to_ego_m: f64::INFINITY,
+                    ego_speed_mps: 0.0,
+                };
+                Some(threshold::acceleration_mps2(
+                    &self.params,
+                    &own,
+                    Mode::Ignore,
+                    &sit,
+                    dt_s,
+                ))
+            });
+            match accel {
+                Some(a) if a.abs() > self.params.handback_accel_mps2 => {
+                    step.accelerations.push((index, a));
+                    step.handing_back.push(index);
+                }
+                _ => {
+                    self.handing_back.remove(&index);
+                    step.releases.push(index);
+                }
+            }
+        }
+    }
+}
+
+impl TrafficModel for ThresholdTraffic {
+    fn control(
+        &mut self,
+        ego: &EgoState,
+        ego_length_m: f64,
+        cars: &[CarState],
+        dt_s: f64,
+    ) -> TrafficStep {
+        let mut step = TrafficStep::default();
+        let pair = rear_pair(cars, ego.s_m);
+        if let Some((fi, li)) = pair {
+            let (f, l) = (cars[fi], cars[li]);
+            let thresholds = self.thresholds_of(f.index);
+            let mode = threshold::mode(&thresholds, ego.d_m);
+            let own = self.own_idm.get(&f.index).copied().unwrap_or_default();
+            let sit = RearSituation {
+                speed_mps: f.speed_mps,
+                leader: Leader {
+                    gap_m: l.rear_s_m() - f.front_s_m(),
+                    speed_mps: l.speed_mps,
+                },
+                gap_to_ego_m: ego.s_m - ego_length_m / 2.0 - f.front_s_m(),
+                ego_speed_mps: ego.speed_mps * ego.heading_rad.cos(),
+            };
+            let accel = threshold::acceleration_mps2(&self.params, &own, mode, &sit, dt_s);
+            step.accelerations.push((f.index, accel));
+            step.rear = Some(RearDecision {
+                index: f.index,
+                leader_index: l.index,
+                mode,
+                thresholds,
+                accel_mps2: accel,
+            });
+        }
+        let now = step.rear.map(|r| r.index);
+        if let Some(prev) = self.controlled {
+            if now != Some(prev) {
+                self.handing_back.insert(prev);
+            }
+        }
+        if let Some(n) = now {
+            self.handing_back.remove(&n);
+        }
+        self.controlled = now;
+        self.hand_back(cars, dt_s, &mut step);
+        step
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn car(index: u32, s: f64) -> CarState {
+        CarState {
+            index,
+            s_m: s,
+            d_m: 1.85,
+            speed_mps: 5.0,
+            accel_mps2: 0.0,
+            length_m: 4.8,
+            width_m: 1.9,
+        }
+    }
+
+    #[test]
+    fn rear_car_is_the_one_behind_an_aligned_ego() {
+        let cars = [car(3, 10.0), car(2, 17.2), car(1, 24.4)];
+        assert_eq!(rear_pair(&cars, 20.0), Some((1, 2)));
+        assert_eq!(rear_pair(&cars, 5.0), None, "nobody behind");
+        assert_eq!(rear_pair(&cars, 30.0), None, "nobody ahead");
+    }
+
+    #[test]
+    fn a_car_that_stops_being_rear_is_released_once_settled() {
+        let fixed = Thresholds {
+            reaction_m: -1.0,
+            yield_m: 0.0,
+        };
+        let mut m = ThresholdTraffic::new(
+            ThresholdParams::default(),
+            ThresholdSource::Fixed(fixed),
+            &[],
+        );
+        // Spaced at the default IDM's equilibrium gap at 5 m/s.
+        let eq = (1.0 + 5.0 * 1.0) / (1.0f64 - (5.0f64 / 10.0).powi(4)).sqrt();
+        let pitch = 4.8 + eq;
+        let cars = [
+            car(3, 10.0),
+            car(2, 10.0 + pitch),
+            car(1, 10.0 + 2.0 * pitch),
+        ];
+        let mut ego = EgoState {
+            s_m: 12.0,
+            d_m: -0.5,
+            speed_mps: 5.0,
+            ..Default::default()
+        };
+        let s1 = m.control(&ego, 4.8, &cars, 0.1);
+        assert_eq!(s1.rear.map(|r| (r.index, r.mode)), Some((3, Mode::Block)));
+        assert!(s1.releases.is_empty());
+        ego.s_m = 10.0 + pitch + 2.0;
+        let s2 = m.control(&ego, 4.8, &cars, 0.1);
+        assert_eq!(s2.rear.map(|r| r.index), Some(2));
+        assert_eq!(
+            s2.releases,
+            vec![3],
+            "settled at equilibrium: straight back to SUMO"
+        );
+        ego.s_m = 60.0;
+        let s3 = m.control(&ego, 4.8, &cars, 0.1);
+        assert_eq!((s3.rear, s3.releases.clone()), (None, vec![2]));
+        let s4 = m.control(&ego, 4.8, &cars, 0.1);
+        assert!(s4.releases.is_empty() && s4.accelerations.is_empty());
+    }
+
+    #[test]
+    fn a_former_rear_car_in_a_tight_gap_settles_under_rust_first() {
+        let fixed = Thresholds {
+            reaction_m: -1.0,
+            yield_m: 0.0,
+        };
+        let mut m = ThresholdTraffic::new(
+            ThresholdParams::default(),
+            ThresholdSource::Fixed(fixed),
+            &[],
+        );
+        // It blocked up to 1 m behind its leader; the ego then moves on.
+        let cars = [car(3, 10.0), car(2, 15.8), car(1, 30.0)];
+        let mut ego = EgoState {
+            s_m: 12.0,
+            d_m: -0.5,
+            speed_mps: 5.0,
+            ..Default::default()
+        };
+        m.control(&ego, 4.8, &cars, 0.1);
+        ego.s_m = 20.0;
+        let s = m.control(&ego, 4.8, &cars, 0.1);
+        assert!(s.releases.is_empty());
+        assert_eq!(s.handing_back, vec![3]);
+        let (_, a) = s
+            .accelerations
+            .iter()
+            .find(|(i, _)| *i == 3)
+            .copied()
+            .expect("driven");
+        assert!(a < 0.0 && a >= -ThresholdParams::default().max_decel_mps2);
+    }
+}
