@@ -256,7 +256,13 @@ pub fn run_episode(
             road: setup.road,
         };
         let input = policy.act(&view);
-        let decided = traffic.control(&view.ego, setup.ego_length_m, &visible, setup.step_s);
+        let decided = traffic.control(
+            &view.ego,
+            setup.ego_length_m,
+            setup.ego_width_m,
+            &visible,
+            setup.step_s,
+        );
         observer.on_decision(&DecisionRecord {
             time_s: view.time_s,
             ego: view.ego,

@@ -6,6 +6,7 @@ mod common;
 use densemerge::episode::{FnObserver, Outcome};
 use densemerge::policy::Scripted;
 use densemerge::runner::{make_policy, make_traffic, run_in_sumo, RunOptions};
+use densemerge::scenario::TrafficModelKind;
 use densemerge::vehicle::bicycle::BicycleInput;
 use densemerge::vehicle::tracking::{steer_towards_offset, TrackingGains};
 use std::process::Command;
@@ -121,7 +122,9 @@ fn a_scripted_side_swipe_is_a_collision_by_the_own_check() {
 
 #[test]
 fn gap_acceptance_merges_at_9_6_m_and_times_out_at_2_4_m() {
-    let sparse = common::bundled("gap-9.6.toml");
+    // Against SUMO's IDM alone (nobody reacts to the ego) it always merges at 9.6 m.
+    let mut sparse = common::bundled("gap-9.6.toml");
+    sparse.traffic.model = TrafficModelKind::Idm;
     for seed in 1..=5 {
         let mut policy = make_policy(&sparse);
         let r = run_in_sumo(
@@ -129,7 +132,7 @@ fn gap_acceptance_merges_at_9_6_m_and_times_out_at_2_4_m() {
             seed,
             &RunOptions::default(),
             policy.as_mut(),
-            make_traffic(&sparse, seed).as_mut(),
+            &mut (),
             &mut (),
         )
         .expect("runs")
@@ -138,14 +141,35 @@ fn gap_acceptance_merges_at_9_6_m_and_times_out_at_2_4_m() {
         assert_eq!((r.collisions_own, r.collisions_sim), (0, 0));
         assert!(r.merge_time_s.is_some_and(|t| t > 0.0 && t < 60.0));
     }
+    // Against the threshold model's blocking cars it still merges mostly, never collides.
+    let sparse = common::bundled("gap-9.6.toml");
+    let mut merged = 0;
+    for seed in 1..=10 {
+        let mut policy = make_policy(&sparse);
+        let mut traffic = make_traffic(&sparse, seed);
+        let r = run_in_sumo(
+            &sparse,
+            seed,
+            &RunOptions::default(),
+            policy.as_mut(),
+            traffic.as_mut(),
+            &mut (),
+        )
+        .expect("runs")
+        .result;
+        assert_ne!(r.outcome, Outcome::Collision, "seed {seed}");
+        merged += usize::from(r.outcome == Outcome::Merged);
+    }
+    assert!(merged >= 6, "merged {merged} of 10");
     let dense = common::bundled("gap-2.4.toml");
     let mut policy = make_policy(&dense);
+    let mut traffic = make_traffic(&dense, 1);
     let r = run_in_sumo(
         &dense,
         1,
         &RunOptions::default(),
         policy.as_mut(),
-        make_traffic(&dense, 1).as_mut(),
+        traffic.as_mut(),
         &mut (),
     )
     .expect("runs")

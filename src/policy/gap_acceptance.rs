@@ -1,7 +1,8 @@
 //! Gap acceptance, the paper's "wait indefinitely" baseline: drive in the ego
 //! lane at traffic speed; when a gap of ego length plus margins is visible, line
-//! up with it; merge only while that gap is alongside; otherwise stop before
-//! the end of the ego lane and wait.
+//! up with it; merge only while that gap is alongside and its follower is not
+//! closing in (else steer back); otherwise stop before the end of the ego lane
+//! and wait.
 
 use super::EgoPolicy;
 use crate::vehicle::bicycle::{BicycleInput, BicycleParams};
@@ -20,6 +21,10 @@ pub struct GapAcceptanceParams {
     /// Distance of the waiting position's front bumper from the ego lane's end, m
     /// (room left to merge from standstill).
     pub stop_margin_m: f64,
+    /// A gap is refused while its follower closes on the ego faster than this, m/s.
+    pub closing_speed_mps: f64,
+    /// A gap is refused while its follower accelerates harder than this, m/s².
+    pub closing_accel_mps2: f64,
 }
 
 impl Default for GapAcceptanceParams {
@@ -28,6 +33,8 @@ impl Default for GapAcceptanceParams {
             front_margin_m: 1.0,
             rear_margin_m: 1.0,
             stop_margin_m: 15.0,
+            closing_speed_mps: 0.3,
+            closing_accel_mps2: 0.3,
         }
     }
 }
@@ -38,6 +45,8 @@ struct FreeStretch {
     rear_s_m: f64,
     front_s_m: f64,
     speed_mps: f64,
+    follower_speed_mps: f64,
+    follower_accel_mps2: f64,
 }
 
 impl FreeStretch {
@@ -70,6 +79,8 @@ impl GapAcceptance {
                 rear_s_m: w[0].front_s_m() + self.params.rear_margin_m,
                 front_s_m: w[1].rear_s_m() - self.params.front_margin_m,
                 speed_mps: (w[0].speed_mps + w[1].speed_mps) / 2.0,
+                follower_speed_mps: w[0].speed_mps,
+                follower_accel_mps2: w[0].accel_mps2,
             })
             .filter(|g| g.front_s_m - g.rear_s_m >= ego_length_m)
             .collect()
@@ -82,9 +93,13 @@ impl EgoPolicy for GapAcceptance {
         let half = view.ego_length_m / 2.0;
         let stretches = self.stretches(view.cars, view.ego_length_m);
         let stop_centre_s = view.road.ego_lane_end_s_m - self.params.stop_margin_m - half;
-        let alongside = stretches
-            .iter()
-            .find(|g| g.rear_s_m <= ego.s_m - half && ego.s_m + half <= g.front_s_m);
+        // Merge only into a gap alongside whose follower is not closing in.
+        let alongside = stretches.iter().find(|g| {
+            g.rear_s_m <= ego.s_m - half
+                && ego.s_m + half <= g.front_s_m
+                && g.follower_speed_mps - ego.speed_mps <= self.params.closing_speed_mps
+                && g.follower_accel_mps2 <= self.params.closing_accel_mps2
+        });
         let nearest = stretches.iter().min_by(|a, b| {
             (a.centre_s_m() - ego.s_m)
                 .abs()

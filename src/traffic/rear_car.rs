@@ -45,6 +45,7 @@ pub trait TrafficModel {
         &mut self,
         ego: &EgoState,
         ego_length_m: f64,
+        ego_width_m: f64,
         cars: &[CarState],
         dt_s: f64,
     ) -> TrafficStep;
@@ -52,7 +53,7 @@ pub trait TrafficModel {
 
 /// SUMO's IDM alone: no overrides.
 impl TrafficModel for () {
-    fn control(&mut self, _: &EgoState, _: f64, _: &[CarState], _: f64) -> TrafficStep {
+    fn control(&mut self, _: &EgoState, _: f64, _: f64, _: &[CarState], _: f64) -> TrafficStep {
         TrafficStep::default()
     }
 }
@@ -146,6 +147,7 @@ impl ThresholdTraffic {
                     },
                     gap_to_ego_m: f64::INFINITY,
                     ego_speed_mps: 0.0,
+                    ego_in_path: false,
                 };
                 Some(threshold::acceleration_mps2(
                     &self.params,
@@ -174,6 +176,7 @@ impl TrafficModel for ThresholdTraffic {
         &mut self,
         ego: &EgoState,
         ego_length_m: f64,
+        ego_width_m: f64,
         cars: &[CarState],
         dt_s: f64,
     ) -> TrafficStep {
@@ -192,6 +195,7 @@ impl TrafficModel for ThresholdTraffic {
                 },
                 gap_to_ego_m: ego.s_m - ego_length_m / 2.0 - f.front_s_m(),
                 ego_speed_mps: ego.speed_mps * ego.heading_rad.cos(),
+                ego_in_path: (ego.d_m - f.d_m).abs() < (ego_width_m + f.width_m) / 2.0,
             };
             let accel = threshold::acceleration_mps2(&self.params, &own, mode, &sit, dt_s);
             step.accelerations.push((f.index, accel));
@@ -267,11 +271,11 @@ mod tests {
             speed_mps: 5.0,
             ..Default::default()
         };
-        let s1 = m.control(&ego, 4.8, &cars, 0.1);
+        let s1 = m.control(&ego, 4.8, 1.9, &cars, 0.1);
         assert_eq!(s1.rear.map(|r| (r.index, r.mode)), Some((3, Mode::Block)));
         assert!(s1.releases.is_empty());
         ego.s_m = 10.0 + pitch + 2.0;
-        let s2 = m.control(&ego, 4.8, &cars, 0.1);
+        let s2 = m.control(&ego, 4.8, 1.9, &cars, 0.1);
         assert_eq!(s2.rear.map(|r| r.index), Some(2));
         assert_eq!(
             s2.releases,
@@ -279,9 +283,9 @@ mod tests {
             "settled at equilibrium: straight back to SUMO"
         );
         ego.s_m = 60.0;
-        let s3 = m.control(&ego, 4.8, &cars, 0.1);
+        let s3 = m.control(&ego, 4.8, 1.9, &cars, 0.1);
         assert_eq!((s3.rear, s3.releases.clone()), (None, vec![2]));
-        let s4 = m.control(&ego, 4.8, &cars, 0.1);
+        let s4 = m.control(&ego, 4.8, 1.9, &cars, 0.1);
         assert!(s4.releases.is_empty() && s4.accelerations.is_empty());
     }
 
@@ -304,9 +308,9 @@ mod tests {
             speed_mps: 5.0,
             ..Default::default()
         };
-        m.control(&ego, 4.8, &cars, 0.1);
+        m.control(&ego, 4.8, 1.9, &cars, 0.1);
         ego.s_m = 20.0;
-        let s = m.control(&ego, 4.8, &cars, 0.1);
+        let s = m.control(&ego, 4.8, 1.9, &cars, 0.1);
         assert!(s.releases.is_empty());
         assert_eq!(s.handing_back, vec![3]);
         let (_, a) = s

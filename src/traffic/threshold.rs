@@ -128,6 +128,9 @@ pub struct RearSituation {
     pub gap_to_ego_m: f64,
     /// The ego's speed along the road, m/s.
     pub ego_speed_mps: f64,
+    /// The ego's body overlaps the rear car's path laterally (it is partly in
+    /// the car's lane, in front of it).
+    pub ego_in_path: bool,
 }
 
 /// Acceleration, m/s², of the rear car in `mode`, given its own IDM parameters
@@ -172,6 +175,24 @@ pub fn acceleration_mps2(
             let to_leader = idm::acceleration_mps2(own, sit.speed_mps, Some(sit.leader));
             (to_ego.min(to_leader), own.max_accel_mps2)
         }
+    };
+    // Nobody drives into a car that is already in front of it: with the ego's
+    // body in its path, every mode also keeps IDM's distance behind the ego.
+    let a = if sit.ego_in_path && mode != Mode::Yield {
+        let behind_ego = IdmParams {
+            min_gap_m: p.yield_min_gap_m.min(own.min_gap_m),
+            ..*own
+        };
+        a.min(idm::acceleration_mps2(
+            &behind_ego,
+            sit.speed_mps,
+            Some(Leader {
+                gap_m: sit.gap_to_ego_m,
+                speed_mps: sit.ego_speed_mps,
+            }),
+        ))
+    } else {
+        a
     };
     let stop = -sit.speed_mps / dt_s;
     a.clamp(-p.max_decel_mps2, a_max)
@@ -302,11 +323,18 @@ mod tests {
             },
             gap_to_ego_m: 0.5,
             ego_speed_mps: v,
+            ego_in_path: false,
         };
         let a = |m| acceleration_mps2(&p, &own, m, &sit, 0.1);
         assert!(a(Mode::Ignore).abs() < 1e-9);
         assert!(a(Mode::Block) > 0.5);
         assert!(a(Mode::Yield) < -1.0);
         assert!(a(Mode::Yield) >= -p.max_decel_mps2);
+        // With the ego's body already in its path, a blocking car does not ram it.
+        let in_path = RearSituation {
+            ego_in_path: true,
+            ..sit
+        };
+        assert!(acceleration_mps2(&p, &own, Mode::Block, &in_path, 0.1) < 0.0);
     }
 }
