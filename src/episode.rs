@@ -256,13 +256,7 @@ pub fn run_episode(
             road: setup.road,
         };
         let input = policy.act(&view);
-        let decided = traffic.control(
-            &view.ego,
-            setup.ego_length_m,
-            setup.ego_width_m,
-            &visible,
-            setup.step_s,
-        );
+        let decided = traffic.control(&view.ego, setup.ego_length_m, setup.ego_width_m, &visible, setup.step_s);
         observer.on_decision(&DecisionRecord {
             time_s: view.time_s,
             ego: view.ego,
@@ -309,9 +303,7 @@ pub fn run_episode(
             }
         }
         let corners = ego_box.corners();
-        let past_lane_end = corners
-            .iter()
-            .any(|&(s, d)| s > setup.road.ego_lane_end_s_m && d < 0.0);
+        let past_lane_end = corners.iter().any(|&(s, d)| s > setup.road.ego_lane_end_s_m && d < 0.0);
         if past_lane_end {
             contacts += 1;
         }
@@ -330,9 +322,7 @@ pub fn run_episode(
             snapshot: &snapshot,
         });
         let t4 = Instant::now();
-        timings
-            .control_us
-            .push(((t1 - t0) + (t4 - t3)).as_secs_f64() * 1e6);
+        timings.control_us.push(((t1 - t0) + (t4 - t3)).as_secs_f64() * 1e6);
         timings.sim_step_us.push((t2 - t1).as_secs_f64() * 1e6);
         timings.observe_us.push((t3 - t2).as_secs_f64() * 1e6);
 

@@ -9,6 +9,7 @@ pub mod cli;
 pub mod episode;
 pub mod geom;
 pub mod network;
+pub mod planner;
 pub mod policy;
 pub mod report;
 pub mod runner;

@@ -77,10 +77,9 @@ fn err(file: &Path, message: impl Into<String>) -> NetworkError {
 
 /// The `.net.xml` a `.sumocfg` names, resolved relative to the configuration.
 pub fn net_file_of_config(sumocfg: &Path) -> Result<PathBuf, NetworkError> {
-    let text = std::fs::read_to_string(sumocfg)
-        .map_err(|e| err(sumocfg, format!("cannot read SUMO configuration: {e}")))?;
-    let doc = roxmltree::Document::parse(&text)
-        .map_err(|e| err(sumocfg, format!("not valid XML: {e}")))?;
+    let text =
+        std::fs::read_to_string(sumocfg).map_err(|e| err(sumocfg, format!("cannot read SUMO configuration: {e}")))?;
+    let doc = roxmltree::Document::parse(&text).map_err(|e| err(sumocfg, format!("not valid XML: {e}")))?;
     let value = doc
         .descendants()
         .find(|n| n.has_tag_name("net-file"))
@@ -99,10 +98,7 @@ fn parse_shape(file: &Path, id: &str, shape: &str) -> Result<Vec<(f64, f64)>, Ne
             let y = it.next().and_then(|v| v.parse::<f64>().ok());
             match (x, y) {
                 (Some(x), Some(y)) => Ok((x, y)),
-                _ => Err(err(
-                    file,
-                    format!("lane '{id}': shape point '{pair}' is not x,y"),
-                )),
+                _ => Err(err(file, format!("lane '{id}': shape point '{pair}' is not x,y"))),
             }
         })
         .collect()
@@ -111,12 +107,7 @@ fn parse_shape(file: &Path, id: &str, shape: &str) -> Result<Vec<(f64, f64)>, Ne
 fn num(file: &Path, node: roxmltree::Node, attr: &str, what: &str) -> Result<f64, NetworkError> {
     node.attribute(attr)
         .and_then(|v| v.parse::<f64>().ok())
-        .ok_or_else(|| {
-            err(
-                file,
-                format!("{what}: expected a number in attribute '{attr}'"),
-            )
-        })
+        .ok_or_else(|| err(file, format!("{what}: expected a number in attribute '{attr}'")))
 }
 
 /// Lanes and lane-to-lane connections of a network file.
@@ -128,22 +119,14 @@ struct NetFile {
 }
 
 fn read_net(file: &Path) -> Result<NetFile, NetworkError> {
-    let text = std::fs::read_to_string(file)
-        .map_err(|e| err(file, format!("cannot read network: {e}")))?;
+    let text = std::fs::read_to_string(file).map_err(|e| err(file, format!("cannot read network: {e}")))?;
     let doc = roxmltree::Document::parse(&text)
         .map_err(|e| err(file, format!("not a valid SUMO network (XML error: {e})")))?;
     if !doc.root_element().has_tag_name("net") {
-        return Err(err(
-            file,
-            "not a SUMO network: expected a <net> root element",
-        ));
+        return Err(err(file, "not a SUMO network: expected a <net> root element"));
     }
     let mut lanes = BTreeMap::new();
-    for edge in doc
-        .root_element()
-        .children()
-        .filter(|n| n.has_tag_name("edge"))
-    {
+    for edge in doc.root_element().children().filter(|n| n.has_tag_name("edge")) {
         if edge.attribute("function") == Some("internal") {
             continue;
         }
@@ -172,11 +155,7 @@ fn read_net(file: &Path) -> Result<NetFile, NetworkError> {
     }
     let mut successors: BTreeMap<String, Vec<String>> = BTreeMap::new();
     let mut predecessors: BTreeMap<String, Vec<String>> = BTreeMap::new();
-    for c in doc
-        .root_element()
-        .children()
-        .filter(|n| n.has_tag_name("connection"))
-    {
+    for c in doc.root_element().children().filter(|n| n.has_tag_name("connection")) {
         let (Some(from), Some(to), Some(fl), Some(tl)) = (
             c.attribute("from"),
             c.attribute("to"),
@@ -244,18 +223,14 @@ impl MergeNetwork {
                 format!("expected target lane '{target_lane}' to continue after the merge zone, but it ends"),
             ));
         }
-        let walk = |start: &str,
-                    links: &BTreeMap<String, Vec<String>>|
-         -> Result<Vec<Lane>, NetworkError> {
+        let walk = |start: &str, links: &BTreeMap<String, Vec<String>>| -> Result<Vec<Lane>, NetworkError> {
             let mut out = Vec::new();
             let mut cur = start.to_string();
             while let Some(next) = links.get(&cur) {
                 if next.len() != 1 {
                     return Err(err(
                         net_file,
-                        format!(
-                            "lane '{cur}' branches; expected one lane chain for the target traffic"
-                        ),
+                        format!("lane '{cur}' branches; expected one lane chain for the target traffic"),
                     ));
                 }
                 cur = next[0].clone();
@@ -277,10 +252,7 @@ impl MergeNetwork {
             }
         }
         let points: Vec<(f64, f64)> = chain.iter().flat_map(|l| l.shape.iter().copied()).collect();
-        let origin: f64 = chain[..target_index]
-            .iter()
-            .map(|l| shape_length(&l.shape))
-            .sum();
+        let origin: f64 = chain[..target_index].iter().map(|l| shape_length(&l.shape)).sum();
         let frame = RoadFrame::new(points, origin, target.index > ego.index, target.width_m)
             .map_err(|e| err(net_file, format!("target lane chain: {e}")))?;
         let (ego_lane_start_s_m, _) = frame.to_road(ego.shape[0].0, ego.shape[0].1);
@@ -330,10 +302,7 @@ impl MergeNetwork {
 }
 
 fn shape_length(shape: &[(f64, f64)]) -> f64 {
-    shape
-        .windows(2)
-        .map(|w| (w[1].0 - w[0].0).hypot(w[1].1 - w[0].1))
-        .sum()
+    shape.windows(2).map(|w| (w[1].0 - w[0].0).hypot(w[1].1 - w[0].1)).sum()
 }
 
 #[cfg(test)]

@@ -2,6 +2,8 @@
 //! write the route file, start libsumo, build the policy, run the loop.
 
 use crate::episode::{run_episode, EpisodeResult, EpisodeSetup, StepObserver};
+use crate::planner::decisions::DecisionSink;
+use crate::planner::GameTreePlanner;
 use crate::policy::gap_acceptance::GapAcceptance;
 use crate::policy::EgoPolicy;
 use crate::scenario::{PolicyKind, Scenario, TrafficModelKind};
@@ -64,10 +66,19 @@ pub fn routes_for(scenario: &Scenario, seed: u64) -> String {
 
 /// The scenario's own policy.
 pub fn make_policy(scenario: &Scenario) -> Box<dyn EgoPolicy> {
+    make_policy_logging(scenario, Box::new(()))
+}
+
+/// The scenario's own policy; a planner records its decisions into `sink`.
+pub fn make_policy_logging(scenario: &Scenario, sink: Box<dyn DecisionSink>) -> Box<dyn EgoPolicy> {
     match scenario.policy {
-        PolicyKind::GapAcceptance => Box::new(GapAcceptance::new(
-            scenario.gap_acceptance,
+        PolicyKind::GapAcceptance => Box::new(GapAcceptance::new(scenario.gap_acceptance, scenario.ego.bicycle())),
+        PolicyKind::GameTree => Box::new(GameTreePlanner::new(
+            scenario.planner.clone(),
+            scenario.depth,
             scenario.ego.bicycle(),
+            scenario.step_s,
+            sink,
         )),
     }
 }
@@ -90,11 +101,7 @@ pub fn make_traffic(scenario: &Scenario, seed: u64) -> Box<dyn TrafficModel> {
 }
 
 /// Starts SUMO for `scenario` under `seed`.
-pub fn start_sumo(
-    scenario: &Scenario,
-    seed: u64,
-    opts: &RunOptions,
-) -> Result<LibsumoSimulator, SimError> {
+pub fn start_sumo(scenario: &Scenario, seed: u64, opts: &RunOptions) -> Result<LibsumoSimulator, SimError> {
     LibsumoSimulator::start(
         SumoOptions {
             sumocfg: scenario.sumocfg.clone(),

@@ -35,9 +35,7 @@ fn assert_refused(out: &Output, csv: &Path, needles: &[&str]) {
 fn cfg() -> String {
     format!(
         "{:?}",
-        common::root()
-            .join("sumo_nets/merge/merge.sumocfg")
-            .to_string_lossy()
+        common::root().join("sumo_nets/merge/merge.sumocfg").to_string_lossy()
     )
 }
 
@@ -54,10 +52,7 @@ fn scenario_with(dir: &Path, body: &str) -> PathBuf {
 fn invalid_values_name_file_and_key() {
     let cases: &[(&str, &[&str])] = &[
         ("unknown_key = 3", &["bad.toml", "unknown_key"]),
-        (
-            "[traffic]\ngap_mean_m = -1.0",
-            &["bad.toml", "traffic.gap_mean_m"],
-        ),
+        ("[traffic]\ngap_mean_m = -1.0", &["bad.toml", "traffic.gap_mean_m"]),
         (
             "[traffic]\ngap_mean_m = 2.4\ngap_noise_m = 2.4",
             &["bad.toml", "traffic.gap_noise_m", "below the mean"],
@@ -65,18 +60,9 @@ fn invalid_values_name_file_and_key() {
         ("step_s = 0.0", &["bad.toml", "step_s"]),
         ("timeout_s = -5.0", &["bad.toml", "timeout_s"]),
         ("timeout_s = \"long\"", &["bad.toml", "timeout_s"]),
-        (
-            "policy = \"teleport\"",
-            &["bad.toml", "policy", "gap-acceptance"],
-        ),
-        (
-            "merge_zone_m = 300.0",
-            &["bad.toml", "merge_zone_m", "200.0"],
-        ),
-        (
-            "[traffic]\nspeed_mps = 9.0",
-            &["bad.toml", "timeout_s", "upstream"],
-        ),
+        ("policy = \"teleport\"", &["bad.toml", "policy", "gap-acceptance"]),
+        ("merge_zone_m = 300.0", &["bad.toml", "merge_zone_m", "200.0"]),
+        ("[traffic]\nspeed_mps = 9.0", &["bad.toml", "timeout_s", "upstream"]),
     ];
     for (body, needles) in cases {
         let dir = tempfile::tempdir().expect("dir");
@@ -91,17 +77,9 @@ fn missing_or_unreadable_scenario() {
     let dir = tempfile::tempdir().expect("dir");
     let csv = dir.path().join("out.csv");
     let missing = dir.path().join("nope.toml");
-    assert_refused(
-        &run_to(&missing, &csv, &[]),
-        &csv,
-        &["nope.toml", "cannot read"],
-    );
+    assert_refused(&run_to(&missing, &csv, &[]), &csv, &["nope.toml", "cannot read"]);
     let not_toml = common::write(dir.path(), "garbage.toml", "this is [ not toml");
-    assert_refused(
-        &run_to(&not_toml, &csv, &[]),
-        &csv,
-        &["garbage.toml", "line 1"],
-    );
+    assert_refused(&run_to(&not_toml, &csv, &[]), &csv, &["garbage.toml", "line 1"]);
 }
 
 #[test]
@@ -124,11 +102,7 @@ fn missing_network_and_network_without_the_lanes() {
         dir.path(),
         &format!("[network]\nsumocfg = {}\nego_lane = \"merge_5\"", cfg()),
     );
-    assert_refused(
-        &run_to(&sc, &csv, &[]),
-        &csv,
-        &["merge.net.xml", "ego lane 'merge_5'"],
-    );
+    assert_refused(&run_to(&sc, &csv, &[]), &csv, &["merge.net.xml", "ego lane 'merge_5'"]);
 
     let sc = scenario_with(dir.path(), "[network]\nsumocfg = \"missing.sumocfg\"");
     assert_refused(&run_to(&sc, &csv, &[]), &csv, &["missing.sumocfg"]);
@@ -161,11 +135,7 @@ fn missing_libsumo_and_wrong_version() {
     let empty = dir.path().join("empty-venv");
     std::fs::create_dir(&empty).expect("dir");
     let empty_s = empty.to_string_lossy().into_owned();
-    let out = run_to(
-        &sc,
-        &csv,
-        &[("DENSEMERGE_VENV", &empty_s), ("PYTHONPATH", "")],
-    );
+    let out = run_to(&sc, &csv, &[("DENSEMERGE_VENV", &empty_s), ("PYTHONPATH", "")]);
     assert_refused(&out, &csv, &["libsumo", "1.28.0", "empty-venv"]);
 
     // A venv whose libsumo claims another version.
@@ -198,14 +168,8 @@ fn threshold_ranges_are_checked_at_load() {
             "[threshold]\nreaction_min_m = 0.5\nreaction_max_m = 0.4",
             &["threshold.reaction_min_m", "at most"],
         ),
-        (
-            "[threshold]\nyield_max_m = 4.0",
-            &["threshold.yield_max_m", "3.7"],
-        ),
-        (
-            "[threshold]\nyield_min_m = -5.0",
-            &["threshold.yield_min_m", "-3.7"],
-        ),
+        ("[threshold]\nyield_max_m = 4.0", &["threshold.yield_max_m", "3.7"]),
+        ("[threshold]\nyield_min_m = -5.0", &["threshold.yield_min_m", "-3.7"]),
     ];
     for (body, needles) in cases {
         let dir = tempfile::tempdir().expect("dir");

@@ -35,11 +35,7 @@ fn paper_densities_are_bundled() {
         ("gap-9.6.toml", 9.6, 1.6),
     ] {
         let sc = common::bundled(file);
-        assert_eq!(
-            (sc.traffic.gap_mean_m, sc.traffic.gap_noise_m),
-            (mean, noise),
-            "{file}"
-        );
+        assert_eq!((sc.traffic.gap_mean_m, sc.traffic.gap_noise_m), (mean, noise), "{file}");
         assert_eq!(sc.timeout_s, 120.0);
         assert_eq!(sc.step_s, 0.1);
         assert!((sc.network.ego_lane.width_m - 3.7).abs() < 1e-9);

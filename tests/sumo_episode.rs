@@ -33,8 +33,7 @@ fn each_density_holds_its_gaps_in_the_merge_zone() {
             observe_range_m: Some(400.0),
             ..RunOptions::default()
         };
-        let report =
-            run_in_sumo(&sc, 11, &opts, &mut hold, &mut (), &mut obs).expect("episode runs");
+        let report = run_in_sumo(&sc, 11, &opts, &mut hold, &mut (), &mut obs).expect("episode runs");
         assert_eq!(report.result.outcome, Outcome::Timeout, "{file}");
         let n = gaps.len() as f64;
         let mean = gaps.iter().sum::<f64>() / n;
@@ -52,9 +51,7 @@ fn each_density_holds_its_gaps_in_the_merge_zone() {
         );
         let (lo, hi) = gaps
             .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &g| {
-                (a.min(g), b.max(g))
-            });
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &g| (a.min(g), b.max(g)));
         assert!(
             lo >= m - noise - 0.05 && hi <= m + noise + 0.05,
             "{file}: gaps in [{lo:.3}, {hi:.3}]"
@@ -94,17 +91,9 @@ fn a_scripted_side_swipe_is_a_collision_by_the_own_check() {
     // Steer straight into the dense target lane at traffic speed.
     let mut swipe = Scripted(move |v: &densemerge::world::WorldView| BicycleInput {
         accel_mps2: 0.0,
-        steer_rad: steer_towards_offset(
-            &bike,
-            &gains,
-            v.ego.d_m,
-            v.ego.heading_rad,
-            v.ego.speed_mps,
-            1.85,
-        ),
+        steer_rad: steer_towards_offset(&bike, &gains, v.ego.d_m, v.ego.heading_rad, v.ego.speed_mps, 1.85),
     });
-    let report = run_in_sumo(&sc, 5, &RunOptions::default(), &mut swipe, &mut (), &mut ())
-        .expect("episode runs");
+    let report = run_in_sumo(&sc, 5, &RunOptions::default(), &mut swipe, &mut (), &mut ()).expect("episode runs");
     let r = report.result;
     assert_eq!(r.outcome, Outcome::Collision);
     assert!(r.collisions_own >= 1);
@@ -127,16 +116,9 @@ fn gap_acceptance_merges_at_9_6_m_and_times_out_at_2_4_m() {
     sparse.traffic.model = TrafficModelKind::Idm;
     for seed in 1..=5 {
         let mut policy = make_policy(&sparse);
-        let r = run_in_sumo(
-            &sparse,
-            seed,
-            &RunOptions::default(),
-            policy.as_mut(),
-            &mut (),
-            &mut (),
-        )
-        .expect("runs")
-        .result;
+        let r = run_in_sumo(&sparse, seed, &RunOptions::default(), policy.as_mut(), &mut (), &mut ())
+            .expect("runs")
+            .result;
         assert_eq!(r.outcome, Outcome::Merged, "seed {seed}");
         assert_eq!((r.collisions_own, r.collisions_sim), (0, 0));
         assert!(r.merge_time_s.is_some_and(|t| t > 0.0 && t < 60.0));
@@ -187,9 +169,7 @@ fn csv_without_wall_columns(path: &std::path::Path) -> String {
     let text = std::fs::read_to_string(path).expect("csv");
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().expect("header").split(',').collect();
-    let keep: Vec<usize> = (0..header.len())
-        .filter(|&i| !header[i].starts_with("wall_"))
-        .collect();
+    let keep: Vec<usize> = (0..header.len()).filter(|&i| !header[i].starts_with("wall_")).collect();
     std::iter::once(header.join(","))
         .chain(lines.map(|l| {
             let cells: Vec<&str> = l.split(',').collect();

@@ -68,21 +68,10 @@ fn scripted_with_shift(
         });
         BicycleInput {
             accel_mps2: accel,
-            steer_rad: steer_towards_offset(
-                &bike,
-                &gains,
-                e.d_m,
-                e.heading_rad,
-                e.speed_mps,
-                offset(v.time_s),
-            ),
+            steer_rad: steer_towards_offset(&bike, &gains, e.d_m, e.heading_rad, e.speed_mps, offset(v.time_s)),
         }
     });
-    let mut traffic = ThresholdTraffic::new(
-        sc.threshold,
-        ThresholdSource::Fixed(th),
-        &traffic_queue(&sc, seed),
-    );
+    let mut traffic = ThresholdTraffic::new(sc.threshold, ThresholdSource::Fixed(th), &traffic_queue(&sc, seed));
     let mut seen = Vec::new();
     let mut obs = FnDecisionObserver(|r: &DecisionRecord| {
         let cars = r
@@ -108,23 +97,12 @@ fn scripted_with_shift(
             cars,
         });
     });
-    run_in_sumo(
-        &sc,
-        seed,
-        &RunOptions::default(),
-        &mut ego,
-        &mut traffic,
-        &mut obs,
-    )
-    .expect("episode runs");
+    run_in_sumo(&sc, seed, &RunOptions::default(), &mut ego, &mut traffic, &mut obs).expect("episode runs");
     seen
 }
 
 fn th(reaction_m: f64, yield_m: f64) -> Thresholds {
-    Thresholds {
-        reaction_m,
-        yield_m,
-    }
+    Thresholds { reaction_m, yield_m }
 }
 
 /// The car that is rear once the ego has reached its offset, and the steps while it is.
@@ -137,9 +115,7 @@ fn first_reacting_rear(seen: &[Seen], after_s: f64) -> (u32, Vec<&Seen>) {
         .expect("a rear car");
     (
         car,
-        seen.iter()
-            .filter(|s| s.rear.is_some_and(|r| r.0 == car))
-            .collect(),
+        seen.iter().filter(|s| s.rear.is_some_and(|r| r.0 == car)).collect(),
     )
 }
 
@@ -152,30 +128,18 @@ fn figure_car_1_reacts_and_accelerates_to_block() {
     let sc = common::bundled("gap-4.8.toml");
     let seen = scripted(&sc, th(-1.2, 1.0), 8.0, |_| -0.6);
     let (car, rear) = first_reacting_rear(&seen, 3.0);
-    assert!(rear
-        .iter()
-        .any(|s| s.rear.is_some_and(|r| r.1 == Mode::Block)));
+    assert!(rear.iter().any(|s| s.rear.is_some_and(|r| r.1 == Mode::Block)));
     assert!(
-        rear.iter()
-            .all(|s| s.rear.is_some_and(|r| r.1 != Mode::Yield)),
+        rear.iter().all(|s| s.rear.is_some_and(|r| r.1 != Mode::Yield)),
         "never yields"
     );
     let blocking: Vec<_> = rear
         .iter()
         .filter(|s| s.rear.is_some_and(|r| r.1 == Mode::Block))
         .collect();
-    let max_accel = blocking
-        .iter()
-        .map(|s| s.cars[&car].1)
-        .fold(f64::MIN, f64::max);
-    assert!(
-        max_accel > 0.5,
-        "accelerates (SUMO reports {max_accel} m/s²)"
-    );
-    let (g0, g1) = (
-        gap_of(blocking[0], car),
-        gap_of(blocking[blocking.len() - 1], car),
-    );
+    let max_accel = blocking.iter().map(|s| s.cars[&car].1).fold(f64::MIN, f64::max);
+    assert!(max_accel > 0.5, "accelerates (SUMO reports {max_accel} m/s²)");
+    let (g0, g1) = (gap_of(blocking[0], car), gap_of(blocking[blocking.len() - 1], car));
     assert!(g1 < g0 - 1.0, "closes its gap: {g0:.2} → {g1:.2} m");
 }
 
@@ -184,16 +148,10 @@ fn figure_car_2_does_not_react() {
     let sc = common::bundled("gap-4.8.toml");
     let seen = scripted(&sc, th(0.3, 1.0), 8.0, |_| -0.6);
     let (car, rear) = first_reacting_rear(&seen, 3.0);
-    assert!(rear
-        .iter()
-        .all(|s| s.rear.is_some_and(|r| r.1 == Mode::Ignore)));
+    assert!(rear.iter().all(|s| s.rear.is_some_and(|r| r.1 == Mode::Ignore)));
     let gaps: Vec<f64> = rear.iter().map(|s| gap_of(s, car)).collect();
-    let spread =
-        gaps.iter().fold(f64::MIN, |a, &b| a.max(b)) - gaps.iter().fold(f64::MAX, |a, &b| a.min(b));
-    assert!(
-        spread < 0.05,
-        "drives on as usual: gap varies by {spread} m"
-    );
+    let spread = gaps.iter().fold(f64::MIN, |a, &b| a.max(b)) - gaps.iter().fold(f64::MAX, |a, &b| a.min(b));
+    assert!(spread < 0.05, "drives on as usual: gap varies by {spread} m");
     assert!(rear.iter().all(|s| s.cars[&car].1.abs() < 0.05));
 }
 
@@ -207,53 +165,27 @@ fn figure_car_3_yields() {
         .filter(|s| s.rear.is_some_and(|r| r.1 == Mode::Yield))
         .collect();
     assert!(!yielding.is_empty());
-    let min_accel = yielding
-        .iter()
-        .map(|s| s.cars[&car].1)
-        .fold(f64::MAX, f64::min);
-    assert!(
-        min_accel < -0.5,
-        "decelerates (SUMO reports {min_accel} m/s²)"
-    );
-    let (g0, g1) = (
-        gap_of(yielding[0], car),
-        gap_of(yielding[yielding.len() - 1], car),
-    );
-    assert!(
-        g1 > g0 + 1.0,
-        "its gap to its leader grows: {g0:.2} → {g1:.2} m"
-    );
+    let min_accel = yielding.iter().map(|s| s.cars[&car].1).fold(f64::MAX, f64::min);
+    assert!(min_accel < -0.5, "decelerates (SUMO reports {min_accel} m/s²)");
+    let (g0, g1) = (gap_of(yielding[0], car), gap_of(yielding[yielding.len() - 1], car));
+    assert!(g1 > g0 + 1.0, "its gap to its leader grows: {g0:.2} → {g1:.2} m");
 }
 
 #[test]
 fn figure_car_4_blocks_then_backs_off() {
     let sc = common::bundled("gap-4.8.toml");
-    let seen = scripted(
-        &sc,
-        th(-1.2, -0.3),
-        10.0,
-        |t| if t < 4.0 { -0.6 } else { -0.1 },
-    );
+    let seen = scripted(&sc, th(-1.2, -0.3), 10.0, |t| if t < 4.0 { -0.6 } else { -0.1 });
     let (car, rear) = first_reacting_rear(&seen, 2.5);
     let modes: Vec<Mode> = rear.iter().filter_map(|s| s.rear.map(|r| r.1)).collect();
-    let first_block = modes
-        .iter()
-        .position(|&m| m == Mode::Block)
-        .expect("blocks first");
-    let first_yield = modes
-        .iter()
-        .position(|&m| m == Mode::Yield)
-        .expect("then yields");
+    let first_block = modes.iter().position(|&m| m == Mode::Block).expect("blocks first");
+    let first_yield = modes.iter().position(|&m| m == Mode::Yield).expect("then yields");
     assert!(first_block < first_yield);
     let accel_at = |i: usize| rear.get(i + 1).map_or(0.0, |s| s.cars[&car].1);
     assert!(
         (first_block..first_yield).any(|i| accel_at(i) > 0.3),
         "moves forward while blocking"
     );
-    assert!(
-        (first_yield..modes.len()).any(|i| accel_at(i) < -0.5),
-        "then backs off"
-    );
+    assert!((first_yield..modes.len()).any(|i| accel_at(i) < -0.5), "then backs off");
 }
 
 #[test]
@@ -293,13 +225,7 @@ fn a_released_car_goes_back_to_sumo_without_a_speed_jump() {
     let sc = common::bundled("gap-4.8.toml");
     // Block behind the ego, then the ego drives ahead past its leader: the
     // blocking car stops being the rear car and is handed back.
-    let seen = scripted_with_shift(
-        &sc,
-        th(-1.2, 1.0),
-        14.0,
-        |_| -0.6,
-        |t| if t < 6.0 { 0.0 } else { 12.0 },
-    );
+    let seen = scripted_with_shift(&sc, th(-1.2, 1.0), 14.0, |_| -0.6, |t| if t < 6.0 { 0.0 } else { 12.0 });
     let speed = |k: usize, car: u32| seen.get(k).and_then(|s| s.cars.get(&car)).map(|c| c.0);
     let mut handed_back = 0;
     for (k, s) in seen.iter().enumerate() {
@@ -317,10 +243,7 @@ fn a_released_car_goes_back_to_sumo_without_a_speed_jump() {
         for &car in &s.releases {
             let v: Vec<f64> = (k..k + 3).filter_map(|i| speed(i, car)).collect();
             for pair in v.windows(2) {
-                assert!(
-                    (pair[1] - pair[0]).abs() <= 0.1,
-                    "{car} handed back with a jump: {v:?}"
-                );
+                assert!((pair[1] - pair[0]).abs() <= 0.1, "{car} handed back with a jump: {v:?}");
             }
             handed_back += 1;
         }
@@ -354,10 +277,7 @@ fn same_seed_same_thresholds_and_identical_trace() {
     assert_eq!(traces[0], traces[1]);
     let text = String::from_utf8_lossy(&traces[0]);
     assert!(text.starts_with("time_s,car,role,mode,reaction_m,yield_m,ego_s_m,ego_d_m"));
-    assert!(
-        text.lines().any(|l| l.contains(",rear,")),
-        "a rear car appears"
-    );
+    assert!(text.lines().any(|l| l.contains(",rear,")), "a rear car appears");
     let sc = common::bundled("gap-9.6.toml");
     let a = ThresholdSource::PerCar {
         seed: 2,

@@ -1,11 +1,13 @@
 //! `densemerge run`: one headless SUMO episode of a scenario, one CSV row.
 
 use super::bad_input;
+use crate::planner::decisions::SharedRows;
 use crate::report::atomic::AtomicFile;
+use crate::report::decisions::write_decisions;
 use crate::report::row::{to_csv, EpisodeRow};
 use crate::report::trace::TraceWriter;
-use crate::runner::{make_policy, make_traffic, run_in_sumo, threshold_traffic, RunOptions};
-use crate::scenario::{self, TrafficModelKind};
+use crate::runner::{make_policy_logging, make_traffic, run_in_sumo, threshold_traffic, RunOptions};
+use crate::scenario::{self, PolicyKind, TrafficModelKind};
 use crate::simulator::SimError;
 use anyhow::Context;
 use clap::Args;
@@ -36,6 +38,11 @@ pub struct RunArgs {
     /// thresholds ρ and η, ego offset, position, gap, speed, acceleration.
     #[arg(long, value_name = "FILE")]
     trace: Option<PathBuf>,
+    /// The planner's decision record (policy "game-tree"): one CSV row per replan
+    /// and ego intention — target gap, its p and tree value, the interactive agent
+    /// and its intention probabilities, admissibility, rewards, frontier, choice.
+    #[arg(long, value_name = "FILE")]
+    decisions: Option<PathBuf>,
 }
 
 fn check_parent(path: &Path, flag: &str) -> anyhow::Result<()> {
@@ -56,10 +63,18 @@ fn check_parent(path: &Path, flag: &str) -> anyhow::Result<()> {
 pub(super) fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     let sc = scenario::load(&args.scenario).map_err(bad_input)?;
     let seed = args.seed.unwrap_or(sc.seed);
+    if args.decisions.is_some() && sc.policy != PolicyKind::GameTree {
+        return Err(bad_input(format!(
+            "{}: --decisions: expected policy = \"game-tree\" (the policy is \"{}\", which makes no decisions to record)",
+            sc.file.display(),
+            sc.policy.name()
+        )));
+    }
     for (p, flag) in [
         (&args.out, "--out"),
         (&args.fcd, "--fcd"),
         (&args.trace, "--trace"),
+        (&args.decisions, "--decisions"),
     ] {
         if let Some(p) = p {
             check_parent(p, flag)?;
@@ -75,7 +90,8 @@ pub(super) fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         fcd_output: fcd.as_ref().map(|f| f.temp_path().to_path_buf()),
         observe_range_m: None,
     };
-    let mut policy = make_policy(&sc);
+    let rows = SharedRows::default();
+    let mut policy = make_policy_logging(&sc, Box::new(rows.clone()));
     let mut traffic = make_traffic(&sc, seed);
     let thresholds = match sc.traffic.model {
         TrafficModelKind::Threshold => Some(threshold_traffic(&sc, seed).source().clone()),
@@ -98,6 +114,9 @@ pub(super) fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     if let Some(t) = trace {
         t.finish().context("cannot write the trace file")?;
     }
+    if let Some(path) = &args.decisions {
+        write_decisions(path, &rows.0.borrow()).context("cannot write the decisions file")?;
+    }
     let row = EpisodeRow::new(&sc, &report);
     let bytes = to_csv(std::slice::from_ref(&row)).context("cannot format the CSV row")?;
     if let Some(f) = fcd {
@@ -105,11 +124,9 @@ pub(super) fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     }
     match &args.out {
         Some(path) => {
-            let mut f = AtomicFile::create(path)
-                .with_context(|| format!("cannot create {}", path.display()))?;
+            let mut f = AtomicFile::create(path).with_context(|| format!("cannot create {}", path.display()))?;
             f.write_all(&bytes)?;
-            f.commit()
-                .with_context(|| format!("cannot write {}", path.display()))?;
+            f.commit().with_context(|| format!("cannot write {}", path.display()))?;
             eprintln!("{}", row.summary());
         }
         None => {

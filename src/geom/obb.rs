@@ -67,12 +67,10 @@ impl OrientedBox {
 }
 
 fn project(corners: &[P; 4], axis: P) -> (f64, f64) {
-    corners
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
-            let t = p.0 * axis.0 + p.1 * axis.1;
-            (lo.min(t), hi.max(t))
-        })
+    corners.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+        let t = p.0 * axis.0 + p.1 * axis.1;
+        (lo.min(t), hi.max(t))
+    })
 }
 
 fn point_segment_distance(p: P, a: P, b: P) -> f64 {

@@ -39,10 +39,7 @@ impl RoadFrame {
     ) -> Result<Self, FrameError> {
         let mut pts: Vec<(f64, f64)> = Vec::with_capacity(points.len());
         for p in points {
-            if pts
-                .last()
-                .is_none_or(|q| (p.0 - q.0).hypot(p.1 - q.1) > 1e-9)
-            {
+            if pts.last().is_none_or(|q| (p.0 - q.0).hypot(p.1 - q.1) > 1e-9) {
                 pts.push(p);
             }
         }
@@ -113,9 +110,7 @@ impl RoadFrame {
 
     fn segment_index_at(&self, arc_m: f64) -> usize {
         let n = self.points.len() - 1;
-        (0..n)
-            .find(|&i| arc_m <= self.cumulative_m[i + 1])
-            .unwrap_or(n - 1)
+        (0..n).find(|&i| arc_m <= self.cumulative_m[i + 1]).unwrap_or(n - 1)
     }
 
     /// Road coordinates `(s, d)` (m) → world point (m).
@@ -156,13 +151,7 @@ mod tests {
 
     fn straight() -> RoadFrame {
         // Target lane centre at y = -1.85 from x = -1000 to 1200; zone starts at x = 0.
-        RoadFrame::new(
-            vec![(-1000.0, -1.85), (0.0, -1.85), (1200.0, -1.85)],
-            1000.0,
-            true,
-            3.7,
-        )
-        .expect("frame")
+        RoadFrame::new(vec![(-1000.0, -1.85), (0.0, -1.85), (1200.0, -1.85)], 1000.0, true, 3.7).expect("frame")
     }
 
     #[test]
@@ -184,10 +173,7 @@ mod tests {
             for (s, d) in [(-10.0, 0.3), (20.0, -1.75), (90.0, 2.0), (150.0, -1.0)] {
                 let (x, y) = f.to_world(s, d);
                 let (s2, d2) = f.to_road(x, y);
-                assert!(
-                    (s - s2).abs() < 1e-9 && (d - d2).abs() < 1e-9,
-                    "{s},{d} -> {s2},{d2}"
-                );
+                assert!((s - s2).abs() < 1e-9 && (d - d2).abs() < 1e-9, "{s},{d} -> {s2},{d2}");
                 let h = f.heading_to_world(s, 0.1);
                 assert!((f.heading_to_road(s, h) - 0.1).abs() < 1e-12);
             }

@@ -108,13 +108,7 @@ impl EgoPolicy for GapAcceptance {
         let (target_d, mut accel) = match (alongside, nearest) {
             (Some(g), _) => (
                 view.road.target_lane_d_m,
-                tracking::accel_towards_point(
-                    &self.gains,
-                    ego.s_m,
-                    ego.speed_mps,
-                    g.centre_s_m(),
-                    g.speed_mps,
-                ),
+                tracking::accel_towards_point(&self.gains, ego.s_m, ego.speed_mps, g.centre_s_m(), g.speed_mps),
             ),
             (None, Some(g)) => (
                 view.road.ego_lane_d_m,
@@ -128,18 +122,12 @@ impl EgoPolicy for GapAcceptance {
             ),
             (None, None) => (
                 view.road.ego_lane_d_m,
-                tracking::accel_towards_speed(
-                    &self.gains,
-                    ego.speed_mps,
-                    view.road.traffic_speed_mps,
-                ),
+                tracking::accel_towards_speed(&self.gains, ego.speed_mps, view.road.traffic_speed_mps),
             ),
         };
         // Never run into the end of the ego lane while any of the body is still in it.
         if ego.d_m - view.ego_width_m / 2.0 < 0.0 {
-            if let Some(brake) =
-                tracking::accel_to_stop_at(ego.s_m, ego.speed_mps, stop_centre_s, 1.0)
-            {
+            if let Some(brake) = tracking::accel_to_stop_at(ego.s_m, ego.speed_mps, stop_centre_s, 1.0) {
                 accel = accel.min(brake);
             }
         }
@@ -203,10 +191,7 @@ mod tests {
         let cmd = p.act(&view(&open, 47.2));
         assert!(cmd.steer_rad > 0.0, "merges into the open gap");
         // Dense: 2.4 m gaps everywhere: never steers towards the target lane.
-        let dense: Vec<CarState> = (0..8)
-            .map(|i| car(i, 100.0 - 7.2 * f64::from(i)))
-            .rev()
-            .collect();
+        let dense: Vec<CarState> = (0..8).map(|i| car(i, 100.0 - 7.2 * f64::from(i))).rev().collect();
         let cmd = p.act(&view(&dense, 70.0));
         assert!(cmd.steer_rad <= 0.0);
     }

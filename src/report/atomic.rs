@@ -40,10 +40,7 @@ impl AtomicFile {
     /// Renames the temporary file over the target.
     pub fn commit(self) -> std::io::Result<()> {
         self.temp.as_file().sync_all()?;
-        self.temp
-            .persist(&self.target)
-            .map(|_| ())
-            .map_err(|e| e.error)
+        self.temp.persist(&self.target).map(|_| ()).map_err(|e| e.error)
     }
 }
 

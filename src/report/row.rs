@@ -79,10 +79,7 @@ impl EpisodeRow {
                 th.block_min_gap_m, th.block_time_headway_s, th.block_accel_mps2
             ),
             outcome: r.outcome.name().to_string(),
-            merge_time_s: r
-                .merge_time_s
-                .map(|t| format!("{t:.1}"))
-                .unwrap_or_default(),
+            merge_time_s: r.merge_time_s.map(|t| format!("{t:.1}")).unwrap_or_default(),
             min_distance_m: if r.min_distance_m.is_finite() {
                 format!("{:.3}", r.min_distance_m)
             } else {

@@ -9,6 +9,7 @@ pub use error::ScenarioError;
 pub use raw::{EgoSpec, NetworkSpec, RawScenario, TrafficModelKind, TrafficSpec};
 
 use crate::network::{net_file_of_config, MergeNetwork};
+use crate::planner::params::PlannerParams;
 use crate::policy::gap_acceptance::GapAcceptanceParams;
 use crate::traffic::threshold::ThresholdParams;
 use crate::vehicle::idm;
@@ -19,22 +20,26 @@ use std::path::{Path, PathBuf};
 pub enum PolicyKind {
     /// Wait for a gap of ego length plus margins, then merge (the paper's baseline).
     GapAcceptance,
+    /// The paper's game-tree planner.
+    GameTree,
 }
 
 impl PolicyKind {
     /// Every policy name a scenario may give.
-    pub const NAMES: [&'static str; 1] = ["gap-acceptance"];
+    pub const NAMES: [&'static str; 2] = ["gap-acceptance", "game-tree"];
 
     /// The name as written in scenario files and CSV rows.
     pub fn name(self) -> &'static str {
         match self {
             PolicyKind::GapAcceptance => "gap-acceptance",
+            PolicyKind::GameTree => "game-tree",
         }
     }
 
     fn parse(s: &str) -> Option<Self> {
         match s {
             "gap-acceptance" => Some(PolicyKind::GapAcceptance),
+            "game-tree" => Some(PolicyKind::GameTree),
             _ => None,
         }
     }
@@ -73,6 +78,8 @@ pub struct Scenario {
     pub gap_acceptance: GapAcceptanceParams,
     /// Threshold traffic model parameters.
     pub threshold: ThresholdParams,
+    /// Planner parameters.
+    pub planner: PlannerParams,
 }
 
 /// Phase one: text → raw structs. Unknown keys and wrong types are refused.
@@ -103,23 +110,13 @@ impl Checker<'_> {
     }
 
     /// `lo < v <= hi` (with `lo` exclusive when `open_lo`).
-    fn range(
-        &self,
-        key: &str,
-        v: f64,
-        lo: f64,
-        hi: f64,
-        open_lo: bool,
-    ) -> Result<(), ScenarioError> {
+    fn range(&self, key: &str, v: f64, lo: f64, hi: f64, open_lo: bool) -> Result<(), ScenarioError> {
         let ok = v.is_finite() && (if open_lo { v > lo } else { v >= lo }) && v <= hi;
         if ok {
             Ok(())
         } else {
             let bracket = if open_lo { "(" } else { "[" };
-            Err(self.fail(
-                key,
-                format!("expected a value in {bracket}{lo}, {hi}], got {v}"),
-            ))
+            Err(self.fail(key, format!("expected a value in {bracket}{lo}, {hi}], got {v}")))
         }
     }
 
@@ -134,11 +131,7 @@ pub fn validate(file: &Path, raw: RawScenario) -> Result<Scenario, ScenarioError
     let policy = PolicyKind::parse(&raw.policy).ok_or_else(|| {
         c.fail(
             "policy",
-            format!(
-                "expected one of {:?}, got {:?}",
-                PolicyKind::NAMES,
-                raw.policy
-            ),
+            format!("expected one of {:?}, got {:?}", PolicyKind::NAMES, raw.policy),
         )
     })?;
     if !(1..=3).contains(&raw.depth) {
@@ -149,10 +142,7 @@ pub fn validate(file: &Path, raw: RawScenario) -> Result<Scenario, ScenarioError
     if raw.timeout_s < raw.step_s {
         return Err(c.fail(
             "timeout_s",
-            format!(
-                "expected at least one step ({} s), got {}",
-                raw.step_s, raw.timeout_s
-            ),
+            format!("expected at least one step ({} s), got {}", raw.step_s, raw.timeout_s),
         ));
     }
     c.range("sensing_range_m", raw.sensing_range_m, 5.0, 500.0, false)?;
@@ -187,13 +177,7 @@ pub fn validate(file: &Path, raw: RawScenario) -> Result<Scenario, ScenarioError
     c.positive("traffic.idm_decel_mps2", t.idm_decel_mps2)?;
     c.range("traffic.idm_delta", t.idm_delta, 1.0, 10.0, false)?;
     let smallest_gap = t.gap_mean_m - t.gap_noise_m;
-    if idm::equilibrium_headway_s(
-        &traffic_idm(t, t.desired_speed_mps, 1.0),
-        t.speed_mps,
-        smallest_gap,
-    )
-    .is_none()
-    {
+    if idm::equilibrium_headway_s(&traffic_idm(t, t.desired_speed_mps, 1.0), t.speed_mps, smallest_gap).is_none() {
         return Err(c.fail(
             "traffic.idm_min_gap_m",
             format!(
@@ -230,27 +214,9 @@ pub fn validate(file: &Path, raw: RawScenario) -> Result<Scenario, ScenarioError
     )?;
 
     let g = &raw.gap_acceptance;
-    c.range(
-        "gap_acceptance.front_margin_m",
-        g.front_margin_m,
-        0.0,
-        50.0,
-        false,
-    )?;
-    c.range(
-        "gap_acceptance.rear_margin_m",
-        g.rear_margin_m,
-        0.0,
-        50.0,
-        false,
-    )?;
-    c.range(
-        "gap_acceptance.stop_margin_m",
-        g.stop_margin_m,
-        0.0,
-        50.0,
-        false,
-    )?;
+    c.range("gap_acceptance.front_margin_m", g.front_margin_m, 0.0, 50.0, false)?;
+    c.range("gap_acceptance.rear_margin_m", g.rear_margin_m, 0.0, 50.0, false)?;
+    c.range("gap_acceptance.stop_margin_m", g.stop_margin_m, 0.0, 50.0, false)?;
 
     let th = &raw.threshold;
     for (lo_key, lo, hi_key, hi) in [
@@ -270,29 +236,16 @@ pub fn validate(file: &Path, raw: RawScenario) -> Result<Scenario, ScenarioError
         c.range(lo_key, lo, -3.7, 3.7, false)?;
         c.range(hi_key, hi, -3.7, 3.7, false)?;
         if lo > hi {
-            return Err(c.fail(
-                lo_key,
-                format!("expected at most {hi_key} = {hi}, got {lo}"),
-            ));
+            return Err(c.fail(lo_key, format!("expected at most {hi_key} = {hi}, got {lo}")));
         }
     }
-    c.range(
-        "threshold.block_min_gap_m",
-        th.block_min_gap_m,
-        0.0,
-        10.0,
-        false,
-    )?;
+    c.range("threshold.block_min_gap_m", th.block_min_gap_m, 0.0, 10.0, false)?;
     c.positive("threshold.block_time_headway_s", th.block_time_headway_s)?;
     c.positive("threshold.block_accel_mps2", th.block_accel_mps2)?;
-    c.range(
-        "threshold.yield_min_gap_m",
-        th.yield_min_gap_m,
-        0.0,
-        10.0,
-        false,
-    )?;
+    c.range("threshold.yield_min_gap_m", th.yield_min_gap_m, 0.0, 10.0, false)?;
     c.positive("threshold.max_decel_mps2", th.max_decel_mps2)?;
+
+    validate_planner(&c, &raw.planner, raw.step_s)?;
 
     let base = file.parent().unwrap_or(Path::new("."));
     let sumocfg = base.join(&raw.network.sumocfg);
@@ -301,8 +254,7 @@ pub fn validate(file: &Path, raw: RawScenario) -> Result<Scenario, ScenarioError
         source,
     };
     let net_file = net_file_of_config(&sumocfg).map_err(net_err)?;
-    let network = MergeNetwork::load(&net_file, &raw.network.ego_lane, &raw.network.target_lane)
-        .map_err(net_err)?;
+    let network = MergeNetwork::load(&net_file, &raw.network.ego_lane, &raw.network.target_lane).map_err(net_err)?;
     if (network.merge_zone_m() - raw.merge_zone_m).abs() > 0.5 {
         return Err(c.fail(
             "merge_zone_m",
@@ -361,6 +313,7 @@ pub fn validate(file: &Path, raw: RawScenario) -> Result<Scenario, ScenarioError
         ego: raw.ego,
         gap_acceptance: raw.gap_acceptance,
         threshold: raw.threshold,
+        planner: raw.planner,
     })
 }
 
@@ -374,4 +327,75 @@ pub fn traffic_idm(t: &TrafficSpec, desired_mps: f64, headway_s: f64) -> idm::Id
         comfort_decel_mps2: t.idm_decel_mps2,
         delta: t.idm_delta,
     }
+}
+
+fn validate_planner(c: &Checker, p: &PlannerParams, step_s: f64) -> Result<(), ScenarioError> {
+    c.range("planner.replan_period_s", p.replan_period_s, step_s, 10.0, false)?;
+    c.range("planner.horizon_s", p.horizon_s, step_s, 10.0, false)?;
+    c.range(
+        "planner.time_to_reaction_s",
+        p.time_to_reaction_s,
+        0.0,
+        p.horizon_s,
+        false,
+    )?;
+    c.positive("planner.distance_sigma_m", p.distance_sigma_m)?;
+    c.range("planner.ahead_penalty_m", p.ahead_penalty_m, 0.0, 100.0, false)?;
+    c.positive("planner.gap_steepness_per_m", p.gap_steepness_per_m)?;
+    c.range("planner.merge_prior", p.merge_prior, 0.0, 1.0, true)?;
+    c.range("planner.initial_belief", p.initial_belief, 0.0, 1.0, false)?;
+    c.positive("planner.success_reward", p.success_reward)?;
+    c.range("planner.discount", p.discount, 0.0, 1.0, false)?;
+    c.positive("planner.continuity_scale_mps2", p.continuity_scale_mps2)?;
+    c.range(
+        "planner.min_intention_probability",
+        p.min_intention_probability,
+        0.0,
+        1.0,
+        false,
+    )?;
+    c.range("planner.belief_alpha", p.belief_alpha, 0.0, 1.0, false)?;
+    c.range("planner.observe_accel_mps2", p.observe_accel_mps2, 0.0, 10.0, false)?;
+    c.range("planner.observe_gap_m", p.observe_gap_m, 0.0, 10.0, false)?;
+    if p.intentions.is_empty() {
+        return Err(c.fail("planner.intentions", "expected at least one ego intention".into()));
+    }
+    for (i, e) in p.intentions.iter().enumerate() {
+        c.range(
+            &format!("planner.intentions[{i}].lateral_d_m"),
+            e.lateral_d_m,
+            -5.0,
+            5.0,
+            false,
+        )?;
+        c.range(
+            &format!("planner.intentions[{i}].position_gain_per_s2"),
+            e.position_gain_per_s2,
+            0.0,
+            10.0,
+            false,
+        )?;
+        c.range(
+            &format!("planner.intentions[{i}].speed_gain_per_s"),
+            e.speed_gain_per_s,
+            0.0,
+            10.0,
+            false,
+        )?;
+    }
+    c.positive("planner.fallback_decel_mps2", p.fallback_decel_mps2)?;
+    c.range("planner.safety_margin_m", p.safety_margin_m, 0.0, 5.0, false)?;
+    c.positive("planner.risk_scale_m", p.risk_scale_m)?;
+    for (i, w) in p.weights.iter().enumerate() {
+        c.range(&format!("planner.weights[{i}]"), *w, 0.0, 100.0, false)?;
+    }
+    c.range("planner.stop_margin_m", p.stop_margin_m, 0.0, 100.0, false)?;
+    let idm = &p.prediction_idm;
+    c.positive("planner.prediction_idm.desired_speed_mps", idm.desired_speed_mps)?;
+    c.positive("planner.prediction_idm.time_headway_s", idm.time_headway_s)?;
+    c.range("planner.prediction_idm.min_gap_m", idm.min_gap_m, 0.0, 10.0, false)?;
+    c.positive("planner.prediction_idm.max_accel_mps2", idm.max_accel_mps2)?;
+    c.positive("planner.prediction_idm.comfort_decel_mps2", idm.comfort_decel_mps2)?;
+    c.range("planner.prediction_idm.delta", idm.delta, 1.0, 10.0, false)?;
+    Ok(())
 }

@@ -2,6 +2,7 @@
 //! field has the default from `shared/design/PLANNER.md`, so a scenario names
 //! only what it changes. Ranges are checked later, in `validate`.
 
+use crate::planner::params::PlannerParams;
 use crate::policy::gap_acceptance::GapAcceptanceParams;
 use crate::traffic::threshold::ThresholdParams;
 use crate::vehicle::bicycle::BicycleParams;
@@ -33,6 +34,7 @@ pub struct RawScenario {
     pub ego: EgoSpec,
     pub gap_acceptance: GapAcceptanceParams,
     pub threshold: ThresholdParams,
+    pub planner: PlannerParams,
 }
 
 impl Default for RawScenario {
@@ -51,6 +53,7 @@ impl Default for RawScenario {
             ego: EgoSpec::default(),
             gap_acceptance: GapAcceptanceParams::default(),
             threshold: ThresholdParams::default(),
+            planner: PlannerParams::default(),
         }
     }
 }

@@ -79,9 +79,7 @@ impl LibsumoSimulator {
     /// insertion step (t = 0 → one step) and subscribes to the ego's surroundings.
     pub fn start(opts: SumoOptions, routes_xml: &str) -> Result<Self, SimError> {
         check_installation()?;
-        let lock = LIBSUMO
-            .lock()
-            .unwrap_or_else(|poisoned| poisoned.into_inner());
+        let lock = LIBSUMO.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
         let route_dir = tempfile::Builder::new()
             .prefix("densemerge-")
             .tempdir()
@@ -112,12 +110,7 @@ impl LibsumoSimulator {
             let ls = py.import("libsumo").map_err(cmd_err("import libsumo"))?;
             ls.getattr("start")
                 .and_then(|f| f.call1((args.clone(),)))
-                .map_err(|e| {
-                    SimError::Command(format!(
-                        "SUMO did not start with {}: {e}",
-                        opts.sumocfg.display()
-                    ))
-                })?;
+                .map_err(|e| SimError::Command(format!("SUMO did not start with {}: {e}", opts.sumocfg.display())))?;
             let get = |path: &str| -> PyResult<Py<PyAny>> {
                 let mut obj = ls.clone().into_any();
                 for part in path.split('.') {
@@ -125,8 +118,7 @@ impl LibsumoSimulator {
                 }
                 Ok(obj.unbind())
             };
-            let constant =
-                |name: &str| -> PyResult<i32> { ls.getattr("constants")?.getattr(name)?.extract() };
+            let constant = |name: &str| -> PyResult<i32> { ls.getattr("constants")?.getattr(name)?.extract() };
             let build = || -> PyResult<Api> {
                 Ok(Api {
                     step: get("simulationStep")?,
@@ -153,23 +145,14 @@ impl LibsumoSimulator {
                 vehicle.getattr("setSpeedMode")?.call1((EGO_ID, 0))?;
                 vehicle.getattr("setLaneChangeMode")?.call1((EGO_ID, 0))?;
                 let c = ls.getattr("constants")?;
-                let vars = vec![
-                    api.var_position,
-                    api.var_angle,
-                    api.var_speed,
-                    api.var_accel,
-                ];
+                let vars = vec![api.var_position, api.var_angle, api.var_speed, api.var_accel];
                 vehicle.getattr("subscribeContext")?.call1((
                     EGO_ID,
                     c.getattr("CMD_GET_VEHICLE_VARIABLE")?,
                     opts.observe_range_m,
                     vars,
                 ))?;
-                let (_, v): (i32, String) = ls
-                    .getattr("simulation")?
-                    .getattr("getVersion")?
-                    .call0()?
-                    .extract()?;
+                let (_, v): (i32, String) = ls.getattr("simulation")?.getattr("getVersion")?.call0()?.extract()?;
                 Ok(v.trim_start_matches("SUMO ").to_string())
             };
             let version = setup().map_err(|e| {
@@ -242,9 +225,8 @@ impl Simulator for LibsumoSimulator {
                 };
                 let vars = vars.cast::<PyDict>()?;
                 let var = |k: i32| -> PyResult<Bound<PyAny>> {
-                    vars.get_item(k)?.ok_or_else(|| {
-                        pyo3::exceptions::PyKeyError::new_err(format!("{id}: variable {k}"))
-                    })
+                    vars.get_item(k)?
+                        .ok_or_else(|| pyo3::exceptions::PyKeyError::new_err(format!("{id}: variable {k}")))
                 };
                 let (x, y): (f64, f64) = var(api.var_position)?.extract()?;
                 let angle: f64 = var(api.var_angle)?.extract()?;
@@ -259,10 +241,7 @@ impl Simulator for LibsumoSimulator {
             let mut reported_collisions = Vec::new();
             for c in api.get_collisions.call0(py)?.bind(py).try_iter()? {
                 let c = c?;
-                reported_collisions.push((
-                    c.getattr("collider")?.extract()?,
-                    c.getattr("victim")?.extract()?,
-                ));
+                reported_collisions.push((c.getattr("collider")?.extract()?, c.getattr("victim")?.extract()?));
             }
             Ok(WorldSnapshot {
                 time_s,
@@ -285,19 +264,16 @@ impl Simulator for LibsumoSimulator {
             for &index in &cmd.car_releases {
                 if overridden.remove(&index) {
                     let id = car_id(index);
-                    api.set_speed_mode
-                        .call1(py, (id.as_str(), SPEED_MODE_DEFAULT))?;
+                    api.set_speed_mode.call1(py, (id.as_str(), SPEED_MODE_DEFAULT))?;
                     api.set_speed.call1(py, (id.as_str(), -1.0))?;
                 }
             }
             for &(index, accel) in &cmd.car_accelerations {
                 let id = car_id(index);
                 if overridden.insert(index) {
-                    api.set_speed_mode
-                        .call1(py, (id.as_str(), SPEED_MODE_OVERRIDE))?;
+                    api.set_speed_mode.call1(py, (id.as_str(), SPEED_MODE_OVERRIDE))?;
                 }
-                api.set_acceleration
-                    .call1(py, (id.as_str(), accel, step_s))?;
+                api.set_acceleration.call1(py, (id.as_str(), accel, step_s))?;
             }
             Ok(())
         })

@@ -33,12 +33,7 @@ pub fn car_index(id: &str) -> Option<u32> {
 /// Builds the queue covering `[back_s_m, front_s_m]`, leader first. The leader's
 /// front is placed at `front_s_m` minus a random phase in `[0, mean gap + length)`,
 /// so that the ego's position relative to the gaps differs between seeds.
-pub fn build_queue<R: Rng>(
-    spec: &TrafficSpec,
-    front_s_m: f64,
-    back_s_m: f64,
-    rng: &mut R,
-) -> Vec<QueuedCar> {
+pub fn build_queue<R: Rng>(spec: &TrafficSpec, front_s_m: f64, back_s_m: f64, rng: &mut R) -> Vec<QueuedCar> {
     let pitch = spec.gap_mean_m + spec.car_length_m;
     let mut front = front_s_m - rng.random_range(0.0..pitch);
     let mut cars = vec![QueuedCar {
@@ -49,9 +44,7 @@ pub fn build_queue<R: Rng>(
     }];
     loop {
         let gap = if spec.gap_noise_m > 0.0 {
-            rng.random_range(
-                spec.gap_mean_m - spec.gap_noise_m..=spec.gap_mean_m + spec.gap_noise_m,
-            )
+            rng.random_range(spec.gap_mean_m - spec.gap_noise_m..=spec.gap_mean_m + spec.gap_noise_m)
         } else {
             spec.gap_mean_m
         };
@@ -61,8 +54,7 @@ pub fn build_queue<R: Rng>(
         }
         let base = traffic_idm(spec, spec.desired_speed_mps, 1.0);
         // Validation guarantees a positive headway for the smallest gap.
-        let headway =
-            equilibrium_headway_s(&base, spec.speed_mps, gap).unwrap_or(base.time_headway_s);
+        let headway = equilibrium_headway_s(&base, spec.speed_mps, gap).unwrap_or(base.time_headway_s);
         cars.push(QueuedCar {
             index: cars.len() as u32,
             front_s_m: front,
@@ -99,9 +91,7 @@ mod tests {
             assert!((gap - w[1].gap_ahead_m.unwrap_or_default()).abs() < 1e-9);
         }
         assert_eq!(cars[0].idm.desired_speed_mps, spec.speed_mps);
-        assert!(cars
-            .last()
-            .is_some_and(|c| c.front_s_m - spec.car_length_m >= -700.0));
+        assert!(cars.last().is_some_and(|c| c.front_s_m - spec.car_length_m >= -700.0));
     }
 
     #[test]

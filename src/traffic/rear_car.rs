@@ -122,10 +122,7 @@ impl ThresholdTraffic {
 
     fn thresholds_of(&mut self, index: u32) -> Thresholds {
         let source = &self.source;
-        *self
-            .thresholds
-            .entry(index)
-            .or_insert_with(|| source.of(index))
+        *self.thresholds.entry(index).or_insert_with(|| source.of(index))
     }
 }
 
@@ -252,19 +249,11 @@ mod tests {
             reaction_m: -1.0,
             yield_m: 0.0,
         };
-        let mut m = ThresholdTraffic::new(
-            ThresholdParams::default(),
-            ThresholdSource::Fixed(fixed),
-            &[],
-        );
+        let mut m = ThresholdTraffic::new(ThresholdParams::default(), ThresholdSource::Fixed(fixed), &[]);
         // Spaced at the default IDM's equilibrium gap at 5 m/s.
         let eq = (1.0 + 5.0 * 1.0) / (1.0f64 - (5.0f64 / 10.0).powi(4)).sqrt();
         let pitch = 4.8 + eq;
-        let cars = [
-            car(3, 10.0),
-            car(2, 10.0 + pitch),
-            car(1, 10.0 + 2.0 * pitch),
-        ];
+        let cars = [car(3, 10.0), car(2, 10.0 + pitch), car(1, 10.0 + 2.0 * pitch)];
         let mut ego = EgoState {
             s_m: 12.0,
             d_m: -0.5,
@@ -277,11 +266,7 @@ mod tests {
         ego.s_m = 10.0 + pitch + 2.0;
         let s2 = m.control(&ego, 4.8, 1.9, &cars, 0.1);
         assert_eq!(s2.rear.map(|r| r.index), Some(2));
-        assert_eq!(
-            s2.releases,
-            vec![3],
-            "settled at equilibrium: straight back to SUMO"
-        );
+        assert_eq!(s2.releases, vec![3], "settled at equilibrium: straight back to SUMO");
         ego.s_m = 60.0;
         let s3 = m.control(&ego, 4.8, 1.9, &cars, 0.1);
         assert_eq!((s3.rear, s3.releases.clone()), (None, vec![2]));
@@ -295,11 +280,7 @@ mod tests {
             reaction_m: -1.0,
             yield_m: 0.0,
         };
-        let mut m = ThresholdTraffic::new(
-            ThresholdParams::default(),
-            ThresholdSource::Fixed(fixed),
-            &[],
-        );
+        let mut m = ThresholdTraffic::new(ThresholdParams::default(), ThresholdSource::Fixed(fixed), &[]);
         // It blocked up to 1 m behind its leader; the ego then moves on.
         let cars = [car(3, 10.0), car(2, 15.8), car(1, 30.0)];
         let mut ego = EgoState {
@@ -313,12 +294,7 @@ mod tests {
         let s = m.control(&ego, 4.8, 1.9, &cars, 0.1);
         assert!(s.releases.is_empty());
         assert_eq!(s.handing_back, vec![3]);
-        let (_, a) = s
-            .accelerations
-            .iter()
-            .find(|(i, _)| *i == 3)
-            .copied()
-            .expect("driven");
+        let (_, a) = s.accelerations.iter().find(|(i, _)| *i == 3).copied().expect("driven");
         assert!(a < 0.0 && a >= -ThresholdParams::default().max_decel_mps2);
     }
 }

@@ -77,10 +77,7 @@ impl Thresholds {
         };
         let reaction_m = uniform(rng, p.reaction_min_m, p.reaction_max_m);
         let yield_m = uniform(rng, p.yield_min_m, p.yield_max_m);
-        Self {
-            reaction_m,
-            yield_m,
-        }
+        Self { reaction_m, yield_m }
     }
 }
 
@@ -135,13 +132,7 @@ pub struct RearSituation {
 
 /// Acceleration, m/s², of the rear car in `mode`, given its own IDM parameters
 /// `own`, bounded to `[-max_decel, a_max of the mode]` and never below a stop.
-pub fn acceleration_mps2(
-    p: &ThresholdParams,
-    own: &IdmParams,
-    mode: Mode,
-    sit: &RearSituation,
-    dt_s: f64,
-) -> f64 {
+pub fn acceleration_mps2(p: &ThresholdParams, own: &IdmParams, mode: Mode, sit: &RearSituation, dt_s: f64) -> f64 {
     let (a, a_max) = match mode {
         Mode::Ignore => (
             idm::acceleration_mps2(own, sit.speed_mps, Some(sit.leader)),
@@ -195,8 +186,7 @@ pub fn acceleration_mps2(
         a
     };
     let stop = -sit.speed_mps / dt_s;
-    a.clamp(-p.max_decel_mps2, a_max)
-        .max(stop.max(-p.max_decel_mps2))
+    a.clamp(-p.max_decel_mps2, a_max).max(stop.max(-p.max_decel_mps2))
 }
 
 #[cfg(test)]
@@ -252,12 +242,8 @@ mod tests {
         let cars = sample_cars(2000, 42);
         let mut rho: Vec<f64> = cars.iter().map(|t| t.reaction_m).collect();
         let mut eta: Vec<f64> = cars.iter().map(|t| t.yield_m).collect();
-        assert!(rho
-            .iter()
-            .all(|r| (p.reaction_min_m..p.reaction_max_m).contains(r)));
-        assert!(eta
-            .iter()
-            .all(|e| (p.yield_min_m..p.yield_max_m).contains(e)));
+        assert!(rho.iter().all(|r| (p.reaction_min_m..p.reaction_max_m).contains(r)));
+        assert!(eta.iter().all(|e| (p.yield_min_m..p.yield_max_m).contains(e)));
         // KS critical value at α = 0.01: 1.63 / sqrt(n).
         let crit = 1.63 / (cars.len() as f64).sqrt();
         let d_rho = ks_uniform(&mut rho, p.reaction_min_m, p.reaction_max_m);
@@ -267,11 +253,7 @@ mod tests {
         // ρ and η are independent: their correlation is near zero.
         let n = cars.len() as f64;
         let (mr, me) = (rho.iter().sum::<f64>() / n, eta.iter().sum::<f64>() / n);
-        let cov: f64 = cars
-            .iter()
-            .map(|t| (t.reaction_m - mr) * (t.yield_m - me))
-            .sum::<f64>()
-            / n;
+        let cov: f64 = cars.iter().map(|t| (t.reaction_m - mr) * (t.yield_m - me)).sum::<f64>() / n;
         let sd = |v: &[f64], m: f64| (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / n).sqrt();
         assert!((cov / (sd(&rho, mr) * sd(&eta, me))).abs() < 3.0 / n.sqrt() + 0.01);
     }
@@ -284,8 +266,7 @@ mod tests {
         for d in [-1.3, -0.9, -0.5, -0.05, 0.3] {
             let yielding = cars.iter().filter(|t| mode(t, d) == Mode::Yield).count() as f64;
             let n = cars.len() as f64;
-            let expect =
-                cdf(d, p.reaction_min_m, p.reaction_max_m) * cdf(d, p.yield_min_m, p.yield_max_m);
+            let expect = cdf(d, p.reaction_min_m, p.reaction_max_m) * cdf(d, p.yield_min_m, p.yield_max_m);
             let sigma = (expect * (1.0 - expect) / n).sqrt();
             let got = yielding / n;
             assert!(
@@ -307,12 +288,7 @@ mod tests {
         let v = 5.0;
         let own = IdmParams {
             desired_speed_mps: 10.0,
-            time_headway_s: crate::vehicle::idm::equilibrium_headway_s(
-                &IdmParams::default(),
-                v,
-                4.8,
-            )
-            .expect("T"),
+            time_headway_s: crate::vehicle::idm::equilibrium_headway_s(&IdmParams::default(), v, 4.8).expect("T"),
             ..IdmParams::default()
         };
         let sit = RearSituation {

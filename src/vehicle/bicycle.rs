@@ -70,12 +70,9 @@ impl BicycleParams {
     /// towards the command at most `max_steer_rate · dt` and clamped.
     pub fn limit(&self, current_steer_rad: f64, input: BicycleInput, dt_s: f64) -> BicycleInput {
         let max_step = self.max_steer_rate_radps * dt_s;
-        let steer =
-            current_steer_rad + (input.steer_rad - current_steer_rad).clamp(-max_step, max_step);
+        let steer = current_steer_rad + (input.steer_rad - current_steer_rad).clamp(-max_step, max_step);
         BicycleInput {
-            accel_mps2: input
-                .accel_mps2
-                .clamp(-self.max_brake_mps2, self.max_accel_mps2),
+            accel_mps2: input.accel_mps2.clamp(-self.max_brake_mps2, self.max_accel_mps2),
             steer_rad: steer.clamp(-self.max_steer_rad, self.max_steer_rad),
         }
     }

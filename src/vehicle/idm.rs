@@ -46,9 +46,7 @@ pub struct Leader {
 /// Desired gap `s*`, m, at speed `v` closing on a leader at `v_leader`.
 pub fn desired_gap_m(p: &IdmParams, v: f64, v_leader: f64) -> f64 {
     let dv = v - v_leader;
-    p.min_gap_m
-        + (v * p.time_headway_s + v * dv / (2.0 * (p.max_accel_mps2 * p.comfort_decel_mps2).sqrt()))
-            .max(0.0)
+    p.min_gap_m + (v * p.time_headway_s + v * dv / (2.0 * (p.max_accel_mps2 * p.comfort_decel_mps2).sqrt())).max(0.0)
 }
 
 /// IDM acceleration, m/s², of a car at speed `v` m/s behind `leader` (free road
@@ -87,10 +85,7 @@ mod tests {
         let v = 5.0;
         for gap in [2.0, 2.4, 4.8, 9.6] {
             let t = equilibrium_headway_s(&p, v, gap).expect("positive headway");
-            let q = IdmParams {
-                time_headway_s: t,
-                ..p
-            };
+            let q = IdmParams { time_headway_s: t, ..p };
             let a = acceleration_mps2(
                 &q,
                 v,

@@ -42,9 +42,7 @@ pub fn steer_towards_offset(
     speed_mps: f64,
     target_d_m: f64,
 ) -> f64 {
-    let lookahead = gains
-        .lookahead_min_m
-        .max(speed_mps * gains.lookahead_time_s);
+    let lookahead = gains.lookahead_min_m.max(speed_mps * gains.lookahead_time_s);
     let alpha = (target_d_m - d_m).atan2(lookahead) - heading_rad;
     let wheelbase = bike.lf_m + bike.lr_m;
     (2.0 * wheelbase * alpha.sin() / lookahead).atan()
@@ -64,8 +62,7 @@ pub fn accel_towards_point(
     target_s_m: f64,
     target_speed_mps: f64,
 ) -> f64 {
-    gains.position_gain_per_s2 * (target_s_m - s_m)
-        + gains.speed_gain_per_s * (target_speed_mps - speed_mps)
+    gains.position_gain_per_s2 * (target_s_m - s_m) + gains.speed_gain_per_s * (target_speed_mps - speed_mps)
 }
 
 /// Constant deceleration (negative acceleration, m/s²) that stops a car at
@@ -97,8 +94,7 @@ mod tests {
         };
         let mut max_d: f64 = -10.0;
         for _ in 0..100 {
-            let steer =
-                steer_towards_offset(&bike, &gains, st.y_m, st.heading_rad, st.speed_mps, 1.85);
+            let steer = steer_towards_offset(&bike, &gains, st.y_m, st.heading_rad, st.speed_mps, 1.85);
             st = bike.step(
                 &st,
                 BicycleInput {

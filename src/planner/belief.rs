@@ -1,0 +1,112 @@
+//! Yield beliefs `P(m|y)` per car id, kept for the whole episode, and their
+//! update after each replan (PLANNER.md §4.8):
+//! `P_t = α P_{t−1} + (1 − α) o`, `o = 1` if the car yielded (decelerated or its
+//! gap to its leader grew), `o = 0` if it closed the gap, no update otherwise.
+
+use super::params::PlannerParams;
+use std::collections::BTreeMap;
+
+/// What was seen of the interactive agent when a decision was made.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AgentSnapshot {
+    /// The car.
+    pub index: u32,
+    /// Its gap to its leader then, m.
+    pub gap_m: f64,
+}
+
+/// What the agent did since.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Observation {
+    /// It yielded: `o = 1`.
+    Yielded,
+    /// It closed the gap: `o = 0`.
+    Closed,
+    /// Neither: no update.
+    Nothing,
+}
+
+/// Classifies the agent's response from its snapshot, its gap now (m) and its
+/// acceleration now (m/s²).
+pub fn observe(p: &PlannerParams, before: &AgentSnapshot, gap_now_m: f64, accel_now_mps2: f64) -> Observation {
+    let growth = gap_now_m - before.gap_m;
+    if accel_now_mps2 <= -p.observe_accel_mps2 || growth >= p.observe_gap_m {
+        Observation::Yielded
+    } else if accel_now_mps2 >= p.observe_accel_mps2 || growth <= -p.observe_gap_m {
+        Observation::Closed
+    } else {
+        Observation::Nothing
+    }
+}
+
+/// Beliefs of every car seen so far.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Beliefs {
+    values: BTreeMap<u32, f64>,
+}
+
+impl Beliefs {
+    /// `P(m|y)` of car `index` (the initial belief if never updated).
+    pub fn get(&self, p: &PlannerParams, index: u32) -> f64 {
+        self.values.get(&index).copied().unwrap_or(p.initial_belief)
+    }
+
+    /// Applies one observation of car `index`.
+    pub fn update(&mut self, p: &PlannerParams, index: u32, o: Observation) {
+        let o = match o {
+            Observation::Yielded => 1.0,
+            Observation::Closed => 0.0,
+            Observation::Nothing => return,
+        };
+        let prev = self.get(p, index);
+        self.values
+            .insert(index, p.belief_alpha * prev + (1.0 - p.belief_alpha) * o);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn belief_sequence_follows_the_difference_equation() {
+        let p = PlannerParams::default();
+        let mut b = Beliefs::default();
+        let seq = [
+            Observation::Yielded,
+            Observation::Nothing,
+            Observation::Closed,
+            Observation::Closed,
+            Observation::Yielded,
+        ];
+        let mut expect = 0.5;
+        let mut got = Vec::new();
+        for o in seq {
+            b.update(&p, 7, o);
+            expect = match o {
+                Observation::Yielded => 0.7 * expect + 0.3,
+                Observation::Closed => 0.7 * expect,
+                Observation::Nothing => expect,
+            };
+            got.push(b.get(&p, 7));
+            assert!((b.get(&p, 7) - expect).abs() < 1e-12);
+        }
+        // By hand: 0.65, 0.65, 0.455, 0.3185, 0.52295
+        let hand = [0.65, 0.65, 0.455, 0.3185, 0.52295];
+        for (g, h) in got.iter().zip(hand) {
+            assert!((g - h).abs() < 1e-12, "{got:?}");
+        }
+        assert_eq!(b.get(&p, 8), 0.5, "other cars keep the prior");
+    }
+
+    #[test]
+    fn observations_classify_yield_close_and_nothing() {
+        let p = PlannerParams::default();
+        let before = AgentSnapshot { index: 1, gap_m: 2.4 };
+        assert_eq!(observe(&p, &before, 2.4, -1.0), Observation::Yielded);
+        assert_eq!(observe(&p, &before, 3.0, 0.0), Observation::Yielded);
+        assert_eq!(observe(&p, &before, 1.5, 0.0), Observation::Closed);
+        assert_eq!(observe(&p, &before, 2.4, 1.0), Observation::Closed);
+        assert_eq!(observe(&p, &before, 2.5, 0.1), Observation::Nothing);
+    }
+}

@@ -1,0 +1,175 @@
+//! The matrix game (PLANNER.md §4.6–4.7): every ego intention against both
+//! responses of the interactive agent, forward-simulated over the horizon.
+//!
+//! Safety: intention `e` is admissible iff, for every response `t` with
+//! `P(t) ≥ min_intention_probability`, there is no contact within the
+//! time-to-reaction and after it either `e` stays contact-free to the horizon or
+//! the fallback started at that moment does. A cell's reward vector
+//! (risk, success, comfort) ∈ [0, 1]³ is taken on the trajectory the ego would
+//! really drive: `e`, or `e` switched to the fallback at the time-to-reaction
+//! when `e` alone makes contact. Selection: the Pareto frontier of admissible
+//! intentions' expected vectors, then the largest weighted L1 norm; ties go to
+//! the earlier (more cautious) intention. Nothing admissible: the fallback.
+
+use super::intentions::{Controller, EgoModel};
+use super::params::PlannerParams;
+use super::prediction::AgentIntention;
+use super::rollout::{simulate, Interaction, RunSpec, SimWorld, Stretch};
+
+/// One cell of the matrix: ego intention × agent response.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Cell {
+    /// The response.
+    pub response: AgentIntention,
+    /// Its probability.
+    pub probability: f64,
+    /// No contact within the time-to-reaction, and an exit after it.
+    pub safe: bool,
+    /// The ego had to switch to the fallback at the time-to-reaction.
+    pub rerouted: bool,
+    /// (risk, success, comfort) of the trajectory driven.
+    pub reward: [f64; 3],
+    /// Smallest box distance on that trajectory, m.
+    pub min_distance_m: f64,
+}
+
+/// One ego intention's row of the matrix.
+#[derive(Debug, Clone, PartialEq)]
+pub struct IntentionEval {
+    /// The intention.
+    pub controller: Controller,
+    /// Its cells, one per agent response.
+    pub cells: Vec<Cell>,
+    /// Safe against every likely response.
+    pub admissible: bool,
+    /// Σ_t P(t) r(e, t).
+    pub expected: [f64; 3],
+    /// Weighted L1 norm of `expected`.
+    pub l1: f64,
+    /// Admissible and not dominated by another admissible intention.
+    pub on_frontier: bool,
+}
+
+/// The game's result.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GameResult {
+    /// Every intention, in the planner's order.
+    pub evals: Vec<IntentionEval>,
+    /// What to drive.
+    pub chosen: Controller,
+}
+
+fn reward(p: &PlannerParams, model: &EgoModel, world: &SimWorld, it: &Interaction, run: &Stretch) -> [f64; 3] {
+    let risk = (run.min_distance_m / p.risk_scale_m).clamp(0.0, 1.0);
+    let e = &world.ego;
+    let road = &model.road;
+    let progress = ((e.y_m - road.ego_lane_d_m) / (road.target_lane_d_m - road.ego_lane_d_m)).clamp(0.0, 1.0);
+    let f = &world.cars[it.follower];
+    let l = &world.cars[it.leader];
+    let (free_lo, free_hi) = (f.s_m + f.length_m / 2.0, l.s_m - l.length_m / 2.0);
+    let (body_lo, body_hi) = (e.x_m - model.length_m / 2.0, e.x_m + model.length_m / 2.0);
+    let aligned = ((free_hi.min(body_hi) - free_lo.max(body_lo)).max(0.0) / model.length_m).min(1.0);
+    let success = if run.first_contact.is_some() {
+        0.0
+    } else {
+        progress * aligned
+    };
+    let n = run.steps.max(1) as f64;
+    let accel_scale = model.bike.max_accel_mps2.max(model.bike.max_brake_mps2);
+    let effort = 0.5 * (run.accel_effort / n / accel_scale + run.steer_effort / n / model.bike.max_steer_rad);
+    [risk, success, 1.0 - effort.clamp(0.0, 1.0)]
+}
+
+/// Plays the game from `world` for the target gap between the cars at
+/// `follower` and `leader` of `world.cars`, with response probabilities
+/// `[P(Maintain), P(Yield)]`.
+pub fn play(
+    p: &PlannerParams,
+    model: &EgoModel,
+    world: &SimWorld,
+    follower: usize,
+    leader: usize,
+    probabilities: [f64; 2],
+    dt_s: f64,
+) -> GameResult {
+    let ttr_steps = (p.time_to_reaction_s / dt_s).round() as usize;
+    let horizon_steps = ((p.horizon_s / dt_s).round() as usize).max(ttr_steps);
+    let rest = horizon_steps - ttr_steps;
+    let mut scratch = Vec::with_capacity(world.cars.len());
+    let mut evals: Vec<IntentionEval> = (0..p.intentions.len())
+        .map(|i| {
+            let controller = Controller::Intention(i);
+            let cells: Vec<Cell> = AgentIntention::ALL
+                .iter()
+                .zip(probabilities)
+                .map(|(&response, probability)| {
+                    let it = Interaction {
+                        follower,
+                        leader,
+                        intention: response,
+                    };
+                    let mut w = world.clone();
+                    let spec = |controller, steps| RunSpec {
+                        controller,
+                        interaction: it,
+                        steps,
+                        dt_s,
+                    };
+                    let first = simulate(p, model, &mut w, &spec(controller, ttr_steps), &mut scratch);
+                    let mut exit = w.clone();
+                    let own = first.then(&simulate(p, model, &mut w, &spec(controller, rest), &mut scratch));
+                    let (run, end, rerouted) = if own.first_contact.is_none() {
+                        (own, w, false)
+                    } else {
+                        let fb = simulate(p, model, &mut exit, &spec(Controller::Fallback, rest), &mut scratch);
+                        (first.then(&fb), exit, true)
+                    };
+                    Cell {
+                        response,
+                        probability,
+                        safe: run.first_contact.is_none(),
+                        rerouted,
+                        reward: reward(p, model, &end, &it, &run),
+                        min_distance_m: run.min_distance_m,
+                    }
+                })
+                .collect();
+            let admissible = cells
+                .iter()
+                .all(|c| c.safe || c.probability < p.min_intention_probability);
+            let mut expected = [0.0; 3];
+            for c in &cells {
+                for (e, r) in expected.iter_mut().zip(c.reward) {
+                    *e += c.probability * r;
+                }
+            }
+            let l1 = expected.iter().zip(p.weights).map(|(e, w)| e * w).sum();
+            IntentionEval {
+                controller,
+                cells,
+                admissible,
+                expected,
+                l1,
+                on_frontier: false,
+            }
+        })
+        .collect();
+    let dominated =
+        |a: &[f64; 3], b: &[f64; 3]| b.iter().zip(a).all(|(y, x)| y >= x) && b.iter().zip(a).any(|(y, x)| y > x);
+    for i in 0..evals.len() {
+        evals[i].on_frontier = evals[i].admissible
+            && !evals
+                .iter()
+                .enumerate()
+                .any(|(j, other)| j != i && other.admissible && dominated(&evals[i].expected, &other.expected));
+    }
+    let chosen = evals
+        .iter()
+        .filter(|e| e.on_frontier)
+        .fold(None::<&IntentionEval>, |best, e| match best {
+            Some(b) if b.l1 >= e.l1 - 1e-12 => Some(b),
+            _ => Some(e),
+        })
+        .map_or(Controller::Fallback, |e| e.controller);
+    GameResult { evals, chosen }
+}

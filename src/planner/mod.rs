@@ -1,0 +1,284 @@
+//! The game-tree planner (PLANNER.md §4), pure Rust, as an [`EgoPolicy`].
+//!
+//! Every replan (1 s): update the yield beliefs from what the last interactive
+//! agent did; list the gaps and their merge probabilities; search the gap tree
+//! to the configured depth for the target gap; predict its follower's two
+//! intentions; play the matrix game of ego intentions against them with safety
+//! pruning; drive the chosen intention's controller until the next replan.
+
+pub mod belief;
+pub mod decisions;
+pub mod game;
+pub mod gaps;
+pub mod intentions;
+pub mod params;
+pub mod prediction;
+pub mod rollout;
+pub mod tree;
+
+use crate::policy::EgoPolicy;
+use crate::vehicle::bicycle::{BicycleInput, BicycleParams, BicycleState};
+use crate::world::{CarState, WorldView};
+use belief::{observe, AgentSnapshot, Beliefs};
+use decisions::{DecisionRow, DecisionSink};
+use game::GameResult;
+use intentions::{command, Controller, EgoModel, GapTrack};
+use params::PlannerParams;
+use prediction::intention_probabilities;
+use rollout::{Interaction, SimWorld};
+use tree::TreeInput;
+
+/// What the planner is doing between replans.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Plan {
+    controller: Controller,
+    /// (follower, leader) of the target gap.
+    gap: Option<(u32, u32)>,
+}
+
+/// The result of one replan, before logging.
+#[derive(Debug, Clone)]
+pub struct Replan {
+    /// Time of the replan, s.
+    pub time_s: f64,
+    /// Ego centre `s` then, m.
+    pub ego_s_m: f64,
+    /// The gaps, the tree's root values and `p_i`, and the target (None: no gap).
+    pub tree: Option<(Vec<gaps::Gap>, tree::TreeResult)>,
+    /// Interactive agent, its yield belief and `[P(Maintain), P(Yield)]`.
+    pub agent: Option<(u32, f64, [f64; 2])>,
+    /// The matrix game (None without a gap).
+    pub game: Option<GameResult>,
+    /// What is driven now.
+    pub chosen: Controller,
+}
+
+/// The game-tree planner.
+pub struct GameTreePlanner {
+    params: PlannerParams,
+    depth: u32,
+    bike: BicycleParams,
+    step_s: f64,
+    beliefs: Beliefs,
+    plan: Plan,
+    steps: u64,
+    replan_every: u64,
+    last_agent: Option<AgentSnapshot>,
+    sink: Box<dyn DecisionSink>,
+}
+
+impl GameTreePlanner {
+    /// A planner searching to `depth` for an ego with bicycle limits `bike`,
+    /// stepping every `step_s` seconds, logging decisions into `sink`.
+    pub fn new(
+        params: PlannerParams,
+        depth: u32,
+        bike: BicycleParams,
+        step_s: f64,
+        sink: Box<dyn DecisionSink>,
+    ) -> Self {
+        let replan_every = ((params.replan_period_s / step_s).round() as u64).max(1);
+        Self {
+            params,
+            depth: depth.max(1),
+            bike,
+            step_s,
+            beliefs: Beliefs::default(),
+            plan: Plan {
+                controller: Controller::Intention(0),
+                gap: None,
+            },
+            steps: 0,
+            replan_every,
+            last_agent: None,
+            sink,
+        }
+    }
+
+    /// Current yield belief of car `index`.
+    pub fn belief(&self, index: u32) -> f64 {
+        self.beliefs.get(&self.params, index)
+    }
+
+    fn model(&self, view: &WorldView) -> EgoModel {
+        EgoModel {
+            bike: self.bike,
+            length_m: view.ego_length_m,
+            width_m: view.ego_width_m,
+            road: view.road,
+        }
+    }
+
+    fn update_beliefs(&mut self, cars: &[CarState]) {
+        let Some(before) = self.last_agent.take() else {
+            return;
+        };
+        let Some(i) = cars.iter().position(|c| c.index == before.index) else {
+            return;
+        };
+        let Some(leader) = cars.get(i + 1) else {
+            return;
+        };
+        let gap_now = leader.rear_s_m() - cars[i].front_s_m();
+        let o = observe(&self.params, &before, gap_now, cars[i].accel_mps2);
+        self.beliefs.update(&self.params, before.index, o);
+    }
+
+    /// One replan on `view` (also used by benches and tests).
+    pub fn replan(&mut self, view: &WorldView) -> Replan {
+        self.update_beliefs(view.cars);
+        let p = &self.params;
+        let ego = bicycle_state(view);
+        let gap_list = gaps::gaps(view.cars);
+        let n = gap_list.len().min(tree::MAX_GAPS);
+        let gap_list = &gap_list[..n];
+        let mut base = Vec::with_capacity(n);
+        let mut offsets = Vec::with_capacity(n);
+        for g in gap_list {
+            base.push(self.beliefs.get(p, g.follower) * gaps::p_gap(p, g.length_m, view.ego_length_m) / p.merge_prior);
+            offsets.push(g.centre_s_m - ego.x_m);
+        }
+        let mut dist = Vec::with_capacity(n + 1);
+        dist.push(
+            gap_list
+                .iter()
+                .map(|g| gaps::p_distance(p, g.centre_s_m, ego.x_m))
+                .collect::<Vec<_>>(),
+        );
+        for r in gap_list {
+            dist.push(
+                gap_list
+                    .iter()
+                    .map(|g| gaps::p_distance(p, g.centre_s_m, r.centre_s_m))
+                    .collect(),
+            );
+        }
+        let input = TreeInput { base, dist };
+        let Some(result) = tree::search(&input, p, self.depth, &offsets) else {
+            self.plan = Plan {
+                controller: Controller::Intention(0),
+                gap: None,
+            };
+            return Replan {
+                time_s: view.time_s,
+                ego_s_m: ego.x_m,
+                tree: None,
+                agent: None,
+                game: None,
+                chosen: self.plan.controller,
+            };
+        };
+        let target = gap_list[result.target];
+        let follower = result.target;
+        let leader = result.target + 1;
+        let agent = view.cars[follower];
+        let belief = self.beliefs.get(p, agent.index);
+        let probabilities = intention_probabilities(p, agent.accel_mps2, belief);
+        let world = SimWorld::new(p, ego, view.cars);
+        let game = game::play(
+            p,
+            &self.model(view),
+            &world,
+            follower,
+            leader,
+            probabilities,
+            self.step_s,
+        );
+        self.plan = Plan {
+            controller: game.chosen,
+            gap: Some((target.follower, target.leader)),
+        };
+        self.last_agent = Some(AgentSnapshot {
+            index: agent.index,
+            gap_m: target.length_m,
+        });
+        Replan {
+            time_s: view.time_s,
+            ego_s_m: ego.x_m,
+            tree: Some((gap_list.to_vec(), result)),
+            agent: Some((agent.index, belief, probabilities)),
+            game: Some(game),
+            chosen: self.plan.controller,
+        }
+    }
+
+    /// The live track of the planned gap in `view`, if both its cars are still seen.
+    fn live_gap(&self, view: &WorldView) -> Option<(GapTrack, usize)> {
+        let (f, l) = self.plan.gap?;
+        let fi = view.cars.iter().position(|c| c.index == f)?;
+        let li = view.cars.iter().position(|c| c.index == l)?;
+        let (fc, lc) = (view.cars[fi], view.cars[li]);
+        Some((
+            GapTrack {
+                centre_s_m: (lc.rear_s_m() + fc.front_s_m()) / 2.0,
+                speed_mps: (lc.speed_mps + fc.speed_mps) / 2.0,
+            },
+            fi,
+        ))
+    }
+
+    /// Between replans: would the current intention make contact within the
+    /// time-to-reaction if the agent kept its lane? Then fall back now.
+    fn monitor(&mut self, view: &WorldView) {
+        let Controller::Intention(_) = self.plan.controller else {
+            return;
+        };
+        let Some((_, fi)) = self.live_gap(view) else {
+            return;
+        };
+        if fi + 1 >= view.cars.len() {
+            return;
+        }
+        let p = &self.params;
+        let mut world = SimWorld::new(p, bicycle_state(view), view.cars);
+        let it = Interaction {
+            follower: fi,
+            leader: fi + 1,
+            intention: prediction::AgentIntention::Maintain,
+        };
+        let steps = (p.time_to_reaction_s / self.step_s).round() as usize;
+        let mut scratch = Vec::new();
+        let spec = rollout::RunSpec {
+            controller: self.plan.controller,
+            interaction: it,
+            steps,
+            dt_s: self.step_s,
+        };
+        let run = rollout::simulate(p, &self.model(view), &mut world, &spec, &mut scratch);
+        if run.first_contact.is_some() {
+            self.plan.controller = Controller::Fallback;
+        }
+    }
+}
+
+/// The ego of `view` as a bicycle state in road coordinates.
+fn bicycle_state(view: &WorldView) -> BicycleState {
+    BicycleState {
+        x_m: view.ego.s_m,
+        y_m: view.ego.d_m,
+        heading_rad: view.ego.heading_rad,
+        speed_mps: view.ego.speed_mps,
+        steer_rad: view.ego.steer_rad,
+    }
+}
+
+impl EgoPolicy for GameTreePlanner {
+    fn act(&mut self, view: &WorldView) -> BicycleInput {
+        if self.steps % self.replan_every == 0 {
+            let replan = self.replan(view);
+            for row in DecisionRow::rows_of(&self.params, &replan) {
+                self.sink.record(row);
+            }
+        } else if self.params.monitor {
+            self.monitor(view);
+        }
+        self.steps += 1;
+        let gap = self.live_gap(view).map(|(g, _)| g);
+        let controller = if gap.is_none() && self.plan.gap.is_some() {
+            Controller::Fallback
+        } else {
+            self.plan.controller
+        };
+        command(&self.params, &self.model(view), controller, &bicycle_state(view), gap)
+    }
+}

@@ -1,0 +1,122 @@
+//! Every constant of the planner, with the defaults of PLANNER.md §4
+//! (scenario table `[planner]`).
+
+use crate::vehicle::idm::IdmParams;
+use serde::{Deserialize, Serialize};
+
+/// One ego intention: a lateral target and how hard the ego tracks the gap centre.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct IntentionSpec {
+    /// Name in decision records.
+    pub name: String,
+    /// Lateral target: centre offset from the marking, m.
+    pub lateral_d_m: f64,
+    /// Gain on the distance to the target gap's centre, 1/s².
+    pub position_gain_per_s2: f64,
+    /// Gain on the speed difference to the target gap, 1/s.
+    pub speed_gain_per_s: f64,
+}
+
+impl IntentionSpec {
+    fn new(name: &str, lateral_d_m: f64, position_gain_per_s2: f64, speed_gain_per_s: f64) -> Self {
+        Self {
+            name: name.to_string(),
+            lateral_d_m,
+            position_gain_per_s2,
+            speed_gain_per_s,
+        }
+    }
+}
+
+/// Planner parameters.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PlannerParams {
+    /// Time between replans, s.
+    pub replan_period_s: f64,
+    /// Length of an intention and of the forward simulation, s.
+    pub horizon_s: f64,
+    /// Time-to-reaction: the window that must be contact-free under every likely response, s.
+    pub time_to_reaction_s: f64,
+    /// σ of `P(m|d)`, m.
+    pub distance_sigma_m: f64,
+    /// `d0` of `P(m|d)`, m.
+    pub distance_offset_m: f64,
+    /// Added to the distance of gaps ahead of the ego, m.
+    pub ahead_penalty_m: f64,
+    /// Steepness `k` of `P(m|g)`, 1/m.
+    pub gap_steepness_per_m: f64,
+    /// Prior `P(m)`.
+    pub merge_prior: f64,
+    /// Initial yield belief `P(m|y)` of every car.
+    pub initial_belief: f64,
+    /// Reward `R` of a successful merge in the gap tree.
+    pub success_reward: f64,
+    /// Discount γ of the gap tree.
+    pub discount: f64,
+    /// Scale of the continuity term `sigmoid(−a_F / scale)`, m/s².
+    pub continuity_scale_mps2: f64,
+    /// Traffic intentions less likely than this need not be safe, probability.
+    pub min_intention_probability: f64,
+    /// Belief update rate α.
+    pub belief_alpha: f64,
+    /// Deceleration that counts as yielding (and acceleration as closing), m/s².
+    pub observe_accel_mps2: f64,
+    /// Gap growth that counts as yielding (and shrinkage as closing), m.
+    pub observe_gap_m: f64,
+    /// The ego's intentions (N_e of them).
+    pub intentions: Vec<IntentionSpec>,
+    /// Fallback: braking deceleration while returning to the ego lane centre, m/s².
+    pub fallback_decel_mps2: f64,
+    /// A box distance below this counts as contact in the forward simulation, m.
+    pub safety_margin_m: f64,
+    /// Box distance at which the risk reward reaches 1, m.
+    pub risk_scale_m: f64,
+    /// Weights of (risk, success, comfort) in the L1 selection.
+    pub weights: [f64; 3],
+    /// The ego's front stops this far before the end of its lane while any of it is in it, m.
+    pub stop_margin_m: f64,
+    /// IDM the planner predicts traffic with; each car's headway is fitted to its
+    /// current gap (its equilibrium), the other parameters are these.
+    pub prediction_idm: IdmParams,
+    /// Between replans, switch to the fallback when the current intention is
+    /// predicted to make contact within the time-to-reaction.
+    pub monitor: bool,
+}
+
+impl Default for PlannerParams {
+    fn default() -> Self {
+        Self {
+            replan_period_s: 1.0,
+            horizon_s: 2.0,
+            time_to_reaction_s: 1.0,
+            distance_sigma_m: 25.0,
+            distance_offset_m: 0.0,
+            ahead_penalty_m: 6.0,
+            gap_steepness_per_m: 0.3,
+            merge_prior: 0.5,
+            initial_belief: 0.5,
+            success_reward: 1.0,
+            discount: 0.9,
+            continuity_scale_mps2: 1.0,
+            min_intention_probability: 0.05,
+            belief_alpha: 0.7,
+            observe_accel_mps2: 0.3,
+            observe_gap_m: 0.3,
+            intentions: vec![
+                IntentionSpec::new("hold", -1.85, 0.15, 0.6),
+                IntentionSpec::new("nudge", -0.9, 0.25, 0.8),
+                IntentionSpec::new("probe", -0.35, 0.35, 1.0),
+                IntentionSpec::new("commit", 1.85, 0.5, 1.2),
+            ],
+            fallback_decel_mps2: 2.0,
+            safety_margin_m: 0.1,
+            risk_scale_m: 0.3,
+            weights: [1.0, 1.0, 1.0],
+            stop_margin_m: 12.0,
+            prediction_idm: IdmParams::default(),
+            monitor: true,
+        }
+    }
+}

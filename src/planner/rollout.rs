@@ -1,0 +1,227 @@
+//! Forward simulation of one ego controller against one response of the
+//! interactive agent (PLANNER.md §4.6): the ego on the bicycle model, the agent
+//! per its intention, every other car level-0 IDM on its leader, stepping at the
+//! control step and recording the smallest box distance and the first contact.
+
+use super::intentions::{command, Controller, EgoModel, GapTrack};
+use super::params::PlannerParams;
+use super::prediction::{fitted_idm, AgentIntention};
+use crate::geom::OrientedBox;
+use crate::vehicle::bicycle::BicycleState;
+use crate::vehicle::idm::{acceleration_mps2, IdmParams, Leader};
+use crate::world::CarState;
+
+/// A predicted traffic car.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SimCar {
+    /// Car index.
+    pub index: u32,
+    /// Centre `s`, m.
+    pub s_m: f64,
+    /// Centre `d`, m.
+    pub d_m: f64,
+    /// Speed, m/s.
+    pub speed_mps: f64,
+    /// Length, m.
+    pub length_m: f64,
+    /// Width, m.
+    pub width_m: f64,
+    /// Its prediction IDM.
+    pub idm: IdmParams,
+}
+
+/// The predicted world: ego plus cars sorted by `s` (rear first).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimWorld {
+    /// The ego in road coordinates (x = s, y = d).
+    pub ego: BicycleState,
+    /// Cars, rear first.
+    pub cars: Vec<SimCar>,
+}
+
+impl SimWorld {
+    /// The world a replan starts from: `cars` sorted by `s`, headways fitted.
+    pub fn new(p: &PlannerParams, ego: BicycleState, cars: &[CarState]) -> Self {
+        let cars = cars
+            .iter()
+            .enumerate()
+            .map(|(i, c)| {
+                let gap = cars.get(i + 1).map(|l| l.rear_s_m() - c.front_s_m());
+                SimCar {
+                    index: c.index,
+                    s_m: c.s_m,
+                    d_m: c.d_m,
+                    speed_mps: c.speed_mps,
+                    length_m: c.length_m,
+                    width_m: c.width_m,
+                    idm: fitted_idm(p, c.speed_mps, gap),
+                }
+            })
+            .collect();
+        Self { ego, cars }
+    }
+}
+
+/// Who is interacting, and how.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Interaction {
+    /// Position in `SimWorld::cars` of the target gap's follower (the agent).
+    pub follower: usize,
+    /// Position of the target gap's leader.
+    pub leader: usize,
+    /// The agent's intention.
+    pub intention: AgentIntention,
+}
+
+/// What a stretch of simulation produced.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stretch {
+    /// Smallest ego–car box distance, m.
+    pub min_distance_m: f64,
+    /// Step (from the stretch's start, 1-based) of the first contact, if any.
+    pub first_contact: Option<usize>,
+    /// Σ|a| over the steps, m/s².
+    pub accel_effort: f64,
+    /// Σ|δ| over the steps, rad.
+    pub steer_effort: f64,
+    /// Steps simulated.
+    pub steps: usize,
+}
+
+impl Stretch {
+    /// The two stretches one after the other.
+    pub fn then(&self, next: &Stretch) -> Stretch {
+        Stretch {
+            min_distance_m: self.min_distance_m.min(next.min_distance_m),
+            first_contact: self.first_contact.or(next.first_contact.map(|s| s + self.steps)),
+            accel_effort: self.accel_effort + next.accel_effort,
+            steer_effort: self.steer_effort + next.steer_effort,
+            steps: self.steps + next.steps,
+        }
+    }
+}
+
+/// The target gap's track in `world`.
+pub fn gap_track(world: &SimWorld, it: &Interaction) -> GapTrack {
+    let f = &world.cars[it.follower];
+    let l = &world.cars[it.leader];
+    GapTrack {
+        centre_s_m: ((l.s_m - l.length_m / 2.0) + (f.s_m + f.length_m / 2.0)) / 2.0,
+        speed_mps: (l.speed_mps + f.speed_mps) / 2.0,
+    }
+}
+
+fn accelerations(world: &SimWorld, model: &EgoModel, it: &Interaction, out: &mut Vec<f64>) {
+    out.clear();
+    let ego = &world.ego;
+    let ego_rear = ego.x_m - model.length_m / 2.0;
+    let ego_speed = ego.speed_mps * ego.heading_rad.cos();
+    for (i, c) in world.cars.iter().enumerate() {
+        let leader = world.cars.get(i + 1).map(|l| Leader {
+            gap_m: (l.s_m - l.length_m / 2.0) - (c.s_m + c.length_m / 2.0),
+            speed_mps: l.speed_mps,
+        });
+        let mut a = acceleration_mps2(&c.idm, c.speed_mps, leader);
+        if i == it.follower && it.intention == AgentIntention::Yield && ego.x_m > c.s_m {
+            let behind_ego = Leader {
+                gap_m: ego_rear - (c.s_m + c.length_m / 2.0),
+                speed_mps: ego_speed,
+            };
+            a = a.min(acceleration_mps2(&c.idm, c.speed_mps, Some(behind_ego)));
+        }
+        out.push(a.clamp(-9.0, c.idm.max_accel_mps2.max(0.0)));
+    }
+}
+
+/// Distance from the ego's box to the nearest car, m (0 on overlap), and whether
+/// the ego has run past the end of its lane while still partly in it.
+fn clearance(world: &SimWorld, model: &EgoModel, within_m: f64) -> f64 {
+    let e = &world.ego;
+    let ego_box = OrientedBox {
+        x_m: e.x_m,
+        y_m: e.y_m,
+        heading_rad: e.heading_rad,
+        length_m: model.length_m,
+        width_m: model.width_m,
+    };
+    let corners = ego_box.corners();
+    if corners.iter().any(|&(s, d)| s > model.road.ego_lane_end_s_m && d < 0.0) {
+        return 0.0;
+    }
+    let ego_radius = 0.5 * model.length_m.hypot(model.width_m);
+    let mut best = within_m;
+    for c in &world.cars {
+        let reach = ego_radius + 0.5 * c.length_m.hypot(c.width_m);
+        if (c.s_m - e.x_m).abs() - reach >= best || (c.d_m - e.y_m).abs() - reach >= best {
+            continue;
+        }
+        let b = OrientedBox {
+            x_m: c.s_m,
+            y_m: c.d_m,
+            heading_rad: 0.0,
+            length_m: c.length_m,
+            width_m: c.width_m,
+        };
+        best = best.min(ego_box.distance(&b));
+    }
+    best
+}
+
+/// Distance beyond which clearances are not resolved (risk saturates well before), m.
+const FAR_M: f64 = 50.0;
+
+/// What to simulate: which controller against which interaction, how long.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunSpec {
+    /// The ego's controller.
+    pub controller: Controller,
+    /// The agent and its intention.
+    pub interaction: Interaction,
+    /// Number of steps.
+    pub steps: usize,
+    /// Step, s.
+    pub dt_s: f64,
+}
+
+/// Simulates `run.steps` steps from `world` (mutated in place).
+pub fn simulate(
+    p: &PlannerParams,
+    model: &EgoModel,
+    world: &mut SimWorld,
+    run: &RunSpec,
+    scratch: &mut Vec<f64>,
+) -> Stretch {
+    let RunSpec {
+        controller,
+        interaction: it,
+        steps,
+        dt_s,
+    } = *run;
+    let it = &it;
+    let mut out = Stretch {
+        min_distance_m: FAR_M,
+        first_contact: None,
+        accel_effort: 0.0,
+        steer_effort: 0.0,
+        steps,
+    };
+    for k in 1..=steps {
+        let input = command(p, model, controller, &world.ego, Some(gap_track(world, it)));
+        accelerations(world, model, it, scratch);
+        let applied = model.bike.limit(world.ego.steer_rad, input, dt_s);
+        world.ego = model.bike.step(&world.ego, input, dt_s);
+        for (c, &a) in world.cars.iter_mut().zip(scratch.iter()) {
+            let v = (c.speed_mps + a * dt_s).max(0.0);
+            c.s_m += 0.5 * (c.speed_mps + v) * dt_s;
+            c.speed_mps = v;
+        }
+        out.accel_effort += applied.accel_mps2.abs();
+        out.steer_effort += applied.steer_rad.abs();
+        let dist = clearance(world, model, out.min_distance_m);
+        out.min_distance_m = out.min_distance_m.min(dist);
+        if dist < p.safety_margin_m && out.first_contact.is_none() {
+            out.first_contact = Some(k);
+        }
+    }
+    out
+}

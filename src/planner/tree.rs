@@ -1,0 +1,162 @@
+//! The intention-class (gap) tree search with a Bellman backup (PLANNER.md §4.3):
+//! `V_0 = 0`, `V_k(A, r) = max_{i ∉ A} [ p_i(r) R + (1 − p_i(r)) γ V_{k−1}(A ∪ {i}, c_i) ]`.
+//! After a failed attempt at gap `i` the search continues from its centre `c_i`,
+//! so only `P(m|d)` changes with the reference: it is tabulated once per search
+//! for the ego and every gap centre, and the recursion multiplies table entries.
+
+use super::params::PlannerParams;
+
+/// A gap as the tree sees it: its centre, `P(m|y) · P(m|g)` and the `P(m|d)` row.
+#[derive(Debug, Clone)]
+pub struct TreeInput {
+    /// `P(m|y) P(m|g) / P(m)` per gap.
+    pub base: Vec<f64>,
+    /// `dist[r][i]`: `P(m|d)` of gap `i` from reference `r` (row 0: the ego,
+    /// row `j + 1`: the centre of gap `j`).
+    pub dist: Vec<Vec<f64>>,
+}
+
+/// Result of the search.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TreeResult {
+    /// Index of the target gap (root argmax).
+    pub target: usize,
+    /// Root value of each gap (its term of the root max).
+    pub values: Vec<f64>,
+    /// `p_i` from the ego.
+    pub p_root: Vec<f64>,
+}
+
+/// Largest number of gaps the search takes (sets are `u64` bitmasks).
+pub const MAX_GAPS: usize = 64;
+
+fn p_of(input: &TreeInput, reference: usize, i: usize) -> f64 {
+    (input.base[i] * input.dist[reference][i]).min(1.0)
+}
+
+fn value(input: &TreeInput, p: &PlannerParams, tried: u64, reference: usize, depth: u32) -> f64 {
+    if depth == 0 {
+        return 0.0;
+    }
+    let n = input.base.len();
+    let mut best = 0.0f64;
+    for i in 0..n {
+        if tried & (1u64 << i) != 0 {
+            continue;
+        }
+        let pi = p_of(input, reference, i);
+        let v =
+            pi * p.success_reward + (1.0 - pi) * p.discount * value(input, p, tried | (1u64 << i), i + 1, depth - 1);
+        best = best.max(v);
+    }
+    best
+}
+
+/// Searches to `depth` (≥ 1) over the gaps of `input`; `None` without gaps.
+/// Ties (within 1e-12) go to the gap nearest the ego, then the lower index.
+pub fn search(input: &TreeInput, p: &PlannerParams, depth: u32, offsets_m: &[f64]) -> Option<TreeResult> {
+    let n = input.base.len().min(MAX_GAPS);
+    if n == 0 {
+        return None;
+    }
+    let mut values = Vec::with_capacity(n);
+    let mut p_root = Vec::with_capacity(n);
+    for i in 0..n {
+        let pi = p_of(input, 0, i);
+        p_root.push(pi);
+        values.push(pi * p.success_reward + (1.0 - pi) * p.discount * value(input, p, 1u64 << i, i + 1, depth - 1));
+    }
+    let mut target = 0;
+    for i in 1..n {
+        let (vi, vt) = (values[i], values[target]);
+        let nearer = offsets_m[i].abs() < offsets_m[target].abs();
+        if vi > vt + 1e-12 || ((vi - vt).abs() <= 1e-12 && nearer) {
+            target = i;
+        }
+    }
+    Some(TreeResult { target, values, p_root })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A tree input from explicit `p_i(r)` values (P(m|d) rows carry them, base = 1).
+    fn explicit(rows: Vec<Vec<f64>>) -> TreeInput {
+        TreeInput {
+            base: vec![1.0; rows[0].len()],
+            dist: rows,
+        }
+    }
+
+    #[test]
+    fn depth_one_is_greedy_and_depth_two_prefers_a_gap_with_back_ups() {
+        let p = PlannerParams::default();
+        // Gap 0: isolated, most likely (0.6), but from there nothing else is reachable.
+        // Gap 1: slightly less likely (0.55); after failing there gap 2 is near (0.5).
+        // Gap 2: 0.3 from the ego.
+        let input = explicit(vec![
+            vec![0.6, 0.55, 0.3],
+            vec![0.0, 0.05, 0.05],
+            vec![0.05, 0.0, 0.5],
+            vec![0.05, 0.5, 0.0],
+        ]);
+        let offsets = [-30.0, -5.0, -12.0];
+        let d1 = search(&input, &p, 1, &offsets).expect("gaps");
+        let d2 = search(&input, &p, 2, &offsets).expect("gaps");
+        assert_eq!(d1.target, 0, "greedy takes the most likely gap");
+        assert_eq!(d2.target, 1, "depth 2 takes the gap with a good back-up");
+        // Hand-computed root values at depth 2:
+        // gap 0: 0.6 + 0.4·0.9·max(0.05, 0.05) = 0.618
+        // gap 1: 0.55 + 0.45·0.9·max(0.05, 0.5) = 0.7525
+        assert!((d2.values[0] - 0.618).abs() < 1e-12);
+        assert!((d2.values[1] - 0.7525).abs() < 1e-12);
+    }
+
+    #[test]
+    fn depth_three_can_differ_from_two_and_can_equal_it() {
+        let p = PlannerParams::default();
+        // Gaps A, B, C, D. D is likely (0.8) with a weak back-up; A (0.5) has a
+        // back-up B (0.5) which itself has a great back-up C (0.9): only a
+        // three-step look-ahead sees A's chain.
+        let differs = explicit(vec![
+            vec![0.5, 0.0, 0.0, 0.8],
+            vec![0.0, 0.5, 0.0, 0.0],
+            vec![0.0, 0.0, 0.9, 0.0],
+            vec![0.0, 0.0, 0.0, 0.0],
+            vec![0.0, 0.0, 0.2, 0.0],
+        ]);
+        let offsets = [-5.0, -10.0, -15.0, -20.0];
+        let d2 = search(&differs, &p, 2, &offsets).expect("gaps");
+        let d3 = search(&differs, &p, 3, &offsets).expect("gaps");
+        // depth 2: A 0.5 + 0.45·0.5 = 0.725; B 0.9·0.9 = 0.81; D 0.8 + 0.18·0.2 = 0.836
+        assert_eq!(d2.target, 3);
+        assert!((d2.values[0] - 0.725).abs() < 1e-12 && (d2.values[3] - 0.836).abs() < 1e-12);
+        // depth 3: A 0.5 + 0.45·(0.5 + 0.45·0.9) = 0.90725; D still 0.836
+        assert_eq!(d3.target, 0);
+        assert!((d3.values[0] - 0.90725).abs() < 1e-12);
+        // A back-up whose own back-ups are worthless: depth 3 adds nothing.
+        let equal = explicit(vec![
+            vec![0.6, 0.55, 0.3],
+            vec![0.0, 0.0, 0.0],
+            vec![0.0, 0.0, 0.7],
+            vec![0.0, 0.0, 0.0],
+        ]);
+        let offsets = [-30.0, -5.0, -12.0];
+        let e1 = search(&equal, &p, 1, &offsets).expect("gaps");
+        let e2 = search(&equal, &p, 2, &offsets).expect("gaps");
+        let e3 = search(&equal, &p, 3, &offsets).expect("gaps");
+        assert_eq!((e1.target, e2.target, e3.target), (0, 1, 1));
+        // gap 0 at depth 3: 0.6 + 0.4·0.9·(0.9·0.7) = 0.8268 < gap 1: 0.55 + 0.405·0.7 = 0.8335
+        assert!((e3.values[0] - 0.8268).abs() < 1e-12 && (e3.values[1] - 0.8335).abs() < 1e-12);
+    }
+
+    #[test]
+    fn ties_break_towards_the_nearer_gap() {
+        let p = PlannerParams::default();
+        let input = explicit(vec![vec![0.5, 0.5], vec![0.0, 0.0], vec![0.0, 0.0]]);
+        assert_eq!(search(&input, &p, 2, &[-8.0, 3.0]).expect("gaps").target, 1);
+        assert_eq!(search(&input, &p, 2, &[-3.0, 3.0]).expect("gaps").target, 0);
+        assert!(search(&explicit(vec![vec![]]), &p, 1, &[]).is_none());
+    }
+}
