@@ -6,7 +6,7 @@ mod common;
 use densemerge::episode::{FnObserver, Outcome};
 use densemerge::policy::Scripted;
 use densemerge::runner::{make_policy, make_traffic, run_in_sumo, RunOptions};
-use densemerge::scenario::TrafficModelKind;
+use densemerge::scenario::{PolicyKind, TrafficModelKind};
 use densemerge::vehicle::bicycle::BicycleInput;
 use densemerge::vehicle::tracking::{steer_towards_offset, TrackingGains};
 use std::process::Command;
@@ -113,6 +113,7 @@ fn a_scripted_side_swipe_is_a_collision_by_the_own_check() {
 fn gap_acceptance_merges_at_9_6_m_and_times_out_at_2_4_m() {
     // Against SUMO's IDM alone (nobody reacts to the ego) it always merges at 9.6 m.
     let mut sparse = common::bundled("gap-9.6.toml");
+    sparse.policy = PolicyKind::GapAcceptance;
     sparse.traffic.model = TrafficModelKind::Idm;
     for seed in 1..=5 {
         let mut policy = make_policy(&sparse);
@@ -124,7 +125,8 @@ fn gap_acceptance_merges_at_9_6_m_and_times_out_at_2_4_m() {
         assert!(r.merge_time_s.is_some_and(|t| t > 0.0 && t < 60.0));
     }
     // Against the threshold model's blocking cars it still merges mostly, never collides.
-    let sparse = common::bundled("gap-9.6.toml");
+    let mut sparse = common::bundled("gap-9.6.toml");
+    sparse.policy = PolicyKind::GapAcceptance;
     let mut merged = 0;
     for seed in 1..=10 {
         let mut policy = make_policy(&sparse);
@@ -143,7 +145,8 @@ fn gap_acceptance_merges_at_9_6_m_and_times_out_at_2_4_m() {
         merged += usize::from(r.outcome == Outcome::Merged);
     }
     assert!(merged >= 6, "merged {merged} of 10");
-    let dense = common::bundled("gap-2.4.toml");
+    let mut dense = common::bundled("gap-2.4.toml");
+    dense.policy = PolicyKind::GapAcceptance;
     let mut policy = make_policy(&dense);
     let mut traffic = make_traffic(&dense, 1);
     let r = run_in_sumo(
@@ -197,7 +200,7 @@ fn same_scenario_and_seed_give_identical_csv() {
         outs.push(csv_without_wall_columns(&out));
     }
     assert_eq!(outs[0], outs[1]);
-    assert!(outs[0].contains("gap-9.6,7,gap-acceptance"));
+    assert!(outs[0].contains("gap-9.6,7,game-tree"));
 }
 
 #[test]

@@ -18,71 +18,105 @@ pub struct OrientedBox {
 
 type P = (f64, f64);
 
+/// A box with its axes and corners worked out once, for many queries.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PreparedBox {
+    centre: P,
+    /// Unit vector along the length.
+    u: P,
+    half_length_m: f64,
+    half_width_m: f64,
+    corners: [P; 4],
+}
+
+impl PreparedBox {
+    /// Prepares `b`.
+    pub fn new(b: &OrientedBox) -> Self {
+        let (s, c) = if b.heading_rad == 0.0 {
+            (0.0, 1.0)
+        } else {
+            b.heading_rad.sin_cos()
+        };
+        let (hl, hw) = (b.length_m / 2.0, b.width_m / 2.0);
+        let at = |u: f64, v: f64| (b.x_m + u * c - v * s, b.y_m + u * s + v * c);
+        Self {
+            centre: (b.x_m, b.y_m),
+            u: (c, s),
+            half_length_m: hl,
+            half_width_m: hw,
+            corners: [at(hl, hw), at(-hl, hw), at(-hl, -hw), at(hl, -hw)],
+        }
+    }
+
+    /// The four corners, counter-clockwise, m.
+    pub fn corners(&self) -> [P; 4] {
+        self.corners
+    }
+
+    /// Squared distance from point `p` to this box (0 inside), m².
+    fn point_distance_sq(&self, p: P) -> f64 {
+        let (dx, dy) = (p.0 - self.centre.0, p.1 - self.centre.1);
+        let along = (dx * self.u.0 + dy * self.u.1).abs() - self.half_length_m;
+        let across = (-dx * self.u.1 + dy * self.u.0).abs() - self.half_width_m;
+        let (a, b) = (along.max(0.0), across.max(0.0));
+        a * a + b * b
+    }
+
+    fn separated_along_own_axes(&self, other: &PreparedBox) -> bool {
+        for (axis, half) in [(self.u, self.half_length_m), ((-self.u.1, self.u.0), self.half_width_m)] {
+            let centre = self.centre.0 * axis.0 + self.centre.1 * axis.1;
+            let (lo, hi) = other
+                .corners
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), q| {
+                    let t = q.0 * axis.0 + q.1 * axis.1;
+                    (lo.min(t), hi.max(t))
+                });
+            if hi < centre - half || lo > centre + half {
+                return true;
+            }
+        }
+        false
+    }
+
+    /// True when the boxes share area (touching counts as overlap): separating-axis test.
+    pub fn overlaps(&self, other: &PreparedBox) -> bool {
+        !self.separated_along_own_axes(other) && !other.separated_along_own_axes(self)
+    }
+
+    /// Smallest distance between the boxes, m; 0 when they overlap. For two
+    /// disjoint convex polygons the closest points include a corner of one of
+    /// them, so the smaller of the corner-to-box distances both ways is exact.
+    pub fn distance(&self, other: &PreparedBox) -> f64 {
+        if self.overlaps(other) {
+            return 0.0;
+        }
+        let mut best = f64::INFINITY;
+        for &q in &other.corners {
+            best = best.min(self.point_distance_sq(q));
+        }
+        for &q in &self.corners {
+            best = best.min(other.point_distance_sq(q));
+        }
+        best.sqrt()
+    }
+}
+
 impl OrientedBox {
     /// The four corners, counter-clockwise, m.
     pub fn corners(&self) -> [P; 4] {
-        let (s, c) = self.heading_rad.sin_cos();
-        let (hl, hw) = (self.length_m / 2.0, self.width_m / 2.0);
-        let at = |u: f64, v: f64| (self.x_m + u * c - v * s, self.y_m + u * s + v * c);
-        [at(hl, hw), at(-hl, hw), at(-hl, -hw), at(hl, -hw)]
+        PreparedBox::new(self).corners
     }
 
     /// True when the boxes share area (touching counts as overlap).
     pub fn overlaps(&self, other: &OrientedBox) -> bool {
-        let a = self.corners();
-        let b = other.corners();
-        for heading in [self.heading_rad, other.heading_rad] {
-            let (s, c) = heading.sin_cos();
-            for axis in [(c, s), (-s, c)] {
-                let (amin, amax) = project(&a, axis);
-                let (bmin, bmax) = project(&b, axis);
-                if amax < bmin || bmax < amin {
-                    return false;
-                }
-            }
-        }
-        true
+        PreparedBox::new(self).overlaps(&PreparedBox::new(other))
     }
 
     /// Smallest distance between the two boxes, m; 0 when they overlap.
     pub fn distance(&self, other: &OrientedBox) -> f64 {
-        if self.overlaps(other) {
-            return 0.0;
-        }
-        let a = self.corners();
-        let b = other.corners();
-        let mut best = f64::INFINITY;
-        for i in 0..4 {
-            let (a0, a1) = (a[i], a[(i + 1) % 4]);
-            let (b0, b1) = (b[i], b[(i + 1) % 4]);
-            for p in b {
-                best = best.min(point_segment_distance(p, a0, a1));
-            }
-            for p in a {
-                best = best.min(point_segment_distance(p, b0, b1));
-            }
-        }
-        best
+        PreparedBox::new(self).distance(&PreparedBox::new(other))
     }
-}
-
-fn project(corners: &[P; 4], axis: P) -> (f64, f64) {
-    corners.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
-        let t = p.0 * axis.0 + p.1 * axis.1;
-        (lo.min(t), hi.max(t))
-    })
-}
-
-fn point_segment_distance(p: P, a: P, b: P) -> f64 {
-    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
-    let len2 = dx * dx + dy * dy;
-    let t = if len2 > 0.0 {
-        (((p.0 - a.0) * dx + (p.1 - a.1) * dy) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    let (qx, qy) = (a.0 + t * dx, a.1 + t * dy);
-    ((p.0 - qx).powi(2) + (p.1 - qy).powi(2)).sqrt()
 }
 
 #[cfg(test)]
@@ -119,6 +153,54 @@ mod tests {
         let c = car(2.0, 3.5, 0.4);
         assert!(!c.overlaps(&a));
         assert!(c.distance(&a) > 0.0);
+    }
+
+    fn seg_dist(p: P, a: P, b: P) -> f64 {
+        let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+        let t = (((p.0 - a.0) * dx + (p.1 - a.1) * dy) / (dx * dx + dy * dy)).clamp(0.0, 1.0);
+        (p.0 - a.0 - t * dx).hypot(p.1 - a.1 - t * dy)
+    }
+
+    fn segments_cross(a: P, b: P, c: P, d: P) -> bool {
+        let cross = |o: P, p: P, q: P| (p.0 - o.0) * (q.1 - o.1) - (p.1 - o.1) * (q.0 - o.0);
+        let (d1, d2) = (cross(a, b, c), cross(a, b, d));
+        let (d3, d4) = (cross(c, d, a), cross(c, d, b));
+        d1 * d2 < 0.0 && d3 * d4 < 0.0
+    }
+
+    #[test]
+    fn distance_and_overlap_agree_with_brute_force() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        for _ in 0..5000 {
+            let a = car(0.0, 0.0, rng.random_range(-0.6..0.6));
+            let b = car(
+                rng.random_range(-9.0..9.0),
+                rng.random_range(-4.0..4.0),
+                rng.random_range(-3.2..3.2),
+            );
+            let (ca, cb) = (a.corners(), b.corners());
+            let mut brute = f64::INFINITY;
+            let mut crossing = false;
+            for i in 0..4 {
+                for j in 0..4 {
+                    brute = brute.min(seg_dist(ca[i], cb[j], cb[(j + 1) % 4]));
+                    brute = brute.min(seg_dist(cb[i], ca[j], ca[(j + 1) % 4]));
+                    crossing |= segments_cross(ca[i], ca[(i + 1) % 4], cb[j], cb[(j + 1) % 4]);
+                }
+            }
+            let inside = PreparedBox::new(&a).point_distance_sq(cb[0]) == 0.0
+                || PreparedBox::new(&b).point_distance_sq(ca[0]) == 0.0;
+            let overlap = crossing || inside;
+            assert_eq!(a.overlaps(&b), overlap, "{b:?}");
+            if !overlap {
+                assert!(
+                    (a.distance(&b) - brute).abs() < 1e-9,
+                    "{b:?}: {} vs {brute}",
+                    a.distance(&b)
+                );
+            }
+        }
     }
 
     #[test]

@@ -173,3 +173,165 @@ pub fn play(
         .map_or(Controller::Fallback, |e| e.controller);
     GameResult { evals, chosen }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::vehicle::bicycle::{BicycleParams, BicycleState};
+    use crate::world::{CarState, RoadInfo};
+    use rand::{Rng, SeedableRng};
+
+    fn model() -> EgoModel {
+        EgoModel {
+            bike: BicycleParams::default(),
+            length_m: 4.8,
+            width_m: 1.9,
+            road: RoadInfo {
+                ego_lane_d_m: -1.85,
+                target_lane_d_m: 1.85,
+                ego_lane_end_s_m: 200.0,
+                traffic_speed_mps: 5.0,
+            },
+        }
+    }
+
+    fn car(index: u32, s: f64, v: f64) -> CarState {
+        CarState {
+            index,
+            s_m: s,
+            d_m: 1.85,
+            speed_mps: v,
+            accel_mps2: 0.0,
+            length_m: 4.8,
+            width_m: 1.9,
+        }
+    }
+
+    fn ego(s: f64, d: f64, v: f64) -> BicycleState {
+        BicycleState {
+            x_m: s,
+            y_m: d,
+            speed_mps: v,
+            ..Default::default()
+        }
+    }
+
+    /// The paper's figure: the ego is already probing right behind the gap's
+    /// leader; the follower's front still overlaps the ego's rear by 0.3 m.
+    /// Committing pays most if the follower brakes, and hits it if it does not.
+    #[test]
+    fn an_aggressive_intention_that_needs_the_other_to_brake_is_pruned() {
+        let p = PlannerParams::default();
+        let m = model();
+        let leader_rear = 40.0;
+        let cars = [car(2, leader_rear - 4.8 - 2.4, 5.0), car(1, leader_rear + 2.4, 5.0)];
+        let e = ego(leader_rear - 0.3 - 2.4, -0.6, 5.0);
+        let world = SimWorld::new(&p, e, &cars);
+        let g = play(&p, &m, &world, 0, 1, [0.5, 0.5], 0.1);
+        let commit = g
+            .evals
+            .iter()
+            .position(|e| p.intentions[index_of(e)].name == "commit")
+            .expect("commit");
+        let c = &g.evals[commit];
+        let yield_cell = |e: &IntentionEval| {
+            e.cells
+                .iter()
+                .find(|c| c.response == AgentIntention::Yield)
+                .cloned()
+                .expect("cell")
+        };
+        let maintain_cell = |e: &IntentionEval| {
+            e.cells
+                .iter()
+                .find(|c| c.response == AgentIntention::Maintain)
+                .cloned()
+                .expect("cell")
+        };
+        assert!(yield_cell(c).safe, "safe if the follower brakes");
+        assert!(!maintain_cell(c).safe, "collides if it does not");
+        for (i, other) in g.evals.iter().enumerate() {
+            if i != commit {
+                assert!(
+                    yield_cell(c).reward[1] > yield_cell(other).reward[1],
+                    "commit pays most if it brakes"
+                );
+            }
+        }
+        assert!(!c.admissible, "pruned");
+        assert_ne!(g.chosen, Controller::Intention(commit));
+        assert!(
+            matches!(g.chosen, Controller::Intention(_)),
+            "a cautious intention remains"
+        );
+    }
+
+    fn index_of(e: &IntentionEval) -> usize {
+        match e.controller {
+            Controller::Intention(i) => i,
+            Controller::Fallback => usize::MAX,
+        }
+    }
+
+    #[test]
+    fn nothing_admissible_means_the_fallback() {
+        let p = PlannerParams::default();
+        let m = model();
+        // Half in the target lane with a fast follower right behind: whatever the
+        // ego does, a follower that keeps its speed hits it within a second.
+        let cars = [car(2, 10.0, 9.0), car(1, 24.0, 5.0)];
+        let e = ego(17.0, 0.4, 5.0);
+        let world = SimWorld::new(&p, e, &cars);
+        let g = play(&p, &m, &world, 0, 1, [0.9, 0.1], 0.1);
+        assert!(g.evals.iter().all(|e| !e.admissible));
+        assert_eq!(g.chosen, Controller::Fallback);
+    }
+
+    #[test]
+    fn the_chosen_intention_is_never_dominated() {
+        let p = PlannerParams::default();
+        let m = model();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let mut chosen_intentions = 0;
+        for _ in 0..200 {
+            let mut s = 0.0;
+            let mut cars = Vec::new();
+            for i in 0..6u32 {
+                cars.push(car(10 - i, s, rng.random_range(3.0..7.0)));
+                s += 4.8 + rng.random_range(1.5..12.0);
+            }
+            let e = ego(
+                rng.random_range(5.0..s - 5.0),
+                rng.random_range(-1.85..0.0),
+                rng.random_range(2.0..7.0),
+            );
+            let world = SimWorld::new(&p, e, &cars);
+            let f = rng.random_range(0..5);
+            let py = rng.random_range(0.0..1.0);
+            let g = play(&p, &m, &world, f, f + 1, [1.0 - py, py], 0.1);
+            let Controller::Intention(c) = g.chosen else {
+                assert!(g.evals.iter().all(|e| !e.admissible));
+                continue;
+            };
+            chosen_intentions += 1;
+            let chosen = &g.evals[c];
+            assert!(chosen.admissible && chosen.on_frontier);
+            for other in g.evals.iter().filter(|o| o.admissible) {
+                let dominates = other.expected.iter().zip(chosen.expected).all(|(o, c)| *o >= c)
+                    && other.expected != chosen.expected;
+                assert!(
+                    !dominates,
+                    "chosen {:?} dominated by {:?}",
+                    chosen.expected, other.expected
+                );
+                if other.on_frontier {
+                    assert!(chosen.l1 >= other.l1 - 1e-12);
+                }
+            }
+        }
+        assert!(
+            chosen_intentions > 100,
+            "most random worlds have an admissible intention"
+        );
+    }
+}

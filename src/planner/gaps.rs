@@ -63,12 +63,12 @@ mod tests {
         // Behind by 10 m: exp(-100/625) = 0.852144
         assert!((p_distance(&p, 90.0, 100.0) - (-100.0f64 / 625.0).exp()).abs() < 1e-12);
         assert!((p_distance(&p, 90.0, 100.0) - 0.852_143_789).abs() < 1e-6);
-        // Ahead by 10 m: d = 16, exp(-256/625) = 0.663960
-        assert!((p_distance(&p, 110.0, 100.0) - 0.663_959_8).abs() < 1e-6);
-        // Gap of exactly the ego's length: 0.5; 2.4 m gap: 1/(1+e^0.72) = 0.327393
+        // Ahead by 10 m: d = 16, exp(-256/625) = 0.663916
+        assert!((p_distance(&p, 110.0, 100.0) - 0.663_915_8).abs() < 1e-6);
+        // Gap of exactly the ego's length: 0.5; 2.4 m gap: 1/(1+e^0.72) = 0.327393; 9.6 m: 1/(1+e^-1.44) = 0.808455
         assert!((p_gap(&p, 4.8, 4.8) - 0.5).abs() < 1e-12);
-        assert!((p_gap(&p, 2.4, 4.8) - 0.327_393_1).abs() < 1e-6);
-        assert!((p_gap(&p, 9.6, 4.8) - 0.808_067_1).abs() < 1e-6);
+        assert!((p_gap(&p, 2.4, 4.8) - 0.327_393_0).abs() < 1e-6);
+        assert!((p_gap(&p, 9.6, 4.8) - 0.808_454_7).abs() < 1e-6);
         // p_i = 0.5 · 0.852144 · 0.327393 / 0.5
         let pi = p_merge(&p, 0.5, 0.852_143_789, 0.327_393_1);
         assert!((pi - 0.278_986).abs() < 1e-5);

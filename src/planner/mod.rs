@@ -282,3 +282,62 @@ impl EgoPolicy for GameTreePlanner {
         command(&self.params, &self.model(view), controller, &bicycle_state(view), gap)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::world::{EgoState, RoadInfo};
+
+    fn car(index: u32, s: f64, accel: f64) -> CarState {
+        CarState {
+            index,
+            s_m: s,
+            d_m: 1.85,
+            speed_mps: 5.0,
+            accel_mps2: accel,
+            length_m: 4.8,
+            width_m: 1.9,
+        }
+    }
+
+    fn view(cars: &[CarState], t: f64) -> WorldView<'_> {
+        WorldView {
+            time_s: t,
+            ego: EgoState {
+                s_m: 50.0,
+                d_m: -0.5,
+                speed_mps: 5.0,
+                ..Default::default()
+            },
+            ego_length_m: 4.8,
+            ego_width_m: 1.9,
+            cars,
+            road: RoadInfo {
+                ego_lane_d_m: -1.85,
+                target_lane_d_m: 1.85,
+                ego_lane_end_s_m: 200.0,
+                traffic_speed_mps: 5.0,
+            },
+        }
+    }
+
+    #[test]
+    fn beliefs_follow_the_agent_replan_after_replan() {
+        let mut planner =
+            GameTreePlanner::new(PlannerParams::default(), 2, BicycleParams::default(), 0.1, Box::new(()));
+        // One gap around the ego: follower 7 behind, leader 6 ahead.
+        let first = [car(7, 45.0, 0.0), car(6, 57.0, 0.0)];
+        let r = planner.replan(&view(&first, 0.0));
+        assert_eq!(r.agent.map(|a| a.0), Some(7));
+        assert_eq!(planner.belief(7), 0.5);
+        // It brakes: yielded, 0.7·0.5 + 0.3 = 0.65.
+        let braking = [car(7, 44.0, -1.0), car(6, 57.0, 0.0)];
+        planner.replan(&view(&braking, 1.0));
+        assert!((planner.belief(7) - 0.65).abs() < 1e-12);
+        // Its gap shrinks by 2 m: closed, 0.7·0.65 = 0.455.
+        let closing = [car(7, 46.0, 0.0), car(6, 57.0, 0.0)];
+        planner.replan(&view(&closing, 2.0));
+        assert!((planner.belief(7) - 0.455).abs() < 1e-12);
+        assert_eq!(planner.belief(6), 0.5, "the leader was never the agent");
+    }
+}

@@ -6,6 +6,7 @@
 use super::intentions::{command, Controller, EgoModel, GapTrack};
 use super::params::PlannerParams;
 use super::prediction::{fitted_idm, AgentIntention};
+use crate::geom::obb::PreparedBox;
 use crate::geom::OrientedBox;
 use crate::vehicle::bicycle::BicycleState;
 use crate::vehicle::idm::{acceleration_mps2, IdmParams, Leader};
@@ -133,35 +134,45 @@ fn accelerations(world: &SimWorld, model: &EgoModel, it: &Interaction, out: &mut
     }
 }
 
-/// Distance from the ego's box to the nearest car, m (0 on overlap), and whether
-/// the ego has run past the end of its lane while still partly in it.
+/// Distance from the ego's box to the nearest car within `within_m`, m (0 on
+/// overlap, or when the ego has run past the end of its lane while still partly
+/// in it). Cars whose axis-aligned separation already exceeds `within_m` are
+/// skipped without an exact test.
 fn clearance(world: &SimWorld, model: &EgoModel, within_m: f64) -> f64 {
     let e = &world.ego;
-    let ego_box = OrientedBox {
+    let ego_box = PreparedBox::new(&OrientedBox {
         x_m: e.x_m,
         y_m: e.y_m,
         heading_rad: e.heading_rad,
         length_m: model.length_m,
         width_m: model.width_m,
-    };
+    });
     let corners = ego_box.corners();
     if corners.iter().any(|&(s, d)| s > model.road.ego_lane_end_s_m && d < 0.0) {
         return 0.0;
     }
-    let ego_radius = 0.5 * model.length_m.hypot(model.width_m);
+    let (mut lo_s, mut hi_s, mut lo_d, mut hi_d) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+    for &(s, d) in &corners {
+        lo_s = lo_s.min(s);
+        hi_s = hi_s.max(s);
+        lo_d = lo_d.min(d);
+        hi_d = hi_d.max(d);
+    }
     let mut best = within_m;
     for c in &world.cars {
-        let reach = ego_radius + 0.5 * c.length_m.hypot(c.width_m);
-        if (c.s_m - e.x_m).abs() - reach >= best || (c.d_m - e.y_m).abs() - reach >= best {
+        let (hl, hw) = (c.length_m / 2.0, c.width_m / 2.0);
+        let gap_s = (c.s_m - hl - hi_s).max(lo_s - (c.s_m + hl)).max(0.0);
+        let gap_d = (c.d_m - hw - hi_d).max(lo_d - (c.d_m + hw)).max(0.0);
+        if gap_s.max(gap_d) >= best {
             continue;
         }
-        let b = OrientedBox {
+        let b = PreparedBox::new(&OrientedBox {
             x_m: c.s_m,
             y_m: c.d_m,
             heading_rad: 0.0,
             length_m: c.length_m,
             width_m: c.width_m,
-        };
+        });
         best = best.min(ego_box.distance(&b));
     }
     best

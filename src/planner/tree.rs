@@ -116,25 +116,24 @@ mod tests {
     #[test]
     fn depth_three_can_differ_from_two_and_can_equal_it() {
         let p = PlannerParams::default();
-        // Gaps A, B, C, D. D is likely (0.8) with a weak back-up; A (0.5) has a
-        // back-up B (0.5) which itself has a great back-up C (0.9): only a
-        // three-step look-ahead sees A's chain.
+        // Gap 2 is likely (0.4) with a strong back-up (gap 0, 0.8 from its centre);
+        // gap 1 is hopeless by itself but from its centre gap 2 is near certain
+        // (0.9), and from there gap 0 is still 0.8: only three steps see that.
         let differs = explicit(vec![
-            vec![0.5, 0.0, 0.0, 0.8],
-            vec![0.0, 0.5, 0.0, 0.0],
-            vec![0.0, 0.0, 0.9, 0.0],
-            vec![0.0, 0.0, 0.0, 0.0],
-            vec![0.0, 0.0, 0.2, 0.0],
+            vec![0.3, 0.0, 0.4],
+            vec![0.0, 0.0, 0.1],
+            vec![0.1, 0.0, 0.9],
+            vec![0.8, 0.0, 0.0],
         ]);
-        let offsets = [-5.0, -10.0, -15.0, -20.0];
+        let offsets = [-5.0, -10.0, -15.0];
         let d2 = search(&differs, &p, 2, &offsets).expect("gaps");
         let d3 = search(&differs, &p, 3, &offsets).expect("gaps");
-        // depth 2: A 0.5 + 0.45·0.5 = 0.725; B 0.9·0.9 = 0.81; D 0.8 + 0.18·0.2 = 0.836
-        assert_eq!(d2.target, 3);
-        assert!((d2.values[0] - 0.725).abs() < 1e-12 && (d2.values[3] - 0.836).abs() < 1e-12);
-        // depth 3: A 0.5 + 0.45·(0.5 + 0.45·0.9) = 0.90725; D still 0.836
-        assert_eq!(d3.target, 0);
-        assert!((d3.values[0] - 0.90725).abs() < 1e-12);
+        // depth 2: gap 0 0.3 + 0.63·0.1 = 0.363; gap 1 0.9·0.9 = 0.81; gap 2 0.4 + 0.54·0.8 = 0.832
+        assert_eq!(d2.target, 2);
+        assert!((d2.values[1] - 0.81).abs() < 1e-12 && (d2.values[2] - 0.832).abs() < 1e-12);
+        // depth 3: gap 1 0.9·(0.9 + 0.1·0.9·0.8) = 0.8748 beats gap 2, still 0.832
+        assert_eq!(d3.target, 1);
+        assert!((d3.values[1] - 0.8748).abs() < 1e-12 && (d3.values[2] - 0.832).abs() < 1e-12);
         // A back-up whose own back-ups are worthless: depth 3 adds nothing.
         let equal = explicit(vec![
             vec![0.6, 0.55, 0.3],

@@ -43,6 +43,18 @@ pub struct Leader {
     pub speed_mps: f64,
 }
 
+/// `x^δ`, with integer exponents (the usual δ = 4) taken by multiplication.
+fn pow_delta(x: f64, delta: f64) -> f64 {
+    if delta == 4.0 {
+        let x2 = x * x;
+        x2 * x2
+    } else if delta.fract() == 0.0 && delta.abs() < 64.0 {
+        x.powi(delta as i32)
+    } else {
+        x.powf(delta)
+    }
+}
+
 /// Desired gap `s*`, m, at speed `v` closing on a leader at `v_leader`.
 pub fn desired_gap_m(p: &IdmParams, v: f64, v_leader: f64) -> f64 {
     let dv = v - v_leader;
@@ -53,7 +65,7 @@ pub fn desired_gap_m(p: &IdmParams, v: f64, v_leader: f64) -> f64 {
 /// when `None`). A gap at or below zero gives the strongest braking the formula
 /// allows for a tiny gap rather than a division by zero.
 pub fn acceleration_mps2(p: &IdmParams, v: f64, leader: Option<Leader>) -> f64 {
-    let free = 1.0 - (v.max(0.0) / p.desired_speed_mps).powf(p.delta);
+    let free = 1.0 - pow_delta(v.max(0.0) / p.desired_speed_mps, p.delta);
     let interaction = match leader {
         Some(l) => {
             let s = l.gap_m.max(0.1);
@@ -71,7 +83,7 @@ pub fn equilibrium_headway_s(p: &IdmParams, v: f64, gap_m: f64) -> Option<f64> {
     if v <= 0.0 || v >= p.desired_speed_mps {
         return None;
     }
-    let t = (gap_m * (1.0 - (v / p.desired_speed_mps).powf(p.delta)).sqrt() - p.min_gap_m) / v;
+    let t = (gap_m * (1.0 - pow_delta(v / p.desired_speed_mps, p.delta)).sqrt() - p.min_gap_m) / v;
     (t > 0.0).then_some(t)
 }
 
