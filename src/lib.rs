@@ -5,6 +5,7 @@
 //! of SUMO; `sumo` is the only module that touches Python; `episode` runs the
 //! step loop over the [`simulator::Simulator`] trait.
 
+pub mod batch;
 pub mod cli;
 pub mod episode;
 pub mod geom;

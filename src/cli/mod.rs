@@ -2,6 +2,7 @@
 //! (a bad scenario, a missing network, SUMO not installed) are [`BadInput`]
 //! and exit with code 2.
 
+mod batch;
 mod check;
 mod run;
 
@@ -44,6 +45,14 @@ pub struct Cli {
 enum Command {
     Run(run::RunArgs),
     Check(check::CheckArgs),
+    Batch(batch::BatchArgs),
+    /// Internal: a batch worker process (reads jobs on stdin).
+    #[command(hide = true)]
+    Worker {
+        /// Keep the wall_* columns.
+        #[arg(long)]
+        timings: bool,
+    },
 }
 
 /// Parses the process arguments and runs the subcommand.
@@ -52,5 +61,10 @@ pub fn run() -> anyhow::Result<ExitCode> {
     match cli.command {
         Command::Run(a) => run::run(a),
         Command::Check(a) => check::run(a),
+        Command::Batch(a) => batch::run(a),
+        Command::Worker { timings } => {
+            crate::batch::worker::serve(timings)?;
+            Ok(ExitCode::SUCCESS)
+        }
     }
 }

@@ -5,13 +5,15 @@
 use crate::episode::median;
 use crate::runner::EpisodeReport;
 use crate::scenario::Scenario;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// A row of the episode CSV.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct EpisodeRow {
     /// Scenario name.
     pub scenario: String,
+    /// Seed set of a batch (empty for a single run).
+    pub seed_set: String,
     /// Master seed.
     pub seed: u64,
     /// Policy name.
@@ -48,6 +50,8 @@ pub struct EpisodeRow {
     pub sumo_version: String,
     /// densemerge version.
     pub densemerge_version: String,
+    /// Why the episode failed (outcome `error`); empty otherwise.
+    pub error: String,
     /// Wall time of the episode including SUMO start-up, s.
     pub wall_episode_s: String,
     /// Median wall time of SUMO's step, µs.
@@ -59,13 +63,13 @@ pub struct EpisodeRow {
 }
 
 impl EpisodeRow {
-    /// The row of `report` for `scenario`.
-    pub fn new(scenario: &Scenario, report: &EpisodeReport) -> Self {
-        let r = &report.result;
+    /// The columns that describe `scenario` and `seed`, with an empty result.
+    fn describing(scenario: &Scenario, seed: u64) -> Self {
         let th = &scenario.threshold;
         Self {
             scenario: scenario.name.clone(),
-            seed: report.seed,
+            seed_set: String::new(),
+            seed,
             policy: scenario.policy.name().to_string(),
             depth: scenario.depth,
             gap_mean_m: scenario.traffic.gap_mean_m,
@@ -78,6 +82,15 @@ impl EpisodeRow {
                 "{}:{}:{}",
                 th.block_min_gap_m, th.block_time_headway_s, th.block_accel_mps2
             ),
+            densemerge_version: env!("CARGO_PKG_VERSION").to_string(),
+            ..Self::default()
+        }
+    }
+
+    /// The row of `report` for `scenario`.
+    pub fn new(scenario: &Scenario, report: &EpisodeReport) -> Self {
+        let r = &report.result;
+        Self {
             outcome: r.outcome.name().to_string(),
             merge_time_s: r.merge_time_s.map(|t| format!("{t:.1}")).unwrap_or_default(),
             min_distance_m: if r.min_distance_m.is_finite() {
@@ -89,12 +102,30 @@ impl EpisodeRow {
             collisions_sumo: r.collisions_sim,
             sim_steps: r.sim_steps,
             sumo_version: report.sumo_version.clone(),
-            densemerge_version: env!("CARGO_PKG_VERSION").to_string(),
             wall_episode_s: format!("{:.3}", report.wall_s),
             wall_sumo_step_us: format!("{:.1}", median(&r.timings.sim_step_us)),
             wall_observe_us: format!("{:.1}", median(&r.timings.observe_us)),
             wall_control_us: format!("{:.1}", median(&r.timings.control_us)),
+            ..Self::describing(scenario, report.seed)
         }
+    }
+
+    /// The row of an episode of `scenario` with `seed` that failed with `message`.
+    pub fn failed(scenario: &Scenario, seed: u64, message: &str) -> Self {
+        Self {
+            outcome: "error".to_string(),
+            error: message.replace(['\n', '\r'], " "),
+            ..Self::describing(scenario, seed)
+        }
+    }
+
+    /// Blanks the wall-clock columns (batch output is byte-identical across runs).
+    pub fn without_wall_times(mut self) -> Self {
+        self.wall_episode_s.clear();
+        self.wall_sumo_step_us.clear();
+        self.wall_observe_us.clear();
+        self.wall_control_us.clear();
+        self
     }
 
     /// One-line human summary.
@@ -129,4 +160,12 @@ pub fn to_csv(rows: &[EpisodeRow]) -> Result<Vec<u8>, csv::Error> {
         w.serialize(r)?;
     }
     w.into_inner().map_err(|e| csv::Error::from(e.into_error()))
+}
+
+/// The header line of the row CSV.
+pub fn header_line() -> Result<Vec<u8>, csv::Error> {
+    let sample = EpisodeRow::default();
+    let bytes = to_csv(&[sample])?;
+    let end = bytes.iter().position(|&b| b == b'\n').map_or(bytes.len(), |i| i + 1);
+    Ok(bytes[..end].to_vec())
 }

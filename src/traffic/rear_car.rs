@@ -84,6 +84,13 @@ impl ThresholdSource {
     }
 }
 
+/// How far towards the target lane the ego's body reaches, m: the largest `d`
+/// of its (possibly yawed) box.
+pub fn ego_reach_towards_target_m(ego: &EgoState, length_m: f64, width_m: f64) -> f64 {
+    let (s, c) = ego.heading_rad.sin_cos();
+    ego.d_m + (length_m / 2.0) * s.abs() + (width_m / 2.0) * c.abs()
+}
+
 /// Indices `(rear, leader)` in `cars` (sorted by `s`) of the car behind the ego
 /// and the car ahead of it, when the ego is aligned between two cars.
 pub fn rear_pair(cars: &[CarState], ego_s_m: f64) -> Option<(usize, usize)> {
@@ -192,7 +199,7 @@ impl TrafficModel for ThresholdTraffic {
                 },
                 gap_to_ego_m: ego.s_m - ego_length_m / 2.0 - f.front_s_m(),
                 ego_speed_mps: ego.speed_mps * ego.heading_rad.cos(),
-                ego_in_path: (ego.d_m - f.d_m).abs() < (ego_width_m + f.width_m) / 2.0,
+                ego_in_path: ego_reach_towards_target_m(ego, ego_length_m, ego_width_m) > f.d_m - f.width_m / 2.0,
             };
             let accel = threshold::acceleration_mps2(&self.params, &own, mode, &sit, dt_s);
             step.accelerations.push((f.index, accel));

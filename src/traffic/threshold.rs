@@ -125,8 +125,8 @@ pub struct RearSituation {
     pub gap_to_ego_m: f64,
     /// The ego's speed along the road, m/s.
     pub ego_speed_mps: f64,
-    /// The ego's body overlaps the rear car's path laterally (it is partly in
-    /// the car's lane, in front of it).
+    /// Some of the ego's body (a corner, if it is yawed) reaches into the rear
+    /// car's path, in front of it.
     pub ego_in_path: bool,
 }
 

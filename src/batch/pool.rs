@@ -1,0 +1,176 @@
+//! The pool of worker processes. Each worker thread owns one child process,
+//! takes the next job from a shared queue, sends it and waits for the reply. A
+//! child that dies (exit, signal) turns its job into an error row and is
+//! replaced; the batch goes on.
+
+use super::spec::Job;
+use super::worker::{Reply, REPLY_PREFIX};
+use crate::report::row::EpisodeRow;
+use crate::scenario::Scenario;
+use std::collections::{BTreeMap, VecDeque};
+use std::io::{BufRead, BufReader, Write};
+use std::path::PathBuf;
+use std::process::{Child, ChildStdin, ChildStdout, Command, Stdio};
+use std::sync::{mpsc, Arc, Mutex};
+
+/// How to run the pool.
+#[derive(Debug, Clone)]
+pub struct PoolOptions {
+    /// Worker processes.
+    pub workers: usize,
+    /// The densemerge executable to start as `worker`.
+    pub exe: PathBuf,
+    /// Keep the `wall_*` columns.
+    pub timings: bool,
+}
+
+struct Worker {
+    child: Child,
+    stdin: ChildStdin,
+    stdout: BufReader<ChildStdout>,
+}
+
+impl Worker {
+    fn spawn(opts: &PoolOptions) -> std::io::Result<Self> {
+        let mut cmd = Command::new(&opts.exe);
+        cmd.arg("worker");
+        if opts.timings {
+            cmd.arg("--timings");
+        }
+        let mut child = cmd
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()?;
+        let stdin = child
+            .stdin
+            .take()
+            .ok_or_else(|| std::io::Error::other("no worker stdin"))?;
+        let stdout = BufReader::new(
+            child
+                .stdout
+                .take()
+                .ok_or_else(|| std::io::Error::other("no worker stdout"))?,
+        );
+        Ok(Self { child, stdin, stdout })
+    }
+
+    /// Sends `job` and waits for its reply; `Err` if the worker died or garbled it.
+    fn run(&mut self, job: &Job) -> Result<EpisodeRow, String> {
+        let line = serde_json::to_string(job).map_err(|e| e.to_string())?;
+        writeln!(self.stdin, "{line}")
+            .and_then(|_| self.stdin.flush())
+            .map_err(|e| e.to_string())?;
+        let mut buf = String::new();
+        loop {
+            buf.clear();
+            let n = self.stdout.read_line(&mut buf).map_err(|e| e.to_string())?;
+            if n == 0 {
+                return Err("worker closed its output".into());
+            }
+            if let Some(json) = buf.trim_end().strip_prefix(REPLY_PREFIX) {
+                let reply: Reply = serde_json::from_str(json).map_err(|e| format!("bad reply: {e}"))?;
+                if reply.index != job.index {
+                    return Err(format!("reply for job {} while waiting for {}", reply.index, job.index));
+                }
+                return Ok(reply.row);
+            }
+        }
+    }
+
+    /// Ends the child and says how it ended.
+    fn bury(mut self) -> String {
+        let _ = self.child.kill();
+        match self.child.wait() {
+            Ok(status) => {
+                use std::os::unix::process::ExitStatusExt;
+                match (status.code(), status.signal()) {
+                    (_, Some(sig)) => format!("worker died by signal {sig}"),
+                    (Some(code), _) => format!("worker exited with code {code}"),
+                    _ => "worker died".into(),
+                }
+            }
+            Err(e) => format!("worker lost: {e}"),
+        }
+    }
+}
+
+/// Runs `jobs` on the pool, calling `on_row` (on this thread) with every
+/// finished job and its row, in completion order.
+pub fn run(
+    jobs: Vec<Job>,
+    scenarios: &BTreeMap<PathBuf, Scenario>,
+    opts: &PoolOptions,
+    mut on_row: impl FnMut(&Job, EpisodeRow) -> anyhow::Result<()>,
+) -> anyhow::Result<()> {
+    let workers = opts.workers.clamp(1, jobs.len().max(1));
+    let queue = Arc::new(Mutex::new(VecDeque::from(jobs)));
+    let (tx, rx) = mpsc::channel::<(Job, EpisodeRow)>();
+    let scenarios = Arc::new(scenarios.clone());
+    let mut handles = Vec::new();
+    for _ in 0..workers {
+        let (queue, tx, opts, scenarios) = (queue.clone(), tx.clone(), opts.clone(), scenarios.clone());
+        handles.push(std::thread::spawn(move || -> Result<(), String> {
+            let mut worker: Option<Worker> = None;
+            loop {
+                let Some(job) = queue.lock().map_err(|e| e.to_string())?.pop_front() else {
+                    break;
+                };
+                if worker.is_none() {
+                    worker = Some(Worker::spawn(&opts).map_err(|e| format!("cannot start a worker: {e}"))?);
+                }
+                let w = worker.as_mut().ok_or("no worker")?;
+                let row = match w.run(&job) {
+                    Ok(row) => row,
+                    Err(why) => {
+                        let death = worker.take().map_or_else(String::new, Worker::bury);
+                        let message = format!("{death} ({why})");
+                        let mut row = match scenarios.get(&job.scenario) {
+                            Some(sc) => {
+                                let mut sc = sc.clone();
+                                sc.depth = job.depth;
+                                let mut r = EpisodeRow::failed(&sc, job.seed, &message);
+                                r.policy = job.policy.clone();
+                                r
+                            }
+                            None => EpisodeRow {
+                                outcome: "error".into(),
+                                error: message,
+                                ..EpisodeRow::default()
+                            },
+                        };
+                        row.seed_set = job.seed_set.to_string();
+                        row
+                    }
+                };
+                if tx.send((job, row)).is_err() {
+                    break;
+                }
+            }
+            if let Some(w) = worker {
+                drop(w.stdin);
+                let mut child = w.child;
+                let _ = child.wait();
+            }
+            Ok(())
+        }));
+    }
+    drop(tx);
+    let mut failure = None;
+    for (job, row) in rx {
+        if let Err(e) = on_row(&job, row) {
+            failure = Some(e);
+            break;
+        }
+    }
+    if let Some(e) = failure {
+        queue.lock().map_err(|e| anyhow::anyhow!("{e}"))?.clear();
+        return Err(e);
+    }
+    for h in handles {
+        h.join()
+            .map_err(|_| anyhow::anyhow!("a worker thread panicked"))?
+            .map_err(|e| anyhow::anyhow!(e))?;
+    }
+    Ok(())
+}

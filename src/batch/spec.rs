@@ -1,0 +1,206 @@
+//! Batch specs (TOML): which scenarios, policies, depths and seeds to run, and
+//! their expansion into an ordered job list. Seeds are shared across policies
+//! and depths, so every cell meets identical situations.
+
+use crate::scenario::{self, PolicyKind, ScenarioError};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// A batch spec as written.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawSpec {
+    /// Name of the batch (default: file stem).
+    pub name: Option<String>,
+    /// Scenario files, relative to the spec.
+    pub scenarios: Vec<PathBuf>,
+    /// Policies (default: each scenario's own).
+    #[serde(default)]
+    pub policies: Vec<String>,
+    /// Depths (default: each scenario's own).
+    #[serde(default)]
+    pub depths: Vec<u32>,
+    /// Number of seed sets (for confidence intervals across sets).
+    pub seed_sets: u32,
+    /// Episodes per seed set and cell.
+    pub episodes_per_set: u32,
+    /// First seed; episode `k` of set `j` has seed `base_seed + j · episodes_per_set + k`.
+    #[serde(default = "default_base_seed")]
+    pub base_seed: u64,
+}
+
+fn default_base_seed() -> u64 {
+    1
+}
+
+/// One episode to run.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Job {
+    /// Position in the spec's order.
+    pub index: usize,
+    /// Scenario file.
+    pub scenario: PathBuf,
+    /// Scenario name (as in rows).
+    pub scenario_name: String,
+    /// Policy name.
+    pub policy: String,
+    /// Planner depth.
+    pub depth: u32,
+    /// Seed set.
+    pub seed_set: u32,
+    /// Seed.
+    pub seed: u64,
+}
+
+/// What identifies a finished row: scenario, policy, depth, seed.
+pub type JobKey = (String, String, u32, u64);
+
+impl Job {
+    /// Its key.
+    pub fn key(&self) -> JobKey {
+        (self.scenario_name.clone(), self.policy.clone(), self.depth, self.seed)
+    }
+}
+
+/// A validated spec.
+#[derive(Debug, Clone)]
+pub struct BatchSpec {
+    /// Name.
+    pub name: String,
+    /// Every job, in order.
+    pub jobs: Vec<Job>,
+    /// The scenarios it names, by file.
+    pub scenarios: std::collections::BTreeMap<PathBuf, crate::scenario::Scenario>,
+}
+
+/// `K/N`: run the jobs whose index is `K − 1` modulo `N`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    /// 1-based shard number.
+    pub k: usize,
+    /// Number of shards.
+    pub n: usize,
+}
+
+impl std::str::FromStr for Shard {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        let (k, n) = s.split_once('/').ok_or_else(|| format!("expected K/N, got {s:?}"))?;
+        let k: usize = k
+            .trim()
+            .parse()
+            .map_err(|_| format!("expected K/N with whole numbers, got {s:?}"))?;
+        let n: usize = n
+            .trim()
+            .parse()
+            .map_err(|_| format!("expected K/N with whole numbers, got {s:?}"))?;
+        if n == 0 || k == 0 || k > n {
+            return Err(format!("expected 1 ≤ K ≤ N, got {s:?}"));
+        }
+        Ok(Shard { k, n })
+    }
+}
+
+impl Shard {
+    /// True when this shard runs job `index`.
+    pub fn takes(&self, index: usize) -> bool {
+        index % self.n == self.k - 1
+    }
+}
+
+fn invalid(file: &Path, key: &str, expected: String) -> ScenarioError {
+    ScenarioError::Invalid {
+        file: file.to_path_buf(),
+        key: key.to_string(),
+        expected,
+    }
+}
+
+/// Reads and validates a spec; every scenario it names is loaded and checked.
+pub fn load(file: &Path) -> Result<BatchSpec, ScenarioError> {
+    let text = std::fs::read_to_string(file).map_err(|source| ScenarioError::Unreadable {
+        file: file.to_path_buf(),
+        source,
+    })?;
+    let raw: RawSpec = toml::from_str(&text).map_err(|e| ScenarioError::from_toml(file.to_path_buf(), &text, &e))?;
+    if raw.scenarios.is_empty() {
+        return Err(invalid(file, "scenarios", "expected at least one scenario file".into()));
+    }
+    if raw.seed_sets == 0 {
+        return Err(invalid(file, "seed_sets", "expected at least 1".into()));
+    }
+    if raw.episodes_per_set == 0 {
+        return Err(invalid(file, "episodes_per_set", "expected at least 1".into()));
+    }
+    for p in &raw.policies {
+        if !PolicyKind::NAMES.contains(&p.as_str()) {
+            return Err(invalid(
+                file,
+                "policies",
+                format!("expected names from {:?}, got {p:?}", PolicyKind::NAMES),
+            ));
+        }
+    }
+    if let Some(d) = raw.depths.iter().find(|d| !(1..=3).contains(*d)) {
+        return Err(invalid(file, "depths", format!("expected depths 1, 2 or 3, got {d}")));
+    }
+    let base = file.parent().unwrap_or(Path::new("."));
+    let mut jobs = Vec::new();
+    let mut scenarios = std::collections::BTreeMap::new();
+    for path in &raw.scenarios {
+        let path = base.join(path);
+        let sc = scenario::load(&path)?;
+        scenarios.insert(path.clone(), sc.clone());
+        let policies = if raw.policies.is_empty() {
+            vec![sc.policy.name().to_string()]
+        } else {
+            raw.policies.clone()
+        };
+        let depths = if raw.depths.is_empty() {
+            vec![sc.depth]
+        } else {
+            raw.depths.clone()
+        };
+        for policy in &policies {
+            for &depth in &depths {
+                for set in 0..raw.seed_sets {
+                    for k in 0..raw.episodes_per_set {
+                        jobs.push(Job {
+                            index: jobs.len(),
+                            scenario: path.clone(),
+                            scenario_name: sc.name.clone(),
+                            policy: policy.clone(),
+                            depth,
+                            seed_set: set,
+                            seed: raw.base_seed + u64::from(set) * u64::from(raw.episodes_per_set) + u64::from(k),
+                        });
+                    }
+                }
+            }
+        }
+    }
+    let name = raw.name.unwrap_or_else(|| {
+        file.file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default()
+    });
+    Ok(BatchSpec { name, jobs, scenarios })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shards_partition_the_jobs() {
+        let a: Shard = "1/3".parse().expect("shard");
+        let b: Shard = "2/3".parse().expect("shard");
+        let c: Shard = "3/3".parse().expect("shard");
+        for i in 0..30 {
+            assert_eq!([a, b, c].iter().filter(|s| s.takes(i)).count(), 1);
+        }
+        assert!("0/2".parse::<Shard>().is_err());
+        assert!("3/2".parse::<Shard>().is_err());
+        assert!("x".parse::<Shard>().is_err());
+    }
+}

@@ -1,0 +1,131 @@
+//! The worker process (`densemerge worker`, started by `batch`): reads one job
+//! per line (JSON) on stdin, runs it in SUMO, answers one line
+//! `REPLY_PREFIX{json}` on stdout. A failing episode — SUMO error or panic —
+//! becomes an error row; the worker goes on with the next job.
+//!
+//! For tests of the fault handling, `DENSEMERGE_FAULT=KIND@SEED` makes the job
+//! with that seed fail: `error` (a simulator error), `panic`, or `abort` (the
+//! worker dies by SIGABRT).
+
+use super::spec::Job;
+use crate::report::row::EpisodeRow;
+use crate::runner::{make_policy, make_traffic, run_in_sumo, RunOptions};
+use crate::scenario::{self, PolicyKind, Scenario};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::io::{BufRead, Write};
+use std::path::PathBuf;
+
+/// Marks the worker's reply lines on stdout.
+pub const REPLY_PREFIX: &str = "densemerge-reply ";
+
+/// Environment variable of the fault-injection hook.
+pub const FAULT_VAR: &str = "DENSEMERGE_FAULT";
+
+/// A worker's answer to one job.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Reply {
+    /// The job's index.
+    pub index: usize,
+    /// Its row (outcome `error` if it failed).
+    pub row: EpisodeRow,
+}
+
+fn injected_fault(seed: u64) -> Option<String> {
+    let spec = std::env::var(FAULT_VAR).ok()?;
+    let (kind, at) = spec.split_once('@')?;
+    (at.parse::<u64>().ok()? == seed).then(|| kind.to_string())
+}
+
+/// The scenario of `job`, with the job's policy and depth.
+fn scenario_of(cache: &mut BTreeMap<PathBuf, Scenario>, job: &Job) -> Result<Scenario, String> {
+    if !cache.contains_key(&job.scenario) {
+        let sc = scenario::load(&job.scenario).map_err(|e| e.to_string())?;
+        cache.insert(job.scenario.clone(), sc);
+    }
+    let mut sc = cache[&job.scenario].clone();
+    sc.policy = match job.policy.as_str() {
+        "gap-acceptance" => PolicyKind::GapAcceptance,
+        "game-tree" => PolicyKind::GameTree,
+        other => return Err(format!("unknown policy {other:?}")),
+    };
+    sc.depth = job.depth;
+    Ok(sc)
+}
+
+fn run_job(sc: &Scenario, job: &Job, timings: bool) -> EpisodeRow {
+    let fault = injected_fault(job.seed);
+    let attempt = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        match fault.as_deref() {
+            Some("panic") => panic!("injected panic for seed {}", job.seed),
+            Some("abort") => std::process::abort(),
+            Some("error") => return Err(format!("injected simulator error for seed {}", job.seed)),
+            _ => {}
+        }
+        let mut policy = make_policy(sc);
+        let mut traffic = make_traffic(sc, job.seed);
+        run_in_sumo(
+            sc,
+            job.seed,
+            &RunOptions::default(),
+            policy.as_mut(),
+            traffic.as_mut(),
+            &mut (),
+        )
+        .map_err(|e| e.to_string())
+    }));
+    let mut row = match attempt {
+        Ok(Ok(report)) => {
+            let row = EpisodeRow::new(sc, &report);
+            if timings {
+                row
+            } else {
+                row.without_wall_times()
+            }
+        }
+        Ok(Err(message)) => EpisodeRow::failed(sc, job.seed, &message),
+        Err(panic) => {
+            let message = panic
+                .downcast_ref::<String>()
+                .cloned()
+                .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
+                .unwrap_or_else(|| "unknown panic".into());
+            EpisodeRow::failed(sc, job.seed, &format!("panic: {message}"))
+        }
+    };
+    row.seed_set = job.seed_set.to_string();
+    row
+}
+
+/// The worker's main loop; returns when stdin closes.
+pub fn serve(timings: bool) -> anyhow::Result<()> {
+    // Panics are reported in the row; keep them off the parent's terminal.
+    std::panic::set_hook(Box::new(|_| {}));
+    let mut cache = BTreeMap::new();
+    let stdin = std::io::stdin();
+    let mut stdout = std::io::stdout();
+    for line in stdin.lock().lines() {
+        let line = line?;
+        if line.trim().is_empty() {
+            continue;
+        }
+        let job: Job = serde_json::from_str(&line)?;
+        let row = match scenario_of(&mut cache, &job) {
+            Ok(sc) => run_job(&sc, &job, timings),
+            Err(message) => EpisodeRow {
+                scenario: job.scenario_name.clone(),
+                seed: job.seed,
+                seed_set: job.seed_set.to_string(),
+                policy: job.policy.clone(),
+                depth: job.depth,
+                outcome: "error".into(),
+                error: message,
+                ..EpisodeRow::default()
+            },
+        };
+        let reply = serde_json::to_string(&Reply { index: job.index, row })?;
+        writeln!(stdout, "{REPLY_PREFIX}{reply}")?;
+        stdout.flush()?;
+    }
+    Ok(())
+}

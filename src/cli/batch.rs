@@ -1,0 +1,162 @@
+//! `densemerge batch`: a sweep of scenarios × policies × depths × seeds in
+//! parallel worker processes, resumable, shardable, in a deterministic order.
+
+use super::bad_input;
+use crate::batch::journal::{journal_path, read_rows, Journal};
+use crate::batch::pool::{self, PoolOptions};
+use crate::batch::spec::{self, JobKey, Shard};
+use crate::report::atomic::AtomicFile;
+use crate::report::row::{to_csv, EpisodeRow};
+use anyhow::Context;
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+use std::collections::{BTreeMap, BTreeSet};
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+
+/// Run a batch spec: scenarios × policies × depths × seed sets × episodes.
+///
+/// Episodes run in parallel worker processes (libsumo is one simulation per
+/// process). Every finished row is appended at once to OUT.journal; the final
+/// CSV is written (atomically) in the spec's order whatever the number of jobs,
+/// and the journal removed. An episode that fails — SUMO error, panic, a worker
+/// that dies — becomes a row with outcome "error" and its message. A batch that
+/// was killed continues with --resume without redoing or losing a finished row.
+#[derive(Debug, Args)]
+pub struct BatchArgs {
+    /// Batch spec (TOML), e.g. scenarios/ablation.toml.
+    spec: PathBuf,
+    /// Worker processes (default: the number of cores).
+    #[arg(long, short = 'j')]
+    jobs: Option<usize>,
+    /// Final CSV (default: out/<spec name>.csv, or out/<name>.shard-K-of-N.csv).
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+    /// Continue an interrupted batch from OUT.journal (and OUT, if it exists).
+    #[arg(long)]
+    resume: bool,
+    /// Run only part K of N of the spec (jobs whose index is K−1 modulo N).
+    #[arg(long, value_name = "K/N")]
+    shard: Option<Shard>,
+    /// Keep the wall_* timing columns (then two runs differ in those columns).
+    #[arg(long)]
+    timings: bool,
+}
+
+pub(super) fn run(args: BatchArgs) -> anyhow::Result<ExitCode> {
+    let spec = spec::load(&args.spec).map_err(bad_input)?;
+    let shard = args.shard.unwrap_or(Shard { k: 1, n: 1 });
+    let jobs: Vec<_> = spec.jobs.iter().filter(|j| shard.takes(j.index)).cloned().collect();
+    let out = args.out.clone().unwrap_or_else(|| {
+        let name = if shard.n > 1 {
+            format!("{}.shard-{}-of-{}.csv", spec.name, shard.k, shard.n)
+        } else {
+            format!("{}.csv", spec.name)
+        };
+        PathBuf::from("out").join(name)
+    });
+    if let Some(dir) = out.parent().filter(|p| !p.as_os_str().is_empty()) {
+        if args.out.is_none() {
+            std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+        } else if !dir.is_dir() {
+            return Err(bad_input(format!(
+                "{}: --out: the folder {} does not exist",
+                out.display(),
+                dir.display()
+            )));
+        }
+    }
+    let journal_file = journal_path(&out);
+    let order: BTreeMap<JobKey, usize> = jobs.iter().map(|j| (j.key(), j.index)).collect();
+    let mut done: BTreeMap<usize, EpisodeRow> = BTreeMap::new();
+    if args.resume {
+        for source in [&out, &journal_file] {
+            if source.exists() {
+                for row in read_rows(source).with_context(|| format!("cannot read {}", source.display()))? {
+                    let key = (row.scenario.clone(), row.policy.clone(), row.depth, row.seed);
+                    if let Some(&i) = order.get(&key) {
+                        done.insert(i, row);
+                    }
+                }
+            }
+        }
+    } else if journal_file.exists() {
+        return Err(bad_input(format!(
+            "{}: an interrupted batch left its journal here; continue it with --resume, or remove the file",
+            journal_file.display()
+        )));
+    }
+    let resumed = done.len();
+    let mut journal = Journal::rewrite(&journal_file, &done.values().cloned().collect::<Vec<_>>())
+        .with_context(|| format!("cannot write {}", journal_file.display()))?;
+    let todo: Vec<_> = jobs.iter().filter(|j| !done.contains_key(&j.index)).cloned().collect();
+    let workers = args
+        .jobs
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+        .max(1);
+    eprintln!(
+        "batch {}: {} episodes{} ({} already done, {} to run) on {} worker process(es) → {}",
+        spec.name,
+        jobs.len(),
+        if shard.n > 1 {
+            format!(" in shard {}/{}", shard.k, shard.n)
+        } else {
+            String::new()
+        },
+        resumed,
+        todo.len(),
+        workers.min(todo.len().max(1)),
+        out.display()
+    );
+    let bar = ProgressBar::new(jobs.len() as u64).with_position(resumed as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} episodes  {per_sec}  ETA {eta}  {msg}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let started = Instant::now();
+    let opts = PoolOptions {
+        workers,
+        exe: std::env::current_exe().context("cannot find the densemerge executable")?,
+        timings: args.timings,
+    };
+    let mut errors = 0usize;
+    pool::run(todo, &spec.scenarios, &opts, |job, row| {
+        journal
+            .append(&row)
+            .with_context(|| format!("cannot append to {}", journal_file.display()))?;
+        if row.outcome == "error" {
+            errors += 1;
+            bar.set_message(format!("{errors} error(s)"));
+        }
+        done.insert(job.index, row);
+        bar.inc(1);
+        Ok(())
+    })?;
+    bar.finish_and_clear();
+    let rows: Vec<EpisodeRow> = done.into_values().collect();
+    let mut file = AtomicFile::create(&out).with_context(|| format!("cannot create {}", out.display()))?;
+    file.write_all(&to_csv(&rows)?)?;
+    file.commit()
+        .with_context(|| format!("cannot write {}", out.display()))?;
+    journal
+        .remove()
+        .with_context(|| format!("cannot remove {}", journal_file.display()))?;
+    let count = |o: &str| rows.iter().filter(|r| r.outcome == o).count();
+    eprintln!(
+        "batch {}: {} episodes in {:.1} s ({} resumed): merged {}, timeout {}, collision {}, error {} → {}",
+        spec.name,
+        rows.len(),
+        started.elapsed().as_secs_f64(),
+        resumed,
+        count("merged"),
+        count("timeout"),
+        count("collision"),
+        count("error"),
+        out.display()
+    );
+    let distinct: BTreeSet<_> = rows.iter().map(|r| (&r.scenario, &r.policy, r.depth, r.seed)).collect();
+    debug_assert_eq!(distinct.len(), rows.len());
+    Ok(ExitCode::SUCCESS)
+}
