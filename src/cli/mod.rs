@@ -4,6 +4,8 @@
 
 mod batch;
 mod check;
+mod plot_episode;
+mod report;
 mod run;
 
 use clap::{Parser, Subcommand};
@@ -46,6 +48,8 @@ enum Command {
     Run(run::RunArgs),
     Check(check::CheckArgs),
     Batch(batch::BatchArgs),
+    Report(report::ReportArgs),
+    PlotEpisode(plot_episode::PlotEpisodeArgs),
     /// Internal: a batch worker process (reads jobs on stdin).
     #[command(hide = true)]
     Worker {
@@ -62,6 +66,8 @@ pub fn run() -> anyhow::Result<ExitCode> {
         Command::Run(a) => run::run(a),
         Command::Check(a) => check::run(a),
         Command::Batch(a) => batch::run(a),
+        Command::Report(a) => report::run(a),
+        Command::PlotEpisode(a) => plot_episode::run(a),
         Command::Worker { timings } => {
             crate::batch::worker::serve(timings)?;
             Ok(ExitCode::SUCCESS)

@@ -1,7 +1,9 @@
 //! Yield beliefs `P(m|y)` per car id, kept for the whole episode, and their
 //! update after each replan (PLANNER.md §4.8):
 //! `P_t = α P_{t−1} + (1 − α) o`, `o = 1` if the car yielded (decelerated or its
-//! gap to its leader grew), `o = 0` if it closed the gap, no update otherwise.
+//! gap to its leader grew), `o = 0` if it closed the gap — or kept it although
+//! the ego was well over towards it (the paper's o is "yielding or not") — and
+//! no update otherwise.
 
 use super::params::PlannerParams;
 use std::collections::BTreeMap;
@@ -22,18 +24,28 @@ pub enum Observation {
     Yielded,
     /// It closed the gap: `o = 0`.
     Closed,
+    /// Neither, although the ego was well over towards it: `o = 0`.
+    Unresponsive,
     /// Neither: no update.
     Nothing,
 }
 
-/// Classifies the agent's response from its snapshot, its gap now (m) and its
-/// acceleration now (m/s²).
-pub fn observe(p: &PlannerParams, before: &AgentSnapshot, gap_now_m: f64, accel_now_mps2: f64) -> Observation {
+/// Classifies the agent's response from its snapshot, its gap now (m), its
+/// acceleration now (m/s²) and the ego's lateral offset now (m).
+pub fn observe(
+    p: &PlannerParams,
+    before: &AgentSnapshot,
+    gap_now_m: f64,
+    accel_now_mps2: f64,
+    ego_d_m: f64,
+) -> Observation {
     let growth = gap_now_m - before.gap_m;
     if accel_now_mps2 <= -p.observe_accel_mps2 || growth >= p.observe_gap_m {
         Observation::Yielded
     } else if accel_now_mps2 >= p.observe_accel_mps2 || growth <= -p.observe_gap_m {
         Observation::Closed
+    } else if ego_d_m >= p.unresponsive_from_d_m {
+        Observation::Unresponsive
     } else {
         Observation::Nothing
     }
@@ -55,7 +67,7 @@ impl Beliefs {
     pub fn update(&mut self, p: &PlannerParams, index: u32, o: Observation) {
         let o = match o {
             Observation::Yielded => 1.0,
-            Observation::Closed => 0.0,
+            Observation::Closed | Observation::Unresponsive => 0.0,
             Observation::Nothing => return,
         };
         let prev = self.get(p, index);
@@ -85,7 +97,7 @@ mod tests {
             b.update(&p, 7, o);
             expect = match o {
                 Observation::Yielded => 0.7 * expect + 0.3,
-                Observation::Closed => 0.7 * expect,
+                Observation::Closed | Observation::Unresponsive => 0.7 * expect,
                 Observation::Nothing => expect,
             };
             got.push(b.get(&p, 7));
@@ -103,10 +115,15 @@ mod tests {
     fn observations_classify_yield_close_and_nothing() {
         let p = PlannerParams::default();
         let before = AgentSnapshot { index: 1, gap_m: 2.4 };
-        assert_eq!(observe(&p, &before, 2.4, -1.0), Observation::Yielded);
-        assert_eq!(observe(&p, &before, 3.0, 0.0), Observation::Yielded);
-        assert_eq!(observe(&p, &before, 1.5, 0.0), Observation::Closed);
-        assert_eq!(observe(&p, &before, 2.4, 1.0), Observation::Closed);
-        assert_eq!(observe(&p, &before, 2.5, 0.1), Observation::Nothing);
+        assert_eq!(observe(&p, &before, 2.4, -1.0, -1.85), Observation::Yielded);
+        assert_eq!(observe(&p, &before, 3.0, 0.0, -1.85), Observation::Yielded);
+        assert_eq!(observe(&p, &before, 1.5, 0.0, -1.85), Observation::Closed);
+        assert_eq!(observe(&p, &before, 2.4, 1.0, -1.85), Observation::Closed);
+        assert_eq!(observe(&p, &before, 2.5, 0.1, -1.85), Observation::Nothing);
+        assert_eq!(
+            observe(&p, &before, 2.5, 0.1, -0.2),
+            Observation::Unresponsive,
+            "probed, no response"
+        );
     }
 }

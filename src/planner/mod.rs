@@ -109,7 +109,7 @@ impl GameTreePlanner {
         }
     }
 
-    fn update_beliefs(&mut self, cars: &[CarState]) {
+    fn update_beliefs(&mut self, cars: &[CarState], ego_d_m: f64) {
         let Some(before) = self.last_agent.take() else {
             return;
         };
@@ -120,13 +120,13 @@ impl GameTreePlanner {
             return;
         };
         let gap_now = leader.rear_s_m() - cars[i].front_s_m();
-        let o = observe(&self.params, &before, gap_now, cars[i].accel_mps2);
+        let o = observe(&self.params, &before, gap_now, cars[i].accel_mps2, ego_d_m);
         self.beliefs.update(&self.params, before.index, o);
     }
 
     /// One replan on `view` (also used by benches and tests).
     pub fn replan(&mut self, view: &WorldView) -> Replan {
-        self.update_beliefs(view.cars);
+        self.update_beliefs(view.cars, view.ego.d_m);
         let p = &self.params;
         let ego = bicycle_state(view);
         let gap_list = gaps::gaps(view.cars);

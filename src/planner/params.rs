@@ -65,6 +65,10 @@ pub struct PlannerParams {
     pub observe_accel_mps2: f64,
     /// Gap growth that counts as yielding (and shrinkage as closing), m.
     pub observe_gap_m: f64,
+    /// An agent that neither yields nor closes while the ego's centre is at
+    /// least this far over (offset from the marking, m) counts as not yielding
+    /// (`o = 0`); set it above the target lane centre to never count so.
+    pub unresponsive_from_d_m: f64,
     /// The ego's intentions (N_e of them).
     pub intentions: Vec<IntentionSpec>,
     /// Fallback: braking deceleration while returning to the ego lane centre, m/s².
@@ -104,15 +108,16 @@ impl Default for PlannerParams {
             belief_alpha: 0.7,
             observe_accel_mps2: 0.3,
             observe_gap_m: 0.3,
+            unresponsive_from_d_m: -0.5,
             intentions: vec![
                 IntentionSpec::new("hold", -1.85, 0.15, 0.6),
                 IntentionSpec::new("nudge", -0.9, 0.25, 0.8),
-                IntentionSpec::new("probe", -0.35, 0.35, 1.0),
+                IntentionSpec::new("probe", -0.2, 0.35, 1.0),
                 IntentionSpec::new("commit", 1.85, 0.5, 1.2),
             ],
             fallback_decel_mps2: 2.0,
             safety_margin_m: 0.1,
-            risk_scale_m: 0.3,
+            risk_scale_m: 0.15,
             weights: [1.0, 1.0, 1.0],
             stop_margin_m: 12.0,
             prediction_idm: IdmParams::default(),

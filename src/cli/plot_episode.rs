@@ -1,0 +1,126 @@
+//! `densemerge plot-episode`: run one episode and draw its time-space diagram.
+
+use super::bad_input;
+use crate::episode::{DecisionRecord, Outcome, StepObserver};
+use crate::report::plots::{self, SpaceTime, SpaceTimePoint};
+use crate::runner::{make_policy, make_traffic, run_in_sumo, RunOptions};
+use crate::scenario;
+use crate::simulator::SimError;
+use clap::Args;
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Run one episode and draw a time-space diagram (s over t) of the target-lane
+/// cars the ego sees and of the ego, the rear car coloured by its mode (ignore,
+/// block, yield, hand-back), the merge or the collision marked. Writes STEM.svg
+/// and STEM.png.
+#[derive(Debug, Args)]
+pub struct PlotEpisodeArgs {
+    /// Scenario file (TOML).
+    scenario: PathBuf,
+    /// Seed (overrides the scenario's `seed`).
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Output path without extension (default: out/<scenario>-seed<N>-spacetime).
+    #[arg(long, value_name = "STEM")]
+    out: Option<PathBuf>,
+}
+
+#[derive(Default)]
+struct Collector {
+    cars: BTreeMap<u32, Vec<SpaceTimePoint>>,
+    data: SpaceTime,
+    last_ego: Option<SpaceTimePoint>,
+}
+
+impl StepObserver for Collector {
+    fn on_decision(&mut self, r: &DecisionRecord) {
+        for c in r.visible {
+            self.cars.entry(c.index).or_default().push(SpaceTimePoint {
+                time_s: r.time_s,
+                s_m: c.s_m,
+            });
+            let at = SpaceTimePoint {
+                time_s: r.time_s,
+                s_m: c.s_m,
+            };
+            if let Some(d) = r.traffic.rear.filter(|d| d.index == c.index) {
+                self.data.rear.push((at, d.mode.name()));
+            } else if r.traffic.handing_back.contains(&c.index) {
+                self.data.rear.push((at, "handback"));
+            }
+        }
+        let ego = SpaceTimePoint {
+            time_s: r.time_s,
+            s_m: r.ego.s_m,
+        };
+        self.data.ego.push((ego, r.ego.d_m > -0.95));
+        self.last_ego = Some(ego);
+    }
+}
+
+pub(super) fn run(args: PlotEpisodeArgs) -> anyhow::Result<ExitCode> {
+    let sc = scenario::load(&args.scenario).map_err(bad_input)?;
+    let seed = args.seed.unwrap_or(sc.seed);
+    let stem = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("out").join(format!("{}-seed{seed}-spacetime", sc.name)));
+    match stem.parent().filter(|p| !p.as_os_str().is_empty()) {
+        Some(dir) if args.out.is_none() => std::fs::create_dir_all(dir)?,
+        Some(dir) if !dir.is_dir() => {
+            return Err(bad_input(format!(
+                "{}: --out: the folder {} does not exist",
+                stem.display(),
+                dir.display()
+            )))
+        }
+        _ => {}
+    }
+    let mut policy = make_policy(&sc);
+    let mut traffic = make_traffic(&sc, seed);
+    let mut col = Collector::default();
+    let report = run_in_sumo(
+        &sc,
+        seed,
+        &RunOptions::default(),
+        policy.as_mut(),
+        traffic.as_mut(),
+        &mut col,
+    )
+    .map_err(|e| match e {
+        SimError::Setup(_) => bad_input(e),
+        SimError::Command(_) => anyhow::Error::new(e),
+    })?;
+    let r = &report.result;
+    let mut data = std::mem::take(&mut col.data);
+    data.cars = col.cars.into_values().collect();
+    data.title = format!(
+        "{} seed {seed} [{} d{}]: {}",
+        sc.name,
+        sc.policy.name(),
+        sc.depth,
+        match r.outcome {
+            Outcome::Merged => format!("merged at {:.1} s", r.merge_time_s.unwrap_or_default()),
+            Outcome::Collision => "collision".into(),
+            Outcome::Timeout => "timeout".into(),
+        }
+    );
+    data.end = col.last_ego.map(|p| {
+        let label = match r.outcome {
+            Outcome::Merged => "merged",
+            Outcome::Collision => "collision",
+            Outcome::Timeout => "timeout",
+        };
+        (p, label.to_string())
+    });
+    plots::space_time(&stem, &data)?;
+    eprintln!(
+        "plot-episode: {} → {}.svg, {}.png",
+        data.title,
+        stem.display(),
+        stem.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}

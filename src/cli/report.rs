@@ -1,0 +1,121 @@
+//! `densemerge report`: summaries of one or more result CSVs (batch outputs,
+//! shards, single runs): Markdown tables like the paper's Table I, paired
+//! changes with 95 % CIs, a per-cell CSV and merge-time plots.
+
+use super::bad_input;
+use crate::report::atomic::AtomicFile;
+use crate::report::plots;
+use crate::report::row::EpisodeRow;
+use crate::report::summary::{cells, dedup};
+use crate::report::table::markdown;
+use anyhow::Context;
+use clap::Args;
+use serde::Serialize;
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Summarise result CSVs: per cell (scenario × policy × depth) mean merge time,
+/// success rate, collisions, timeouts; the paired change between depths with a
+/// 95 % CI across seed sets; a Markdown table laid out like the paper's Table I;
+/// SVG and PNG plots of the merge-time distributions.
+///
+/// Several CSVs (for example the shards of one batch) are read as one; a row
+/// that appears twice (same scenario, policy, depth, seed) counts once.
+#[derive(Debug, Args)]
+pub struct ReportArgs {
+    /// Result CSVs written by `batch` or `run`.
+    #[arg(required = true)]
+    results: Vec<PathBuf>,
+    /// Folder for report.md, cells.csv and merge_times.{svg,png} (default: next
+    /// to the first CSV, named after it with "-report").
+    #[arg(long, value_name = "DIR")]
+    out_dir: Option<PathBuf>,
+}
+
+#[derive(Serialize)]
+struct CellRow {
+    scenario: String,
+    gap_mean_m: f64,
+    policy: String,
+    depth: u32,
+    episodes: usize,
+    merged: usize,
+    success_rate: String,
+    timeouts: usize,
+    collisions: usize,
+    errors: usize,
+    mean_merge_s: String,
+    sd_merge_s: String,
+    mean_min_distance_m: String,
+}
+
+fn opt(v: Option<f64>, decimals: usize) -> String {
+    v.map(|x| format!("{x:.decimals$}")).unwrap_or_default()
+}
+
+pub(super) fn run(args: ReportArgs) -> anyhow::Result<ExitCode> {
+    let mut rows = Vec::new();
+    for path in &args.results {
+        let mut reader = csv::Reader::from_path(path).map_err(|e| bad_input(format!("{}: {e}", path.display())))?;
+        for (i, r) in reader.deserialize::<EpisodeRow>().enumerate() {
+            let row = r.map_err(|e| {
+                bad_input(format!(
+                    "{}: record {}: expected a densemerge result row ({e})",
+                    path.display(),
+                    i + 1
+                ))
+            })?;
+            rows.push(row);
+        }
+    }
+    let rows = dedup(rows);
+    if rows.is_empty() {
+        return Err(bad_input(format!(
+            "{}: expected result rows, found none",
+            args.results[0].display()
+        )));
+    }
+    let cells = cells(&rows);
+    let md = markdown(&rows, &cells);
+    let out_dir = args.out_dir.clone().unwrap_or_else(|| {
+        let first = &args.results[0];
+        let stem = first
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        first.with_file_name(format!("{stem}-report"))
+    });
+    std::fs::create_dir_all(&out_dir).with_context(|| format!("cannot create {}", out_dir.display()))?;
+    let mut f = AtomicFile::create(&out_dir.join("report.md"))?;
+    f.write_all(md.as_bytes())?;
+    f.commit()?;
+    let mut w = csv::Writer::from_writer(AtomicFile::create(&out_dir.join("cells.csv"))?);
+    for c in &cells {
+        w.serialize(CellRow {
+            scenario: c.scenario.clone(),
+            gap_mean_m: c.gap_mean_m,
+            policy: c.policy.clone(),
+            depth: c.depth,
+            episodes: c.episodes,
+            merged: c.merged,
+            success_rate: format!("{:.4}", c.success_rate()),
+            timeouts: c.timeouts,
+            collisions: c.collisions,
+            errors: c.errors,
+            mean_merge_s: opt(c.mean_merge_s, 3),
+            sd_merge_s: opt(c.sd_merge_s, 3),
+            mean_min_distance_m: opt(c.mean_min_distance_m, 3),
+        })?;
+    }
+    w.into_inner().map_err(|e| e.into_error())?.commit()?;
+    plots::merge_times(&out_dir.join("merge_times"), &cells)?;
+    print!("{md}");
+    eprintln!(
+        "report: {} rows in {} cells → {}/report.md, cells.csv, merge_times.svg, merge_times.png",
+        rows.len(),
+        cells.len(),
+        out_dir.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,209 @@
+//! Plots (SVG and PNG, the same drawing on both backends): merge-time
+//! distributions per cell as box plots, and an episode's time-space diagram.
+
+use super::summary::Cell;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::path::Path;
+
+fn err<E: std::fmt::Display>(e: E) -> anyhow::Error {
+    anyhow::anyhow!("plot: {e}")
+}
+
+fn cell_label(c: &Cell, single_policy: bool) -> String {
+    if single_policy || c.policy == "game-tree" {
+        format!("{}m d{}", c.gap_mean_m, c.depth)
+    } else {
+        format!("{}m {}", c.gap_mean_m, c.policy)
+    }
+}
+
+fn draw_merge_times<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, cells: &[Cell]) -> anyhow::Result<()> {
+    root.fill(&WHITE).map_err(err)?;
+    let single = cells
+        .iter()
+        .map(|c| &c.policy)
+        .collect::<std::collections::BTreeSet<_>>()
+        .len()
+        == 1;
+    let labels: Vec<String> = cells.iter().map(|c| cell_label(c, single)).collect();
+    let y_max = cells
+        .iter()
+        .flat_map(|c| c.merge_times_s.iter().copied())
+        .fold(1.0f64, f64::max)
+        * 1.05;
+    let n = cells.len().max(1);
+    let mut chart = ChartBuilder::on(root)
+        .caption("Merge time per cell (merged episodes)", ("sans-serif", 22))
+        .margin(12)
+        .x_label_area_size(60)
+        .y_label_area_size(55)
+        .build_cartesian_2d((0..n).into_segmented(), 0f32..y_max as f32)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .y_desc("merge time (s)")
+        .x_labels(n)
+        .x_label_formatter(&|v| match v {
+            SegmentValue::CenterOf(i) | SegmentValue::Exact(i) => labels.get(*i).cloned().unwrap_or_default(),
+            SegmentValue::Last => String::new(),
+        })
+        .draw()
+        .map_err(err)?;
+    let palette = [BLUE, RED, GREEN, MAGENTA, CYAN, BLACK];
+    for (i, c) in cells.iter().enumerate() {
+        if c.merge_times_s.is_empty() {
+            continue;
+        }
+        let colour = palette[(c.depth as usize + if single { 0 } else { c.policy.len() }) % palette.len()];
+        let q = Quartiles::new(&c.merge_times_s);
+        chart
+            .draw_series(std::iter::once(
+                Boxplot::new_vertical(SegmentValue::CenterOf(i), &q)
+                    .width(24)
+                    .style(colour),
+            ))
+            .map_err(err)?;
+    }
+    root.present().map_err(err)?;
+    Ok(())
+}
+
+/// Writes `stem.svg` and `stem.png` with the merge-time box plots of `cells`.
+pub fn merge_times(stem: &Path, cells: &[Cell]) -> anyhow::Result<()> {
+    let (w, h) = ((120 * cells.len() as u32).clamp(640, 1800), 480);
+    let svg = stem.with_extension("svg");
+    let png = stem.with_extension("png");
+    draw_merge_times(&SVGBackend::new(&svg, (w, h)).into_drawing_area(), cells)?;
+    draw_merge_times(&BitMapBackend::new(&png, (w, h)).into_drawing_area(), cells)?;
+    Ok(())
+}
+
+/// One sample of a time-space diagram.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpaceTimePoint {
+    /// Time, s.
+    pub time_s: f64,
+    /// Position along the road, m.
+    pub s_m: f64,
+}
+
+/// What a time-space diagram shows.
+#[derive(Debug, Clone, Default)]
+pub struct SpaceTime {
+    /// Title.
+    pub title: String,
+    /// Each target-lane car's samples.
+    pub cars: Vec<Vec<SpaceTimePoint>>,
+    /// Rear-car samples with their mode name (`ignore`, `block`, `yield`, `handback`).
+    pub rear: Vec<(SpaceTimePoint, &'static str)>,
+    /// The ego's samples and whether it was (partly) over the marking.
+    pub ego: Vec<(SpaceTimePoint, bool)>,
+    /// Merge or collision: time, s, and the label.
+    pub end: Option<(SpaceTimePoint, String)>,
+}
+
+fn mode_colour(mode: &str) -> RGBColor {
+    match mode {
+        "block" => RGBColor(230, 120, 0),
+        "yield" => RGBColor(0, 160, 60),
+        "handback" => RGBColor(150, 60, 200),
+        _ => RGBColor(40, 90, 220),
+    }
+}
+
+fn draw_space_time<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, d: &SpaceTime) -> anyhow::Result<()> {
+    root.fill(&WHITE).map_err(err)?;
+    let all = d.cars.iter().flatten().copied().chain(d.ego.iter().map(|e| e.0));
+    let (mut t1, mut s0, mut s1) = (1.0f64, f64::INFINITY, f64::NEG_INFINITY);
+    for p in all {
+        t1 = t1.max(p.time_s);
+        s0 = s0.min(p.s_m);
+        s1 = s1.max(p.s_m);
+    }
+    if !s0.is_finite() {
+        (s0, s1) = (0.0, 1.0);
+    }
+    let mut chart = ChartBuilder::on(root)
+        .caption(&d.title, ("sans-serif", 20))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(55)
+        .build_cartesian_2d(0.0..t1, s0..s1)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("time (s)")
+        .y_desc("s along the road (m)")
+        .draw()
+        .map_err(err)?;
+    for car in &d.cars {
+        chart
+            .draw_series(LineSeries::new(
+                car.iter().map(|p| (p.time_s, p.s_m)),
+                RGBColor(170, 170, 170),
+            ))
+            .map_err(err)?;
+    }
+    for mode in ["ignore", "block", "yield", "handback"] {
+        let colour = mode_colour(mode);
+        chart
+            .draw_series(
+                d.rear
+                    .iter()
+                    .filter(|r| r.1 == mode)
+                    .map(|(p, _)| Circle::new((p.time_s, p.s_m), 2, colour.filled())),
+            )
+            .map_err(err)?
+            .label(format!("rear car: {mode}"))
+            .legend(move |(x, y)| Circle::new((x, y), 4, colour.filled()));
+    }
+    chart
+        .draw_series(LineSeries::new(
+            d.ego.iter().map(|(p, _)| (p.time_s, p.s_m)),
+            RED.stroke_width(3),
+        ))
+        .map_err(err)?
+        .label("ego")
+        .legend(|(x, y)| PathElement::new(vec![(x - 8, y), (x + 8, y)], RED.stroke_width(3)));
+    chart
+        .draw_series(
+            d.ego
+                .iter()
+                .filter(|e| e.1)
+                .map(|(p, _)| Circle::new((p.time_s, p.s_m), 2, BLACK.filled())),
+        )
+        .map_err(err)?
+        .label("ego over the marking")
+        .legend(|(x, y)| Circle::new((x, y), 3, BLACK.filled()));
+    if let Some((p, label)) = &d.end {
+        chart
+            .draw_series(std::iter::once(Cross::new((p.time_s, p.s_m), 8, BLACK.stroke_width(3))))
+            .map_err(err)?;
+        chart
+            .draw_series(std::iter::once(Text::new(
+                label.clone(),
+                (p.time_s, p.s_m),
+                ("sans-serif", 16),
+            )))
+            .map_err(err)?;
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .draw()
+        .map_err(err)?;
+    root.present().map_err(err)?;
+    Ok(())
+}
+
+/// Writes `stem.svg` and `stem.png` with the time-space diagram `d`.
+pub fn space_time(stem: &Path, d: &SpaceTime) -> anyhow::Result<()> {
+    let svg = stem.with_extension("svg");
+    let png = stem.with_extension("png");
+    draw_space_time(&SVGBackend::new(&svg, (1000, 650)).into_drawing_area(), d)?;
+    draw_space_time(&BitMapBackend::new(&png, (1000, 650)).into_drawing_area(), d)?;
+    Ok(())
+}

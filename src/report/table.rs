@@ -1,0 +1,133 @@
+//! Markdown tables of a report: mean merge time laid out like the paper's
+//! Table I (depth × gap), the paired changes with their CIs, and the outcomes.
+
+use super::row::EpisodeRow;
+use super::summary::{paired_change, Cell};
+use std::collections::BTreeSet;
+use std::fmt::Write;
+
+fn gap_label(gap_m: f64) -> String {
+    format!("{gap_m}m gap")
+}
+
+/// The scenarios of `cells` in order of their gap, with their gap.
+fn columns(cells: &[Cell]) -> Vec<(String, f64)> {
+    let mut seen = BTreeSet::new();
+    cells
+        .iter()
+        .filter(|c| seen.insert(c.scenario.clone()))
+        .map(|c| (c.scenario.clone(), c.gap_mean_m))
+        .collect()
+}
+
+/// Row labels: (policy, depth) in order.
+fn row_keys(cells: &[Cell]) -> Vec<(String, u32)> {
+    let mut keys: Vec<(String, u32)> = cells.iter().map(|c| (c.policy.clone(), c.depth)).collect();
+    keys.sort();
+    keys.dedup();
+    keys
+}
+
+fn header(out: &mut String, first: &str, cols: &[(String, f64)]) {
+    let _ = write!(out, "| {first} |");
+    for (_, g) in cols {
+        let _ = write!(out, " {} |", gap_label(*g));
+    }
+    let _ = write!(out, "\n|---|");
+    for _ in cols {
+        let _ = write!(out, "---|");
+    }
+    out.push('\n');
+}
+
+/// The whole Markdown report.
+pub fn markdown(rows: &[EpisodeRow], cells: &[Cell]) -> String {
+    let cols = columns(cells);
+    let keys = row_keys(cells);
+    let single_policy = keys.iter().map(|k| &k.0).collect::<BTreeSet<_>>().len() == 1;
+    let label = |(policy, depth): &(String, u32)| {
+        if single_policy {
+            depth.to_string()
+        } else if policy == "game-tree" {
+            format!("{policy} d{depth}")
+        } else {
+            policy.clone()
+        }
+    };
+    let find = |scenario: &str, key: &(String, u32)| {
+        cells
+            .iter()
+            .find(|c| c.scenario == scenario && c.policy == key.0 && c.depth == key.1)
+    };
+    let mut out = String::new();
+    let _ = writeln!(out, "### Mean merge time (s), merged episodes\n");
+    header(&mut out, if single_policy { "Depth" } else { "Policy" }, &cols);
+    for key in &keys {
+        let _ = write!(out, "| {} |", label(key));
+        for (sc, _) in &cols {
+            let text = find(sc, key)
+                .and_then(|c| c.mean_merge_s)
+                .map_or("–".to_string(), |t| format!("{t:.1}s"));
+            let _ = write!(out, " {text} |");
+        }
+        out.push('\n');
+    }
+    // Paired changes between consecutive depths of each policy.
+    let mut changes = Vec::new();
+    for w in keys.windows(2) {
+        if w[0].0 == w[1].0 {
+            changes.push((w[0].clone(), w[1].clone()));
+        }
+    }
+    if keys.iter().filter(|k| k.0 == "game-tree").count() >= 3 {
+        changes.push((("game-tree".to_string(), 1), ("game-tree".to_string(), 3)));
+    }
+    if !changes.is_empty() {
+        let _ = writeln!(
+            out,
+            "\n### Paired change of mean merge time (s), 95 % CI across seed sets\n"
+        );
+        header(&mut out, "Change", &cols);
+        for (a, b) in &changes {
+            let _ = write!(out, "| {} → {} |", label(a), label(b));
+            for (sc, _) in &cols {
+                let text = match paired_change(rows, sc, (&a.0, a.1), (&b.0, b.1)) {
+                    Some(ch) => match ch.ci95_s {
+                        Some(h) => format!("{:+.2} ± {:.2} ({} sets)", ch.mean_s, h, ch.seed_sets),
+                        None => format!("{:+.2} (1 set)", ch.mean_s),
+                    },
+                    None => "–".into(),
+                };
+                let _ = write!(out, " {text} |");
+            }
+            out.push('\n');
+        }
+    }
+    let _ = writeln!(out, "\n### Outcomes\n");
+    let _ = writeln!(
+        out,
+        "| Policy | Depth | Gap | Episodes | Success | Timeouts | Collisions | Errors | Merge time (s) | Min distance (m) |"
+    );
+    let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|---|");
+    for c in cells {
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} | {} | {:.0} % | {} | {} | {} | {} | {} |",
+            c.policy,
+            c.depth,
+            gap_label(c.gap_mean_m),
+            c.episodes,
+            100.0 * c.success_rate(),
+            c.timeouts,
+            c.collisions,
+            c.errors,
+            match (c.mean_merge_s, c.sd_merge_s) {
+                (Some(m), Some(s)) => format!("{m:.1} ± {s:.1} sd"),
+                (Some(m), None) => format!("{m:.1}"),
+                _ => "–".into(),
+            },
+            c.mean_min_distance_m.map_or("–".into(), |d| format!("{d:.2}")),
+        );
+    }
+    out
+}
