@@ -135,8 +135,8 @@ fn accelerations(world: &SimWorld, model: &EgoModel, it: &Interaction, out: &mut
 }
 
 /// Distance from the ego's box to the nearest car within `within_m`, m (0 on
-/// overlap, or when the ego has run past the end of its lane while still partly
-/// in it). Cars whose axis-aligned separation already exceeds `within_m` are
+/// overlap, when the ego has run past the end of its lane while still partly
+/// in it, or when SUMO's lane view of the ego overlaps a car). Cars whose axis-aligned separation already exceeds `within_m` are
 /// skipped without an exact test.
 fn clearance(world: &SimWorld, model: &EgoModel, within_m: f64) -> f64 {
     let e = &world.ego;
@@ -158,9 +158,21 @@ fn clearance(world: &SimWorld, model: &EgoModel, within_m: f64) -> f64 {
         lo_d = lo_d.min(d);
         hi_d = hi_d.max(d);
     }
+    // SUMO's view: once the ego's front point is in the target lane, SUMO has it
+    // on that lane as the stretch [front − length, front], and its cars (and its
+    // collision check) see it there. Keep that stretch clear of every car too.
+    let (front_s, front_d) = (
+        e.x_m + model.length_m / 2.0 * e.heading_rad.cos(),
+        e.y_m + model.length_m / 2.0 * e.heading_rad.sin(),
+    );
+    let in_target_lane = front_d > 0.0;
     let mut best = within_m;
     for c in &world.cars {
         let (hl, hw) = (c.length_m / 2.0, c.width_m / 2.0);
+        if in_target_lane {
+            let lane_gap = (c.s_m - hl - front_s).max(front_s - model.length_m - (c.s_m + hl));
+            best = best.min(lane_gap.max(0.0));
+        }
         let gap_s = (c.s_m - hl - hi_s).max(lo_s - (c.s_m + hl)).max(0.0);
         let gap_d = (c.d_m - hw - hi_d).max(lo_d - (c.d_m + hw)).max(0.0);
         if gap_s.max(gap_d) >= best {
