@@ -1,0 +1,192 @@
+//! Batch runs with real SUMO in worker processes: determinism across worker
+//! counts, resume after a kill, injected failures, shards, and the report.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+fn spec(dir: &Path, episodes: u32) -> PathBuf {
+    let sc = |f: &str| format!("{:?}", common::root().join("scenarios").join(f).to_string_lossy());
+    let text = format!(
+        "name = \"mini\"\nscenarios = [{}, {}]\npolicies = [\"game-tree\"]\ndepths = [1, 2]\nseed_sets = 2\nepisodes_per_set = {episodes}\nbase_seed = 500\n",
+        sc("gap-9.6.toml"),
+        sc("gap-4.8.toml")
+    );
+    common::write(dir, "mini.toml", &text)
+}
+
+fn batch(spec: &Path, out: &Path, extra: &[&str], env: &[(&str, &str)]) -> Output {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_densemerge"));
+    cmd.arg("batch").arg(spec).arg("--out").arg(out).args(extra);
+    for (k, v) in env {
+        cmd.env(k, v);
+    }
+    cmd.output().expect("batch runs")
+}
+
+fn ok(o: &Output) -> String {
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert!(o.status.success(), "batch failed: {err}");
+    err
+}
+
+#[test]
+fn one_and_two_workers_give_byte_identical_csv() {
+    let dir = tempfile::tempdir().expect("dir");
+    let spec = spec(dir.path(), 3);
+    let (a, b) = (dir.path().join("j1.csv"), dir.path().join("j2.csv"));
+    ok(&batch(&spec, &a, &["--jobs", "1"], &[]));
+    ok(&batch(&spec, &b, &["--jobs", "2"], &[]));
+    let (ta, tb) = (std::fs::read(&a).expect("j1"), std::fs::read(&b).expect("j2"));
+    assert_eq!(ta, tb);
+    let text = String::from_utf8_lossy(&ta);
+    assert_eq!(text.lines().count(), 1 + 2 * 2 * 2 * 3, "header + every episode");
+    assert!(!dir.path().join("j1.csv.journal").exists(), "journal removed when done");
+}
+
+#[test]
+fn a_killed_batch_resumes_to_the_same_csv_without_redoing_rows() {
+    let dir = tempfile::tempdir().expect("dir");
+    let spec = spec(dir.path(), 3);
+    let whole = dir.path().join("whole.csv");
+    ok(&batch(&spec, &whole, &["--jobs", "2"], &[]));
+
+    let out = dir.path().join("killed.csv");
+    let journal = dir.path().join("killed.csv.journal");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_densemerge"))
+        .arg("batch")
+        .arg(&spec)
+        .arg("--out")
+        .arg(&out)
+        .args(["--jobs", "1"])
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("batch starts");
+    let started = Instant::now();
+    let finished_rows = |p: &Path| std::fs::read_to_string(p).map_or(0, |t| t.lines().count().saturating_sub(1));
+    while finished_rows(&journal) < 4 {
+        assert!(started.elapsed() < Duration::from_secs(120), "batch made no progress");
+        assert!(
+            child.try_wait().expect("status").is_none(),
+            "finished before it could be killed"
+        );
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    child.kill().expect("kill");
+    child.wait().expect("reaped");
+    assert!(!out.exists(), "no final CSV from a killed batch");
+    let kept = finished_rows(&journal);
+    assert!(kept >= 4);
+
+    // Without --resume the journal is not overwritten.
+    let refused = batch(&spec, &out, &["--jobs", "1"], &[]);
+    assert_eq!(refused.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("--resume"));
+
+    let err = ok(&batch(&spec, &out, &["--jobs", "2", "--resume"], &[]));
+    assert!(
+        err.contains(&format!("({kept} resumed)")) || err.contains(&format!("({} resumed)", kept + 1)),
+        "{err}"
+    );
+    assert_eq!(
+        std::fs::read(&out).expect("resumed"),
+        std::fs::read(&whole).expect("whole")
+    );
+}
+
+#[test]
+fn failing_episodes_become_error_rows_and_the_batch_completes() {
+    let dir = tempfile::tempdir().expect("dir");
+    let spec = spec(dir.path(), 2);
+    for (fault, needle) in [
+        ("panic@501", "panic: injected"),
+        ("abort@501", "signal 6"),
+        ("error@501", "injected simulator error"),
+    ] {
+        let out = dir.path().join(format!("{}.csv", fault.replace('@', "-")));
+        ok(&batch(&spec, &out, &["--jobs", "2"], &[("DENSEMERGE_FAULT", fault)]));
+        let text = std::fs::read_to_string(&out).expect("csv");
+        let rows: Vec<&str> = text.lines().skip(1).collect();
+        assert_eq!(rows.len(), 2 * 2 * 2 * 2);
+        let errors: Vec<&&str> = rows.iter().filter(|r| r.contains(",error,")).collect();
+        // Seed 501 runs once per scenario and depth.
+        assert_eq!(errors.len(), 4, "{fault}: {errors:?}");
+        assert!(
+            errors.iter().all(|r| r.contains(needle) && r.contains(",501,")),
+            "{fault}: {errors:?}"
+        );
+        assert!(rows
+            .iter()
+            .filter(|r| !r.contains(",error,"))
+            .all(|r| r.contains(",merged,")));
+    }
+}
+
+#[test]
+fn shards_together_equal_the_whole_and_report_reads_them_as_one() {
+    let dir = tempfile::tempdir().expect("dir");
+    let spec = spec(dir.path(), 2);
+    let whole = dir.path().join("whole.csv");
+    let (s1, s2) = (dir.path().join("s1.csv"), dir.path().join("s2.csv"));
+    ok(&batch(&spec, &whole, &[], &[]));
+    ok(&batch(&spec, &s1, &["--shard", "1/2"], &[]));
+    ok(&batch(&spec, &s2, &["--shard", "2/2"], &[]));
+    let lines = |p: &Path| {
+        std::fs::read_to_string(p)
+            .expect("csv")
+            .lines()
+            .skip(1)
+            .map(String::from)
+            .collect::<Vec<_>>()
+    };
+    let mut union = [lines(&s1), lines(&s2)].concat();
+    let mut all = lines(&whole);
+    assert!(!lines(&s1).is_empty() && !lines(&s2).is_empty());
+    union.sort();
+    all.sort();
+    assert_eq!(union, all);
+
+    let report = |files: &[&Path], dir: &Path| {
+        let o = Command::new(env!("CARGO_BIN_EXE_densemerge"))
+            .arg("report")
+            .args(files)
+            .arg("--out-dir")
+            .arg(dir)
+            .output()
+            .expect("report runs");
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8(o.stdout).expect("utf8")
+    };
+    let from_whole = report(&[&whole], &dir.path().join("r-whole"));
+    let from_shards = report(&[&s1, &s2], &dir.path().join("r-shards"));
+    assert_eq!(from_whole, from_shards);
+    assert!(from_whole.contains("| Depth | 4.8m gap | 9.6m gap |"), "{from_whole}");
+    assert!(from_whole.contains("| 1 → 2 |"));
+    for f in ["report.md", "cells.csv", "merge_times.svg", "merge_times.png"] {
+        assert!(dir.path().join("r-whole").join(f).exists(), "{f}");
+    }
+}
+
+#[test]
+fn a_bad_spec_is_refused_with_its_key() {
+    let dir = tempfile::tempdir().expect("dir");
+    let spec = common::write(
+        dir.path(),
+        "bad.toml",
+        "scenarios = []\nseed_sets = 1\nepisodes_per_set = 1\n",
+    );
+    let o = batch(&spec, &dir.path().join("x.csv"), &[], &[]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("key 'scenarios'"));
+    let spec = common::write(
+        dir.path(),
+        "bad2.toml",
+        "scenarios = [\"a.toml\"]\nseed_sets = 1\nepisodes_per_set = 1\ncolour = 3\n",
+    );
+    let o = batch(&spec, &dir.path().join("x.csv"), &[], &[]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("colour"));
+    assert!(!dir.path().join("x.csv").exists());
+}
