@@ -14,12 +14,10 @@ fn every_bundled_scenario_parses_and_validates() {
             continue;
         }
         let text = std::fs::read_to_string(&path).expect("read");
-        if text.contains("[[cells]]")
-            || path
-                .file_name()
-                .is_some_and(|n| n.to_string_lossy().starts_with("ablation"))
-        {
-            continue; // batch specs, not scenarios
+        if text.contains("seed_sets") {
+            // A batch spec: it loads with every scenario it names.
+            densemerge::batch::spec::load(&path).unwrap_or_else(|e| panic!("{e}"));
+            continue;
         }
         scenario::load(&path).unwrap_or_else(|e| panic!("{e}"));
         n += 1;
