@@ -11,8 +11,9 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-/// Run one episode and draw a time-space diagram (s over t) of the target-lane
-/// cars the ego sees and of the ego, the rear car coloured by its mode (ignore,
+/// Run one episode and draw its time-space diagram.
+///
+/// A time-space diagram (s over t) of the target-lane cars the ego sees and of the ego, the rear car coloured by its mode (ignore,
 /// block, yield, hand-back), the merge or the collision marked. Writes STEM.svg
 /// and STEM.png.
 #[derive(Debug, Args)]

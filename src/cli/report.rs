@@ -15,8 +15,10 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-/// Summarise result CSVs: per cell (scenario × policy × depth) mean merge time,
-/// success rate, collisions, timeouts; the paired change between depths with a
+/// Summarise result CSVs into tables, confidence intervals and plots.
+///
+/// Per cell (scenario × policy × depth): mean merge time, success rate,
+/// collisions, timeouts; the paired change between depths with a
 /// 95 % CI across seed sets; a Markdown table laid out like the paper's Table I;
 /// SVG and PNG plots of the merge-time distributions.
 ///
