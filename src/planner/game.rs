@@ -14,7 +14,7 @@
 use super::intentions::{Controller, EgoModel};
 use super::params::PlannerParams;
 use super::prediction::AgentIntention;
-use super::rollout::{simulate, Interaction, RunSpec, SimWorld, Stretch};
+use super::rollout::{simulate, Interaction, RunSpec, SimWorld, Stretch, TrafficTape};
 
 /// One cell of the matrix: ego intention × agent response.
 #[derive(Debug, Clone, PartialEq)]
@@ -92,10 +92,30 @@ pub fn play(
     probabilities: [f64; 2],
     dt_s: f64,
 ) -> GameResult {
+    play_with(p, model, world, (follower, leader), probabilities, dt_s, true)
+}
+
+/// [`play`], the maintaining traffic recorded once (`use_tape`) or simulated
+/// live in every cell (the brute-force reference; the results are identical).
+pub fn play_with(
+    p: &PlannerParams,
+    model: &EgoModel,
+    world: &SimWorld,
+    (follower, leader): (usize, usize),
+    probabilities: [f64; 2],
+    dt_s: f64,
+    use_tape: bool,
+) -> GameResult {
     let ttr_steps = (p.time_to_reaction_s / dt_s).round() as usize;
     let horizon_steps = ((p.horizon_s / dt_s).round() as usize).max(ttr_steps);
     let rest = horizon_steps - ttr_steps;
     let mut scratch = Vec::with_capacity(world.cars.len());
+    let base = Interaction {
+        follower,
+        leader,
+        intention: AgentIntention::Maintain,
+    };
+    let tape = use_tape.then(|| TrafficTape::record(world, model, &base, horizon_steps, dt_s));
     let mut evals: Vec<IntentionEval> = (0..p.intentions.len())
         .map(|i| {
             let controller = Controller::Intention(i);
@@ -109,19 +129,33 @@ pub fn play(
                         intention: response,
                     };
                     let mut w = world.clone();
-                    let spec = |controller, steps| RunSpec {
+                    let spec = |controller, steps, start_step| RunSpec {
                         controller,
                         interaction: it,
                         steps,
                         dt_s,
+                        tape: tape.as_ref(),
+                        start_step,
                     };
-                    let first = simulate(p, model, &mut w, &spec(controller, ttr_steps), &mut scratch);
+                    let first = simulate(p, model, &mut w, &spec(controller, ttr_steps, 0), &mut scratch);
                     let mut exit = w.clone();
-                    let own = first.then(&simulate(p, model, &mut w, &spec(controller, rest), &mut scratch));
+                    let own = first.then(&simulate(
+                        p,
+                        model,
+                        &mut w,
+                        &spec(controller, rest, ttr_steps),
+                        &mut scratch,
+                    ));
                     let (run, end, rerouted) = if own.first_contact.is_none() {
                         (own, w, false)
                     } else {
-                        let fb = simulate(p, model, &mut exit, &spec(Controller::Fallback, rest), &mut scratch);
+                        let fb = simulate(
+                            p,
+                            model,
+                            &mut exit,
+                            &spec(Controller::Fallback, rest, ttr_steps),
+                            &mut scratch,
+                        );
                         (first.then(&fb), exit, true)
                     };
                     Cell {
@@ -270,6 +304,32 @@ mod tests {
         match e.controller {
             Controller::Intention(i) => i,
             Controller::Fallback => usize::MAX,
+        }
+    }
+
+    #[test]
+    fn the_recorded_traffic_gives_exactly_the_live_results() {
+        let p = PlannerParams::default();
+        let m = model();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        for _ in 0..100 {
+            let mut s = 0.0;
+            let mut cars = Vec::new();
+            for i in 0..8u32 {
+                cars.push(car(10 - i, s, rng.random_range(2.0..7.0)));
+                s += 4.8 + rng.random_range(1.0..10.0);
+            }
+            let e = ego(
+                rng.random_range(5.0..s - 5.0),
+                rng.random_range(-1.85..0.5),
+                rng.random_range(1.0..7.0),
+            );
+            let world = SimWorld::new(&p, e, &cars);
+            let f = rng.random_range(0..7);
+            let probs = [0.4, 0.6];
+            let taped = play_with(&p, &m, &world, (f, f + 1), probs, 0.1, true);
+            let live = play_with(&p, &m, &world, (f, f + 1), probs, 0.1, false);
+            assert_eq!(taped, live);
         }
     }
 

@@ -243,6 +243,8 @@ impl GameTreePlanner {
             interaction: it,
             steps,
             dt_s: self.step_s,
+            tape: None,
+            start_step: 0,
         };
         let run = rollout::simulate(p, &self.model(view), &mut world, &spec, &mut scratch);
         if run.first_contact.is_some() {

@@ -112,12 +112,13 @@ pub fn gap_track(world: &SimWorld, it: &Interaction) -> GapTrack {
     }
 }
 
-fn accelerations(world: &SimWorld, model: &EgoModel, it: &Interaction, out: &mut Vec<f64>) {
+/// Accelerations of the `live` rearmost cars (all when `live` is the car count).
+fn accelerations(world: &SimWorld, model: &EgoModel, it: &Interaction, live: usize, out: &mut Vec<f64>) {
     out.clear();
     let ego = &world.ego;
     let ego_rear = ego.x_m - model.length_m / 2.0;
     let ego_speed = ego.speed_mps * ego.heading_rad.cos();
-    for (i, c) in world.cars.iter().enumerate() {
+    for (i, c) in world.cars.iter().enumerate().take(live) {
         let leader = world.cars.get(i + 1).map(|l| Leader {
             gap_m: (l.s_m - l.length_m / 2.0) - (c.s_m + c.length_m / 2.0),
             speed_mps: l.speed_mps,
@@ -131,6 +132,45 @@ fn accelerations(world: &SimWorld, model: &EgoModel, it: &Interaction, out: &mut
             a = a.min(acceleration_mps2(&c.idm, c.speed_mps, Some(behind_ego)));
         }
         out.push(a.clamp(-9.0, c.idm.max_accel_mps2.max(0.0)));
+    }
+}
+
+/// Moves each car with its acceleration in `accel` (rearmost first) over one step.
+fn advance_cars(cars: &mut [SimCar], accel: &[f64], dt_s: f64) {
+    for (c, &a) in cars.iter_mut().zip(accel) {
+        let v = (c.speed_mps + a * dt_s).max(0.0);
+        c.s_m += 0.5 * (c.speed_mps + v) * dt_s;
+        c.speed_mps = v;
+    }
+}
+
+/// The traffic over the horizon with the agent maintaining: every car level-0,
+/// none reacting to the ego, so one recording serves every ego intention.
+/// Under Yield only the agent and the cars behind it differ from it (cars
+/// ahead of the agent never look back), so those alone are simulated live.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrafficTape {
+    /// `states[k][i]`: (s, v) of car `i` after `k` steps.
+    states: Vec<Vec<(f64, f64)>>,
+}
+
+impl TrafficTape {
+    /// Records `steps` steps of `world`'s traffic with the agent of `it` maintaining.
+    pub fn record(world: &SimWorld, model: &EgoModel, it: &Interaction, steps: usize, dt_s: f64) -> Self {
+        let maintain = Interaction {
+            intention: AgentIntention::Maintain,
+            ..*it
+        };
+        let mut w = world.clone();
+        let mut scratch = Vec::with_capacity(w.cars.len());
+        let snapshot = |w: &SimWorld| w.cars.iter().map(|c| (c.s_m, c.speed_mps)).collect::<Vec<_>>();
+        let mut states = vec![snapshot(&w)];
+        for _ in 0..steps {
+            accelerations(&w, model, &maintain, w.cars.len(), &mut scratch);
+            advance_cars(&mut w.cars, &scratch, dt_s);
+            states.push(snapshot(&w));
+        }
+        Self { states }
     }
 }
 
@@ -195,7 +235,7 @@ const FAR_M: f64 = 50.0;
 
 /// What to simulate: which controller against which interaction, how long.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RunSpec {
+pub struct RunSpec<'a> {
     /// The ego's controller.
     pub controller: Controller,
     /// The agent and its intention.
@@ -204,6 +244,11 @@ pub struct RunSpec {
     pub steps: usize,
     /// Step, s.
     pub dt_s: f64,
+    /// The maintaining traffic, recorded from the same start world (exactly
+    /// what live simulation would give; saves re-simulating it).
+    pub tape: Option<&'a TrafficTape>,
+    /// Steps already simulated from the tape's start.
+    pub start_step: usize,
 }
 
 /// Simulates `run.steps` steps from `world` (mutated in place).
@@ -219,8 +264,16 @@ pub fn simulate(
         interaction: it,
         steps,
         dt_s,
+        tape,
+        start_step,
     } = *run;
     let it = &it;
+    let n = world.cars.len();
+    let live = match (tape, it.intention) {
+        (None, _) => n,
+        (Some(_), AgentIntention::Maintain) => 0,
+        (Some(_), AgentIntention::Yield) => (it.follower + 1).min(n),
+    };
     let mut out = Stretch {
         min_distance_m: FAR_M,
         first_contact: None,
@@ -230,13 +283,15 @@ pub fn simulate(
     };
     for k in 1..=steps {
         let input = command(p, model, controller, &world.ego, Some(gap_track(world, it)));
-        accelerations(world, model, it, scratch);
+        accelerations(world, model, it, live, scratch);
         let applied = model.bike.limit(world.ego.steer_rad, input, dt_s);
         world.ego = model.bike.step(&world.ego, input, dt_s);
-        for (c, &a) in world.cars.iter_mut().zip(scratch.iter()) {
-            let v = (c.speed_mps + a * dt_s).max(0.0);
-            c.s_m += 0.5 * (c.speed_mps + v) * dt_s;
-            c.speed_mps = v;
+        advance_cars(&mut world.cars[..live], scratch, dt_s);
+        if let Some(t) = tape {
+            for (c, &(s, v)) in world.cars[live..].iter_mut().zip(&t.states[start_step + k][live..]) {
+                c.s_m = s;
+                c.speed_mps = v;
+            }
         }
         out.accel_effort += applied.accel_mps2.abs();
         out.steer_effort += applied.steer_rad.abs();
