@@ -8,7 +8,7 @@
 use crate::geom::{OrientedBox, RoadFrame};
 use crate::policy::EgoPolicy;
 use crate::scenario::Scenario;
-use crate::simulator::{Commands, Pose, SimError, Simulator, WorldSnapshot};
+use crate::simulator::{Commands, EgoPlacement, Pose, SimError, Simulator, WorldSnapshot};
 use crate::traffic::rear_car::{TrafficModel, TrafficStep};
 use crate::vehicle::bicycle::{BicycleParams, BicycleState};
 use crate::world::{CarState, EgoState, RoadInfo, WorldView};
@@ -104,6 +104,19 @@ impl EpisodeSetup {
             y_m: y,
             heading_rad: self.frame.heading_to_world(st.x_m, st.heading_rad),
         }
+    }
+
+    /// The ego as the simulator reports it, in the road frame (steering unknown: 0).
+    pub fn ego_from_snapshot(&self, snap: &WorldSnapshot) -> Option<BicycleState> {
+        let pose = snap.ego?;
+        let (s, d) = self.frame.to_road(pose.x_m, pose.y_m);
+        Some(BicycleState {
+            x_m: s,
+            y_m: d,
+            heading_rad: self.frame.heading_to_road(s, pose.heading_rad),
+            speed_mps: snap.ego_speed_mps,
+            steer_rad: 0.0,
+        })
     }
 
     fn ego_state(st: &BicycleState) -> EgoState {
@@ -224,10 +237,22 @@ pub trait StepObserver {
 
 impl StepObserver for () {}
 
+/// Who drives the ego.
+pub enum EgoDriver<'a> {
+    /// A Rust policy; the ego is integrated in Rust and placed into the simulator.
+    Rust(&'a mut dyn EgoPolicy),
+    /// The simulator's own models; Rust only observes the ego.
+    Simulator,
+}
+
+fn lost_ego() -> SimError {
+    SimError::Command("the simulator no longer has the ego".into())
+}
+
 /// Runs one episode to its outcome.
 pub fn run_episode(
     sim: &mut dyn Simulator,
-    policy: &mut dyn EgoPolicy,
+    mut driver: EgoDriver,
     traffic: &mut dyn TrafficModel,
     setup: &EpisodeSetup,
     observer: &mut dyn StepObserver,
@@ -239,6 +264,9 @@ pub fn run_episode(
     let mut steps: u64 = 0;
     let max_steps = (setup.timeout_s / setup.step_s).round() as u64;
     let mut snapshot = sim.observe()?;
+    if let EgoDriver::Simulator = driver {
+        ego = setup.ego_from_snapshot(&snapshot).ok_or_else(lost_ego)?;
+    }
     loop {
         let t0 = Instant::now();
         let cars = setup.cars_in_road_frame(&snapshot);
@@ -255,7 +283,10 @@ pub fn run_episode(
             cars: &visible,
             road: setup.road,
         };
-        let input = policy.act(&view);
+        let input = match &mut driver {
+            EgoDriver::Rust(policy) => Some(policy.act(&view)),
+            EgoDriver::Simulator => None,
+        };
         let decided = traffic.control(&view.ego, setup.ego_length_m, setup.ego_width_m, &visible, setup.step_s);
         observer.on_decision(&DecisionRecord {
             time_s: view.time_s,
@@ -263,11 +294,15 @@ pub fn run_episode(
             visible: &visible,
             traffic: &decided,
         });
-        ego = setup.bike.step(&ego, input, setup.step_s);
-        let ego_pose = setup.world_pose(&ego);
+        let placement = input.map(|input| {
+            ego = setup.bike.step(&ego, input, setup.step_s);
+            EgoPlacement {
+                pose: setup.world_pose(&ego),
+                speed_mps: ego.speed_mps,
+            }
+        });
         sim.apply(&Commands {
-            ego_pose,
-            ego_speed_mps: ego.speed_mps,
+            ego: placement,
             car_accelerations: decided.accelerations,
             car_releases: decided.releases,
         })?;
@@ -275,6 +310,10 @@ pub fn run_episode(
         sim.step()?;
         let t2 = Instant::now();
         snapshot = sim.observe()?;
+        if placement.is_none() {
+            ego = setup.ego_from_snapshot(&snapshot).ok_or_else(lost_ego)?;
+        }
+        let ego_pose = placement.map_or_else(|| setup.world_pose(&ego), |p| p.pose);
         let t3 = Instant::now();
         steps += 1;
         let time_s = steps as f64 * setup.step_s;

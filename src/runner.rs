@@ -1,7 +1,7 @@
 //! One episode of a scenario, end to end with the real SUMO: draw the queue,
 //! write the route file, start libsumo, build the policy, run the loop.
 
-use crate::episode::{run_episode, EpisodeResult, EpisodeSetup, StepObserver};
+use crate::episode::{run_episode, EgoDriver, EpisodeResult, EpisodeSetup, StepObserver};
 use crate::planner::decisions::DecisionSink;
 use crate::planner::GameTreePlanner;
 use crate::policy::gap_acceptance::GapAcceptance;
@@ -55,6 +55,10 @@ pub fn routes_for(scenario: &Scenario, seed: u64) -> String {
         speed_mps: scenario.traffic.speed_mps,
         length_m: scenario.ego.length_m,
         width_m: scenario.ego.width_m,
+        sumo_driven: scenario
+            .policy
+            .sumo_lane_change_model()
+            .map(|m| (m, scenario.sumo_lc, scenario.traffic.speed_mps)),
     };
     route_xml(
         &scenario.network,
@@ -64,14 +68,16 @@ pub fn routes_for(scenario: &Scenario, seed: u64) -> String {
     )
 }
 
-/// The scenario's own policy.
-pub fn make_policy(scenario: &Scenario) -> Box<dyn EgoPolicy> {
+/// The scenario's own Rust policy (`None`: SUMO drives the ego).
+pub fn make_policy(scenario: &Scenario) -> Option<Box<dyn EgoPolicy>> {
     make_policy_logging(scenario, Box::new(()))
 }
 
-/// The scenario's own policy; a planner records its decisions into `sink`.
-pub fn make_policy_logging(scenario: &Scenario, sink: Box<dyn DecisionSink>) -> Box<dyn EgoPolicy> {
-    match scenario.policy {
+/// The scenario's own Rust policy (`None`: SUMO drives the ego); a planner
+/// records its decisions into `sink`.
+pub fn make_policy_logging(scenario: &Scenario, sink: Box<dyn DecisionSink>) -> Option<Box<dyn EgoPolicy>> {
+    Some(match scenario.policy {
+        PolicyKind::SumoLc2013 | PolicyKind::SumoSl2015 => return None,
         PolicyKind::GapAcceptance => Box::new(GapAcceptance::new(scenario.gap_acceptance, scenario.ego.bicycle())),
         PolicyKind::GameTree => Box::new(GameTreePlanner::new(
             scenario.planner.clone(),
@@ -80,7 +86,7 @@ pub fn make_policy_logging(scenario: &Scenario, sink: Box<dyn DecisionSink>) -> 
             scenario.step_s,
             sink,
         )),
-    }
+    })
 }
 
 /// The threshold model of `scenario` under `seed`, thresholds from each car's own stream.
@@ -113,24 +119,50 @@ pub fn start_sumo(scenario: &Scenario, seed: u64, opts: &RunOptions) -> Result<L
                 .unwrap_or(scenario.sensing_range_m + 3.0 * scenario.traffic.car_length_m),
             ego_length_m: scenario.ego.length_m,
             car_length_m: scenario.traffic.car_length_m,
+            ego_driven_by_sumo: scenario.policy.sumo_lane_change_model().is_some(),
+            lateral_resolution_m: (scenario.policy == PolicyKind::SumoSl2015)
+                .then_some(scenario.sumo_lc.lateral_resolution_m),
         },
         &routes_for(scenario, seed),
     )
 }
 
-/// Runs one episode of `scenario` with `seed`, driven by `policy`.
+/// Runs one episode of `scenario` with `seed` with its own policy and traffic
+/// model; a planner records its decisions into `sink`.
+pub fn run_scenario(
+    scenario: &Scenario,
+    seed: u64,
+    opts: &RunOptions,
+    sink: Box<dyn DecisionSink>,
+    observer: &mut dyn StepObserver,
+) -> Result<EpisodeReport, SimError> {
+    let mut traffic = make_traffic(scenario, seed);
+    match make_policy_logging(scenario, sink) {
+        Some(mut policy) => run_in_sumo(
+            scenario,
+            seed,
+            opts,
+            EgoDriver::Rust(policy.as_mut()),
+            traffic.as_mut(),
+            observer,
+        ),
+        None => run_in_sumo(scenario, seed, opts, EgoDriver::Simulator, traffic.as_mut(), observer),
+    }
+}
+
+/// Runs one episode of `scenario` with `seed`, the ego driven by `driver`.
 pub fn run_in_sumo(
     scenario: &Scenario,
     seed: u64,
     opts: &RunOptions,
-    policy: &mut dyn EgoPolicy,
+    driver: EgoDriver,
     traffic: &mut dyn TrafficModel,
     observer: &mut dyn StepObserver,
 ) -> Result<EpisodeReport, SimError> {
     let started = Instant::now();
     let mut sim = start_sumo(scenario, seed, opts)?;
     let setup = EpisodeSetup::from_scenario(scenario);
-    let result = run_episode(&mut sim, policy, traffic, &setup, observer)?;
+    let result = run_episode(&mut sim, driver, traffic, &setup, observer)?;
     let sumo_version = sim.sumo_version().to_string();
     sim.close()?;
     Ok(EpisodeReport {

@@ -33,19 +33,28 @@ pub struct WorldSnapshot {
     pub time_s: f64,
     /// Where the simulator has the ego (`None` if it lost it).
     pub ego: Option<Pose>,
+    /// The ego's speed as the simulator has it, m/s.
+    pub ego_speed_mps: f64,
     /// Traffic cars within the observation range, by index.
     pub cars: Vec<CarSnapshot>,
     /// Collisions the simulator itself reported in the last step, as id pairs.
     pub reported_collisions: Vec<(String, String)>,
 }
 
+/// Where Rust puts the ego for the next step.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct EgoPlacement {
+    /// Its pose after the step.
+    pub pose: Pose,
+    /// Its speed, m/s.
+    pub speed_mps: f64,
+}
+
 /// What Rust commands before a step.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Commands {
-    /// Where the ego is to be after the step, and its speed, m/s.
-    pub ego_pose: Pose,
-    /// Ego speed, m/s.
-    pub ego_speed_mps: f64,
+    /// The ego's placement (`None`: the simulator drives the ego itself).
+    pub ego: Option<EgoPlacement>,
     /// Traffic cars whose acceleration Rust sets this step: (index, m/s²).
     pub car_accelerations: Vec<(u32, f64)>,
     /// Traffic cars handed back to the simulator's own model this step.

@@ -5,7 +5,7 @@ mod common;
 
 use densemerge::episode::Outcome;
 use densemerge::planner::decisions::SharedRows;
-use densemerge::runner::{make_policy_logging, make_traffic, run_in_sumo, RunOptions};
+use densemerge::runner::{run_scenario, RunOptions};
 use std::collections::BTreeMap;
 
 #[test]
@@ -14,18 +14,9 @@ fn twenty_episodes_per_density_at_depth_two_all_merge_without_collision() {
         let mut sc = common::bundled(file);
         sc.depth = 2;
         for seed in 1..=20 {
-            let mut policy = make_policy_logging(&sc, Box::new(()));
-            let mut traffic = make_traffic(&sc, seed);
-            let r = run_in_sumo(
-                &sc,
-                seed,
-                &RunOptions::default(),
-                policy.as_mut(),
-                traffic.as_mut(),
-                &mut (),
-            )
-            .expect("episode runs")
-            .result;
+            let r = run_scenario(&sc, seed, &RunOptions::default(), Box::new(()), &mut ())
+                .expect("episode runs")
+                .result;
             assert_eq!(r.outcome, Outcome::Merged, "{file} seed {seed}");
             assert!(r.merge_time_s.is_some_and(|t| t < sc.timeout_s));
             assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{file} seed {seed}");
@@ -37,17 +28,7 @@ fn twenty_episodes_per_density_at_depth_two_all_merge_without_collision() {
 fn every_replan_has_one_explained_choice() {
     let sc = common::bundled("gap-2.4.toml");
     let rows = SharedRows::default();
-    let mut policy = make_policy_logging(&sc, Box::new(rows.clone()));
-    let mut traffic = make_traffic(&sc, 3);
-    run_in_sumo(
-        &sc,
-        3,
-        &RunOptions::default(),
-        policy.as_mut(),
-        traffic.as_mut(),
-        &mut (),
-    )
-    .expect("runs");
+    run_scenario(&sc, 3, &RunOptions::default(), Box::new(rows.clone()), &mut ()).expect("runs");
     let rows = rows.0.borrow();
     let mut by_time: BTreeMap<String, Vec<_>> = BTreeMap::new();
     for r in rows.iter() {

@@ -3,9 +3,10 @@
 
 mod common;
 
+use densemerge::episode::EgoDriver;
 use densemerge::episode::{FnObserver, Outcome};
 use densemerge::policy::Scripted;
-use densemerge::runner::{make_policy, make_traffic, run_in_sumo, RunOptions};
+use densemerge::runner::{make_policy, run_in_sumo, run_scenario, RunOptions};
 use densemerge::scenario::{PolicyKind, TrafficModelKind};
 use densemerge::vehicle::bicycle::BicycleInput;
 use densemerge::vehicle::tracking::{steer_towards_offset, TrackingGains};
@@ -33,7 +34,7 @@ fn each_density_holds_its_gaps_in_the_merge_zone() {
             observe_range_m: Some(400.0),
             ..RunOptions::default()
         };
-        let report = run_in_sumo(&sc, 11, &opts, &mut hold, &mut (), &mut obs).expect("episode runs");
+        let report = run_in_sumo(&sc, 11, &opts, EgoDriver::Rust(&mut hold), &mut (), &mut obs).expect("episode runs");
         assert_eq!(report.result.outcome, Outcome::Timeout, "{file}");
         let n = gaps.len() as f64;
         let mean = gaps.iter().sum::<f64>() / n;
@@ -69,16 +70,7 @@ fn the_ego_is_where_rust_put_it_every_step() {
         worst = worst.max((got.x_m - r.ego_pose.x_m).hypot(got.y_m - r.ego_pose.y_m));
         steps += 1;
     });
-    let mut policy = make_policy(&sc);
-    run_in_sumo(
-        &sc,
-        3,
-        &RunOptions::default(),
-        policy.as_mut(),
-        make_traffic(&sc, 3).as_mut(),
-        &mut obs,
-    )
-    .expect("episode runs");
+    run_scenario(&sc, 3, &RunOptions::default(), Box::new(()), &mut obs).expect("episode runs");
     assert!(steps > 10);
     assert!(worst < 0.01, "largest placement error {worst} m");
 }
@@ -93,7 +85,15 @@ fn a_scripted_side_swipe_is_a_collision_by_the_own_check() {
         accel_mps2: 0.0,
         steer_rad: steer_towards_offset(&bike, &gains, v.ego.d_m, v.ego.heading_rad, v.ego.speed_mps, 1.85),
     });
-    let report = run_in_sumo(&sc, 5, &RunOptions::default(), &mut swipe, &mut (), &mut ()).expect("episode runs");
+    let report = run_in_sumo(
+        &sc,
+        5,
+        &RunOptions::default(),
+        EgoDriver::Rust(&mut swipe),
+        &mut (),
+        &mut (),
+    )
+    .expect("episode runs");
     let r = report.result;
     assert_eq!(r.outcome, Outcome::Collision);
     assert!(r.collisions_own >= 1);
@@ -116,10 +116,17 @@ fn gap_acceptance_merges_at_9_6_m_and_times_out_at_2_4_m() {
     sparse.policy = PolicyKind::GapAcceptance;
     sparse.traffic.model = TrafficModelKind::Idm;
     for seed in 1..=5 {
-        let mut policy = make_policy(&sparse);
-        let r = run_in_sumo(&sparse, seed, &RunOptions::default(), policy.as_mut(), &mut (), &mut ())
-            .expect("runs")
-            .result;
+        let mut policy = make_policy(&sparse).expect("a Rust policy");
+        let r = run_in_sumo(
+            &sparse,
+            seed,
+            &RunOptions::default(),
+            EgoDriver::Rust(policy.as_mut()),
+            &mut (),
+            &mut (),
+        )
+        .expect("runs")
+        .result;
         assert_eq!(r.outcome, Outcome::Merged, "seed {seed}");
         assert_eq!((r.collisions_own, r.collisions_sim), (0, 0));
         assert!(r.merge_time_s.is_some_and(|t| t > 0.0 && t < 60.0));
@@ -129,36 +136,18 @@ fn gap_acceptance_merges_at_9_6_m_and_times_out_at_2_4_m() {
     sparse.policy = PolicyKind::GapAcceptance;
     let mut merged = 0;
     for seed in 1..=10 {
-        let mut policy = make_policy(&sparse);
-        let mut traffic = make_traffic(&sparse, seed);
-        let r = run_in_sumo(
-            &sparse,
-            seed,
-            &RunOptions::default(),
-            policy.as_mut(),
-            traffic.as_mut(),
-            &mut (),
-        )
-        .expect("runs")
-        .result;
+        let r = run_scenario(&sparse, seed, &RunOptions::default(), Box::new(()), &mut ())
+            .expect("runs")
+            .result;
         assert_ne!(r.outcome, Outcome::Collision, "seed {seed}");
         merged += usize::from(r.outcome == Outcome::Merged);
     }
     assert!(merged >= 6, "merged {merged} of 10");
     let mut dense = common::bundled("gap-2.4.toml");
     dense.policy = PolicyKind::GapAcceptance;
-    let mut policy = make_policy(&dense);
-    let mut traffic = make_traffic(&dense, 1);
-    let r = run_in_sumo(
-        &dense,
-        1,
-        &RunOptions::default(),
-        policy.as_mut(),
-        traffic.as_mut(),
-        &mut (),
-    )
-    .expect("runs")
-    .result;
+    let r = run_scenario(&dense, 1, &RunOptions::default(), Box::new(()), &mut ())
+        .expect("runs")
+        .result;
     assert_eq!(
         r.outcome,
         Outcome::Timeout,

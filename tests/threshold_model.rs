@@ -4,7 +4,7 @@
 
 mod common;
 
-use densemerge::episode::{DecisionRecord, FnDecisionObserver};
+use densemerge::episode::{DecisionRecord, EgoDriver, FnDecisionObserver};
 use densemerge::policy::Scripted;
 use densemerge::runner::{run_in_sumo, traffic_queue, RunOptions};
 use densemerge::scenario::Scenario;
@@ -97,7 +97,15 @@ fn scripted_with_shift(
             cars,
         });
     });
-    run_in_sumo(&sc, seed, &RunOptions::default(), &mut ego, &mut traffic, &mut obs).expect("episode runs");
+    run_in_sumo(
+        &sc,
+        seed,
+        &RunOptions::default(),
+        EgoDriver::Rust(&mut ego),
+        &mut traffic,
+        &mut obs,
+    )
+    .expect("episode runs");
     seen
 }
 

@@ -17,7 +17,8 @@ pub struct RawSpec {
     /// Policies (default: each scenario's own).
     #[serde(default)]
     pub policies: Vec<String>,
-    /// Depths (default: each scenario's own).
+    /// Planner depths for `game-tree` (default: each scenario's own); other
+    /// policies run once per seed, at the scenario's depth.
     #[serde(default)]
     pub depths: Vec<u32>,
     /// Number of seed sets (for confidence intervals across sets).
@@ -156,12 +157,13 @@ pub fn load(file: &Path) -> Result<BatchSpec, ScenarioError> {
         } else {
             raw.policies.clone()
         };
-        let depths = if raw.depths.is_empty() {
-            vec![sc.depth]
-        } else {
-            raw.depths.clone()
-        };
         for policy in &policies {
+            // Depth is the planner's: other policies run once, at the scenario's depth.
+            let depths = if raw.depths.is_empty() || policy != "game-tree" {
+                vec![sc.depth]
+            } else {
+                raw.depths.clone()
+            };
             for &depth in &depths {
                 for set in 0..raw.seed_sets {
                     for k in 0..raw.episodes_per_set {

@@ -9,7 +9,7 @@
 
 use super::spec::Job;
 use crate::report::row::EpisodeRow;
-use crate::runner::{make_policy, make_traffic, run_in_sumo, RunOptions};
+use crate::runner::{run_scenario, RunOptions};
 use crate::scenario::{self, PolicyKind, Scenario};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -44,11 +44,7 @@ fn scenario_of(cache: &mut BTreeMap<PathBuf, Scenario>, job: &Job) -> Result<Sce
         cache.insert(job.scenario.clone(), sc);
     }
     let mut sc = cache[&job.scenario].clone();
-    sc.policy = match job.policy.as_str() {
-        "gap-acceptance" => PolicyKind::GapAcceptance,
-        "game-tree" => PolicyKind::GameTree,
-        other => return Err(format!("unknown policy {other:?}")),
-    };
+    sc.policy = PolicyKind::parse(&job.policy).ok_or_else(|| format!("unknown policy {:?}", job.policy))?;
     sc.depth = job.depth;
     Ok(sc)
 }
@@ -62,17 +58,7 @@ fn run_job(sc: &Scenario, job: &Job, timings: bool) -> EpisodeRow {
             Some("error") => return Err(format!("injected simulator error for seed {}", job.seed)),
             _ => {}
         }
-        let mut policy = make_policy(sc);
-        let mut traffic = make_traffic(sc, job.seed);
-        run_in_sumo(
-            sc,
-            job.seed,
-            &RunOptions::default(),
-            policy.as_mut(),
-            traffic.as_mut(),
-            &mut (),
-        )
-        .map_err(|e| e.to_string())
+        run_scenario(sc, job.seed, &RunOptions::default(), Box::new(()), &mut ()).map_err(|e| e.to_string())
     }));
     let mut row = match attempt {
         Ok(Ok(report)) => {

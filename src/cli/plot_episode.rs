@@ -3,7 +3,7 @@
 use super::bad_input;
 use crate::episode::{DecisionRecord, Outcome, StepObserver};
 use crate::report::plots::{self, SpaceTime, SpaceTimePoint};
-use crate::runner::{make_policy, make_traffic, run_in_sumo, RunOptions};
+use crate::runner::{run_scenario, RunOptions};
 use crate::scenario;
 use crate::simulator::SimError;
 use clap::Args;
@@ -79,18 +79,8 @@ pub(super) fn run(args: PlotEpisodeArgs) -> anyhow::Result<ExitCode> {
         }
         _ => {}
     }
-    let mut policy = make_policy(&sc);
-    let mut traffic = make_traffic(&sc, seed);
     let mut col = Collector::default();
-    let report = run_in_sumo(
-        &sc,
-        seed,
-        &RunOptions::default(),
-        policy.as_mut(),
-        traffic.as_mut(),
-        &mut col,
-    )
-    .map_err(|e| match e {
+    let report = run_scenario(&sc, seed, &RunOptions::default(), Box::new(()), &mut col).map_err(|e| match e {
         SimError::Setup(_) => bad_input(e),
         SimError::Command(_) => anyhow::Error::new(e),
     })?;

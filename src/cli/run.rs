@@ -6,7 +6,7 @@ use crate::report::atomic::AtomicFile;
 use crate::report::decisions::write_decisions;
 use crate::report::row::{to_csv, EpisodeRow};
 use crate::report::trace::TraceWriter;
-use crate::runner::{make_policy_logging, make_traffic, run_in_sumo, threshold_traffic, RunOptions};
+use crate::runner::{run_scenario, threshold_traffic, RunOptions};
 use crate::scenario::{self, PolicyKind, TrafficModelKind};
 use crate::simulator::SimError;
 use anyhow::Context;
@@ -91,8 +91,6 @@ pub(super) fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         observe_range_m: None,
     };
     let rows = SharedRows::default();
-    let mut policy = make_policy_logging(&sc, Box::new(rows.clone()));
-    let mut traffic = make_traffic(&sc, seed);
     let thresholds = match sc.traffic.model {
         TrafficModelKind::Threshold => Some(threshold_traffic(&sc, seed).source().clone()),
         TrafficModelKind::Idm => None,
@@ -104,8 +102,8 @@ pub(super) fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         .transpose()
         .context("cannot create the trace file")?;
     let report = match trace.as_mut() {
-        Some(t) => run_in_sumo(&sc, seed, &opts, policy.as_mut(), traffic.as_mut(), t),
-        None => run_in_sumo(&sc, seed, &opts, policy.as_mut(), traffic.as_mut(), &mut ()),
+        Some(t) => run_scenario(&sc, seed, &opts, Box::new(rows.clone()), t),
+        None => run_scenario(&sc, seed, &opts, Box::new(rows.clone()), &mut ()),
     }
     .map_err(|e| match e {
         SimError::Setup(_) => bad_input(e),

@@ -6,7 +6,7 @@ mod error;
 mod raw;
 
 pub use error::ScenarioError;
-pub use raw::{EgoSpec, NetworkSpec, RawScenario, TrafficModelKind, TrafficSpec};
+pub use raw::{EgoSpec, NetworkSpec, RawScenario, SumoLcSpec, TrafficModelKind, TrafficSpec};
 
 use crate::network::{net_file_of_config, MergeNetwork};
 use crate::planner::params::PlannerParams;
@@ -22,24 +22,42 @@ pub enum PolicyKind {
     GapAcceptance,
     /// The paper's game-tree planner.
     GameTree,
+    /// SUMO drives the ego with its LC2013 lane-change model; Rust only observes.
+    SumoLc2013,
+    /// SUMO drives the ego with its SL2015 sublane model; Rust only observes.
+    SumoSl2015,
 }
 
 impl PolicyKind {
     /// Every policy name a scenario may give.
-    pub const NAMES: [&'static str; 2] = ["gap-acceptance", "game-tree"];
+    pub const NAMES: [&'static str; 4] = ["gap-acceptance", "game-tree", "sumo-lc2013", "sumo-sl2015"];
 
     /// The name as written in scenario files and CSV rows.
     pub fn name(self) -> &'static str {
         match self {
             PolicyKind::GapAcceptance => "gap-acceptance",
             PolicyKind::GameTree => "game-tree",
+            PolicyKind::SumoLc2013 => "sumo-lc2013",
+            PolicyKind::SumoSl2015 => "sumo-sl2015",
         }
     }
 
-    fn parse(s: &str) -> Option<Self> {
+    /// SUMO's lane-change model for a SUMO-driven ego, `None` for a Rust policy.
+    pub fn sumo_lane_change_model(self) -> Option<&'static str> {
+        match self {
+            PolicyKind::SumoLc2013 => Some("LC2013"),
+            PolicyKind::SumoSl2015 => Some("SL2015"),
+            PolicyKind::GapAcceptance | PolicyKind::GameTree => None,
+        }
+    }
+
+    /// The policy of a name as written in scenario files and rows.
+    pub fn parse(s: &str) -> Option<Self> {
         match s {
             "gap-acceptance" => Some(PolicyKind::GapAcceptance),
             "game-tree" => Some(PolicyKind::GameTree),
+            "sumo-lc2013" => Some(PolicyKind::SumoLc2013),
+            "sumo-sl2015" => Some(PolicyKind::SumoSl2015),
             _ => None,
         }
     }
@@ -80,6 +98,8 @@ pub struct Scenario {
     pub threshold: ThresholdParams,
     /// Planner parameters.
     pub planner: PlannerParams,
+    /// SUMO's own lane changing, for the `sumo-*` policies.
+    pub sumo_lc: SumoLcSpec,
 }
 
 /// Phase one: text → raw structs. Unknown keys and wrong types are refused.
@@ -246,6 +266,13 @@ pub fn validate(file: &Path, raw: RawScenario) -> Result<Scenario, ScenarioError
     c.positive("threshold.max_decel_mps2", th.max_decel_mps2)?;
 
     validate_planner(&c, &raw.planner, raw.step_s)?;
+    let lc = &raw.sumo_lc;
+    c.positive("sumo_lc.lc_assertive", lc.lc_assertive)?;
+    c.range("sumo_lc.lc_cooperative", lc.lc_cooperative, -1.0, 1.0, false)?;
+    c.range("sumo_lc.lc_impatience", lc.lc_impatience, -1.0, 1.0, false)?;
+    c.range("sumo_lc.lc_strategic", lc.lc_strategic, -1.0, 100.0, false)?;
+    c.range("sumo_lc.lc_speed_gain", lc.lc_speed_gain, 0.0, 100.0, false)?;
+    c.range("sumo_lc.lateral_resolution_m", lc.lateral_resolution_m, 0.0, 3.7, true)?;
 
     let base = file.parent().unwrap_or(Path::new("."));
     let sumocfg = base.join(&raw.network.sumocfg);
@@ -314,6 +341,7 @@ pub fn validate(file: &Path, raw: RawScenario) -> Result<Scenario, ScenarioError
         gap_acceptance: raw.gap_acceptance,
         threshold: raw.threshold,
         planner: raw.planner,
+        sumo_lc: raw.sumo_lc,
     })
 }
 

@@ -35,6 +35,7 @@ pub struct RawScenario {
     pub gap_acceptance: GapAcceptanceParams,
     pub threshold: ThresholdParams,
     pub planner: PlannerParams,
+    pub sumo_lc: SumoLcSpec,
 }
 
 impl Default for RawScenario {
@@ -54,6 +55,7 @@ impl Default for RawScenario {
             gap_acceptance: GapAcceptanceParams::default(),
             threshold: ThresholdParams::default(),
             planner: PlannerParams::default(),
+            sumo_lc: SumoLcSpec::default(),
         }
     }
 }
@@ -200,6 +202,38 @@ impl EgoSpec {
             max_steer_rad: self.max_steer_rad,
             max_steer_rate_radps: self.max_steer_rate_radps,
             max_speed_mps: self.max_speed_mps,
+        }
+    }
+}
+
+/// `[sumo_lc]`: the SUMO-driven ego of the `sumo-lc2013` / `sumo-sl2015`
+/// baselines, given to SUMO as vehicle-type attributes (SUMO's meanings).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SumoLcSpec {
+    /// `lcAssertive`: willingness to accept smaller gaps (> 0; larger is bolder).
+    pub lc_assertive: f64,
+    /// `lcCooperative`: willingness to cooperate (−1 … 1).
+    pub lc_cooperative: f64,
+    /// `lcImpatience`: how fast gap acceptance grows while standing (−1 … 1).
+    pub lc_impatience: f64,
+    /// `lcStrategic`: eagerness for strategic changes (−1 disables them).
+    pub lc_strategic: f64,
+    /// `lcSpeedGain`: eagerness for speed-gain changes.
+    pub lc_speed_gain: f64,
+    /// `--lateral-resolution` for `sumo-sl2015`, m (SL2015 needs the sublane model).
+    pub lateral_resolution_m: f64,
+}
+
+impl Default for SumoLcSpec {
+    fn default() -> Self {
+        Self {
+            lc_assertive: 1.0,
+            lc_cooperative: 1.0,
+            lc_impatience: 0.0,
+            lc_strategic: 1.0,
+            lc_speed_gain: 1.0,
+            lateral_resolution_m: 0.25,
         }
     }
 }

@@ -33,6 +33,10 @@ pub struct SumoOptions {
     pub ego_length_m: f64,
     /// Traffic car length, m.
     pub car_length_m: f64,
+    /// SUMO drives the ego itself (its speed and lane-change modes stay SUMO's).
+    pub ego_driven_by_sumo: bool,
+    /// `--lateral-resolution` (the sublane model), m; `None`: off.
+    pub lateral_resolution_m: Option<f64>,
 }
 
 struct Api {
@@ -46,6 +50,7 @@ struct Api {
     set_speed_mode: Py<PyAny>,
     get_position: Py<PyAny>,
     get_angle: Py<PyAny>,
+    get_speed: Py<PyAny>,
     context_results: Py<PyAny>,
     var_position: i32,
     var_angle: i32,
@@ -102,6 +107,10 @@ impl LibsumoSimulator {
             "--no-step-log".into(),
             "true".into(),
         ];
+        if let Some(res) = opts.lateral_resolution_m {
+            args.push("--lateral-resolution".into());
+            args.push(format!("{res}"));
+        }
         if let Some(fcd) = &opts.fcd_output {
             args.push("--fcd-output".into());
             args.push(fcd.to_string_lossy().into_owned());
@@ -131,6 +140,7 @@ impl LibsumoSimulator {
                     set_speed_mode: get("vehicle.setSpeedMode")?,
                     get_position: get("vehicle.getPosition")?,
                     get_angle: get("vehicle.getAngle")?,
+                    get_speed: get("vehicle.getSpeed")?,
                     context_results: get("vehicle.getContextSubscriptionResults")?,
                     var_position: constant("VAR_POSITION")?,
                     var_angle: constant("VAR_ANGLE")?,
@@ -142,8 +152,10 @@ impl LibsumoSimulator {
             let setup = || -> PyResult<String> {
                 api.step.call0(py)?;
                 let vehicle = ls.getattr("vehicle")?;
-                vehicle.getattr("setSpeedMode")?.call1((EGO_ID, 0))?;
-                vehicle.getattr("setLaneChangeMode")?.call1((EGO_ID, 0))?;
+                if !opts.ego_driven_by_sumo {
+                    vehicle.getattr("setSpeedMode")?.call1((EGO_ID, 0))?;
+                    vehicle.getattr("setLaneChangeMode")?.call1((EGO_ID, 0))?;
+                }
                 let c = ls.getattr("constants")?;
                 let vars = vec![api.var_position, api.var_angle, api.var_speed, api.var_accel];
                 vehicle.getattr("subscribeContext")?.call1((
@@ -207,13 +219,14 @@ impl Simulator for LibsumoSimulator {
         let api = &self.api;
         Python::attach(|py| -> PyResult<WorldSnapshot> {
             let time_s: f64 = api.get_time.call0(py)?.extract(py)?;
-            let ego = match api.get_position.call1(py, (EGO_ID,)) {
+            let (ego, ego_speed_mps) = match api.get_position.call1(py, (EGO_ID,)) {
                 Ok(p) => {
                     let (x, y): (f64, f64) = p.extract(py)?;
                     let angle: f64 = api.get_angle.call1(py, (EGO_ID,))?.extract(py)?;
-                    Some(frame::from_sumo(x, y, angle, self.opts.ego_length_m))
+                    let speed: f64 = api.get_speed.call1(py, (EGO_ID,))?.extract(py)?;
+                    (Some(frame::from_sumo(x, y, angle, self.opts.ego_length_m)), speed)
                 }
-                Err(_) => None,
+                Err(_) => (None, 0.0),
             };
             let results = api.context_results.call1(py, (EGO_ID,))?;
             let results = results.bind(py).cast::<PyDict>()?;
@@ -246,6 +259,7 @@ impl Simulator for LibsumoSimulator {
             Ok(WorldSnapshot {
                 time_s,
                 ego,
+                ego_speed_mps,
                 cars,
                 reported_collisions,
             })
@@ -255,12 +269,16 @@ impl Simulator for LibsumoSimulator {
 
     fn apply(&mut self, cmd: &Commands) -> Result<(), SimError> {
         let api = &self.api;
-        let (fx, fy, deg) = frame::to_sumo(&cmd.ego_pose, self.opts.ego_length_m);
+        let placement = cmd
+            .ego
+            .map(|e| (frame::to_sumo(&e.pose, self.opts.ego_length_m), e.speed_mps));
         let step_s = self.opts.step_s;
         let overridden = &mut self.overridden;
         Python::attach(|py| -> PyResult<()> {
-            api.move_to_xy.call1(py, (EGO_ID, "", -1, fx, fy, deg, 2))?;
-            api.set_speed.call1(py, (EGO_ID, cmd.ego_speed_mps))?;
+            if let Some(((fx, fy, deg), speed)) = placement {
+                api.move_to_xy.call1(py, (EGO_ID, "", -1, fx, fy, deg, 2))?;
+                api.set_speed.call1(py, (EGO_ID, speed))?;
+            }
             for &index in &cmd.car_releases {
                 if overridden.remove(&index) {
                     let id = car_id(index);

@@ -4,7 +4,7 @@
 //! bridge writes it to the episode's temporary folder.
 
 use crate::network::MergeNetwork;
-use crate::scenario::TrafficSpec;
+use crate::scenario::{SumoLcSpec, TrafficSpec};
 use crate::traffic::queue::{car_id, QueuedCar};
 use std::fmt::Write;
 
@@ -22,6 +22,8 @@ pub struct EgoDeparture {
     pub length_m: f64,
     /// Width, m.
     pub width_m: f64,
+    /// SUMO drives the ego: its lane-change model, parameters and desired speed, m/s.
+    pub sumo_driven: Option<(&'static str, SumoLcSpec, f64)>,
 }
 
 /// The route file's XML text.
@@ -36,12 +38,28 @@ pub fn route_xml(net: &MergeNetwork, traffic: &TrafficSpec, queue: &[QueuedCar],
         let edges: Vec<&str> = net.chain[i..].iter().map(|l| l.edge.as_str()).collect();
         let _ = writeln!(x, "    <route id=\"chain{i}\" edges=\"{}\"/>", edges.join(" "));
     }
-    let _ = writeln!(x, "    <route id=\"ego_route\" edges=\"{}\"/>", net.ego_lane.edge);
-    let _ = writeln!(
-        x,
-        "    <vType id=\"ego_type\" length=\"{:.3}\" width=\"{:.3}\" minGap=\"0.5\" carFollowModel=\"IDM\" color=\"1,0,0\" guiShape=\"passenger\"/>",
-        ego.length_m, ego.width_m
-    );
+    match ego.sumo_driven {
+        None => {
+            let _ = writeln!(x, "    <route id=\"ego_route\" edges=\"{}\"/>", net.ego_lane.edge);
+            let _ = writeln!(
+                x,
+                "    <vType id=\"ego_type\" length=\"{:.3}\" width=\"{:.3}\" minGap=\"0.5\" carFollowModel=\"IDM\" color=\"1,0,0\" guiShape=\"passenger\"/>",
+                ego.length_m, ego.width_m
+            );
+        }
+        Some((model, lc, speed)) => {
+            // The ego lane's edge, then the target lane's edges after it.
+            let edges: Vec<&str> = std::iter::once(net.ego_lane.edge.as_str())
+                .chain(net.chain[net.target_index + 1..].iter().map(|l| l.edge.as_str()))
+                .collect();
+            let _ = writeln!(x, "    <route id=\"ego_route\" edges=\"{}\"/>", edges.join(" "));
+            let _ = writeln!(
+                x,
+                "    <vType id=\"ego_type\" length=\"{:.3}\" width=\"{:.3}\" minGap=\"0.5\" carFollowModel=\"IDM\" maxSpeed=\"{speed:.4}\" speedFactor=\"1\" speedDev=\"0\" laneChangeModel=\"{model}\" lcAssertive=\"{}\" lcCooperative=\"{}\" lcImpatience=\"{}\" lcStrategic=\"{}\" lcSpeedGain=\"{}\" color=\"1,0,0\" guiShape=\"passenger\"/>",
+                ego.length_m, ego.width_m, lc.lc_assertive, lc.lc_cooperative, lc.lc_impatience, lc.lc_strategic, lc.lc_speed_gain
+            );
+        }
+    }
     for car in queue {
         let p = &car.idm;
         let _ = writeln!(

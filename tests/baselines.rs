@@ -1,0 +1,156 @@
+//! Baselines in identical traffic: SUMO's own lane-change models (the ego is an
+//! ordinary SUMO vehicle, Rust only observes it), gap acceptance, and the
+//! planner, on the same seeds.
+
+mod common;
+
+use densemerge::episode::{DecisionRecord, Outcome, StepObserver, StepRecord};
+use densemerge::report::row::EpisodeRow;
+use densemerge::runner::{run_scenario, RunOptions};
+use densemerge::scenario::{PolicyKind, Scenario};
+use std::collections::BTreeMap;
+use std::process::Command;
+
+fn with_policy(file: &str, policy: PolicyKind, timeout_s: f64) -> Scenario {
+    let mut sc = common::bundled_with_timeout(file, timeout_s);
+    sc.policy = policy;
+    sc
+}
+
+#[test]
+fn every_baseline_runs_at_every_density_and_yields_a_well_formed_row() {
+    for file in ["gap-2.4.toml", "gap-4.8.toml", "gap-9.6.toml"] {
+        for policy in [
+            PolicyKind::SumoLc2013,
+            PolicyKind::SumoSl2015,
+            PolicyKind::GapAcceptance,
+        ] {
+            let sc = with_policy(file, policy, 20.0);
+            let report = run_scenario(&sc, 2001, &RunOptions::default(), Box::new(()), &mut ()).expect("runs");
+            let row = EpisodeRow::new(&sc, &report);
+            assert_eq!(row.policy, policy.name());
+            assert_eq!(row.sumo_version, "1.28.0");
+            assert!(
+                ["merged", "timeout", "collision"].contains(&row.outcome.as_str()),
+                "{row:?}"
+            );
+            assert_eq!(row.merge_time_s.is_empty(), row.outcome != "merged");
+            assert!(row.sim_steps > 0 && row.sim_steps <= 200);
+            assert!(row.min_distance_m.parse::<f64>().is_ok_and(|d| d >= 0.0), "{row:?}");
+        }
+    }
+}
+
+#[test]
+fn gap_acceptance_merges_at_9_6_m() {
+    let sc = with_policy("gap-9.6.toml", PolicyKind::GapAcceptance, 120.0);
+    for seed in [2000, 2001, 2002] {
+        let r = run_scenario(&sc, seed, &RunOptions::default(), Box::new(()), &mut ())
+            .expect("runs")
+            .result;
+        assert_eq!(r.outcome, Outcome::Merged, "seed {seed}");
+    }
+}
+
+/// Every car's `s` per step, until the ego first influences the traffic: a rear
+/// car leaves Ignore, or SUMO sees the ego in the target lane (its front point
+/// over the marking).
+#[derive(Default)]
+struct Unperturbed {
+    positions: Vec<BTreeMap<u32, f64>>,
+    influenced: bool,
+}
+
+impl StepObserver for Unperturbed {
+    fn on_decision(&mut self, r: &DecisionRecord) {
+        let reacting = r
+            .traffic
+            .rear
+            .is_some_and(|d| d.mode != densemerge::traffic::threshold::Mode::Ignore);
+        self.influenced |= reacting || !r.traffic.handing_back.is_empty();
+    }
+    fn on_step(&mut self, r: &StepRecord) {
+        let front_d = r.ego.d_m + 2.4 * r.ego.heading_rad.sin();
+        self.influenced |= front_d > 0.0;
+        if !self.influenced {
+            self.positions.push(r.cars.iter().map(|c| (c.index, c.s_m)).collect());
+        }
+    }
+}
+
+#[test]
+fn identical_seeds_give_identical_traffic_across_policies_until_the_ego_interacts() {
+    let opts = RunOptions {
+        observe_range_m: Some(400.0),
+        ..RunOptions::default()
+    };
+    let mut runs = Vec::new();
+    for policy in [PolicyKind::GapAcceptance, PolicyKind::SumoLc2013, PolicyKind::GameTree] {
+        let sc = with_policy("gap-4.8.toml", policy, 30.0);
+        let mut obs = Unperturbed::default();
+        run_scenario(&sc, 2003, &opts, Box::new(()), &mut obs).expect("runs");
+        runs.push((policy, obs.positions));
+    }
+    let common_steps = runs.iter().map(|r| r.1.len()).min().unwrap_or(0);
+    assert!(common_steps >= 5, "only {common_steps} unperturbed steps");
+    let (_, first) = &runs[0];
+    for (policy, other) in &runs[1..] {
+        for k in 0..common_steps {
+            for (car, s) in &first[k] {
+                if let Some(s2) = other[k].get(car) {
+                    assert!((s - s2).abs() < 1e-3, "{policy:?} step {k} car {car}: {s} vs {s2}");
+                }
+            }
+            assert!(
+                first[k].keys().filter(|c| other[k].contains_key(c)).count() > 20,
+                "the same cars are seen"
+            );
+        }
+    }
+}
+
+#[test]
+fn the_report_lists_every_policy_side_by_side() {
+    let dir = tempfile::tempdir().expect("dir");
+    let sc = format!("{:?}", common::root().join("scenarios/gap-9.6.toml").to_string_lossy());
+    let spec = common::write(
+        dir.path(),
+        "b.toml",
+        &format!(
+            "scenarios = [{sc}]\npolicies = [\"gap-acceptance\", \"sumo-lc2013\", \"sumo-sl2015\", \"game-tree\"]\ndepths = [1, 2]\nseed_sets = 1\nepisodes_per_set = 1\nbase_seed = 2002\n"
+        ),
+    );
+    let out = dir.path().join("b.csv");
+    let status = Command::new(env!("CARGO_BIN_EXE_densemerge"))
+        .arg("batch")
+        .arg(&spec)
+        .arg("--out")
+        .arg(&out)
+        .status()
+        .expect("batch");
+    assert!(status.success());
+    let rows = std::fs::read_to_string(&out).expect("csv");
+    assert_eq!(
+        rows.lines().count(),
+        1 + 5,
+        "gap acceptance, two SUMO models, planner at two depths"
+    );
+    let o = Command::new(env!("CARGO_BIN_EXE_densemerge"))
+        .arg("report")
+        .arg(&out)
+        .arg("--out-dir")
+        .arg(dir.path().join("r"))
+        .output()
+        .expect("report");
+    assert!(o.status.success());
+    let md = String::from_utf8_lossy(&o.stdout);
+    for name in [
+        "| gap-acceptance |",
+        "| sumo-lc2013 |",
+        "| sumo-sl2015 |",
+        "| game-tree d1 |",
+        "| game-tree d2 |",
+    ] {
+        assert!(md.contains(name), "{name} missing in\n{md}");
+    }
+}
