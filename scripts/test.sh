@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Runs the whole test suite with the real SUMO: installs the pinned SUMO into
 # the git-ignored .venv if missing, then `cargo test` (unit tests, and
-# integration tests that start SUMO through libsumo). Extra arguments go to
-# cargo test. Idempotent.
+# integration tests that start SUMO through libsumo), then the sumo-gui test
+# under a virtual display (installing Debian's xvfb first when run as root).
+# Extra arguments go to cargo test. Idempotent.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/scripts/ensure-sumo.sh"
@@ -10,3 +11,13 @@ export DENSEMERGE_VENV="$root/.venv"
 cd "$root"
 echo "test.sh: cargo test $*"
 cargo test "$@"
+if ! command -v xvfb-run >/dev/null 2>&1 && [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
+    echo "test.sh: installing xvfb (a virtual display for the sumo-gui test)"
+    (apt-get install -y -qq xvfb >/dev/null 2>&1 || { apt-get update -qq >/dev/null && apt-get install -y -qq xvfb >/dev/null; })
+fi
+if command -v xvfb-run >/dev/null 2>&1; then
+    echo "test.sh: the sumo-gui test under xvfb-run"
+    xvfb-run -a cargo test --test gui -- --ignored
+else
+    echo "test.sh: NOT RUN: the sumo-gui test needs xvfb-run (apt-get install xvfb)"
+fi

@@ -9,6 +9,7 @@ pub mod batch;
 pub mod cli;
 pub mod episode;
 pub mod geom;
+pub mod netgen;
 pub mod network;
 pub mod planner;
 pub mod policy;

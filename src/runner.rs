@@ -23,6 +23,8 @@ pub struct RunOptions {
     pub fcd_output: Option<PathBuf>,
     /// Radius of the observation around the ego, m (default: sensing range + 3 car lengths).
     pub observe_range_m: Option<f64>,
+    /// Watch the episode in sumo-gui (through traci) instead of headless libsumo.
+    pub gui: bool,
 }
 
 /// What an episode produced.
@@ -120,6 +122,7 @@ pub fn start_sumo(scenario: &Scenario, seed: u64, opts: &RunOptions) -> Result<L
             ego_length_m: scenario.ego.length_m,
             car_length_m: scenario.traffic.car_length_m,
             ego_driven_by_sumo: scenario.policy.sumo_lane_change_model().is_some(),
+            gui: opts.gui,
             lateral_resolution_m: (scenario.policy == PolicyKind::SumoSl2015)
                 .then_some(scenario.sumo_lc.lateral_resolution_m),
         },

@@ -4,6 +4,7 @@
 
 mod batch;
 mod check;
+mod net;
 mod plot_episode;
 mod report;
 mod run;
@@ -49,6 +50,7 @@ enum Command {
     Check(check::CheckArgs),
     Batch(batch::BatchArgs),
     Report(report::ReportArgs),
+    Net(net::NetArgs),
     PlotEpisode(plot_episode::PlotEpisodeArgs),
     /// Internal: a batch worker process (reads jobs on stdin).
     #[command(hide = true)]
@@ -67,6 +69,7 @@ pub fn run() -> anyhow::Result<ExitCode> {
         Command::Check(a) => check::run(a),
         Command::Batch(a) => batch::run(a),
         Command::Report(a) => report::run(a),
+        Command::Net(a) => net::run(a),
         Command::PlotEpisode(a) => plot_episode::run(a),
         Command::Worker { timings } => {
             crate::batch::worker::serve(timings)?;

@@ -43,6 +43,10 @@ pub struct RunArgs {
     /// and its intention probabilities, admissibility, rewards, frontier, choice.
     #[arg(long, value_name = "FILE")]
     decisions: Option<PathBuf>,
+    /// Watch the episode in sumo-gui (through traci, the same API as libsumo);
+    /// needs a display (see the README).
+    #[arg(long)]
+    gui: bool,
 }
 
 fn check_parent(path: &Path, flag: &str) -> anyhow::Result<()> {
@@ -89,6 +93,7 @@ pub(super) fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     let opts = RunOptions {
         fcd_output: fcd.as_ref().map(|f| f.temp_path().to_path_buf()),
         observe_range_m: None,
+        gui: args.gui,
     };
     let rows = SharedRows::default();
     let thresholds = match sc.traffic.model {

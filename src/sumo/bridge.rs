@@ -37,6 +37,8 @@ pub struct SumoOptions {
     pub ego_driven_by_sumo: bool,
     /// `--lateral-resolution` (the sublane model), m; `None`: off.
     pub lateral_resolution_m: Option<f64>,
+    /// Run in sumo-gui through `traci` (the same API) instead of headless libsumo.
+    pub gui: bool,
 }
 
 struct Api {
@@ -92,8 +94,13 @@ impl LibsumoSimulator {
         let route_file = route_dir.path().join("episode.rou.xml");
         std::fs::write(&route_file, routes_xml)
             .map_err(|e| SimError::Setup(format!("cannot write {}: {e}", route_file.display())))?;
+        let program = if opts.gui {
+            super::python::sumo_program("sumo-gui")?.to_string_lossy().into_owned()
+        } else {
+            "sumo".into()
+        };
         let mut args: Vec<String> = vec![
-            "sumo".into(),
+            program,
             "-c".into(),
             opts.sumocfg.to_string_lossy().into_owned(),
             "--route-files".into(),
@@ -107,6 +114,9 @@ impl LibsumoSimulator {
             "--no-step-log".into(),
             "true".into(),
         ];
+        if opts.gui {
+            args.extend(["--start", "--quit-on-end", "--delay", "100"].map(String::from));
+        }
         if let Some(res) = opts.lateral_resolution_m {
             args.push("--lateral-resolution".into());
             args.push(format!("{res}"));
@@ -116,7 +126,8 @@ impl LibsumoSimulator {
             args.push(fcd.to_string_lossy().into_owned());
         }
         let (api, version) = Python::attach(|py| -> Result<(Api, String), SimError> {
-            let ls = py.import("libsumo").map_err(cmd_err("import libsumo"))?;
+            let module = if opts.gui { "traci" } else { "libsumo" };
+            let ls = py.import(module).map_err(cmd_err("import libsumo / traci"))?;
             ls.getattr("start")
                 .and_then(|f| f.call1((args.clone(),)))
                 .map_err(|e| SimError::Command(format!("SUMO did not start with {}: {e}", opts.sumocfg.display())))?;
@@ -164,7 +175,7 @@ impl LibsumoSimulator {
                     opts.observe_range_m,
                     vars,
                 ))?;
-                let (_, v): (i32, String) = ls.getattr("simulation")?.getattr("getVersion")?.call0()?.extract()?;
+                let (_, v): (i32, String) = ls.getattr("getVersion")?.call0()?.extract()?;
                 Ok(v.trim_start_matches("SUMO ").to_string())
             };
             let version = setup().map_err(|e| {

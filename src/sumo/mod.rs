@@ -8,4 +8,4 @@ mod python;
 pub mod routes;
 
 pub use bridge::{LibsumoSimulator, SumoOptions};
-pub use python::{check_installation, PINNED_SUMO_VERSION};
+pub use python::{check_installation, sumo_program, PINNED_SUMO_VERSION};

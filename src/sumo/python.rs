@@ -76,3 +76,14 @@ pub fn check_installation() -> Result<String, SimError> {
     static READY: OnceLock<Result<String, SimError>> = OnceLock::new();
     READY.get_or_init(|| Python::attach(prepare)).clone()
 }
+
+/// A SUMO program of the pinned installation (e.g. `netconvert`, `sumo-gui`).
+pub fn sumo_program(name: &str) -> Result<PathBuf, SimError> {
+    let venv = venv_dir();
+    let bin = venv.join("bin").join(name);
+    if bin.is_file() {
+        Ok(bin)
+    } else {
+        Err(missing(&venv, &format!("has no {name}")))
+    }
+}

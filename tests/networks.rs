@@ -1,0 +1,108 @@
+//! Generated merge networks of other geometries run unchanged, and broken
+//! networks are refused with the file named.
+
+mod common;
+
+use densemerge::episode::Outcome;
+use densemerge::runner::{run_scenario, RunOptions};
+use densemerge::scenario;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn densemerge(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_densemerge"))
+        .args(args)
+        .output()
+        .expect("binary runs")
+}
+
+fn generate(dir: &Path, name: &str, params: &[&str]) -> PathBuf {
+    let out = dir.join(name);
+    let o = densemerge(&[&["net", "--out", out.to_str().expect("utf8 path")], params].concat());
+    assert!(
+        o.status.success(),
+        "net {params:?}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    out.join(format!("{name}.toml"))
+}
+
+#[test]
+fn three_generated_geometries_run_an_episode_with_the_planner() {
+    let dir = tempfile::tempdir().expect("dir");
+    let sets: [(&str, &[&str]); 3] = [
+        ("two_lanes", &["--lanes", "2", "--merge-zone", "150"]),
+        (
+            "left_narrow",
+            &["--lanes", "3", "--ending", "left", "--lane-width", "3.2"],
+        ),
+        ("ramp", &["--lanes", "1", "--ramp-angle", "15", "--merge-zone", "250"]),
+    ];
+    for (name, params) in sets {
+        let file = generate(dir.path(), name, params);
+        let sc = scenario::load(&file).unwrap_or_else(|e| panic!("{e}"));
+        let r = run_scenario(&sc, 3, &RunOptions::default(), Box::new(()), &mut ())
+            .expect("runs")
+            .result;
+        assert_eq!(r.outcome, Outcome::Merged, "{name}");
+        assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{name}");
+    }
+    // The left-side network's frame: its ego lane centre is at d = −1.6 for 3.2 m lanes.
+    let sc = scenario::load(&dir.path().join("left_narrow/left_narrow.toml")).expect("loads");
+    let lane = &sc.network.ego_lane;
+    let mid = lane.shape[lane.shape.len() / 2];
+    let (_, d) = sc.network.frame.to_road(mid.0, mid.1);
+    assert!((d + 1.6).abs() < 1e-6, "d = {d}");
+    assert!((sc.network.merge_zone_m() - 200.0).abs() < 0.5);
+}
+
+fn check_error(scenario: &Path) -> String {
+    let o = densemerge(&["check", scenario.to_str().expect("utf8")]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    err
+}
+
+#[test]
+fn broken_networks_are_refused_naming_the_file() {
+    let dir = tempfile::tempdir().expect("dir");
+    let file = generate(dir.path(), "n", &[]);
+    let net = dir.path().join("n/n.net.xml");
+    let original = std::fs::read_to_string(&net).expect("net");
+
+    std::fs::write(&net, "<net><edge id=").expect("write");
+    let err = check_error(&file);
+    assert!(err.contains("n.net.xml") && err.contains("XML"), "{err}");
+
+    let no_drop = original.replace(
+        "</net>",
+        "    <connection from=\"merge\" to=\"downstream\" fromLane=\"0\" toLane=\"0\" dir=\"s\" state=\"M\"/>\n</net>",
+    );
+    std::fs::write(&net, no_drop).expect("write");
+    let err = check_error(&file);
+    assert!(err.contains("n.net.xml") && err.contains("lane drop"), "{err}");
+
+    let wide = original.replacen("width=\"3.70\"", "width=\"6.00\"", 1);
+    std::fs::write(&net, wide).expect("write");
+    let err = check_error(&file);
+    assert!(
+        err.contains("n.net.xml") && err.contains("6.00 m wide") && err.contains("2.5"),
+        "{err}"
+    );
+
+    std::fs::write(&net, original).expect("write");
+    assert!(densemerge(&["check", file.to_str().expect("utf8")]).status.success());
+}
+
+#[test]
+fn net_refuses_impossible_parameters() {
+    let dir = tempfile::tempdir().expect("dir");
+    let out = dir.path().join("x");
+    for (flag, value) in [("--lanes", "5"), ("--lane-width", "6"), ("--merge-zone", "3")] {
+        let o = densemerge(&["net", "--out", out.to_str().expect("utf8"), flag, value]);
+        assert_eq!(o.status.code(), Some(2), "{flag}");
+        assert!(String::from_utf8_lossy(&o.stderr).contains(flag));
+    }
+    assert!(!out.exists());
+}
