@@ -1,12 +1,13 @@
 //! Planner speed on a dense-traffic world with 11 visible cars (paper: "usually 11
 //! traffic vehicles on the screen"): the gap tree at depth 1, 2, 3; the matrix
-//! game of 4 ego × 2 traffic intentions; one whole replan.
+//! game of 4 ego × 2 traffic intentions; one whole replan in each interaction
+//! mode (single, all-gaps, joint); the joint game alone.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use densemerge::planner::game;
 use densemerge::planner::gaps;
 use densemerge::planner::intentions::EgoModel;
-use densemerge::planner::params::PlannerParams;
+use densemerge::planner::params::{InteractionMode, PlannerParams};
 use densemerge::planner::rollout::SimWorld;
 use densemerge::planner::tree::{self, TreeInput};
 use densemerge::planner::GameTreePlanner;
@@ -110,6 +111,27 @@ fn bench(c: &mut Criterion) {
     c.bench_function("replan_depth_2", |b| b.iter(|| planner.replan(black_box(&view))));
     let mut planner3 = GameTreePlanner::new(p.clone(), 3, BicycleParams::default(), 0.1, Box::new(()));
     c.bench_function("replan_depth_3", |b| b.iter(|| planner3.replan(black_box(&view))));
+    for mode in [InteractionMode::AllGaps, InteractionMode::Joint] {
+        let params = PlannerParams {
+            interaction: mode,
+            ..p.clone()
+        };
+        let mut planner = GameTreePlanner::new(params, 2, BicycleParams::default(), 0.1, Box::new(()));
+        c.bench_function(&format!("replan_depth_2_{}", mode.name()), |b| {
+            b.iter(|| planner.replan(black_box(&view)))
+        });
+    }
+    let probs = vec![[0.5, 0.5]; cars.len()];
+    let (_, work) = densemerge::planner::joint::play(&p, &model, &world, (f, f + 1), &probs, 0.1);
+    eprintln!(
+        "joint game, {} cars: {} simulations for {} joint outcomes",
+        cars.len(),
+        work.simulations,
+        work.outcomes
+    );
+    c.bench_function("joint_game_11_cars", |b| {
+        b.iter(|| densemerge::planner::joint::play(&p, &model, black_box(&world), (f, f + 1), &probs, 0.1))
+    });
 }
 
 criterion_group!(benches, bench);

@@ -62,3 +62,25 @@ fn every_replan_has_one_explained_choice() {
     // The planner did interact: some intention other than holding was chosen.
     assert!(rows.iter().any(|r| r.chosen == "yes" && r.intention != "hold"));
 }
+
+#[test]
+fn every_interaction_mode_merges_in_sumo_without_collision() {
+    use densemerge::planner::params::InteractionMode;
+    for mode in [InteractionMode::AllGaps, InteractionMode::Joint] {
+        for file in ["gap-4.8.toml", "gap-9.6.toml"] {
+            let mut sc = common::bundled(file);
+            sc.planner.interaction = mode;
+            for seed in 1..=3 {
+                let r = run_scenario(&sc, seed, &RunOptions::default(), Box::new(()), &mut ())
+                    .expect("runs")
+                    .result;
+                assert_eq!(r.outcome, Outcome::Merged, "{mode:?} {file} seed {seed}");
+                assert_eq!(
+                    (r.collisions_own, r.collisions_sim),
+                    (0, 0),
+                    "{mode:?} {file} seed {seed}"
+                );
+            }
+        }
+    }
+}

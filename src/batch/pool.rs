@@ -130,7 +130,7 @@ pub fn run(
                                 let mut sc = sc.clone();
                                 sc.depth = job.depth;
                                 let mut r = EpisodeRow::failed(&sc, job.seed, &message);
-                                r.policy = job.policy.clone();
+                                (r.policy, r.interaction) = crate::report::row::split_variant(&job.policy);
                                 r
                             }
                             None => EpisodeRow {

@@ -21,6 +21,10 @@ pub struct RawSpec {
     /// policies run once per seed, at the scenario's depth.
     #[serde(default)]
     pub depths: Vec<u32>,
+    /// Planner interaction modes for `game-tree` (default: each scenario's own):
+    /// `single`, `all-gaps`, `joint`.
+    #[serde(default)]
+    pub interactions: Vec<String>,
     /// Number of seed sets (for confidence intervals across sets).
     pub seed_sets: u32,
     /// Episodes per seed set and cell.
@@ -43,7 +47,7 @@ pub struct Job {
     pub scenario: PathBuf,
     /// Scenario name (as in rows).
     pub scenario_name: String,
-    /// Policy name.
+    /// Policy name, with `/mode` for the planner's non-default interaction modes.
     pub policy: String,
     /// Planner depth.
     pub depth: u32,
@@ -142,6 +146,15 @@ pub fn load(file: &Path) -> Result<BatchSpec, ScenarioError> {
             ));
         }
     }
+    for m in &raw.interactions {
+        if !["single", "all-gaps", "joint"].contains(&m.as_str()) {
+            return Err(invalid(
+                file,
+                "interactions",
+                format!("expected single, all-gaps or joint, got {m:?}"),
+            ));
+        }
+    }
     if let Some(d) = raw.depths.iter().find(|d| !(1..=3).contains(*d)) {
         return Err(invalid(file, "depths", format!("expected depths 1, 2 or 3, got {d}")));
     }
@@ -157,9 +170,25 @@ pub fn load(file: &Path) -> Result<BatchSpec, ScenarioError> {
         } else {
             raw.policies.clone()
         };
+        let modes = if raw.interactions.is_empty() {
+            vec![sc.planner.interaction.name().to_string()]
+        } else {
+            raw.interactions.clone()
+        };
+        let policies: Vec<String> = policies
+            .iter()
+            .flat_map(|p| {
+                let variants: Vec<String> = if p == "game-tree" {
+                    modes.iter().map(|m| crate::report::row::policy_variant(p, m)).collect()
+                } else {
+                    vec![p.clone()]
+                };
+                variants
+            })
+            .collect();
         for policy in &policies {
             // Depth is the planner's: other policies run once, at the scenario's depth.
-            let depths = if raw.depths.is_empty() || policy != "game-tree" {
+            let depths = if raw.depths.is_empty() || !policy.starts_with("game-tree") {
                 vec![sc.depth]
             } else {
                 raw.depths.clone()

@@ -8,6 +8,7 @@
 //! worker dies by SIGABRT).
 
 use super::spec::Job;
+use crate::planner::params::InteractionMode;
 use crate::report::row::EpisodeRow;
 use crate::runner::{run_scenario, RunOptions};
 use crate::scenario::{self, PolicyKind, Scenario};
@@ -44,7 +45,15 @@ fn scenario_of(cache: &mut BTreeMap<PathBuf, Scenario>, job: &Job) -> Result<Sce
         cache.insert(job.scenario.clone(), sc);
     }
     let mut sc = cache[&job.scenario].clone();
-    sc.policy = PolicyKind::parse(&job.policy).ok_or_else(|| format!("unknown policy {:?}", job.policy))?;
+    let (policy, mode) = job.policy.split_once('/').unwrap_or((job.policy.as_str(), ""));
+    sc.policy = PolicyKind::parse(policy).ok_or_else(|| format!("unknown policy {policy:?}"))?;
+    sc.planner.interaction = match mode {
+        "" => sc.planner.interaction,
+        "single" => InteractionMode::Single,
+        "all-gaps" => InteractionMode::AllGaps,
+        "joint" => InteractionMode::Joint,
+        other => return Err(format!("unknown interaction mode {other:?}")),
+    };
     sc.depth = job.depth;
     Ok(sc)
 }
@@ -102,7 +111,8 @@ pub fn serve(timings: bool) -> anyhow::Result<()> {
                 scenario: job.scenario_name.clone(),
                 seed: job.seed,
                 seed_set: job.seed_set.to_string(),
-                policy: job.policy.clone(),
+                policy: crate::report::row::split_variant(&job.policy).0,
+                interaction: crate::report::row::split_variant(&job.policy).1,
                 depth: job.depth,
                 outcome: "error".into(),
                 error: message,

@@ -75,7 +75,7 @@ pub(super) fn run(args: BatchArgs) -> anyhow::Result<ExitCode> {
         for source in [&out, &journal_file] {
             if source.exists() {
                 for row in read_rows(source).with_context(|| format!("cannot read {}", source.display()))? {
-                    let key = (row.scenario.clone(), row.policy.clone(), row.depth, row.seed);
+                    let key = (row.scenario.clone(), row.variant(), row.depth, row.seed);
                     if let Some(&i) = order.get(&key) {
                         done.insert(i, row);
                     }
@@ -156,7 +156,10 @@ pub(super) fn run(args: BatchArgs) -> anyhow::Result<ExitCode> {
         count("error"),
         out.display()
     );
-    let distinct: BTreeSet<_> = rows.iter().map(|r| (&r.scenario, &r.policy, r.depth, r.seed)).collect();
+    let distinct: BTreeSet<_> = rows
+        .iter()
+        .map(|r| (&r.scenario, r.variant(), r.depth, r.seed))
+        .collect();
     debug_assert_eq!(distinct.len(), rows.len());
     Ok(ExitCode::SUCCESS)
 }

@@ -59,7 +59,8 @@ pub struct GameResult {
     pub chosen: Controller,
 }
 
-fn reward(p: &PlannerParams, model: &EgoModel, world: &SimWorld, it: &Interaction, run: &Stretch) -> [f64; 3] {
+/// The (risk, success, comfort) reward of the stretch `run` ending in `world`.
+pub fn reward(p: &PlannerParams, model: &EgoModel, world: &SimWorld, it: &Interaction, run: &Stretch) -> [f64; 3] {
     let risk = (run.min_distance_m / p.risk_scale_m).clamp(0.0, 1.0);
     let e = &world.ego;
     let road = &model.road;
@@ -106,65 +107,26 @@ pub fn play_with(
     dt_s: f64,
     use_tape: bool,
 ) -> GameResult {
-    let ttr_steps = (p.time_to_reaction_s / dt_s).round() as usize;
-    let horizon_steps = ((p.horizon_s / dt_s).round() as usize).max(ttr_steps);
-    let rest = horizon_steps - ttr_steps;
+    let steps = CellSteps::of(p, dt_s);
     let mut scratch = Vec::with_capacity(world.cars.len());
-    let base = Interaction {
-        follower,
-        leader,
-        intention: AgentIntention::Maintain,
-    };
-    let tape = use_tape.then(|| TrafficTape::record(world, model, &base, horizon_steps, dt_s));
-    let mut evals: Vec<IntentionEval> = (0..p.intentions.len())
+    let base = Interaction::single(follower, leader, AgentIntention::Maintain);
+    let tape = use_tape.then(|| TrafficTape::record(world, model, &base, steps.horizon(), dt_s));
+    let evals: Vec<IntentionEval> = (0..p.intentions.len())
         .map(|i| {
             let controller = Controller::Intention(i);
             let cells: Vec<Cell> = AgentIntention::ALL
                 .iter()
                 .zip(probabilities)
                 .map(|(&response, probability)| {
-                    let it = Interaction {
-                        follower,
-                        leader,
-                        intention: response,
-                    };
-                    let mut w = world.clone();
-                    let spec = |controller, steps, start_step| RunSpec {
-                        controller,
-                        interaction: it,
-                        steps,
-                        dt_s,
-                        tape: tape.as_ref(),
-                        start_step,
-                    };
-                    let first = simulate(p, model, &mut w, &spec(controller, ttr_steps, 0), &mut scratch);
-                    let mut exit = w.clone();
-                    let own = first.then(&simulate(
-                        p,
-                        model,
-                        &mut w,
-                        &spec(controller, rest, ttr_steps),
-                        &mut scratch,
-                    ));
-                    let (run, end, rerouted) = if own.first_contact.is_none() {
-                        (own, w, false)
-                    } else {
-                        let fb = simulate(
-                            p,
-                            model,
-                            &mut exit,
-                            &spec(Controller::Fallback, rest, ttr_steps),
-                            &mut scratch,
-                        );
-                        (first.then(&fb), exit, true)
-                    };
+                    let it = Interaction::single(follower, leader, response);
+                    let c = run_cell(p, model, world, controller, it, tape.as_ref(), steps, &mut scratch);
                     Cell {
                         response,
                         probability,
-                        safe: run.first_contact.is_none(),
-                        rerouted,
-                        reward: reward(p, model, &end, &it, &run),
-                        min_distance_m: run.min_distance_m,
+                        safe: c.run.first_contact.is_none(),
+                        rerouted: c.rerouted,
+                        reward: reward(p, model, &c.end, &it, &c.run),
+                        min_distance_m: c.run.min_distance_m,
                     }
                 })
                 .collect();
@@ -177,17 +139,130 @@ pub fn play_with(
                     *e += c.probability * r;
                 }
             }
-            let l1 = expected.iter().zip(p.weights).map(|(e, w)| e * w).sum();
-            IntentionEval {
-                controller,
-                cells,
-                admissible,
-                expected,
-                l1,
-                on_frontier: false,
-            }
+            IntentionEval::new(p, controller, cells, admissible, expected)
         })
         .collect();
+    select(evals)
+}
+
+/// Step counts of a cell: to the time-to-reaction, then to the horizon.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CellSteps {
+    /// Steps until the time-to-reaction.
+    pub to_reaction: usize,
+    /// Steps from there to the horizon.
+    pub rest: usize,
+    /// Step, s.
+    pub dt_s: f64,
+}
+
+impl CellSteps {
+    /// The step counts of `p` at step `dt_s`.
+    pub fn of(p: &PlannerParams, dt_s: f64) -> Self {
+        let to_reaction = (p.time_to_reaction_s / dt_s).round() as usize;
+        let horizon = ((p.horizon_s / dt_s).round() as usize).max(to_reaction);
+        Self {
+            to_reaction,
+            rest: horizon - to_reaction,
+            dt_s,
+        }
+    }
+
+    /// Steps to the horizon.
+    pub fn horizon(&self) -> usize {
+        self.to_reaction + self.rest
+    }
+}
+
+/// The trajectory a cell's ego drives and the world it ends in.
+#[derive(Debug, Clone)]
+pub struct CellRun {
+    /// The stretch driven: the intention, or the intention then the fallback.
+    pub run: Stretch,
+    /// The world at the horizon.
+    pub end: SimWorld,
+    /// Whether the ego had to switch to the fallback at the time-to-reaction.
+    pub rerouted: bool,
+}
+
+/// Simulates `controller` against the interaction `it` from `world`: to the
+/// time-to-reaction, then on to the horizon; if that makes contact, the
+/// fallback from the time-to-reaction instead.
+#[allow(clippy::too_many_arguments)]
+pub fn run_cell(
+    p: &PlannerParams,
+    model: &EgoModel,
+    world: &SimWorld,
+    controller: Controller,
+    it: Interaction,
+    tape: Option<&TrafficTape>,
+    steps: CellSteps,
+    scratch: &mut Vec<f64>,
+) -> CellRun {
+    let dt_s = steps.dt_s;
+    let spec = |controller, n, start_step| RunSpec {
+        controller,
+        interaction: it,
+        steps: n,
+        dt_s,
+        tape,
+        start_step,
+    };
+    let mut w = world.clone();
+    let first = simulate(p, model, &mut w, &spec(controller, steps.to_reaction, 0), scratch);
+    let mut exit = w.clone();
+    let own = first.then(&simulate(
+        p,
+        model,
+        &mut w,
+        &spec(controller, steps.rest, steps.to_reaction),
+        scratch,
+    ));
+    if own.first_contact.is_none() {
+        return CellRun {
+            run: own,
+            end: w,
+            rerouted: false,
+        };
+    }
+    let fb = simulate(
+        p,
+        model,
+        &mut exit,
+        &spec(Controller::Fallback, steps.rest, steps.to_reaction),
+        scratch,
+    );
+    CellRun {
+        run: first.then(&fb),
+        end: exit,
+        rerouted: true,
+    }
+}
+
+impl IntentionEval {
+    /// An evaluated intention, its L1 norm taken with `p.weights`; not yet on the frontier.
+    pub fn new(
+        p: &PlannerParams,
+        controller: Controller,
+        cells: Vec<Cell>,
+        admissible: bool,
+        expected: [f64; 3],
+    ) -> Self {
+        let l1 = expected.iter().zip(p.weights).map(|(e, w)| e * w).sum();
+        Self {
+            controller,
+            cells,
+            admissible,
+            expected,
+            l1,
+            on_frontier: false,
+        }
+    }
+}
+
+/// Marks the Pareto frontier of the admissible intentions and picks the largest
+/// L1 norm on it (ties: the earlier); nothing admissible: the fallback.
+pub fn select(mut evals: Vec<IntentionEval>) -> GameResult {
     let dominated =
         |a: &[f64; 3], b: &[f64; 3]| b.iter().zip(a).all(|(y, x)| y >= x) && b.iter().zip(a).any(|(y, x)| y > x);
     for i in 0..evals.len() {

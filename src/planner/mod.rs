@@ -11,6 +11,7 @@ pub mod decisions;
 pub mod game;
 pub mod gaps;
 pub mod intentions;
+pub mod joint;
 pub mod params;
 pub mod prediction;
 pub mod rollout;
@@ -23,7 +24,7 @@ use belief::{observe, AgentSnapshot, Beliefs};
 use decisions::{DecisionRow, DecisionSink};
 use game::GameResult;
 use intentions::{command, Controller, EgoModel, GapTrack};
-use params::PlannerParams;
+use params::{InteractionMode, PlannerParams};
 use prediction::intention_probabilities;
 use rollout::{Interaction, SimWorld};
 use tree::TreeInput;
@@ -168,22 +169,67 @@ impl GameTreePlanner {
                 chosen: self.plan.controller,
             };
         };
-        let target = gap_list[result.target];
-        let follower = result.target;
-        let leader = result.target + 1;
-        let agent = view.cars[follower];
-        let belief = self.beliefs.get(p, agent.index);
-        let probabilities = intention_probabilities(p, agent.accel_mps2, belief);
         let world = SimWorld::new(p, ego, view.cars);
-        let game = game::play(
-            p,
-            &self.model(view),
-            &world,
-            follower,
-            leader,
-            probabilities,
-            self.step_s,
-        );
+        let model = self.model(view);
+        let probabilities_of = |i: usize| {
+            let c = &view.cars[i];
+            intention_probabilities(p, c.accel_mps2, self.beliefs.get(p, c.index))
+        };
+        let (chosen_gap, game) = match p.interaction {
+            InteractionMode::Single => {
+                let t = result.target;
+                (
+                    t,
+                    game::play(p, &model, &world, t, t + 1, probabilities_of(t), self.step_s),
+                )
+            }
+            InteractionMode::AllGaps => {
+                // No gap selection: every gap's matrix game, the best choice overall
+                // (largest L1; ties to the tree's order of preference, then the nearer gap).
+                let mut best: Option<(usize, GameResult)> = None;
+                for g in 0..n {
+                    let game = game::play(p, &model, &world, g, g + 1, probabilities_of(g), self.step_s);
+                    let score = |gm: &GameResult| match gm.chosen {
+                        Controller::Intention(i) => Some(gm.evals[i].l1),
+                        Controller::Fallback => None,
+                    };
+                    let better = match &best {
+                        None => true,
+                        Some((bg, bgame)) => match (score(&game), score(bgame)) {
+                            (Some(a), Some(b)) => {
+                                a > b + 1e-12 || ((a - b).abs() <= 1e-12 && offsets[g].abs() < offsets[*bg].abs())
+                            }
+                            (Some(_), None) => true,
+                            _ => false,
+                        },
+                    };
+                    if better {
+                        best = Some((g, game));
+                    }
+                }
+                best.unwrap_or_else(|| {
+                    let t = result.target;
+                    (
+                        t,
+                        game::play(p, &model, &world, t, t + 1, probabilities_of(t), self.step_s),
+                    )
+                })
+            }
+            InteractionMode::Joint => {
+                let t = result.target;
+                let probabilities: Vec<[f64; 2]> = (0..view.cars.len()).map(probabilities_of).collect();
+                (
+                    t,
+                    joint::play(p, &model, &world, (t, t + 1), &probabilities, self.step_s).0,
+                )
+            }
+        };
+        let mut result = result;
+        result.target = chosen_gap;
+        let target = gap_list[chosen_gap];
+        let agent = view.cars[chosen_gap];
+        let belief = self.beliefs.get(p, agent.index);
+        let probabilities = probabilities_of(chosen_gap);
         self.plan = Plan {
             controller: game.chosen,
             gap: Some((target.follower, target.leader)),
@@ -231,11 +277,7 @@ impl GameTreePlanner {
         }
         let p = &self.params;
         let mut world = SimWorld::new(p, bicycle_state(view), view.cars);
-        let it = Interaction {
-            follower: fi,
-            leader: fi + 1,
-            intention: prediction::AgentIntention::Maintain,
-        };
+        let it = Interaction::single(fi, fi + 1, prediction::AgentIntention::Maintain);
         let steps = (p.time_to_reaction_s / self.step_s).round() as usize;
         let mut scratch = Vec::new();
         let spec = rollout::RunSpec {

@@ -29,10 +29,38 @@ impl IntentionSpec {
     }
 }
 
+/// Which traffic participants the planner treats as interactive.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum InteractionMode {
+    /// The paper's pipeline: the gap tree picks a gap, its follower is the one
+    /// interactive agent (matrix game of ego × 2 intentions).
+    #[default]
+    Single,
+    /// No gap selection: the matrix game for every visible gap, the best overall.
+    AllGaps,
+    /// Every visible target-lane car has maintain / yield intentions; the ego's
+    /// intentions for the tree's gap are evaluated against all joint outcomes.
+    Joint,
+}
+
+impl InteractionMode {
+    /// Name in scenario files and rows.
+    pub fn name(self) -> &'static str {
+        match self {
+            InteractionMode::Single => "single",
+            InteractionMode::AllGaps => "all-gaps",
+            InteractionMode::Joint => "joint",
+        }
+    }
+}
+
 /// Planner parameters.
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct PlannerParams {
+    /// Which traffic participants are interactive.
+    pub interaction: InteractionMode,
     /// Time between replans, s.
     pub replan_period_s: f64,
     /// Length of an intention and of the forward simulation, s.
@@ -92,6 +120,7 @@ pub struct PlannerParams {
 impl Default for PlannerParams {
     fn default() -> Self {
         Self {
+            interaction: InteractionMode::Single,
             replan_period_s: 1.0,
             horizon_s: 2.0,
             time_to_reaction_s: 1.0,

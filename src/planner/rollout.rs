@@ -72,6 +72,29 @@ pub struct Interaction {
     pub leader: usize,
     /// The agent's intention.
     pub intention: AgentIntention,
+    /// Other cars (bit `i`: position `i` of `SimWorld::cars`) that yield too —
+    /// the joint game; 0 when only the agent interacts.
+    pub also_yielding: u64,
+    /// Record which cars a yield would change (`Stretch::binding`).
+    pub track_binding: bool,
+}
+
+impl Interaction {
+    /// The agent between `follower` and `leader` with `intention`, nobody else interacting.
+    pub fn single(follower: usize, leader: usize, intention: AgentIntention) -> Self {
+        Self {
+            follower,
+            leader,
+            intention,
+            also_yielding: 0,
+            track_binding: false,
+        }
+    }
+
+    fn yields(&self, i: usize) -> bool {
+        (i == self.follower && self.intention == AgentIntention::Yield)
+            || (i < 64 && self.also_yielding & (1 << i) != 0)
+    }
 }
 
 /// What a stretch of simulation produced.
@@ -87,6 +110,10 @@ pub struct Stretch {
     pub steer_effort: f64,
     /// Steps simulated.
     pub steps: usize,
+    /// Cars (bit per position) for which yielding (IDM behind the ego) asked
+    /// for less than their own IDM at some step: the cars whose intention
+    /// changed or would change this stretch. Filled when tracking is on.
+    pub binding: u64,
 }
 
 impl Stretch {
@@ -98,6 +125,7 @@ impl Stretch {
             accel_effort: self.accel_effort + next.accel_effort,
             steer_effort: self.steer_effort + next.steer_effort,
             steps: self.steps + next.steps,
+            binding: self.binding | next.binding,
         }
     }
 }
@@ -113,8 +141,9 @@ pub fn gap_track(world: &SimWorld, it: &Interaction) -> GapTrack {
 }
 
 /// Accelerations of the `live` rearmost cars (all when `live` is the car count).
-fn accelerations(world: &SimWorld, model: &EgoModel, it: &Interaction, live: usize, out: &mut Vec<f64>) {
+fn accelerations(world: &SimWorld, model: &EgoModel, it: &Interaction, live: usize, out: &mut Vec<f64>) -> u64 {
     out.clear();
+    let mut binding = 0u64;
     let ego = &world.ego;
     let ego_rear = ego.x_m - model.length_m / 2.0;
     let ego_speed = ego.speed_mps * ego.heading_rad.cos();
@@ -124,15 +153,25 @@ fn accelerations(world: &SimWorld, model: &EgoModel, it: &Interaction, live: usi
             speed_mps: l.speed_mps,
         });
         let mut a = acceleration_mps2(&c.idm, c.speed_mps, leader);
-        if i == it.follower && it.intention == AgentIntention::Yield && ego.x_m > c.s_m {
+        let yields = it.yields(i);
+        if (yields || it.track_binding) && ego.x_m > c.s_m {
             let behind_ego = Leader {
                 gap_m: ego_rear - (c.s_m + c.length_m / 2.0),
                 speed_mps: ego_speed,
             };
-            a = a.min(acceleration_mps2(&c.idm, c.speed_mps, Some(behind_ego)));
+            let y = acceleration_mps2(&c.idm, c.speed_mps, Some(behind_ego));
+            if y < a {
+                if i < 64 {
+                    binding |= 1 << i;
+                }
+                if yields {
+                    a = y;
+                }
+            }
         }
         out.push(a.clamp(-9.0, c.idm.max_accel_mps2.max(0.0)));
     }
+    binding
 }
 
 /// Moves each car with its acceleration in `accel` (rearmost first) over one step.
@@ -158,6 +197,7 @@ impl TrafficTape {
     /// Records `steps` steps of `world`'s traffic with the agent of `it` maintaining.
     pub fn record(world: &SimWorld, model: &EgoModel, it: &Interaction, steps: usize, dt_s: f64) -> Self {
         let maintain = Interaction {
+            also_yielding: 0,
             intention: AgentIntention::Maintain,
             ..*it
         };
@@ -280,10 +320,11 @@ pub fn simulate(
         accel_effort: 0.0,
         steer_effort: 0.0,
         steps,
+        binding: 0,
     };
     for k in 1..=steps {
         let input = command(p, model, controller, &world.ego, Some(gap_track(world, it)));
-        accelerations(world, model, it, live, scratch);
+        out.binding |= accelerations(world, model, it, live, scratch);
         let applied = model.bike.limit(world.ego.steer_rad, input, dt_s);
         world.ego = model.bike.step(&world.ego, input, dt_s);
         advance_cars(&mut world.cars[..live], scratch, dt_s);

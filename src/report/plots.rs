@@ -11,7 +11,7 @@ fn err<E: std::fmt::Display>(e: E) -> anyhow::Error {
 }
 
 fn cell_label(c: &Cell, single_policy: bool) -> String {
-    if single_policy || c.policy == "game-tree" {
+    if single_policy || c.policy.starts_with("game-tree") {
         format!("{}m d{}", c.gap_mean_m, c.depth)
     } else {
         format!("{}m {}", c.gap_mean_m, c.policy)

@@ -20,6 +20,8 @@ pub struct EpisodeRow {
     pub policy: String,
     /// Planner depth.
     pub depth: u32,
+    /// Planner interaction mode: single, all-gaps, joint (recorded for every policy).
+    pub interaction: String,
     /// Configured mean gap, m.
     pub gap_mean_m: f64,
     /// Configured gap noise half-width, m.
@@ -72,6 +74,7 @@ impl EpisodeRow {
             seed,
             policy: scenario.policy.name().to_string(),
             depth: scenario.depth,
+            interaction: scenario.planner.interaction.name().to_string(),
             gap_mean_m: scenario.traffic.gap_mean_m,
             gap_noise_m: scenario.traffic.gap_noise_m,
             traffic_speed_mps: scenario.traffic.speed_mps,
@@ -128,6 +131,12 @@ impl EpisodeRow {
         self
     }
 
+    /// The policy with its interaction mode where that matters: `game-tree`,
+    /// `game-tree/all-gaps`, `game-tree/joint`, `gap-acceptance`, …
+    pub fn variant(&self) -> String {
+        policy_variant(&self.policy, &self.interaction)
+    }
+
     /// One-line human summary.
     pub fn summary(&self) -> String {
         let time = if self.merge_time_s.is_empty() {
@@ -168,4 +177,21 @@ pub fn header_line() -> Result<Vec<u8>, csv::Error> {
     let bytes = to_csv(&[sample])?;
     let end = bytes.iter().position(|&b| b == b'\n').map_or(bytes.len(), |i| i + 1);
     Ok(bytes[..end].to_vec())
+}
+
+/// `policy` with `/interaction` appended for the planner's non-default modes.
+pub fn policy_variant(policy: &str, interaction: &str) -> String {
+    if policy == "game-tree" && !interaction.is_empty() && interaction != "single" {
+        format!("{policy}/{interaction}")
+    } else {
+        policy.to_string()
+    }
+}
+
+/// The inverse of [`policy_variant`]: `(policy, interaction)`.
+pub fn split_variant(variant: &str) -> (String, String) {
+    match variant.split_once('/') {
+        Some((p, m)) => (p.to_string(), m.to_string()),
+        None => (variant.to_string(), String::new()),
+    }
 }

@@ -12,7 +12,7 @@ pub struct Cell {
     pub scenario: String,
     /// Configured mean gap, m.
     pub gap_mean_m: f64,
-    /// Policy.
+    /// Policy (with the planner's interaction mode where not `single`).
     pub policy: String,
     /// Depth.
     pub depth: u32,
@@ -63,7 +63,7 @@ fn sd(v: &[f64]) -> Option<f64> {
 pub fn dedup(rows: Vec<EpisodeRow>) -> Vec<EpisodeRow> {
     let mut seen = std::collections::BTreeSet::new();
     rows.into_iter()
-        .filter(|r| seen.insert((r.scenario.clone(), r.policy.clone(), r.depth, r.seed)))
+        .filter(|r| seen.insert((r.scenario.clone(), r.variant(), r.depth, r.seed)))
         .collect()
 }
 
@@ -71,7 +71,7 @@ pub fn dedup(rows: Vec<EpisodeRow>) -> Vec<EpisodeRow> {
 pub fn cells(rows: &[EpisodeRow]) -> Vec<Cell> {
     let mut by: BTreeMap<CellKey, Vec<&EpisodeRow>> = BTreeMap::new();
     for r in rows {
-        by.entry((r.scenario.clone(), r.policy.clone(), r.depth))
+        by.entry((r.scenario.clone(), r.variant(), r.depth))
             .or_default()
             .push(r);
     }
@@ -159,7 +159,7 @@ pub struct PairedChange {
 pub fn paired_change(rows: &[EpisodeRow], scenario: &str, from: (&str, u32), to: (&str, u32)) -> Option<PairedChange> {
     let pick = |(policy, depth): (&str, u32)| -> BTreeMap<u64, (&EpisodeRow, f64)> {
         rows.iter()
-            .filter(|r| r.scenario == scenario && r.policy == policy && r.depth == depth && r.outcome == "merged")
+            .filter(|r| r.scenario == scenario && r.variant() == policy && r.depth == depth && r.outcome == "merged")
             .filter_map(|r| r.merge_time_s.parse().ok().map(|t| (r.seed, (r, t))))
             .collect()
     };

@@ -48,7 +48,7 @@ pub fn markdown(rows: &[EpisodeRow], cells: &[Cell]) -> String {
     let label = |(policy, depth): &(String, u32)| {
         if single_policy {
             depth.to_string()
-        } else if policy == "game-tree" {
+        } else if policy.starts_with("game-tree") {
             format!("{policy} d{depth}")
         } else {
             policy.clone()
@@ -79,8 +79,11 @@ pub fn markdown(rows: &[EpisodeRow], cells: &[Cell]) -> String {
             changes.push((w[0].clone(), w[1].clone()));
         }
     }
-    if keys.iter().filter(|k| k.0 == "game-tree").count() >= 3 {
-        changes.push((("game-tree".to_string(), 1), ("game-tree".to_string(), 3)));
+    let variants: BTreeSet<&String> = keys.iter().map(|k| &k.0).collect();
+    for v in variants {
+        if keys.iter().filter(|k| &k.0 == v).count() >= 3 {
+            changes.push(((v.clone(), 1), (v.clone(), 3)));
+        }
     }
     if !changes.is_empty() {
         let _ = writeln!(

@@ -1,0 +1,290 @@
+//! The exact joint game: every visible target-lane car has a Maintain and a
+//! Yield intention (independent, with its own probabilities), and each ego
+//! intention is evaluated against all joint outcomes with their probabilities.
+//!
+//! Exploited exactly: a car's intention changes anything only at a step where
+//! yielding (IDM behind the ego) would ask for less than its own IDM. A
+//! simulation records those cars; if every car it has not yet decided is free
+//! of such steps, all 2^(undecided) outcomes give that same trajectory, and one
+//! simulation stands for their summed probability. Otherwise the first such car
+//! is branched on — its Maintain branch is the simulation just run. So the
+//! number of simulations is one per distinct trajectory, not 2^n; the
+//! brute-force enumeration (`play_brute`) gives the same numbers.
+//!
+//! Safety over joint outcomes: an intention is admissible iff the probability
+//! of the outcomes in which it is unsafe is below `min_intention_probability`
+//! (with the single agent's two outcomes this is the matrix game's rule).
+
+use super::game::{reward, run_cell, select, CellRun, CellSteps, GameResult, IntentionEval};
+use super::intentions::{Controller, EgoModel};
+use super::params::PlannerParams;
+use super::prediction::AgentIntention;
+use super::rollout::{Interaction, SimWorld};
+
+/// How much work a joint game took.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct JointWork {
+    /// Forward simulations run.
+    pub simulations: usize,
+    /// Joint outcomes they stood for (2^cars per ego intention).
+    pub outcomes: u128,
+}
+
+struct Accumulator {
+    expected: [f64; 3],
+    unsafe_mass: f64,
+}
+
+struct Ctx<'a> {
+    p: &'a PlannerParams,
+    model: &'a EgoModel,
+    world: &'a SimWorld,
+    follower: usize,
+    leader: usize,
+    probabilities: &'a [[f64; 2]],
+    controller: Controller,
+    steps: CellSteps,
+    all: u64,
+}
+
+impl Ctx<'_> {
+    fn interaction(&self, yielding: u64) -> Interaction {
+        Interaction {
+            follower: self.follower,
+            leader: self.leader,
+            intention: AgentIntention::Maintain,
+            also_yielding: yielding,
+            track_binding: true,
+        }
+    }
+
+    fn simulate(&self, yielding: u64, work: &mut JointWork, scratch: &mut Vec<f64>) -> CellRun {
+        work.simulations += 1;
+        run_cell(
+            self.p,
+            self.model,
+            self.world,
+            self.controller,
+            self.interaction(yielding),
+            None,
+            self.steps,
+            scratch,
+        )
+    }
+
+    fn add(&self, acc: &mut Accumulator, yielding: u64, probability: f64, cell: &CellRun) {
+        let r = reward(self.p, self.model, &cell.end, &self.interaction(yielding), &cell.run);
+        for (e, x) in acc.expected.iter_mut().zip(r) {
+            *e += probability * x;
+        }
+        if cell.run.first_contact.is_some() {
+            acc.unsafe_mass += probability;
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn explore(
+        &self,
+        decided: u64,
+        yielding: u64,
+        probability: f64,
+        cell: CellRun,
+        acc: &mut Accumulator,
+        work: &mut JointWork,
+        scratch: &mut Vec<f64>,
+    ) {
+        let open = cell.run.binding & self.all & !decided;
+        if open == 0 {
+            self.add(acc, yielding, probability, &cell);
+            return;
+        }
+        let k = open.trailing_zeros() as usize;
+        let [p_maintain, p_yield] = self.probabilities[k];
+        let bit = 1u64 << k;
+        let yield_cell = self.simulate(yielding | bit, work, scratch);
+        self.explore(
+            decided | bit,
+            yielding,
+            probability * p_maintain,
+            cell,
+            acc,
+            work,
+            scratch,
+        );
+        self.explore(
+            decided | bit,
+            yielding | bit,
+            probability * p_yield,
+            yield_cell,
+            acc,
+            work,
+            scratch,
+        );
+    }
+}
+
+fn finish(p: &PlannerParams, controller: Controller, acc: Accumulator) -> IntentionEval {
+    IntentionEval::new(
+        p,
+        controller,
+        Vec::new(),
+        acc.unsafe_mass < p.min_intention_probability,
+        acc.expected,
+    )
+}
+
+/// Plays the joint game for the target gap between `follower` and `leader`;
+/// `probabilities[i]` is `[P(Maintain), P(Yield)]` of `world.cars[i]`.
+pub fn play(
+    p: &PlannerParams,
+    model: &EgoModel,
+    world: &SimWorld,
+    (follower, leader): (usize, usize),
+    probabilities: &[[f64; 2]],
+    dt_s: f64,
+) -> (GameResult, JointWork) {
+    let n = world.cars.len().min(63);
+    let mut work = JointWork::default();
+    let mut scratch = Vec::with_capacity(n);
+    let steps = CellSteps::of(p, dt_s);
+    let evals = (0..p.intentions.len())
+        .map(|i| {
+            let ctx = Ctx {
+                p,
+                model,
+                world,
+                follower,
+                leader,
+                probabilities,
+                controller: Controller::Intention(i),
+                steps,
+                all: (1u64 << n) - 1,
+            };
+            let mut acc = Accumulator {
+                expected: [0.0; 3],
+                unsafe_mass: 0.0,
+            };
+            let first = ctx.simulate(0, &mut work, &mut scratch);
+            ctx.explore(0, 0, 1.0, first, &mut acc, &mut work, &mut scratch);
+            work.outcomes += 1u128 << n;
+            finish(p, ctx.controller, acc)
+        })
+        .collect();
+    (select(evals), work)
+}
+
+/// The same game by enumerating all 2^n joint outcomes (for tests; n ≤ 16).
+pub fn play_brute(
+    p: &PlannerParams,
+    model: &EgoModel,
+    world: &SimWorld,
+    (follower, leader): (usize, usize),
+    probabilities: &[[f64; 2]],
+    dt_s: f64,
+) -> GameResult {
+    let n = world.cars.len().min(16);
+    let mut scratch = Vec::with_capacity(n);
+    let steps = CellSteps::of(p, dt_s);
+    let evals = (0..p.intentions.len())
+        .map(|i| {
+            let ctx = Ctx {
+                p,
+                model,
+                world,
+                follower,
+                leader,
+                probabilities,
+                controller: Controller::Intention(i),
+                steps,
+                all: (1u64 << n) - 1,
+            };
+            let mut acc = Accumulator {
+                expected: [0.0; 3],
+                unsafe_mass: 0.0,
+            };
+            let mut work = JointWork::default();
+            for mask in 0..(1u64 << n) {
+                let probability: f64 = (0..n)
+                    .map(|k| probabilities[k][usize::from(mask & (1 << k) != 0)])
+                    .product();
+                let cell = ctx.simulate(mask, &mut work, &mut scratch);
+                ctx.add(&mut acc, mask, probability, &cell);
+            }
+            finish(p, ctx.controller, acc)
+        })
+        .collect();
+    select(evals)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::vehicle::bicycle::{BicycleParams, BicycleState};
+    use crate::world::{CarState, RoadInfo};
+    use rand::{Rng, SeedableRng};
+
+    fn model() -> EgoModel {
+        EgoModel {
+            bike: BicycleParams::default(),
+            length_m: 4.8,
+            width_m: 1.9,
+            road: RoadInfo {
+                ego_lane_d_m: -1.85,
+                target_lane_d_m: 1.85,
+                ego_lane_end_s_m: 200.0,
+                traffic_speed_mps: 5.0,
+            },
+        }
+    }
+
+    #[test]
+    fn the_pruned_enumeration_equals_brute_force() {
+        let p = PlannerParams::default();
+        let m = model();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(21);
+        let mut saved = 0usize;
+        for _ in 0..40 {
+            let n = rng.random_range(3..7);
+            let mut s = 0.0;
+            let mut cars = Vec::new();
+            for i in 0..n {
+                cars.push(CarState {
+                    index: 50 - i as u32,
+                    s_m: s,
+                    d_m: 1.85,
+                    speed_mps: rng.random_range(2.0..7.0),
+                    accel_mps2: 0.0,
+                    length_m: 4.8,
+                    width_m: 1.9,
+                });
+                s += 4.8 + rng.random_range(1.0..9.0);
+            }
+            let ego = BicycleState {
+                x_m: rng.random_range(2.0..s),
+                y_m: rng.random_range(-1.85..0.3),
+                speed_mps: rng.random_range(1.0..7.0),
+                ..Default::default()
+            };
+            let world = SimWorld::new(&p, ego, &cars);
+            let probs: Vec<[f64; 2]> = (0..n)
+                .map(|_| {
+                    let y = rng.random_range(0.0..1.0);
+                    [1.0 - y, y]
+                })
+                .collect();
+            let f = rng.random_range(0..n - 1);
+            let (fast, work) = play(&p, &m, &world, (f, f + 1), &probs, 0.1);
+            let brute = play_brute(&p, &m, &world, (f, f + 1), &probs, 0.1);
+            assert_eq!(fast.chosen, brute.chosen);
+            for (a, b) in fast.evals.iter().zip(&brute.evals) {
+                assert_eq!(a.admissible, b.admissible);
+                assert_eq!(a.on_frontier, b.on_frontier);
+                for (x, y) in a.expected.iter().zip(b.expected) {
+                    assert!((x - y).abs() < 1e-9, "{:?} vs {:?}", a.expected, b.expected);
+                }
+            }
+            saved += p.intentions.len() * (1 << n) - work.simulations;
+        }
+        assert!(saved > 0, "the pruning saved simulations");
+    }
+}
