@@ -22,3 +22,6 @@ pub mod sumo;
 pub mod traffic;
 pub mod vehicle;
 pub mod world;
+
+#[cfg(test)]
+mod test_support;

@@ -286,33 +286,16 @@ pub fn select(mut evals: Vec<IntentionEval>) -> GameResult {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::vehicle::bicycle::{BicycleParams, BicycleState};
-    use crate::world::{CarState, RoadInfo};
+    use crate::vehicle::bicycle::BicycleState;
+    use crate::world::CarState;
     use rand::{Rng, SeedableRng};
 
-    fn model() -> EgoModel {
-        EgoModel {
-            bike: BicycleParams::default(),
-            length_m: 4.8,
-            width_m: 1.9,
-            road: RoadInfo {
-                ego_lane_d_m: -1.85,
-                target_lane_d_m: 1.85,
-                ego_lane_end_s_m: 200.0,
-                traffic_speed_mps: 5.0,
-            },
-        }
-    }
+    use crate::test_support::ego_model as model;
 
     fn car(index: u32, s: f64, v: f64) -> CarState {
         CarState {
-            index,
-            s_m: s,
-            d_m: 1.85,
             speed_mps: v,
-            accel_mps2: 0.0,
-            length_m: 4.8,
-            width_m: 1.9,
+            ..crate::test_support::car_at(index, s)
         }
     }
 

@@ -78,15 +78,7 @@ mod tests {
 
     #[test]
     fn gaps_are_between_consecutive_cars() {
-        let car = |index, s| CarState {
-            index,
-            s_m: s,
-            d_m: 1.85,
-            speed_mps: 5.0,
-            accel_mps2: 0.0,
-            length_m: 4.8,
-            width_m: 1.9,
-        };
+        let car = crate::test_support::car_at;
         let g = gaps(&[car(3, 0.0), car(2, 7.2), car(1, 19.2)]);
         assert_eq!(g.len(), 2);
         assert_eq!((g[0].follower, g[0].leader), (3, 2));

@@ -133,18 +133,18 @@ fn finish(p: &PlannerParams, controller: Controller, acc: Accumulator) -> Intent
     )
 }
 
-/// Plays the joint game for the target gap between `follower` and `leader`;
-/// `probabilities[i]` is `[P(Maintain), P(Yield)]` of `world.cars[i]`.
-pub fn play(
+/// Evaluates every ego intention with `explore`, which fills its accumulator.
+#[allow(clippy::too_many_arguments)]
+fn evaluate(
     p: &PlannerParams,
     model: &EgoModel,
     world: &SimWorld,
     (follower, leader): (usize, usize),
     probabilities: &[[f64; 2]],
     dt_s: f64,
-) -> (GameResult, JointWork) {
-    let n = world.cars.len().min(63);
-    let mut work = JointWork::default();
+    n: usize,
+    mut explore: impl FnMut(&Ctx, &mut Accumulator, &mut Vec<f64>),
+) -> GameResult {
     let mut scratch = Vec::with_capacity(n);
     let steps = CellSteps::of(p, dt_s);
     let evals = (0..p.intentions.len())
@@ -164,13 +164,31 @@ pub fn play(
                 expected: [0.0; 3],
                 unsafe_mass: 0.0,
             };
-            let first = ctx.simulate(0, &mut work, &mut scratch);
-            ctx.explore(0, 0, 1.0, first, &mut acc, &mut work, &mut scratch);
-            work.outcomes += 1u128 << n;
+            explore(&ctx, &mut acc, &mut scratch);
             finish(p, ctx.controller, acc)
         })
         .collect();
-    (select(evals), work)
+    select(evals)
+}
+
+/// Plays the joint game for the target gap between `follower` and `leader`;
+/// `probabilities[i]` is `[P(Maintain), P(Yield)]` of `world.cars[i]`.
+pub fn play(
+    p: &PlannerParams,
+    model: &EgoModel,
+    world: &SimWorld,
+    gap: (usize, usize),
+    probabilities: &[[f64; 2]],
+    dt_s: f64,
+) -> (GameResult, JointWork) {
+    let n = world.cars.len().min(63);
+    let mut work = JointWork::default();
+    let result = evaluate(p, model, world, gap, probabilities, dt_s, n, |ctx, acc, scratch| {
+        let first = ctx.simulate(0, &mut work, scratch);
+        ctx.explore(0, 0, 1.0, first, acc, &mut work, scratch);
+        work.outcomes += 1u128 << n;
+    });
+    (result, work)
 }
 
 /// The same game by enumerating all 2^n joint outcomes (for tests; n ≤ 16).
@@ -178,64 +196,31 @@ pub fn play_brute(
     p: &PlannerParams,
     model: &EgoModel,
     world: &SimWorld,
-    (follower, leader): (usize, usize),
+    gap: (usize, usize),
     probabilities: &[[f64; 2]],
     dt_s: f64,
 ) -> GameResult {
     let n = world.cars.len().min(16);
-    let mut scratch = Vec::with_capacity(n);
-    let steps = CellSteps::of(p, dt_s);
-    let evals = (0..p.intentions.len())
-        .map(|i| {
-            let ctx = Ctx {
-                p,
-                model,
-                world,
-                follower,
-                leader,
-                probabilities,
-                controller: Controller::Intention(i),
-                steps,
-                all: (1u64 << n) - 1,
-            };
-            let mut acc = Accumulator {
-                expected: [0.0; 3],
-                unsafe_mass: 0.0,
-            };
-            let mut work = JointWork::default();
-            for mask in 0..(1u64 << n) {
-                let probability: f64 = (0..n)
-                    .map(|k| probabilities[k][usize::from(mask & (1 << k) != 0)])
-                    .product();
-                let cell = ctx.simulate(mask, &mut work, &mut scratch);
-                ctx.add(&mut acc, mask, probability, &cell);
-            }
-            finish(p, ctx.controller, acc)
-        })
-        .collect();
-    select(evals)
+    let mut work = JointWork::default();
+    evaluate(p, model, world, gap, probabilities, dt_s, n, |ctx, acc, scratch| {
+        for mask in 0..(1u64 << n) {
+            let probability: f64 = (0..n)
+                .map(|k| probabilities[k][usize::from(mask & (1 << k) != 0)])
+                .product();
+            let cell = ctx.simulate(mask, &mut work, scratch);
+            ctx.add(acc, mask, probability, &cell);
+        }
+    })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::vehicle::bicycle::{BicycleParams, BicycleState};
-    use crate::world::{CarState, RoadInfo};
+    use crate::vehicle::bicycle::BicycleState;
+    use crate::world::CarState;
     use rand::{Rng, SeedableRng};
 
-    fn model() -> EgoModel {
-        EgoModel {
-            bike: BicycleParams::default(),
-            length_m: 4.8,
-            width_m: 1.9,
-            road: RoadInfo {
-                ego_lane_d_m: -1.85,
-                target_lane_d_m: 1.85,
-                ego_lane_end_s_m: 200.0,
-                traffic_speed_mps: 5.0,
-            },
-        }
-    }
+    use crate::test_support::{car_at, ego_model as model};
 
     #[test]
     fn the_pruned_enumeration_equals_brute_force() {
@@ -250,12 +235,8 @@ mod tests {
             for i in 0..n {
                 cars.push(CarState {
                     index: 50 - i as u32,
-                    s_m: s,
-                    d_m: 1.85,
                     speed_mps: rng.random_range(2.0..7.0),
-                    accel_mps2: 0.0,
-                    length_m: 4.8,
-                    width_m: 1.9,
+                    ..car_at(0, s)
                 });
                 s += 4.8 + rng.random_range(1.0..9.0);
             }

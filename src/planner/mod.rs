@@ -330,17 +330,12 @@ impl EgoPolicy for GameTreePlanner {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::world::{EgoState, RoadInfo};
+    use crate::world::EgoState;
 
     fn car(index: u32, s: f64, accel: f64) -> CarState {
         CarState {
-            index,
-            s_m: s,
-            d_m: 1.85,
-            speed_mps: 5.0,
             accel_mps2: accel,
-            length_m: 4.8,
-            width_m: 1.9,
+            ..crate::test_support::car_at(index, s)
         }
     }
 
@@ -356,12 +351,7 @@ mod tests {
             ego_length_m: 4.8,
             ego_width_m: 1.9,
             cars,
-            road: RoadInfo {
-                ego_lane_d_m: -1.85,
-                target_lane_d_m: 1.85,
-                ego_lane_end_s_m: 200.0,
-                traffic_speed_mps: 5.0,
-            },
+            road: crate::test_support::road(),
         }
     }
 

@@ -148,19 +148,9 @@ impl EgoPolicy for GapAcceptance {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::world::{EgoState, RoadInfo};
+    use crate::world::EgoState;
 
-    fn car(index: u32, s: f64) -> CarState {
-        CarState {
-            index,
-            s_m: s,
-            d_m: 1.85,
-            speed_mps: 5.0,
-            accel_mps2: 0.0,
-            length_m: 4.8,
-            width_m: 1.9,
-        }
-    }
+    use crate::test_support::{car_at as car, road};
 
     fn view(cars: &[CarState], s: f64) -> WorldView<'_> {
         WorldView {
@@ -174,12 +164,7 @@ mod tests {
             ego_length_m: 4.8,
             ego_width_m: 1.9,
             cars,
-            road: RoadInfo {
-                ego_lane_d_m: -1.85,
-                target_lane_d_m: 1.85,
-                ego_lane_end_s_m: 200.0,
-                traffic_speed_mps: 5.0,
-            },
+            road: road(),
         }
     }
 

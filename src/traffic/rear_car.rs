@@ -230,17 +230,7 @@ impl TrafficModel for ThresholdTraffic {
 mod tests {
     use super::*;
 
-    fn car(index: u32, s: f64) -> CarState {
-        CarState {
-            index,
-            s_m: s,
-            d_m: 1.85,
-            speed_mps: 5.0,
-            accel_mps2: 0.0,
-            length_m: 4.8,
-            width_m: 1.9,
-        }
-    }
+    use crate::test_support::car_at as car;
 
     #[test]
     fn rear_car_is_the_one_behind_an_aligned_ego() {
