@@ -264,12 +264,13 @@ pub fn run_episode(
     let mut steps: u64 = 0;
     let max_steps = (setup.timeout_s / setup.step_s).round() as u64;
     let mut snapshot = sim.observe()?;
+    let mut cars = setup.cars_in_road_frame(&snapshot);
     if let EgoDriver::Simulator = driver {
         ego = setup.ego_from_snapshot(&snapshot).ok_or_else(lost_ego)?;
     }
     loop {
         let t0 = Instant::now();
-        let cars = setup.cars_in_road_frame(&snapshot);
+        // `cars` is the road-frame view of `snapshot`, carried over from the last step.
         let visible: Vec<CarState> = cars
             .iter()
             .filter(|c| (c.s_m - ego.x_m).abs() <= setup.sensing_range_m)
@@ -318,7 +319,7 @@ pub fn run_episode(
         steps += 1;
         let time_s = steps as f64 * setup.step_s;
 
-        let cars = setup.cars_in_road_frame(&snapshot);
+        cars = setup.cars_in_road_frame(&snapshot);
         let ego_box = OrientedBox {
             x_m: ego.x_m,
             y_m: ego.y_m,
