@@ -1,9 +1,11 @@
 //! densemerge: an autonomous car merging into dense traffic by game-tree
 //! decision making (Isele), co-simulated with Eclipse SUMO through libsumo.
 //!
-//! Pure modules (`geom`, `vehicle`, `traffic`, `policy`, `world`) know nothing
+//! Pure modules (`geom`, `vehicle`, `traffic`, `planner`, `policy`, `world`) know nothing
 //! of SUMO; `sumo` is the only module that touches Python; `episode` runs the
 //! step loop over the [`simulator::Simulator`] trait.
+
+#![warn(missing_docs)]
 
 pub mod batch;
 pub mod cli;

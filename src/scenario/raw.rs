@@ -29,12 +29,19 @@ pub struct RawScenario {
     pub sensing_range_m: f64,
     /// Length of the merge zone the network must have, m.
     pub merge_zone_m: f64,
+    /// `[network]`: the SUMO files and lanes.
     pub network: NetworkSpec,
+    /// `[traffic]`: the target-lane queue.
     pub traffic: TrafficSpec,
+    /// `[ego]`: body and bicycle limits.
     pub ego: EgoSpec,
+    /// `[gap_acceptance]`: the baseline policy.
     pub gap_acceptance: GapAcceptanceParams,
+    /// `[threshold]`: the stochastic threshold traffic model.
     pub threshold: ThresholdParams,
+    /// `[planner]`: the game-tree planner.
     pub planner: PlannerParams,
+    /// `[sumo_lc]`: the SUMO-driven ego of the `sumo-*` baselines.
     pub sumo_lc: SumoLcSpec,
 }
 
