@@ -11,7 +11,7 @@ use anyhow::Context;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::collections::{BTreeMap, BTreeSet};
-use std::io::Write;
+use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -116,6 +116,8 @@ pub(super) fn run(args: BatchArgs) -> anyhow::Result<ExitCode> {
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     let started = Instant::now();
+    // Plain progress lines (every tenth of the batch) when stderr is not a terminal.
+    let plain_progress_every: Option<u64> = (!std::io::stderr().is_terminal()).then(|| (jobs.len() as u64 / 10).max(1));
     let opts = PoolOptions {
         workers,
         exe: std::env::current_exe().context("cannot find the densemerge executable")?,
@@ -132,6 +134,22 @@ pub(super) fn run(args: BatchArgs) -> anyhow::Result<ExitCode> {
         }
         done.insert(job.index, row);
         bar.inc(1);
+        // Without a terminal the bar is hidden: say where the batch is every tenth.
+        let (pos, len) = (bar.position(), bar.length().unwrap_or(1));
+        if plain_progress_every.is_some_and(|every| pos % every == 0 || pos == len) {
+            let ran = (pos as usize).saturating_sub(resumed).max(1) as f64;
+            let rate = ran / started.elapsed().as_secs_f64().max(1e-9);
+            eprintln!(
+                "batch {}: {pos}/{len} episodes, {rate:.1}/s, ETA {:.0} s{}",
+                spec.name,
+                (len - pos) as f64 / rate,
+                if errors > 0 {
+                    format!(", {errors} error(s)")
+                } else {
+                    String::new()
+                }
+            );
+        }
         Ok(())
     })?;
     bar.finish_and_clear();
