@@ -86,9 +86,16 @@ fn a_killed_batch_resumes_to_the_same_csv_without_redoing_rows() {
     assert!(String::from_utf8_lossy(&refused.stderr).contains("--resume"));
 
     let err = ok(&batch(&spec, &out, &["--jobs", "2", "--resume"], &[]));
+    // Every complete journal line is kept (a line torn by the kill is run again).
+    let resumed: usize = err
+        .split(" resumed)")
+        .next()
+        .and_then(|head| head.rsplit('(').next())
+        .and_then(|n| n.parse().ok())
+        .expect("the summary says how many rows were resumed");
     assert!(
-        err.contains(&format!("({kept} resumed)")) || err.contains(&format!("({} resumed)", kept + 1)),
-        "{err}"
+        resumed == kept || resumed + 1 == kept,
+        "kept {kept}, resumed {resumed}: {err}"
     );
     assert_eq!(
         std::fs::read(&out).expect("resumed"),
