@@ -2,6 +2,8 @@
 //! commands out, one step at a time. `sumo::LibsumoSimulator` is the real one;
 //! tests of the loop may script their own.
 
+use crate::world::CarId;
+
 /// A pose in the world frame: centre point and heading.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Pose {
@@ -16,8 +18,8 @@ pub struct Pose {
 /// A traffic car as the simulator reports it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CarSnapshot {
-    /// Traffic car index (see `traffic::queue::car_id`).
-    pub index: u32,
+    /// The car.
+    pub id: CarId,
     /// Centre pose.
     pub pose: Pose,
     /// Speed, m/s.
@@ -35,7 +37,7 @@ pub struct WorldSnapshot {
     pub ego: Option<Pose>,
     /// The ego's speed as the simulator has it, m/s.
     pub ego_speed_mps: f64,
-    /// Traffic cars within the observation range, by index.
+    /// Traffic cars within the observation range, by id.
     pub cars: Vec<CarSnapshot>,
     /// Collisions the simulator itself reported in the last step, as id pairs.
     pub reported_collisions: Vec<(String, String)>,
@@ -55,10 +57,10 @@ pub struct EgoPlacement {
 pub struct Commands {
     /// The ego's placement (`None`: the simulator drives the ego itself).
     pub ego: Option<EgoPlacement>,
-    /// Traffic cars whose acceleration Rust sets this step: (index, m/s²).
-    pub car_accelerations: Vec<(u32, f64)>,
+    /// Traffic cars whose acceleration Rust sets this step: (car, m/s²).
+    pub car_accelerations: Vec<(CarId, f64)>,
     /// Traffic cars handed back to the simulator's own model this step.
-    pub car_releases: Vec<u32>,
+    pub car_releases: Vec<CarId>,
 }
 
 /// A simulator error. `Setup` means the simulator could not be made (bad

@@ -3,12 +3,12 @@
 
 use crate::planner::intentions::EgoModel;
 use crate::vehicle::bicycle::BicycleParams;
-use crate::world::{CarState, RoadInfo};
+use crate::world::{CarId, CarState, RoadInfo};
 
 /// A 4.8 m × 1.9 m car centred in the target lane at `s_m`, 5 m/s, not accelerating.
 pub fn car_at(index: u32, s_m: f64) -> CarState {
     CarState {
-        index,
+        id: CarId(index),
         s_m,
         d_m: 1.85,
         speed_mps: 5.0,

@@ -17,11 +17,22 @@ pub struct EgoState {
     pub steer_rad: f64,
 }
 
+/// A traffic car's identity for the whole episode: its place in the initial
+/// queue (0 is the queue's leader). How SUMO names it is `sumo::ids`' business.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Default)]
+pub struct CarId(pub u32);
+
+impl std::fmt::Display for CarId {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}", self.0)
+    }
+}
+
 /// A visible target-lane car in the road frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CarState {
-    /// Traffic car index (stable id for the episode).
-    pub index: u32,
+    /// The car.
+    pub id: CarId,
     /// Centre along the road, m.
     pub s_m: f64,
     /// Centre lateral offset, m.

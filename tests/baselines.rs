@@ -28,15 +28,15 @@ fn every_baseline_runs_at_every_density_and_yields_a_well_formed_row() {
             let sc = with_policy(file, policy, 20.0);
             let report = run_scenario(&sc, 2001, &RunOptions::default(), Box::new(()), &mut ()).expect("runs");
             let row = EpisodeRow::new(&sc, &report);
-            assert_eq!(row.policy, policy.name());
+            assert_eq!(row.policy, policy);
             assert_eq!(row.sumo_version, "1.28.0");
             assert!(
-                ["merged", "timeout", "collision"].contains(&row.outcome.as_str()),
+                [Outcome::Merged, Outcome::Timeout, Outcome::Collision].contains(&row.outcome),
                 "{row:?}"
             );
-            assert_eq!(row.merge_time_s.is_empty(), row.outcome != "merged");
+            assert_eq!(row.merge_time_s.is_none(), row.outcome != Outcome::Merged);
             assert!(row.sim_steps > 0 && row.sim_steps <= 200);
-            assert!(row.min_distance_m.parse::<f64>().is_ok_and(|d| d >= 0.0), "{row:?}");
+            assert!(row.min_distance_m.is_some_and(|d| d >= 0.0), "{row:?}");
         }
     }
 }
@@ -57,7 +57,7 @@ fn gap_acceptance_merges_at_9_6_m() {
 /// over the marking).
 #[derive(Default)]
 struct Unperturbed {
-    positions: Vec<BTreeMap<u32, f64>>,
+    positions: Vec<BTreeMap<densemerge::world::CarId, f64>>,
     influenced: bool,
 }
 
@@ -73,7 +73,7 @@ impl StepObserver for Unperturbed {
         let front_d = r.ego.d_m + 2.4 * r.ego.heading_rad.sin();
         self.influenced |= front_d > 0.0;
         if !self.influenced {
-            self.positions.push(r.cars.iter().map(|c| (c.index, c.s_m)).collect());
+            self.positions.push(r.cars.iter().map(|c| (c.id, c.s_m)).collect());
         }
     }
 }

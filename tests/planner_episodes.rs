@@ -4,7 +4,7 @@
 mod common;
 
 use densemerge::episode::Outcome;
-use densemerge::planner::decisions::SharedRows;
+use densemerge::report::decisions::SharedRows;
 use densemerge::runner::{run_scenario, RunOptions};
 use std::collections::BTreeMap;
 

@@ -10,6 +10,7 @@ use densemerge::runner::{run_in_sumo, traffic_queue, RunOptions};
 use densemerge::scenario::Scenario;
 use densemerge::traffic::rear_car::{ThresholdSource, ThresholdTraffic};
 use densemerge::traffic::threshold::{Mode, Thresholds};
+use densemerge::world::CarId;
 use densemerge::vehicle::bicycle::BicycleInput;
 use densemerge::vehicle::tracking::{accel_towards_point, steer_towards_offset, TrackingGains};
 use densemerge::world::WorldView;
@@ -20,11 +21,11 @@ use std::process::Command;
 #[derive(Debug, Clone)]
 struct Seen {
     time_s: f64,
-    rear: Option<(u32, Mode, f64)>,
-    releases: Vec<u32>,
-    handing_back: Vec<u32>,
+    rear: Option<(CarId, Mode, f64)>,
+    releases: Vec<CarId>,
+    handing_back: Vec<CarId>,
     /// index → (speed, reported acceleration, gap to the car ahead)
-    cars: BTreeMap<u32, (f64, f64, Option<f64>)>,
+    cars: BTreeMap<CarId, (f64, f64, Option<f64>)>,
 }
 
 /// Runs `sc` with every car's thresholds fixed to `th` and an ego that stays just
@@ -47,17 +48,17 @@ fn scripted_with_shift(
     let seed = 4;
     let bike = sc.ego.bicycle();
     let gains = TrackingGains::default();
-    let mut leader: Option<u32> = None;
+    let mut leader: Option<CarId> = None;
     let mut ego = Scripted(|v: &WorldView| {
         let e = v.ego;
         let lead = *leader.get_or_insert_with(|| {
             v.cars
                 .iter()
                 .find(|c| c.s_m > e.s_m)
-                .map(|c| c.index)
+                .map(|c| c.id)
                 .expect("a car ahead")
         });
-        let accel = v.cars.iter().find(|c| c.index == lead).map_or(0.0, |l| {
+        let accel = v.cars.iter().find(|c| c.id == lead).map_or(0.0, |l| {
             accel_towards_point(
                 &gains,
                 e.s_m,
@@ -80,7 +81,7 @@ fn scripted_with_shift(
             .enumerate()
             .map(|(i, c)| {
                 (
-                    c.index,
+                    c.id,
                     (
                         c.speed_mps,
                         c.accel_mps2,
@@ -91,7 +92,7 @@ fn scripted_with_shift(
             .collect();
         seen.push(Seen {
             time_s: r.time_s,
-            rear: r.traffic.rear.map(|d| (d.index, d.mode, d.accel_mps2)),
+            rear: r.traffic.rear.map(|d| (d.car, d.mode, d.accel_mps2)),
             releases: r.traffic.releases.clone(),
             handing_back: r.traffic.handing_back.clone(),
             cars,
@@ -114,7 +115,7 @@ fn th(reaction_m: f64, yield_m: f64) -> Thresholds {
 }
 
 /// The car that is rear once the ego has reached its offset, and the steps while it is.
-fn first_reacting_rear(seen: &[Seen], after_s: f64) -> (u32, Vec<&Seen>) {
+fn first_reacting_rear(seen: &[Seen], after_s: f64) -> (CarId, Vec<&Seen>) {
     let car = seen
         .iter()
         .find(|s| s.time_s >= after_s)
@@ -127,7 +128,7 @@ fn first_reacting_rear(seen: &[Seen], after_s: f64) -> (u32, Vec<&Seen>) {
     )
 }
 
-fn gap_of(s: &Seen, car: u32) -> f64 {
+fn gap_of(s: &Seen, car: CarId) -> f64 {
     s.cars[&car].2.expect("a car ahead")
 }
 
@@ -234,7 +235,7 @@ fn a_released_car_goes_back_to_sumo_without_a_speed_jump() {
     // Block behind the ego, then the ego drives ahead past its leader: the
     // blocking car stops being the rear car and is handed back.
     let seen = scripted_with_shift(&sc, th(-1.2, 1.0), 14.0, |_| -0.6, |t| if t < 6.0 { 0.0 } else { 12.0 });
-    let speed = |k: usize, car: u32| seen.get(k).and_then(|s| s.cars.get(&car)).map(|c| c.0);
+    let speed = |k: usize, car: CarId| seen.get(k).and_then(|s| s.cars.get(&car)).map(|c| c.0);
     let mut handed_back = 0;
     for (k, s) in seen.iter().enumerate() {
         // While Rust drives a former rear car on its own IDM, its speed changes
@@ -291,13 +292,13 @@ fn same_seed_same_thresholds_and_identical_trace() {
         seed: 2,
         params: sc.threshold,
     };
-    assert_eq!(a.of(5), a.of(5));
+    assert_eq!(a.of(CarId(5)), a.of(CarId(5)));
     assert_ne!(
-        a.of(5),
+        a.of(CarId(5)),
         ThresholdSource::PerCar {
             seed: 3,
             params: sc.threshold
         }
-        .of(5)
+        .of(CarId(5))
     );
 }

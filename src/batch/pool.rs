@@ -126,19 +126,14 @@ pub fn run(
                         let death = worker.take().map_or_else(String::new, Worker::bury);
                         let message = format!("{death} ({why})");
                         let mut row = match scenarios.get(&job.scenario) {
-                            Some(sc) => {
-                                let mut sc = sc.clone();
-                                sc.depth = job.depth;
-                                let mut r = EpisodeRow::failed(&sc, job.seed, &message);
-                                (r.policy, r.interaction) = crate::report::row::split_variant(&job.policy);
-                                r
-                            }
+                            Some(sc) => EpisodeRow::failed(sc, job.seed, &message),
                             None => EpisodeRow {
-                                outcome: "error".into(),
                                 error: message,
                                 ..EpisodeRow::default()
                             },
                         };
+                        row.depth = job.depth;
+                        row.set_variant(job.policy);
                         row.seed_set = job.seed_set.to_string();
                         row
                     }

@@ -2,7 +2,9 @@
 //! their expansion into an ordered job list. Seeds are shared across policies
 //! and depths, so every cell meets identical situations.
 
-use crate::scenario::{self, PolicyKind, ScenarioError};
+use crate::planner::params::InteractionMode;
+use crate::policy::{PolicyKind, PolicyVariant};
+use crate::scenario::{self, ScenarioError};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -16,7 +18,7 @@ pub struct RawSpec {
     pub scenarios: Vec<PathBuf>,
     /// Policies (default: each scenario's own).
     #[serde(default)]
-    pub policies: Vec<String>,
+    pub policies: Vec<PolicyKind>,
     /// Planner depths for `game-tree` (default: each scenario's own); other
     /// policies run once per seed, at the scenario's depth.
     #[serde(default)]
@@ -24,7 +26,7 @@ pub struct RawSpec {
     /// Planner interaction modes for `game-tree` (default: each scenario's own):
     /// `single`, `all-gaps`, `joint`.
     #[serde(default)]
-    pub interactions: Vec<String>,
+    pub interactions: Vec<InteractionMode>,
     /// Number of seed sets (for confidence intervals across sets).
     pub seed_sets: u32,
     /// Episodes per seed set and cell.
@@ -47,8 +49,8 @@ pub struct Job {
     pub scenario: PathBuf,
     /// Scenario name (as in rows).
     pub scenario_name: String,
-    /// Policy name, with `/mode` for the planner's non-default interaction modes.
-    pub policy: String,
+    /// Policy, with the planner's interaction mode.
+    pub policy: PolicyVariant,
     /// Planner depth.
     pub depth: u32,
     /// Seed set.
@@ -58,12 +60,12 @@ pub struct Job {
 }
 
 /// What identifies a finished row: scenario, policy, depth, seed.
-pub type JobKey = (String, String, u32, u64);
+pub type JobKey = (String, PolicyVariant, u32, u64);
 
 impl Job {
     /// Its key.
     pub fn key(&self) -> JobKey {
-        (self.scenario_name.clone(), self.policy.clone(), self.depth, self.seed)
+        (self.scenario_name.clone(), self.policy, self.depth, self.seed)
     }
 }
 
@@ -137,24 +139,6 @@ pub fn load(file: &Path) -> Result<BatchSpec, ScenarioError> {
     if raw.episodes_per_set == 0 {
         return Err(invalid(file, "episodes_per_set", "expected at least 1".into()));
     }
-    for p in &raw.policies {
-        if !PolicyKind::NAMES.contains(&p.as_str()) {
-            return Err(invalid(
-                file,
-                "policies",
-                format!("expected names from {:?}, got {p:?}", PolicyKind::NAMES),
-            ));
-        }
-    }
-    for m in &raw.interactions {
-        if !["single", "all-gaps", "joint"].contains(&m.as_str()) {
-            return Err(invalid(
-                file,
-                "interactions",
-                format!("expected single, all-gaps or joint, got {m:?}"),
-            ));
-        }
-    }
     if let Some(d) = raw.depths.iter().find(|d| !(1..=3).contains(*d)) {
         return Err(invalid(file, "depths", format!("expected depths 1, 2 or 3, got {d}")));
     }
@@ -166,29 +150,25 @@ pub fn load(file: &Path) -> Result<BatchSpec, ScenarioError> {
         let sc = scenario::load(&path)?;
         scenarios.insert(path.clone(), sc.clone());
         let policies = if raw.policies.is_empty() {
-            vec![sc.policy.name().to_string()]
+            vec![sc.policy]
         } else {
             raw.policies.clone()
         };
         let modes = if raw.interactions.is_empty() {
-            vec![sc.planner.interaction.name().to_string()]
+            vec![sc.planner.interaction]
         } else {
             raw.interactions.clone()
         };
-        let policies: Vec<String> = policies
+        let variants: Vec<PolicyVariant> = policies
             .iter()
-            .flat_map(|p| {
-                let variants: Vec<String> = if p == "game-tree" {
-                    modes.iter().map(|m| crate::report::row::policy_variant(p, m)).collect()
-                } else {
-                    vec![p.clone()]
-                };
-                variants
+            .flat_map(|&p| {
+                let modes = if p.is_planner() { &modes[..] } else { &[InteractionMode::Single][..] };
+                modes.iter().map(move |&m| PolicyVariant::new(p, m))
             })
             .collect();
-        for policy in &policies {
+        for &policy in &variants {
             // Depth is the planner's: other policies run once, at the scenario's depth.
-            let depths = if raw.depths.is_empty() || !policy.starts_with("game-tree") {
+            let depths = if raw.depths.is_empty() || !policy.policy.is_planner() {
                 vec![sc.depth]
             } else {
                 raw.depths.clone()
@@ -200,7 +180,7 @@ pub fn load(file: &Path) -> Result<BatchSpec, ScenarioError> {
                             index: jobs.len(),
                             scenario: path.clone(),
                             scenario_name: sc.name.clone(),
-                            policy: policy.clone(),
+                            policy,
                             depth,
                             seed_set: set,
                             seed: raw.base_seed + u64::from(set) * u64::from(raw.episodes_per_set) + u64::from(k),

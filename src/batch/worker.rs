@@ -8,10 +8,10 @@
 //! worker dies by SIGABRT).
 
 use super::spec::Job;
-use crate::planner::params::InteractionMode;
 use crate::report::row::EpisodeRow;
 use crate::runner::{run_scenario, RunOptions};
-use crate::scenario::{self, PolicyKind, Scenario};
+use crate::episode::Outcome;
+use crate::scenario::{self, Scenario};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::io::{BufRead, Write};
@@ -44,18 +44,9 @@ fn scenario_of(cache: &mut BTreeMap<PathBuf, Scenario>, job: &Job) -> Result<Sce
         let sc = scenario::load(&job.scenario).map_err(|e| e.to_string())?;
         cache.insert(job.scenario.clone(), sc);
     }
-    let mut sc = cache[&job.scenario].clone();
-    let (policy, mode) = job.policy.split_once('/').unwrap_or((job.policy.as_str(), ""));
-    sc.policy = PolicyKind::parse(policy).ok_or_else(|| format!("unknown policy {policy:?}"))?;
-    sc.planner.interaction = match mode {
-        "" => sc.planner.interaction,
-        "single" => InteractionMode::Single,
-        "all-gaps" => InteractionMode::AllGaps,
-        "joint" => InteractionMode::Joint,
-        other => return Err(format!("unknown interaction mode {other:?}")),
-    };
-    sc.depth = job.depth;
-    Ok(sc)
+    cache[&job.scenario]
+        .with_variant(job.policy, job.depth)
+        .map_err(|e| e.to_string())
 }
 
 fn run_job(sc: &Scenario, job: &Job, timings: bool) -> EpisodeRow {
@@ -107,17 +98,19 @@ pub fn serve(timings: bool) -> anyhow::Result<()> {
         let job: Job = serde_json::from_str(&line)?;
         let row = match scenario_of(&mut cache, &job) {
             Ok(sc) => run_job(&sc, &job, timings),
-            Err(message) => EpisodeRow {
-                scenario: job.scenario_name.clone(),
-                seed: job.seed,
-                seed_set: job.seed_set.to_string(),
-                policy: crate::report::row::split_variant(&job.policy).0,
-                interaction: crate::report::row::split_variant(&job.policy).1,
-                depth: job.depth,
-                outcome: "error".into(),
-                error: message,
-                ..EpisodeRow::default()
-            },
+            Err(message) => {
+                let mut row = EpisodeRow {
+                    scenario: job.scenario_name.clone(),
+                    seed: job.seed,
+                    seed_set: job.seed_set.to_string(),
+                    depth: job.depth,
+                    outcome: Outcome::Error,
+                    error: message,
+                    ..EpisodeRow::default()
+                };
+                row.set_variant(job.policy);
+                row
+            }
         };
         let reply = serde_json::to_string(&Reply { index: job.index, row })?;
         writeln!(stdout, "{REPLY_PREFIX}{reply}")?;

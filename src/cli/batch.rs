@@ -5,6 +5,7 @@ use super::bad_input;
 use crate::batch::journal::{journal_path, read_rows, Journal};
 use crate::batch::pool::{self, PoolOptions};
 use crate::batch::spec::{self, JobKey, Shard};
+use crate::episode::Outcome;
 use crate::report::atomic::AtomicFile;
 use crate::report::row::{to_csv, EpisodeRow};
 use anyhow::Context;
@@ -128,7 +129,7 @@ pub(super) fn run(args: BatchArgs) -> anyhow::Result<ExitCode> {
         journal
             .append(&row)
             .with_context(|| format!("cannot append to {}", journal_file.display()))?;
-        if row.outcome == "error" {
+        if row.outcome == Outcome::Error {
             errors += 1;
             bar.set_message(format!("{errors} error(s)"));
         }
@@ -161,17 +162,17 @@ pub(super) fn run(args: BatchArgs) -> anyhow::Result<ExitCode> {
     journal
         .remove()
         .with_context(|| format!("cannot remove {}", journal_file.display()))?;
-    let count = |o: &str| rows.iter().filter(|r| r.outcome == o).count();
+    let count = |o: Outcome| rows.iter().filter(|r| r.outcome == o).count();
     eprintln!(
         "batch {}: {} episodes in {:.1} s ({} resumed): merged {}, timeout {}, collision {}, error {} → {}",
         spec.name,
         rows.len(),
         started.elapsed().as_secs_f64(),
         resumed,
-        count("merged"),
-        count("timeout"),
-        count("collision"),
-        count("error"),
+        count(Outcome::Merged),
+        count(Outcome::Timeout),
+        count(Outcome::Collision),
+        count(Outcome::Error),
         out.display()
     );
     let distinct: BTreeSet<_> = rows

@@ -25,7 +25,7 @@ pub(super) fn run(args: CheckArgs) -> anyhow::Result<ExitCode> {
         "{}: ok — scenario '{}', policy {}, gap {} ± {} m at {} m/s; network {}: ego lane '{}' ends after a {:.1} m merge zone, target lane '{}' continues ({} lanes in its chain, {:.0} m upstream, {:.0} m downstream)",
         sc.file.display(),
         sc.name,
-        sc.policy.name(),
+        sc.policy,
         sc.traffic.gap_mean_m,
         sc.traffic.gap_noise_m,
         sc.traffic.speed_mps,

@@ -1,7 +1,8 @@
 //! `densemerge plot-episode`: run one episode and draw its time-space diagram.
 
 use super::bad_input;
-use crate::episode::{DecisionRecord, Outcome, StepObserver};
+use crate::episode::{DecisionRecord, StepObserver};
+use crate::world::CarId;
 use crate::report::plots::{self, SpaceTime, SpaceTimePoint};
 use crate::runner::{run_scenario, RunOptions};
 use crate::scenario;
@@ -30,7 +31,7 @@ pub struct PlotEpisodeArgs {
 
 #[derive(Default)]
 struct Collector {
-    cars: BTreeMap<u32, Vec<SpaceTimePoint>>,
+    cars: BTreeMap<CarId, Vec<SpaceTimePoint>>,
     data: SpaceTime,
     last_ego: Option<SpaceTimePoint>,
 }
@@ -38,7 +39,7 @@ struct Collector {
 impl StepObserver for Collector {
     fn on_decision(&mut self, r: &DecisionRecord) {
         for c in r.visible {
-            self.cars.entry(c.index).or_default().push(SpaceTimePoint {
+            self.cars.entry(c.id).or_default().push(SpaceTimePoint {
                 time_s: r.time_s,
                 s_m: c.s_m,
             });
@@ -46,9 +47,9 @@ impl StepObserver for Collector {
                 time_s: r.time_s,
                 s_m: c.s_m,
             };
-            if let Some(d) = r.traffic.rear.filter(|d| d.index == c.index) {
-                self.data.rear.push((at, d.mode.name()));
-            } else if r.traffic.handing_back.contains(&c.index) {
+            if let Some(d) = r.traffic.rear.filter(|d| d.car == c.id) {
+                self.data.rear.push((at, d.mode.into()));
+            } else if r.traffic.handing_back.contains(&c.id) {
                 self.data.rear.push((at, "handback"));
             }
         }
@@ -90,22 +91,14 @@ pub(super) fn run(args: PlotEpisodeArgs) -> anyhow::Result<ExitCode> {
     data.title = format!(
         "{} seed {seed} [{} d{}]: {}",
         sc.name,
-        sc.policy.name(),
+        sc.policy,
         sc.depth,
-        match r.outcome {
-            Outcome::Merged => format!("merged at {:.1} s", r.merge_time_s.unwrap_or_default()),
-            Outcome::Collision => "collision".into(),
-            Outcome::Timeout => "timeout".into(),
+        match r.merge_time_s {
+            Some(t) => format!("{} at {t:.1} s", r.outcome),
+            None => r.outcome.to_string(),
         }
     );
-    data.end = col.last_ego.map(|p| {
-        let label = match r.outcome {
-            Outcome::Merged => "merged",
-            Outcome::Collision => "collision",
-            Outcome::Timeout => "timeout",
-        };
-        (p, label.to_string())
-    });
+    data.end = col.last_ego.map(|p| (p, r.outcome.to_string()));
     plots::space_time(&stem, &data)?;
     eprintln!(
         "plot-episode: {} → {}.svg, {}.png",

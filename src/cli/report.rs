@@ -97,7 +97,7 @@ pub(super) fn run(args: ReportArgs) -> anyhow::Result<ExitCode> {
         w.serialize(CellRow {
             scenario: c.scenario.clone(),
             gap_mean_m: c.gap_mean_m,
-            policy: c.policy.clone(),
+            policy: c.policy.to_string(),
             depth: c.depth,
             episodes: c.episodes,
             merged: c.merged,

@@ -1,7 +1,7 @@
 //! `densemerge run`: one headless SUMO episode of a scenario, one CSV row.
 
 use super::bad_input;
-use crate::planner::decisions::SharedRows;
+use crate::report::decisions::SharedRows;
 use crate::report::atomic::AtomicFile;
 use crate::report::decisions::write_decisions;
 use crate::report::row::{to_csv, EpisodeRow};
@@ -71,7 +71,7 @@ pub(super) fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         return Err(bad_input(format!(
             "{}: --decisions: expected policy = \"game-tree\" (the policy is \"{}\", which makes no decisions to record)",
             sc.file.display(),
-            sc.policy.name()
+            sc.policy
         )));
     }
     for (p, flag) in [

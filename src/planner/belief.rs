@@ -6,13 +6,14 @@
 //! no update otherwise.
 
 use super::params::PlannerParams;
+use crate::world::CarId;
 use std::collections::BTreeMap;
 
 /// What was seen of the interactive agent when a decision was made.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AgentSnapshot {
     /// The car.
-    pub index: u32,
+    pub id: CarId,
     /// Its gap to its leader then, m.
     pub gap_m: f64,
 }
@@ -54,25 +55,25 @@ pub fn observe(
 /// Beliefs of every car seen so far.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Beliefs {
-    values: BTreeMap<u32, f64>,
+    values: BTreeMap<CarId, f64>,
 }
 
 impl Beliefs {
-    /// `P(m|y)` of car `index` (the initial belief if never updated).
-    pub fn get(&self, p: &PlannerParams, index: u32) -> f64 {
-        self.values.get(&index).copied().unwrap_or(p.initial_belief)
+    /// `P(m|y)` of car `car` (the initial belief if never updated).
+    pub fn get(&self, p: &PlannerParams, car: CarId) -> f64 {
+        self.values.get(&car).copied().unwrap_or(p.initial_belief)
     }
 
-    /// Applies one observation of car `index`.
-    pub fn update(&mut self, p: &PlannerParams, index: u32, o: Observation) {
+    /// Applies one observation of car `car`.
+    pub fn update(&mut self, p: &PlannerParams, car: CarId, o: Observation) {
         let o = match o {
             Observation::Yielded => 1.0,
             Observation::Closed | Observation::Unresponsive => 0.0,
             Observation::Nothing => return,
         };
-        let prev = self.get(p, index);
+        let prev = self.get(p, car);
         self.values
-            .insert(index, p.belief_alpha * prev + (1.0 - p.belief_alpha) * o);
+            .insert(car, p.belief_alpha * prev + (1.0 - p.belief_alpha) * o);
     }
 }
 
@@ -94,27 +95,27 @@ mod tests {
         let mut expect = 0.5;
         let mut got = Vec::new();
         for o in seq {
-            b.update(&p, 7, o);
+            b.update(&p, CarId(7), o);
             expect = match o {
                 Observation::Yielded => 0.7 * expect + 0.3,
                 Observation::Closed | Observation::Unresponsive => 0.7 * expect,
                 Observation::Nothing => expect,
             };
-            got.push(b.get(&p, 7));
-            assert!((b.get(&p, 7) - expect).abs() < 1e-12);
+            got.push(b.get(&p, CarId(7)));
+            assert!((b.get(&p, CarId(7)) - expect).abs() < 1e-12);
         }
         // By hand: 0.65, 0.65, 0.455, 0.3185, 0.52295
         let hand = [0.65, 0.65, 0.455, 0.3185, 0.52295];
         for (g, h) in got.iter().zip(hand) {
             assert!((g - h).abs() < 1e-12, "{got:?}");
         }
-        assert_eq!(b.get(&p, 8), 0.5, "other cars keep the prior");
+        assert_eq!(b.get(&p, CarId(8)), 0.5, "other cars keep the prior");
     }
 
     #[test]
     fn observations_classify_yield_close_and_nothing() {
         let p = PlannerParams::default();
-        let before = AgentSnapshot { index: 1, gap_m: 2.4 };
+        let before = AgentSnapshot { id: CarId(1), gap_m: 2.4 };
         assert_eq!(observe(&p, &before, 2.4, -1.0, -1.85), Observation::Yielded);
         assert_eq!(observe(&p, &before, 3.0, 0.0, -1.85), Observation::Yielded);
         assert_eq!(observe(&p, &before, 1.5, 0.0, -1.85), Observation::Closed);

@@ -1,176 +1,22 @@
-//! Decision records: one row per replan and ego intention — enough to explain
-//! every decision from the record alone. The planner hands rows to a
-//! [`DecisionSink`]; `report::decisions` writes them as CSV.
+//! Where the planner's decisions go: every [`Replan`] is handed, typed, to a
+//! [`DecisionSink`]; `report::decisions` turns them into CSV rows.
 
-use super::game::IntentionEval;
-use super::intentions::Controller;
 use super::params::PlannerParams;
-use super::prediction::AgentIntention;
 use super::Replan;
-use crate::traffic::queue::car_id;
-use serde::Serialize;
 
-/// Receives decision rows; `()` drops them.
+/// Receives every replan; `()` drops them.
 pub trait DecisionSink {
-    /// One row.
-    fn record(&mut self, row: DecisionRow);
+    /// One replan, made with `params` (the intentions' names are there).
+    fn record(&mut self, params: &PlannerParams, replan: &Replan);
 }
 
 impl DecisionSink for () {
-    fn record(&mut self, _: DecisionRow) {}
+    fn record(&mut self, _: &PlannerParams, _: &Replan) {}
 }
 
-/// Collects rows in memory.
-impl DecisionSink for Vec<DecisionRow> {
-    fn record(&mut self, row: DecisionRow) {
-        self.push(row);
-    }
-}
-
-/// Rows collected where the caller can still read them after the planner is gone.
-#[derive(Debug, Clone, Default)]
-pub struct SharedRows(pub std::rc::Rc<std::cell::RefCell<Vec<DecisionRow>>>);
-
-impl DecisionSink for SharedRows {
-    fn record(&mut self, row: DecisionRow) {
-        self.0.borrow_mut().push(row);
-    }
-}
-
-/// One row of the decision record.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct DecisionRow {
-    /// Replan time, s.
-    pub time_s: String,
-    /// Number of gaps searched.
-    pub gaps: usize,
-    /// Target gap: its follower's and leader's ids.
-    pub target_follower: String,
-    /// The target gap's leader.
-    pub target_leader: String,
-    /// Target gap length, m.
-    pub target_length_m: String,
-    /// Target gap centre relative to the ego, m.
-    pub target_offset_m: String,
-    /// `p_i` of the target gap from the ego.
-    pub target_p: String,
-    /// Tree value of the target gap.
-    pub target_value: String,
-    /// Interactive agent (the target gap's follower).
-    pub agent: String,
-    /// Its yield belief `P(m|y)`.
-    pub agent_belief: String,
-    /// `P(Maintain)`.
-    pub p_maintain: String,
-    /// `P(Yield)`.
-    pub p_yield: String,
-    /// Ego intention of this row (`fallback` when nothing was admissible).
-    pub intention: String,
-    /// Safe against every likely response.
-    pub admissible: String,
-    /// Safe if the agent maintains / yields.
-    pub safe_if_maintain: String,
-    /// Safe if the agent yields.
-    pub safe_if_yield: String,
-    /// Expected risk reward.
-    pub risk: String,
-    /// Expected success reward.
-    pub success: String,
-    /// Expected comfort reward.
-    pub comfort: String,
-    /// Weighted L1 norm.
-    pub l1: String,
-    /// On the Pareto frontier.
-    pub frontier: String,
-    /// The intention driven until the next replan.
-    pub chosen: String,
-}
-
-fn f(v: f64) -> String {
-    format!("{v:.4}")
-}
-
-impl DecisionRow {
-    /// The rows of one replan: one per intention, plus a fallback row if it was chosen.
-    pub fn rows_of(p: &PlannerParams, r: &Replan) -> Vec<DecisionRow> {
-        let blank = DecisionRow {
-            time_s: format!("{:.1}", r.time_s),
-            gaps: r.tree.as_ref().map_or(0, |(g, _)| g.len()),
-            target_follower: String::new(),
-            target_leader: String::new(),
-            target_length_m: String::new(),
-            target_offset_m: String::new(),
-            target_p: String::new(),
-            target_value: String::new(),
-            agent: String::new(),
-            agent_belief: String::new(),
-            p_maintain: String::new(),
-            p_yield: String::new(),
-            intention: String::new(),
-            admissible: String::new(),
-            safe_if_maintain: String::new(),
-            safe_if_yield: String::new(),
-            risk: String::new(),
-            success: String::new(),
-            comfort: String::new(),
-            l1: String::new(),
-            frontier: String::new(),
-            chosen: String::new(),
-        };
-        let mut head = blank;
-        if let Some((gaps, tree)) = &r.tree {
-            let g = &gaps[tree.target];
-            head.target_follower = car_id(g.follower);
-            head.target_leader = car_id(g.leader);
-            head.target_length_m = f(g.length_m);
-            head.target_offset_m = f(g.centre_s_m - r.ego_s_m);
-            head.target_p = f(tree.p_root[tree.target]);
-            head.target_value = f(tree.values[tree.target]);
-        }
-        if let Some((agent, belief, probs)) = r.agent {
-            head.agent = car_id(agent);
-            head.agent_belief = f(belief);
-            head.p_maintain = f(probs[0]);
-            head.p_yield = f(probs[1]);
-        }
-        let name = |c: Controller| match c {
-            Controller::Intention(i) => p.intentions[i].name.clone(),
-            Controller::Fallback => "fallback".to_string(),
-        };
-        let yes = |b: bool| if b { "yes" } else { "no" }.to_string();
-        let safe = |e: &IntentionEval, t: AgentIntention| {
-            e.cells
-                .iter()
-                .find(|c| c.response == t)
-                .map_or(String::new(), |c| yes(c.safe))
-        };
-        let mut rows: Vec<DecisionRow> = match &r.game {
-            Some(game) => game
-                .evals
-                .iter()
-                .map(|e| DecisionRow {
-                    intention: name(e.controller),
-                    admissible: yes(e.admissible),
-                    safe_if_maintain: safe(e, AgentIntention::Maintain),
-                    safe_if_yield: safe(e, AgentIntention::Yield),
-                    risk: f(e.expected[0]),
-                    success: f(e.expected[1]),
-                    comfort: f(e.expected[2]),
-                    l1: f(e.l1),
-                    frontier: yes(e.on_frontier),
-                    chosen: yes(e.controller == r.chosen),
-                    ..head.clone()
-                })
-                .collect(),
-            None => Vec::new(),
-        };
-        if !matches!(r.game.as_ref().map(|g| g.chosen), Some(Controller::Intention(_))) {
-            rows.push(DecisionRow {
-                intention: name(r.chosen),
-                chosen: "yes".into(),
-                ..head
-            });
-        }
-        rows
+/// Collects the replans in memory.
+impl DecisionSink for Vec<Replan> {
+    fn record(&mut self, _: &PlannerParams, replan: &Replan) {
+        self.push(replan.clone());
     }
 }

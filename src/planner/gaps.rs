@@ -5,7 +5,7 @@
 //! `P(m|g) = 1 / (1 + exp(−k (g_i − L_ego)))`, `P(m|y)` the follower's belief.
 
 use super::params::PlannerParams;
-use crate::world::CarState;
+use crate::world::{CarId, CarState};
 
 /// A gap between two consecutive visible target-lane cars.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -13,9 +13,9 @@ pub struct Gap {
     /// Position in the gap list (rear first).
     pub index: usize,
     /// The car behind the gap.
-    pub follower: u32,
+    pub follower: CarId,
     /// The car ahead of the gap.
-    pub leader: u32,
+    pub leader: CarId,
     /// Bumper-to-bumper length, m.
     pub length_m: f64,
     /// Centre `s`, m.
@@ -28,8 +28,8 @@ pub fn gaps(cars: &[CarState]) -> Vec<Gap> {
         .enumerate()
         .map(|(index, w)| Gap {
             index,
-            follower: w[0].index,
-            leader: w[1].index,
+            follower: w[0].id,
+            leader: w[1].id,
             length_m: w[1].rear_s_m() - w[0].front_s_m(),
             centre_s_m: (w[1].rear_s_m() + w[0].front_s_m()) / 2.0,
         })
@@ -81,7 +81,7 @@ mod tests {
         let car = crate::test_support::car_at;
         let g = gaps(&[car(3, 0.0), car(2, 7.2), car(1, 19.2)]);
         assert_eq!(g.len(), 2);
-        assert_eq!((g[0].follower, g[0].leader), (3, 2));
+        assert_eq!((g[0].follower, g[0].leader), (CarId(3), CarId(2)));
         assert!((g[0].length_m - 2.4).abs() < 1e-12 && (g[0].centre_s_m - 3.6).abs() < 1e-12);
         assert!((g[1].length_m - 7.2).abs() < 1e-12);
     }

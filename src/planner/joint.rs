@@ -234,7 +234,7 @@ mod tests {
             let mut cars = Vec::new();
             for i in 0..n {
                 cars.push(CarState {
-                    index: 50 - i as u32,
+                    id: crate::world::CarId(50 - i as u32),
                     speed_mps: rng.random_range(2.0..7.0),
                     ..car_at(0, s)
                 });

@@ -19,9 +19,9 @@ pub mod tree;
 
 use crate::policy::EgoPolicy;
 use crate::vehicle::bicycle::{BicycleInput, BicycleParams, BicycleState};
-use crate::world::{CarState, WorldView};
+use crate::world::{CarId, CarState, WorldView};
 use belief::{observe, AgentSnapshot, Beliefs};
-use decisions::{DecisionRow, DecisionSink};
+use decisions::DecisionSink;
 use game::GameResult;
 use intentions::{command, Controller, EgoModel, GapTrack};
 use params::{InteractionMode, PlannerParams};
@@ -34,7 +34,7 @@ use tree::TreeInput;
 struct Plan {
     controller: Controller,
     /// (follower, leader) of the target gap.
-    gap: Option<(u32, u32)>,
+    gap: Option<(CarId, CarId)>,
 }
 
 /// The result of one replan, before logging.
@@ -47,7 +47,7 @@ pub struct Replan {
     /// The gaps, the tree's root values and `p_i`, and the target (None: no gap).
     pub tree: Option<(Vec<gaps::Gap>, tree::TreeResult)>,
     /// Interactive agent, its yield belief and `[P(Maintain), P(Yield)]`.
-    pub agent: Option<(u32, f64, [f64; 2])>,
+    pub agent: Option<(CarId, f64, [f64; 2])>,
     /// The matrix game (None without a gap).
     pub game: Option<GameResult>,
     /// What is driven now.
@@ -97,8 +97,8 @@ impl GameTreePlanner {
     }
 
     /// Current yield belief of car `index`.
-    pub fn belief(&self, index: u32) -> f64 {
-        self.beliefs.get(&self.params, index)
+    pub fn belief(&self, car: CarId) -> f64 {
+        self.beliefs.get(&self.params, car)
     }
 
     fn model(&self, view: &WorldView) -> EgoModel {
@@ -114,7 +114,7 @@ impl GameTreePlanner {
         let Some(before) = self.last_agent.take() else {
             return;
         };
-        let Some(i) = cars.iter().position(|c| c.index == before.index) else {
+        let Some(i) = cars.iter().position(|c| c.id == before.id) else {
             return;
         };
         let Some(leader) = cars.get(i + 1) else {
@@ -122,7 +122,7 @@ impl GameTreePlanner {
         };
         let gap_now = leader.rear_s_m() - cars[i].front_s_m();
         let o = observe(&self.params, &before, gap_now, cars[i].accel_mps2, ego_d_m);
-        self.beliefs.update(&self.params, before.index, o);
+        self.beliefs.update(&self.params, before.id, o);
     }
 
     /// One replan on `view` (also used by benches and tests).
@@ -173,7 +173,7 @@ impl GameTreePlanner {
         let model = self.model(view);
         let probabilities_of = |i: usize| {
             let c = &view.cars[i];
-            intention_probabilities(p, c.accel_mps2, self.beliefs.get(p, c.index))
+            intention_probabilities(p, c.accel_mps2, self.beliefs.get(p, c.id))
         };
         let (chosen_gap, game) = match p.interaction {
             InteractionMode::Single => {
@@ -228,21 +228,21 @@ impl GameTreePlanner {
         result.target = chosen_gap;
         let target = gap_list[chosen_gap];
         let agent = view.cars[chosen_gap];
-        let belief = self.beliefs.get(p, agent.index);
+        let belief = self.beliefs.get(p, agent.id);
         let probabilities = probabilities_of(chosen_gap);
         self.plan = Plan {
             controller: game.chosen,
             gap: Some((target.follower, target.leader)),
         };
         self.last_agent = Some(AgentSnapshot {
-            index: agent.index,
+            id: agent.id,
             gap_m: target.length_m,
         });
         Replan {
             time_s: view.time_s,
             ego_s_m: ego.x_m,
             tree: Some((gap_list.to_vec(), result)),
-            agent: Some((agent.index, belief, probabilities)),
+            agent: Some((agent.id, belief, probabilities)),
             game: Some(game),
             chosen: self.plan.controller,
         }
@@ -251,8 +251,8 @@ impl GameTreePlanner {
     /// The live track of the planned gap in `view`, if both its cars are still seen.
     fn live_gap(&self, view: &WorldView) -> Option<(GapTrack, usize)> {
         let (f, l) = self.plan.gap?;
-        let fi = view.cars.iter().position(|c| c.index == f)?;
-        let li = view.cars.iter().position(|c| c.index == l)?;
+        let fi = view.cars.iter().position(|c| c.id == f)?;
+        let li = view.cars.iter().position(|c| c.id == l)?;
         let (fc, lc) = (view.cars[fi], view.cars[li]);
         Some((
             GapTrack {
@@ -310,9 +310,7 @@ impl EgoPolicy for GameTreePlanner {
     fn act(&mut self, view: &WorldView) -> BicycleInput {
         if self.steps % self.replan_every == 0 {
             let replan = self.replan(view);
-            for row in DecisionRow::rows_of(&self.params, &replan) {
-                self.sink.record(row);
-            }
+            self.sink.record(&self.params, &replan);
         } else if self.params.monitor {
             self.monitor(view);
         }
@@ -362,16 +360,16 @@ mod tests {
         // One gap around the ego: follower 7 behind, leader 6 ahead.
         let first = [car(7, 45.0, 0.0), car(6, 57.0, 0.0)];
         let r = planner.replan(&view(&first, 0.0));
-        assert_eq!(r.agent.map(|a| a.0), Some(7));
-        assert_eq!(planner.belief(7), 0.5);
+        assert_eq!(r.agent.map(|a| a.0), Some(CarId(7)));
+        assert_eq!(planner.belief(CarId(7)), 0.5);
         // It brakes: yielded, 0.7·0.5 + 0.3 = 0.65.
         let braking = [car(7, 44.0, -1.0), car(6, 57.0, 0.0)];
         planner.replan(&view(&braking, 1.0));
-        assert!((planner.belief(7) - 0.65).abs() < 1e-12);
+        assert!((planner.belief(CarId(7)) - 0.65).abs() < 1e-12);
         // Its gap shrinks by 2 m: closed, 0.7·0.65 = 0.455.
         let closing = [car(7, 46.0, 0.0), car(6, 57.0, 0.0)];
         planner.replan(&view(&closing, 2.0));
-        assert!((planner.belief(7) - 0.455).abs() < 1e-12);
-        assert_eq!(planner.belief(6), 0.5, "the leader was never the agent");
+        assert!((planner.belief(CarId(7)) - 0.455).abs() < 1e-12);
+        assert_eq!(planner.belief(CarId(6)), 0.5, "the leader was never the agent");
     }
 }

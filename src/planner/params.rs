@@ -30,8 +30,26 @@ impl IntentionSpec {
 }
 
 /// Which traffic participants the planner treats as interactive.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    PartialOrd,
+    Ord,
+    Hash,
+    Default,
+    Deserialize,
+    Serialize,
+    strum::Display,
+    strum::EnumString,
+    strum::IntoStaticStr,
+    strum::VariantNames,
+    strum::VariantArray,
+)]
 #[serde(rename_all = "kebab-case")]
+#[strum(serialize_all = "kebab-case")]
 pub enum InteractionMode {
     /// The paper's pipeline: the gap tree picks a gap, its follower is the one
     /// interactive agent (matrix game of ego × 2 intentions).
@@ -44,16 +62,6 @@ pub enum InteractionMode {
     Joint,
 }
 
-impl InteractionMode {
-    /// Name in scenario files and rows.
-    pub fn name(self) -> &'static str {
-        match self {
-            InteractionMode::Single => "single",
-            InteractionMode::AllGaps => "all-gaps",
-            InteractionMode::Joint => "joint",
-        }
-    }
-}
 
 /// Planner parameters.
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]

@@ -9,7 +9,8 @@ use super::params::PlannerParams;
 use crate::vehicle::idm::{equilibrium_headway_s, IdmParams};
 
 /// What the interactive agent may do.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, strum::Display, strum::IntoStaticStr)]
+#[strum(serialize_all = "kebab-case")]
 pub enum AgentIntention {
     /// IDM on its own leader, ignoring the ego.
     Maintain,
@@ -20,14 +21,6 @@ pub enum AgentIntention {
 impl AgentIntention {
     /// Both, in a fixed order.
     pub const ALL: [AgentIntention; 2] = [AgentIntention::Maintain, AgentIntention::Yield];
-
-    /// Name in decision records.
-    pub fn name(self) -> &'static str {
-        match self {
-            AgentIntention::Maintain => "maintain",
-            AgentIntention::Yield => "yield",
-        }
-    }
 }
 
 /// `[P(Maintain), P(Yield)]` of an agent accelerating at `accel_mps2` whose

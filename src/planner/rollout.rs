@@ -10,13 +10,13 @@ use crate::geom::obb::PreparedBox;
 use crate::geom::OrientedBox;
 use crate::vehicle::bicycle::BicycleState;
 use crate::vehicle::idm::{acceleration_mps2, IdmParams, Leader};
-use crate::world::CarState;
+use crate::world::{CarId, CarState};
 
 /// A predicted traffic car.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SimCar {
-    /// Car index.
-    pub index: u32,
+    /// The car.
+    pub id: CarId,
     /// Centre `s`, m.
     pub s_m: f64,
     /// Centre `d`, m.
@@ -49,7 +49,7 @@ impl SimWorld {
             .map(|(i, c)| {
                 let gap = cars.get(i + 1).map(|l| l.rear_s_m() - c.front_s_m());
                 SimCar {
-                    index: c.index,
+                    id: c.id,
                     s_m: c.s_m,
                     d_m: c.d_m,
                     speed_mps: c.speed_mps,

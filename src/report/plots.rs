@@ -11,7 +11,7 @@ fn err<E: std::fmt::Display>(e: E) -> anyhow::Error {
 }
 
 fn cell_label(c: &Cell, single_policy: bool) -> String {
-    if single_policy || c.policy.starts_with("game-tree") {
+    if single_policy || c.policy.policy.is_planner() {
         format!("{}m d{}", c.gap_mean_m, c.depth)
     } else {
         format!("{}m {}", c.gap_mean_m, c.policy)
@@ -56,7 +56,7 @@ fn draw_merge_times<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, cells: &[
         if c.merge_times_s.is_empty() {
             continue;
         }
-        let colour = palette[(c.depth as usize + if single { 0 } else { c.policy.len() }) % palette.len()];
+        let colour = palette[(c.depth as usize + if single { 0 } else { c.policy.to_string().len() }) % palette.len()];
         let q = Quartiles::new(&c.merge_times_s);
         chart
             .draw_series(std::iter::once(

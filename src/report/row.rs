@@ -2,10 +2,13 @@
 //! columns are named `wall_*` and are the only ones that differ between two
 //! runs of the same scenario and seed.
 
-use crate::episode::median;
+use crate::episode::{median, Outcome};
+use crate::planner::params::InteractionMode;
+use crate::policy::{PolicyKind, PolicyVariant};
 use crate::runner::EpisodeReport;
 use crate::scenario::Scenario;
-use serde::{Deserialize, Serialize};
+use crate::traffic::TrafficModelKind;
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 /// A row of the episode CSV.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -16,12 +19,13 @@ pub struct EpisodeRow {
     pub seed_set: String,
     /// Master seed.
     pub seed: u64,
-    /// Policy name.
-    pub policy: String,
+    /// Policy.
+    pub policy: PolicyKind,
     /// Planner depth.
     pub depth: u32,
     /// Planner interaction mode: single, all-gaps, joint (recorded for every policy).
-    pub interaction: String,
+    #[serde(deserialize_with = "interaction_or_single")]
+    pub interaction: InteractionMode,
     /// Configured mean gap, m.
     pub gap_mean_m: f64,
     /// Configured gap noise half-width, m.
@@ -29,19 +33,21 @@ pub struct EpisodeRow {
     /// Traffic speed, m/s.
     pub traffic_speed_mps: f64,
     /// What drives the rear car: threshold | idm.
-    pub traffic_model: String,
+    pub traffic_model: TrafficModelKind,
     /// Range of the reaction threshold ρ, m (`min:max`).
     pub reaction_range_m: String,
     /// Range of the yield threshold η, m (`min:max`).
     pub yield_range_m: String,
     /// Block-mode IDM `s0`, m / `T`, s / `a_max`, m/s² (`s0:T:a`).
     pub block_idm: String,
-    /// merged | collision | timeout.
-    pub outcome: String,
-    /// Merge time, s (empty unless merged).
-    pub merge_time_s: String,
-    /// Smallest ego–car box distance, m (empty if no car was ever observed).
-    pub min_distance_m: String,
+    /// merged | collision | timeout | error.
+    pub outcome: Outcome,
+    /// Merge time, s (empty unless merged; written to 0.1 s, the step).
+    #[serde(with = "decimals_1")]
+    pub merge_time_s: Option<f64>,
+    /// Smallest ego–car box distance, m (empty if no car was ever observed; written to 1 mm).
+    #[serde(with = "decimals_3")]
+    pub min_distance_m: Option<f64>,
     /// Own-check contacts.
     pub collisions_own: u32,
     /// SUMO-reported collisions involving the ego.
@@ -55,13 +61,17 @@ pub struct EpisodeRow {
     /// Why the episode failed (outcome `error`); empty otherwise.
     pub error: String,
     /// Wall time of the episode including SUMO start-up, s.
-    pub wall_episode_s: String,
+    #[serde(with = "decimals_3")]
+    pub wall_episode_s: Option<f64>,
     /// Median wall time of SUMO's step, µs.
-    pub wall_sumo_step_us: String,
+    #[serde(with = "decimals_1")]
+    pub wall_sumo_step_us: Option<f64>,
     /// Median wall time of the observation, µs.
-    pub wall_observe_us: String,
+    #[serde(with = "decimals_1")]
+    pub wall_observe_us: Option<f64>,
     /// Median wall time of Rust control per step, µs.
-    pub wall_control_us: String,
+    #[serde(with = "decimals_1")]
+    pub wall_control_us: Option<f64>,
 }
 
 impl EpisodeRow {
@@ -72,13 +82,13 @@ impl EpisodeRow {
             scenario: scenario.name.clone(),
             seed_set: String::new(),
             seed,
-            policy: scenario.policy.name().to_string(),
+            policy: scenario.policy,
             depth: scenario.depth,
-            interaction: scenario.planner.interaction.name().to_string(),
+            interaction: scenario.planner.interaction,
             gap_mean_m: scenario.traffic.gap_mean_m,
             gap_noise_m: scenario.traffic.gap_noise_m,
             traffic_speed_mps: scenario.traffic.speed_mps,
-            traffic_model: scenario.traffic.model.name().to_string(),
+            traffic_model: scenario.traffic.model,
             reaction_range_m: format!("{}:{}", th.reaction_min_m, th.reaction_max_m),
             yield_range_m: format!("{}:{}", th.yield_min_m, th.yield_max_m),
             block_idm: format!(
@@ -94,21 +104,17 @@ impl EpisodeRow {
     pub fn new(scenario: &Scenario, report: &EpisodeReport) -> Self {
         let r = &report.result;
         Self {
-            outcome: r.outcome.name().to_string(),
-            merge_time_s: r.merge_time_s.map(|t| format!("{t:.1}")).unwrap_or_default(),
-            min_distance_m: if r.min_distance_m.is_finite() {
-                format!("{:.3}", r.min_distance_m)
-            } else {
-                String::new()
-            },
+            outcome: r.outcome,
+            merge_time_s: r.merge_time_s,
+            min_distance_m: r.min_distance_m.is_finite().then_some(r.min_distance_m),
             collisions_own: r.collisions_own,
             collisions_sumo: r.collisions_sim,
             sim_steps: r.sim_steps,
             sumo_version: report.sumo_version.clone(),
-            wall_episode_s: format!("{:.3}", report.wall_s),
-            wall_sumo_step_us: format!("{:.1}", median(&r.timings.sim_step_us)),
-            wall_observe_us: format!("{:.1}", median(&r.timings.observe_us)),
-            wall_control_us: format!("{:.1}", median(&r.timings.control_us)),
+            wall_episode_s: Some(report.wall_s),
+            wall_sumo_step_us: Some(median(&r.timings.sim_step_us)),
+            wall_observe_us: Some(median(&r.timings.observe_us)),
+            wall_control_us: Some(median(&r.timings.control_us)),
             ..Self::describing(scenario, report.seed)
         }
     }
@@ -116,7 +122,7 @@ impl EpisodeRow {
     /// The row of an episode of `scenario` with `seed` that failed with `message`.
     pub fn failed(scenario: &Scenario, seed: u64, message: &str) -> Self {
         Self {
-            outcome: "error".to_string(),
+            outcome: Outcome::Error,
             error: message.replace(['\n', '\r'], " "),
             ..Self::describing(scenario, seed)
         }
@@ -124,40 +130,43 @@ impl EpisodeRow {
 
     /// Blanks the wall-clock columns (batch output is byte-identical across runs).
     pub fn without_wall_times(mut self) -> Self {
-        self.wall_episode_s.clear();
-        self.wall_sumo_step_us.clear();
-        self.wall_observe_us.clear();
-        self.wall_control_us.clear();
+        self.wall_episode_s = None;
+        self.wall_sumo_step_us = None;
+        self.wall_observe_us = None;
+        self.wall_control_us = None;
         self
     }
 
     /// The policy with its interaction mode where that matters: `game-tree`,
     /// `game-tree/all-gaps`, `game-tree/joint`, `gap-acceptance`, …
-    pub fn variant(&self) -> String {
-        policy_variant(&self.policy, &self.interaction)
+    pub fn variant(&self) -> PolicyVariant {
+        PolicyVariant::new(self.policy, self.interaction)
+    }
+
+    /// Sets the policy and interaction columns to those of `variant`.
+    pub fn set_variant(&mut self, variant: PolicyVariant) {
+        self.policy = variant.policy;
+        self.interaction = variant.interaction;
     }
 
     /// One-line human summary.
     pub fn summary(&self) -> String {
-        let time = if self.merge_time_s.is_empty() {
-            String::new()
-        } else {
-            format!(" in {} s", self.merge_time_s)
-        };
+        let time = self.merge_time_s.map_or(String::new(), |t| format!(" in {t:.1} s"));
+        let opt = |v: Option<f64>, decimals: usize| v.map_or("-".to_string(), |v| format!("{v:.decimals$}"));
         format!(
             "{} seed {} [{}]: {}{time}; min distance {} m; collisions own {} / SUMO {}; {} steps in {} s (SUMO step {} µs, observe {} µs, control {} µs median)",
             self.scenario,
             self.seed,
             self.policy,
             self.outcome,
-            if self.min_distance_m.is_empty() { "-" } else { &self.min_distance_m },
+            opt(self.min_distance_m, 3),
             self.collisions_own,
             self.collisions_sumo,
             self.sim_steps,
-            self.wall_episode_s,
-            self.wall_sumo_step_us,
-            self.wall_observe_us,
-            self.wall_control_us
+            opt(self.wall_episode_s, 3),
+            opt(self.wall_sumo_step_us, 1),
+            opt(self.wall_observe_us, 1),
+            opt(self.wall_control_us, 1)
         )
     }
 }
@@ -179,19 +188,46 @@ pub fn header_line() -> Result<Vec<u8>, csv::Error> {
     Ok(bytes[..end].to_vec())
 }
 
-/// `policy` with `/interaction` appended for the planner's non-default modes.
-pub fn policy_variant(policy: &str, interaction: &str) -> String {
-    if policy == "game-tree" && !interaction.is_empty() && interaction != "single" {
-        format!("{policy}/{interaction}")
-    } else {
-        policy.to_string()
+/// An interaction column as written: empty (rows of older versions) reads as `single`.
+fn interaction_or_single<'de, D: Deserializer<'de>>(d: D) -> Result<InteractionMode, D::Error> {
+    let text = String::deserialize(d)?;
+    if text.is_empty() {
+        return Ok(InteractionMode::Single);
+    }
+    text.parse().map_err(serde::de::Error::custom)
+}
+
+/// Every number column with a fixed precision is written here: `Some(v)` with
+/// `decimals` digits, `None` as an empty field; reading accepts any number.
+fn write_fixed<S: Serializer>(v: &Option<f64>, decimals: usize, s: S) -> Result<S::Ok, S::Error> {
+    match v {
+        Some(v) => s.collect_str(&format_args!("{v:.decimals$}")),
+        None => s.serialize_str(""),
     }
 }
 
-/// The inverse of [`policy_variant`]: `(policy, interaction)`.
-pub fn split_variant(variant: &str) -> (String, String) {
-    match variant.split_once('/') {
-        Some((p, m)) => (p.to_string(), m.to_string()),
-        None => (variant.to_string(), String::new()),
+fn read_fixed<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+    let text = String::deserialize(d)?;
+    if text.is_empty() {
+        return Ok(None);
     }
+    text.parse()
+        .map(Some)
+        .map_err(|_| serde::de::Error::custom(format!("expected a number or nothing, got {text:?}")))
 }
+
+macro_rules! fixed_precision {
+    ($name:ident, $decimals:expr) => {
+        mod $name {
+            use serde::{Deserializer, Serializer};
+            pub fn serialize<S: Serializer>(v: &Option<f64>, s: S) -> Result<S::Ok, S::Error> {
+                super::write_fixed(v, $decimals, s)
+            }
+            pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+                super::read_fixed(d)
+            }
+        }
+    };
+}
+fixed_precision!(decimals_1, 1);
+fixed_precision!(decimals_3, 3);

@@ -3,6 +3,8 @@
 //! 95 % confidence interval across seed sets. Pure arithmetic on rows.
 
 use super::row::EpisodeRow;
+use crate::episode::Outcome;
+use crate::policy::PolicyVariant;
 use std::collections::BTreeMap;
 
 /// A cell of the report.
@@ -12,8 +14,8 @@ pub struct Cell {
     pub scenario: String,
     /// Configured mean gap, m.
     pub gap_mean_m: f64,
-    /// Policy (with the planner's interaction mode where not `single`).
-    pub policy: String,
+    /// Policy (with the planner's interaction mode).
+    pub policy: PolicyVariant,
     /// Depth.
     pub depth: u32,
     /// Episodes.
@@ -48,7 +50,7 @@ impl Cell {
 }
 
 /// Identifies a cell: (scenario, policy, depth).
-pub type CellKey = (String, String, u32);
+pub type CellKey = (String, PolicyVariant, u32);
 
 fn mean(v: &[f64]) -> Option<f64> {
     (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
@@ -80,21 +82,21 @@ pub fn cells(rows: &[EpisodeRow]) -> Vec<Cell> {
         .map(|((scenario, policy, depth), rs)| {
             let times: Vec<f64> = rs
                 .iter()
-                .filter(|r| r.outcome == "merged")
-                .filter_map(|r| r.merge_time_s.parse().ok())
+                .filter(|r| r.outcome == Outcome::Merged)
+                .filter_map(|r| r.merge_time_s)
                 .collect();
-            let dists: Vec<f64> = rs.iter().filter_map(|r| r.min_distance_m.parse().ok()).collect();
-            let count = |o: &str| rs.iter().filter(|r| r.outcome == o).count();
+            let dists: Vec<f64> = rs.iter().filter_map(|r| r.min_distance_m).collect();
+            let count = |o: Outcome| rs.iter().filter(|r| r.outcome == o).count();
             Cell {
                 gap_mean_m: rs[0].gap_mean_m,
                 scenario,
                 policy,
                 depth,
                 episodes: rs.len(),
-                merged: count("merged"),
-                timeouts: count("timeout"),
-                collisions: count("collision"),
-                errors: count("error"),
+                merged: count(Outcome::Merged),
+                timeouts: count(Outcome::Timeout),
+                collisions: count(Outcome::Collision),
+                errors: count(Outcome::Error),
                 mean_merge_s: mean(&times),
                 sd_merge_s: sd(&times),
                 mean_min_distance_m: mean(&dists),
@@ -142,9 +144,9 @@ pub struct PairedChange {
     /// Mean gap, m.
     pub gap_mean_m: f64,
     /// From (policy, depth).
-    pub from: (String, u32),
+    pub from: (PolicyVariant, u32),
     /// To (policy, depth).
-    pub to: (String, u32),
+    pub to: (PolicyVariant, u32),
     /// Seed sets that contributed.
     pub seed_sets: usize,
     /// Episode pairs that contributed.
@@ -156,11 +158,16 @@ pub struct PairedChange {
 }
 
 /// The paired change between (policy, depth) `from` and `to` in `scenario`.
-pub fn paired_change(rows: &[EpisodeRow], scenario: &str, from: (&str, u32), to: (&str, u32)) -> Option<PairedChange> {
-    let pick = |(policy, depth): (&str, u32)| -> BTreeMap<u64, (&EpisodeRow, f64)> {
+pub fn paired_change(
+    rows: &[EpisodeRow],
+    scenario: &str,
+    from: (PolicyVariant, u32),
+    to: (PolicyVariant, u32),
+) -> Option<PairedChange> {
+    let pick = |(policy, depth): (PolicyVariant, u32)| -> BTreeMap<u64, (&EpisodeRow, f64)> {
         rows.iter()
-            .filter(|r| r.scenario == scenario && r.variant() == policy && r.depth == depth && r.outcome == "merged")
-            .filter_map(|r| r.merge_time_s.parse().ok().map(|t| (r.seed, (r, t))))
+            .filter(|r| r.scenario == scenario && r.variant() == policy && r.depth == depth && r.outcome == Outcome::Merged)
+            .filter_map(|r| r.merge_time_s.map(|t| (r.seed, (r, t))))
             .collect()
     };
     let (a, b) = (pick(from), pick(to));
@@ -180,8 +187,8 @@ pub fn paired_change(rows: &[EpisodeRow], scenario: &str, from: (&str, u32), to:
     Some(PairedChange {
         scenario: scenario.to_string(),
         gap_mean_m,
-        from: (from.0.to_string(), from.1),
-        to: (to.0.to_string(), to.1),
+        from,
+        to,
         seed_sets: set_means.len(),
         pairs,
         mean_s,
@@ -198,11 +205,11 @@ mod tests {
             scenario: "gap-2.4".into(),
             seed_set: seed_set.to_string(),
             seed,
-            policy: "game-tree".into(),
+            policy: crate::policy::PolicyKind::GameTree,
             depth,
             gap_mean_m: 2.4,
-            outcome: "merged".into(),
-            merge_time_s: format!("{t:.1}"),
+            outcome: Outcome::Merged,
+            merge_time_s: Some(t),
             ..EpisodeRow::default()
         }
     }
@@ -220,7 +227,8 @@ mod tests {
                 rows.push(row(j as u32, seed, 2, base + c));
             }
         }
-        let ch = paired_change(&rows, "gap-2.4", ("game-tree", 1), ("game-tree", 2)).expect("pairs");
+        let planner = PolicyVariant::new(crate::policy::PolicyKind::GameTree, Default::default());
+        let ch = paired_change(&rows, "gap-2.4", (planner, 1), (planner, 2)).expect("pairs");
         // mean −0.8; sample sd sqrt(0.26/4) = 0.254951; t(4) = 2.776; half-width 0.316513
         assert_eq!((ch.seed_sets, ch.pairs), (5, 10));
         assert!((ch.mean_s + 0.8).abs() < 1e-9, "{}", ch.mean_s);
@@ -233,8 +241,8 @@ mod tests {
     fn cells_count_outcomes_and_average_merged_times() {
         let mut rows = vec![row(0, 1, 1, 10.0), row(0, 2, 1, 20.0)];
         rows.push(EpisodeRow {
-            outcome: "timeout".into(),
-            merge_time_s: String::new(),
+            outcome: Outcome::Timeout,
+            merge_time_s: None,
             ..row(0, 3, 1, 0.0)
         });
         let c = &cells(&rows)[0];

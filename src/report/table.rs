@@ -2,6 +2,7 @@
 //! Table I (depth × gap), the paired changes with their CIs, and the outcomes.
 
 use super::row::EpisodeRow;
+use crate::policy::PolicyVariant;
 use super::summary::{paired_change, Cell};
 use std::collections::BTreeSet;
 use std::fmt::Write;
@@ -21,8 +22,8 @@ fn columns(cells: &[Cell]) -> Vec<(String, f64)> {
 }
 
 /// Row labels: (policy, depth) in order.
-fn row_keys(cells: &[Cell]) -> Vec<(String, u32)> {
-    let mut keys: Vec<(String, u32)> = cells.iter().map(|c| (c.policy.clone(), c.depth)).collect();
+fn row_keys(cells: &[Cell]) -> Vec<(PolicyVariant, u32)> {
+    let mut keys: Vec<(PolicyVariant, u32)> = cells.iter().map(|c| (c.policy, c.depth)).collect();
     keys.sort();
     keys.dedup();
     keys
@@ -45,16 +46,16 @@ pub fn markdown(rows: &[EpisodeRow], cells: &[Cell]) -> String {
     let cols = columns(cells);
     let keys = row_keys(cells);
     let single_policy = keys.iter().map(|k| &k.0).collect::<BTreeSet<_>>().len() == 1;
-    let label = |(policy, depth): &(String, u32)| {
+    let label = |(policy, depth): &(PolicyVariant, u32)| {
         if single_policy {
             depth.to_string()
-        } else if policy.starts_with("game-tree") {
+        } else if policy.policy.is_planner() {
             format!("{policy} d{depth}")
         } else {
-            policy.clone()
+            policy.to_string()
         }
     };
-    let find = |scenario: &str, key: &(String, u32)| {
+    let find = |scenario: &str, key: &(PolicyVariant, u32)| {
         cells
             .iter()
             .find(|c| c.scenario == scenario && c.policy == key.0 && c.depth == key.1)
@@ -76,13 +77,13 @@ pub fn markdown(rows: &[EpisodeRow], cells: &[Cell]) -> String {
     let mut changes = Vec::new();
     for w in keys.windows(2) {
         if w[0].0 == w[1].0 {
-            changes.push((w[0].clone(), w[1].clone()));
+            changes.push((w[0], w[1]));
         }
     }
-    let variants: BTreeSet<&String> = keys.iter().map(|k| &k.0).collect();
+    let variants: BTreeSet<PolicyVariant> = keys.iter().map(|k| k.0).collect();
     for v in variants {
-        if keys.iter().filter(|k| &k.0 == v).count() >= 3 {
-            changes.push(((v.clone(), 1), (v.clone(), 3)));
+        if keys.iter().filter(|k| k.0 == v).count() >= 3 {
+            changes.push(((v, 1), (v, 3)));
         }
     }
     if !changes.is_empty() {
@@ -94,7 +95,7 @@ pub fn markdown(rows: &[EpisodeRow], cells: &[Cell]) -> String {
         for (a, b) in &changes {
             let _ = write!(out, "| {} → {} |", label(a), label(b));
             for (sc, _) in &cols {
-                let text = match paired_change(rows, sc, (&a.0, a.1), (&b.0, b.1)) {
+                let text = match paired_change(rows, sc, *a, *b) {
                     Some(ch) => match ch.ci95_s {
                         Some(h) => format!("{:+.2} ± {:.2} ({} sets)", ch.mean_s, h, ch.seed_sets),
                         None => format!("{:+.2} (1 set)", ch.mean_s),

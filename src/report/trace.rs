@@ -5,7 +5,7 @@
 
 use super::atomic::AtomicFile;
 use crate::episode::{DecisionRecord, StepObserver};
-use crate::traffic::queue::car_id;
+use crate::sumo::ids::vehicle_id;
 use crate::traffic::rear_car::ThresholdSource;
 use serde::Serialize;
 use std::path::Path;
@@ -80,17 +80,17 @@ impl StepObserver for TraceWriter {
             return;
         }
         for (i, car) in r.visible.iter().enumerate() {
-            let rear = r.traffic.rear.filter(|d| d.index == car.index);
+            let rear = r.traffic.rear.filter(|d| d.car == car.id);
             let th = rear
                 .map(|d| d.thresholds)
-                .or_else(|| self.thresholds.as_ref().map(|s| s.of(car.index)));
+                .or_else(|| self.thresholds.as_ref().map(|s| s.of(car.id)));
             let row = TraceRow {
                 time_s: f(r.time_s, 1),
-                car: car_id(car.index),
+                car: vehicle_id(car.id),
                 role: if rear.is_some() { "rear" } else { "other" },
                 mode: match rear {
-                    Some(d) => d.mode.name(),
-                    None if r.traffic.handing_back.contains(&car.index) => "handback",
+                    Some(d) => d.mode.into(),
+                    None if r.traffic.handing_back.contains(&car.id) => "handback",
                     None => "sumo",
                 },
                 reaction_m: th.map(|t| f(t.reaction_m, 4)).unwrap_or_default(),
@@ -109,7 +109,7 @@ impl StepObserver for TraceWriter {
                     .traffic
                     .accelerations
                     .iter()
-                    .find(|(i, _)| *i == car.index)
+                    .find(|(i, _)| *i == car.id)
                     .map(|(_, a)| f(*a, 3))
                     .unwrap_or_default(),
             };

@@ -6,62 +6,19 @@ mod error;
 mod raw;
 
 pub use error::ScenarioError;
-pub use raw::{EgoSpec, NetworkSpec, RawScenario, SumoLcSpec, TrafficModelKind, TrafficSpec};
+pub use crate::policy::variant::PolicyKind;
+use crate::policy::variant::PolicyVariant;
+pub use crate::traffic::queue::TrafficSpec;
+pub use crate::traffic::TrafficModelKind;
+pub use raw::{EgoSpec, NetworkSpec, RawScenario, SumoLcSpec};
 
 use crate::network::{net_file_of_config, MergeNetwork};
 use crate::planner::params::PlannerParams;
 use crate::policy::gap_acceptance::GapAcceptanceParams;
 use crate::traffic::threshold::ThresholdParams;
+use crate::traffic::queue::traffic_idm;
 use crate::vehicle::idm;
 use std::path::{Path, PathBuf};
-
-/// Which policy drives the ego.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum PolicyKind {
-    /// Wait for a gap of ego length plus margins, then merge (the paper's baseline).
-    GapAcceptance,
-    /// The paper's game-tree planner.
-    GameTree,
-    /// SUMO drives the ego with its LC2013 lane-change model; Rust only observes.
-    SumoLc2013,
-    /// SUMO drives the ego with its SL2015 sublane model; Rust only observes.
-    SumoSl2015,
-}
-
-impl PolicyKind {
-    /// Every policy name a scenario may give.
-    pub const NAMES: [&'static str; 4] = ["gap-acceptance", "game-tree", "sumo-lc2013", "sumo-sl2015"];
-
-    /// The name as written in scenario files and CSV rows.
-    pub fn name(self) -> &'static str {
-        match self {
-            PolicyKind::GapAcceptance => "gap-acceptance",
-            PolicyKind::GameTree => "game-tree",
-            PolicyKind::SumoLc2013 => "sumo-lc2013",
-            PolicyKind::SumoSl2015 => "sumo-sl2015",
-        }
-    }
-
-    /// SUMO's lane-change model for a SUMO-driven ego, `None` for a Rust policy.
-    pub fn sumo_lane_change_model(self) -> Option<&'static str> {
-        match self {
-            PolicyKind::SumoLc2013 => Some("LC2013"),
-            PolicyKind::SumoSl2015 => Some("SL2015"),
-            PolicyKind::GapAcceptance | PolicyKind::GameTree => None,
-        }
-    }
-
-    /// The policy of a name as written in scenario files and rows.
-    pub fn parse(s: &str) -> Option<Self> {
-        match s {
-            "gap-acceptance" => Some(PolicyKind::GapAcceptance),
-            "game-tree" => Some(PolicyKind::GameTree),
-            "sumo-lc2013" => Some(PolicyKind::SumoLc2013),
-            "sumo-sl2015" => Some(PolicyKind::SumoSl2015),
-            _ => None,
-        }
-    }
-}
 
 /// A validated scenario.
 #[derive(Debug, Clone)]
@@ -100,6 +57,27 @@ pub struct Scenario {
     pub planner: PlannerParams,
     /// SUMO's own lane changing, for the `sumo-*` policies.
     pub sumo_lc: SumoLcSpec,
+}
+
+impl Scenario {
+    /// This scenario with the policy, interaction mode and depth of a batch job
+    /// (the interaction mode only for the planner), checked again.
+    pub fn with_variant(&self, variant: PolicyVariant, depth: u32) -> Result<Scenario, ScenarioError> {
+        if !(1..=3).contains(&depth) {
+            return Err(ScenarioError::Invalid {
+                file: self.file.clone(),
+                key: "depth".into(),
+                expected: format!("expected 1, 2 or 3, got {depth}"),
+            });
+        }
+        let mut sc = self.clone();
+        sc.policy = variant.policy;
+        if variant.policy.is_planner() {
+            sc.planner.interaction = variant.interaction;
+        }
+        sc.depth = depth;
+        Ok(sc)
+    }
 }
 
 /// Phase one: text → raw structs. Unknown keys and wrong types are refused.
@@ -148,12 +126,7 @@ impl Checker<'_> {
 /// Phase two: ranges, paths relative to `file`, and the network.
 pub fn validate(file: &Path, raw: RawScenario) -> Result<Scenario, ScenarioError> {
     let c = Checker { file };
-    let policy = PolicyKind::parse(&raw.policy).ok_or_else(|| {
-        c.fail(
-            "policy",
-            format!("expected one of {:?}, got {:?}", PolicyKind::NAMES, raw.policy),
-        )
-    })?;
+    let policy = raw.policy;
     if !(1..=3).contains(&raw.depth) {
         return Err(c.fail("depth", format!("expected 1, 2 or 3, got {}", raw.depth)));
     }
@@ -343,18 +316,6 @@ pub fn validate(file: &Path, raw: RawScenario) -> Result<Scenario, ScenarioError
         planner: raw.planner,
         sumo_lc: raw.sumo_lc,
     })
-}
-
-/// The IDM parameters of a target-lane car with desired speed `desired_mps` and headway `headway_s`.
-pub fn traffic_idm(t: &TrafficSpec, desired_mps: f64, headway_s: f64) -> idm::IdmParams {
-    idm::IdmParams {
-        desired_speed_mps: desired_mps,
-        time_headway_s: headway_s,
-        min_gap_m: t.idm_min_gap_m,
-        max_accel_mps2: t.idm_accel_mps2,
-        comfort_decel_mps2: t.idm_decel_mps2,
-        delta: t.idm_delta,
-    }
 }
 
 fn validate_planner(c: &Checker, p: &PlannerParams, step_s: f64) -> Result<(), ScenarioError> {

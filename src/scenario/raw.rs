@@ -4,6 +4,8 @@
 
 use crate::planner::params::PlannerParams;
 use crate::policy::gap_acceptance::GapAcceptanceParams;
+use crate::policy::PolicyKind;
+use crate::traffic::queue::TrafficSpec;
 use crate::traffic::threshold::ThresholdParams;
 use crate::vehicle::bicycle::BicycleParams;
 use serde::{Deserialize, Serialize};
@@ -17,8 +19,8 @@ pub struct RawScenario {
     pub name: Option<String>,
     /// Master seed; split into named streams (traffic, cars, planner, SUMO).
     pub seed: u64,
-    /// Ego policy: "gap-acceptance".
-    pub policy: String,
+    /// Ego policy.
+    pub policy: PolicyKind,
     /// Planner tree depth (1..=3); recorded for every policy.
     pub depth: u32,
     /// Episode timeout, s.
@@ -50,7 +52,7 @@ impl Default for RawScenario {
         Self {
             name: None,
             seed: 1,
-            policy: "gap-acceptance".into(),
+            policy: PolicyKind::GapAcceptance,
             depth: 2,
             timeout_s: 120.0,
             step_s: 0.1,
@@ -85,72 +87,6 @@ impl Default for NetworkSpec {
             sumocfg: PathBuf::from("../sumo_nets/merge/merge.sumocfg"),
             ego_lane: "merge_0".into(),
             target_lane: "merge_1".into(),
-        }
-    }
-}
-
-/// `[traffic]`: the target-lane queue and its SUMO IDM parameters.
-#[derive(Debug, Clone, Copy, Deserialize, Serialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct TrafficSpec {
-    /// What drives the rear car: the paper's threshold model, or SUMO's IDM alone.
-    pub model: TrafficModelKind,
-    /// Mean bumper-to-bumper gap, m.
-    pub gap_mean_m: f64,
-    /// Half-width of the uniform noise on each gap, m.
-    pub gap_noise_m: f64,
-    /// Speed at which the queue travels, m/s.
-    pub speed_mps: f64,
-    /// IDM desired speed of every car but the queue's leader, m/s.
-    pub desired_speed_mps: f64,
-    /// Car length, m.
-    pub car_length_m: f64,
-    /// Car width, m.
-    pub car_width_m: f64,
-    /// IDM minimum gap `s0`, m.
-    pub idm_min_gap_m: f64,
-    /// IDM maximum acceleration, m/s².
-    pub idm_accel_mps2: f64,
-    /// IDM comfortable deceleration, m/s².
-    pub idm_decel_mps2: f64,
-    /// IDM acceleration exponent δ.
-    pub idm_delta: f64,
-}
-
-impl Default for TrafficSpec {
-    fn default() -> Self {
-        Self {
-            model: TrafficModelKind::Threshold,
-            gap_mean_m: 4.8,
-            gap_noise_m: 0.8,
-            speed_mps: 5.0,
-            desired_speed_mps: 10.0,
-            car_length_m: 4.8,
-            car_width_m: 1.9,
-            idm_min_gap_m: 1.0,
-            idm_accel_mps2: 1.5,
-            idm_decel_mps2: 2.0,
-            idm_delta: 4.0,
-        }
-    }
-}
-
-/// Which model drives the rear car.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum TrafficModelKind {
-    /// The stochastic threshold model overrides the rear car (paper section IV).
-    Threshold,
-    /// Every car stays under SUMO's IDM; nobody reacts to a straddling ego.
-    Idm,
-}
-
-impl TrafficModelKind {
-    /// Name in CSV rows.
-    pub fn name(self) -> &'static str {
-        match self {
-            TrafficModelKind::Threshold => "threshold",
-            TrafficModelKind::Idm => "idm",
         }
     }
 }

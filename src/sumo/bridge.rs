@@ -5,9 +5,9 @@
 
 use super::frame;
 use super::python::check_installation;
-use super::routes::EGO_ID;
+use super::ids::{car_of, vehicle_id, EGO_ID};
 use crate::simulator::{CarSnapshot, Commands, SimError, Simulator, WorldSnapshot};
-use crate::traffic::queue::{car_id, car_index};
+use crate::world::CarId;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::collections::BTreeSet;
@@ -72,7 +72,7 @@ pub struct LibsumoSimulator {
     version: String,
     closed: bool,
     /// Cars currently under Rust's acceleration control.
-    overridden: BTreeSet<u32>,
+    overridden: BTreeSet<CarId>,
     _route_dir: tempfile::TempDir,
     _lock: MutexGuard<'static, ()>,
 }
@@ -244,7 +244,7 @@ impl Simulator for LibsumoSimulator {
             let mut cars = Vec::with_capacity(results.len());
             for (id, vars) in results.iter() {
                 let id: String = id.extract()?;
-                let Some(index) = car_index(&id) else {
+                let Some(car) = car_of(&id) else {
                     continue;
                 };
                 let vars = vars.cast::<PyDict>()?;
@@ -255,13 +255,13 @@ impl Simulator for LibsumoSimulator {
                 let (x, y): (f64, f64) = var(api.var_position)?.extract()?;
                 let angle: f64 = var(api.var_angle)?.extract()?;
                 cars.push(CarSnapshot {
-                    index,
+                    id: car,
                     pose: frame::from_sumo(x, y, angle, self.opts.car_length_m),
                     speed_mps: var(api.var_speed)?.extract()?,
                     accel_mps2: var(api.var_accel)?.extract()?,
                 });
             }
-            cars.sort_by_key(|c| c.index);
+            cars.sort_by_key(|c| c.id);
             let mut reported_collisions = Vec::new();
             for c in api.get_collisions.call0(py)?.bind(py).try_iter()? {
                 let c = c?;
@@ -290,16 +290,16 @@ impl Simulator for LibsumoSimulator {
                 api.move_to_xy.call1(py, (EGO_ID, "", -1, fx, fy, deg, 2))?;
                 api.set_speed.call1(py, (EGO_ID, speed))?;
             }
-            for &index in &cmd.car_releases {
-                if overridden.remove(&index) {
-                    let id = car_id(index);
+            for &car in &cmd.car_releases {
+                if overridden.remove(&car) {
+                    let id = vehicle_id(car);
                     api.set_speed_mode.call1(py, (id.as_str(), SPEED_MODE_DEFAULT))?;
                     api.set_speed.call1(py, (id.as_str(), -1.0))?;
                 }
             }
-            for &(index, accel) in &cmd.car_accelerations {
-                let id = car_id(index);
-                if overridden.insert(index) {
+            for &(car, accel) in &cmd.car_accelerations {
+                let id = vehicle_id(car);
+                if overridden.insert(car) {
                     api.set_speed_mode.call1(py, (id.as_str(), SPEED_MODE_OVERRIDE))?;
                 }
                 api.set_acceleration.call1(py, (id.as_str(), accel, step_s))?;

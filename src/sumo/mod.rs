@@ -4,6 +4,7 @@
 
 pub mod bridge;
 pub mod frame;
+pub mod ids;
 mod python;
 pub mod routes;
 

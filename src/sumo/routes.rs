@@ -4,12 +4,10 @@
 //! bridge writes it to the episode's temporary folder.
 
 use crate::network::MergeNetwork;
-use crate::scenario::{SumoLcSpec, TrafficSpec};
-use crate::traffic::queue::{car_id, QueuedCar};
+use super::ids::{vehicle_id, EGO_ID};
+use crate::scenario::SumoLcSpec;
+use crate::traffic::queue::{QueuedCar, TrafficSpec};
 use std::fmt::Write;
-
-/// SUMO id of the ego vehicle.
-pub const EGO_ID: &str = "ego";
 
 /// Where and how fast the ego departs.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -65,7 +63,7 @@ pub fn route_xml(net: &MergeNetwork, traffic: &TrafficSpec, queue: &[QueuedCar],
         let _ = writeln!(
             x,
             "    <vType id=\"{id}_type\" length=\"{len:.3}\" width=\"{wid:.3}\" minGap=\"{s0:.4}\" carFollowModel=\"IDM\" accel=\"{a:.4}\" decel=\"{b:.4}\" emergencyDecel=\"9\" tau=\"{tau:.6}\" delta=\"{delta:.3}\" maxSpeed=\"{v0:.4}\" speedFactor=\"1\" speedDev=\"0\" lcStrategic=\"-1\" lcCooperative=\"0\" lcSpeedGain=\"0\" lcKeepRight=\"0\" color=\"0.8,0.8,0.8\"/>",
-            id = car_id(car.index),
+            id = vehicle_id(car.id),
             len = traffic.car_length_m,
             wid = traffic.car_width_m,
             s0 = p.min_gap_m,
@@ -86,7 +84,7 @@ pub fn route_xml(net: &MergeNetwork, traffic: &TrafficSpec, queue: &[QueuedCar],
         let _ = writeln!(
             x,
             "    <vehicle id=\"{id}\" type=\"{id}_type\" route=\"chain{route}\" depart=\"0\" departLane=\"{lane}\" departPos=\"{pos:.4}\" departSpeed=\"{v:.4}\" insertionChecks=\"none\"/>",
-            id = car_id(car.index),
+            id = vehicle_id(car.id),
             route = at.chain_index,
             lane = at.lane.index,
             pos = at.pos_m,

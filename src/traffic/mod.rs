@@ -5,3 +5,32 @@
 pub mod queue;
 pub mod rear_car;
 pub mod threshold;
+
+use serde::{Deserialize, Serialize};
+
+/// Which model drives the rear car.
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Default,
+    Deserialize,
+    Serialize,
+    strum::Display,
+    strum::EnumString,
+    strum::IntoStaticStr,
+    strum::VariantNames,
+    strum::VariantArray,
+)]
+#[serde(rename_all = "kebab-case")]
+#[strum(serialize_all = "kebab-case")]
+pub enum TrafficModelKind {
+    /// The stochastic threshold model overrides the rear car (paper section IV).
+    #[default]
+    Threshold,
+    /// Every car stays under SUMO's IDM; nobody reacts to a straddling ego.
+    Idm,
+}
+

@@ -3,31 +3,82 @@
 //! equilibrium by its own headway `T`; the queue's leader drives at exactly the
 //! traffic speed (its desired speed), so every gap holds while nobody interacts.
 
-use crate::scenario::{traffic_idm, TrafficSpec};
+use super::TrafficModelKind;
 use crate::vehicle::idm::{equilibrium_headway_s, IdmParams};
+use crate::world::CarId;
 use rand::Rng;
+use serde::{Deserialize, Serialize};
+
+/// `[traffic]`: the target-lane queue and its SUMO IDM parameters.
+#[derive(Debug, Clone, Copy, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TrafficSpec {
+    /// What drives the rear car: the paper's threshold model, or SUMO's IDM alone.
+    pub model: TrafficModelKind,
+    /// Mean bumper-to-bumper gap, m.
+    pub gap_mean_m: f64,
+    /// Half-width of the uniform noise on each gap, m.
+    pub gap_noise_m: f64,
+    /// Speed at which the queue travels, m/s.
+    pub speed_mps: f64,
+    /// IDM desired speed of every car but the queue's leader, m/s.
+    pub desired_speed_mps: f64,
+    /// Car length, m.
+    pub car_length_m: f64,
+    /// Car width, m.
+    pub car_width_m: f64,
+    /// IDM minimum gap `s0`, m.
+    pub idm_min_gap_m: f64,
+    /// IDM maximum acceleration, m/s².
+    pub idm_accel_mps2: f64,
+    /// IDM comfortable deceleration, m/s².
+    pub idm_decel_mps2: f64,
+    /// IDM acceleration exponent δ.
+    pub idm_delta: f64,
+}
+
+impl Default for TrafficSpec {
+    fn default() -> Self {
+        Self {
+            model: TrafficModelKind::Threshold,
+            gap_mean_m: 4.8,
+            gap_noise_m: 0.8,
+            speed_mps: 5.0,
+            desired_speed_mps: 10.0,
+            car_length_m: 4.8,
+            car_width_m: 1.9,
+            idm_min_gap_m: 1.0,
+            idm_accel_mps2: 1.5,
+            idm_decel_mps2: 2.0,
+            idm_delta: 4.0,
+        }
+    }
+}
+
+/// The IDM parameters of a target-lane car with desired speed `desired_mps` and headway `headway_s`.
+pub fn traffic_idm(t: &TrafficSpec, desired_mps: f64, headway_s: f64) -> IdmParams {
+    IdmParams {
+        desired_speed_mps: desired_mps,
+        time_headway_s: headway_s,
+        min_gap_m: t.idm_min_gap_m,
+        max_accel_mps2: t.idm_accel_mps2,
+        comfort_decel_mps2: t.idm_decel_mps2,
+        delta: t.idm_delta,
+    }
+}
+
 
 /// One car of the initial queue.
 #[derive(Debug, Clone, PartialEq)]
 pub struct QueuedCar {
-    /// Index; the SUMO id is [`car_id`] of it. 0 is the queue's leader.
-    pub index: u32,
+    /// The car (its place in the queue: 0 is the leader).
+    pub id: CarId,
     /// Road-frame `s` of the front bumper at t = 0, m.
     pub front_s_m: f64,
     /// Drawn gap to the car ahead, m (`None` for the leader).
     pub gap_ahead_m: Option<f64>,
     /// This car's IDM parameters.
     pub idm: IdmParams,
-}
-
-/// The SUMO vehicle id of traffic car `index`.
-pub fn car_id(index: u32) -> String {
-    format!("car{index:04}")
-}
-
-/// Traffic car index of a SUMO vehicle id, if it is one.
-pub fn car_index(id: &str) -> Option<u32> {
-    id.strip_prefix("car")?.parse().ok()
 }
 
 /// Builds the queue covering `[back_s_m, front_s_m]`, leader first. The leader's
@@ -37,7 +88,7 @@ pub fn build_queue<R: Rng>(spec: &TrafficSpec, front_s_m: f64, back_s_m: f64, rn
     let pitch = spec.gap_mean_m + spec.car_length_m;
     let mut front = front_s_m - rng.random_range(0.0..pitch);
     let mut cars = vec![QueuedCar {
-        index: 0,
+        id: CarId(0),
         front_s_m: front,
         gap_ahead_m: None,
         idm: traffic_idm(spec, spec.speed_mps, 1.0),
@@ -56,7 +107,7 @@ pub fn build_queue<R: Rng>(spec: &TrafficSpec, front_s_m: f64, back_s_m: f64, rn
         // Validation guarantees a positive headway for the smallest gap.
         let headway = equilibrium_headway_s(&base, spec.speed_mps, gap).unwrap_or(base.time_headway_s);
         cars.push(QueuedCar {
-            index: cars.len() as u32,
+            id: CarId(cars.len() as u32),
             front_s_m: front,
             gap_ahead_m: Some(gap),
             idm: IdmParams {
@@ -92,11 +143,5 @@ mod tests {
         }
         assert_eq!(cars[0].idm.desired_speed_mps, spec.speed_mps);
         assert!(cars.last().is_some_and(|c| c.front_s_m - spec.car_length_m >= -700.0));
-    }
-
-    #[test]
-    fn ids_round_trip() {
-        assert_eq!(car_index(&car_id(17)), Some(17));
-        assert_eq!(car_index("ego"), None);
     }
 }

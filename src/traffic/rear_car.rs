@@ -7,16 +7,16 @@ use super::queue::QueuedCar;
 use super::threshold::{self, Mode, RearSituation, ThresholdParams, Thresholds};
 use crate::seeds;
 use crate::vehicle::idm::{IdmParams, Leader};
-use crate::world::{CarState, EgoState};
+use crate::world::{CarId, CarState, EgoState};
 use std::collections::{BTreeMap, BTreeSet};
 
 /// What the traffic model decided for the rear car this step.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RearDecision {
     /// The rear car.
-    pub index: u32,
+    pub car: CarId,
     /// Its leader.
-    pub leader_index: u32,
+    pub leader: CarId,
     /// Its mode.
     pub mode: Mode,
     /// Its thresholds.
@@ -28,12 +28,12 @@ pub struct RearDecision {
 /// One step of traffic control.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct TrafficStep {
-    /// Accelerations to impose this step: (car index, m/s²).
-    pub accelerations: Vec<(u32, f64)>,
+    /// Accelerations to impose this step: (car, m/s²).
+    pub accelerations: Vec<(CarId, f64)>,
     /// Cars to hand back to SUMO.
-    pub releases: Vec<u32>,
+    pub releases: Vec<CarId>,
     /// Former rear cars still driven by their own IDM from Rust until they settle.
-    pub handing_back: Vec<u32>,
+    pub handing_back: Vec<CarId>,
     /// The rear car's decision, if there is a rear car.
     pub rear: Option<RearDecision>,
 }
@@ -73,11 +73,11 @@ pub enum ThresholdSource {
 }
 
 impl ThresholdSource {
-    /// The thresholds of car `index` (a pure function of the source and the index).
-    pub fn of(&self, index: u32) -> Thresholds {
+    /// The thresholds of car `car` (a pure function of the source and the car).
+    pub fn of(&self, car: CarId) -> Thresholds {
         match self {
             ThresholdSource::PerCar { seed, params } => {
-                Thresholds::sample(params, &mut seeds::car_stream(*seed, index))
+                Thresholds::sample(params, &mut seeds::car_stream(*seed, car.0))
             }
             ThresholdSource::Fixed(t) => *t,
         }
@@ -103,10 +103,10 @@ pub fn rear_pair(cars: &[CarState], ego_s_m: f64) -> Option<(usize, usize)> {
 pub struct ThresholdTraffic {
     params: ThresholdParams,
     source: ThresholdSource,
-    own_idm: BTreeMap<u32, IdmParams>,
-    thresholds: BTreeMap<u32, Thresholds>,
-    controlled: Option<u32>,
-    handing_back: BTreeSet<u32>,
+    own_idm: BTreeMap<CarId, IdmParams>,
+    thresholds: BTreeMap<CarId, Thresholds>,
+    controlled: Option<CarId>,
+    handing_back: BTreeSet<CarId>,
 }
 
 impl ThresholdTraffic {
@@ -115,7 +115,7 @@ impl ThresholdTraffic {
         Self {
             params,
             source,
-            own_idm: queue.iter().map(|c| (c.index, c.idm)).collect(),
+            own_idm: queue.iter().map(|c| (c.id, c.idm)).collect(),
             thresholds: BTreeMap::new(),
             controlled: None,
             handing_back: BTreeSet::new(),
@@ -127,9 +127,9 @@ impl ThresholdTraffic {
         &self.source
     }
 
-    fn thresholds_of(&mut self, index: u32) -> Thresholds {
+    fn thresholds_of(&mut self, car: CarId) -> Thresholds {
         let source = &self.source;
-        *self.thresholds.entry(index).or_insert_with(|| source.of(index))
+        *self.thresholds.entry(car).or_insert_with(|| source.of(car))
     }
 }
 
@@ -137,11 +137,11 @@ impl ThresholdTraffic {
     /// Former rear cars: their own IDM from Rust until it asks for little
     /// acceleration, then back to SUMO. A car no longer observed goes back at once.
     fn hand_back(&mut self, cars: &[CarState], dt_s: f64, step: &mut TrafficStep) {
-        let pending: Vec<u32> = self.handing_back.iter().copied().collect();
-        for index in pending {
-            let at = cars.iter().position(|c| c.index == index);
+        let pending: Vec<CarId> = self.handing_back.iter().copied().collect();
+        for car in pending {
+            let at = cars.iter().position(|c| c.id == car);
             let accel = at.and_then(|i| {
-                let own = self.own_idm.get(&index).copied().unwrap_or_default();
+                let own = self.own_idm.get(&car).copied().unwrap_or_default();
                 let (f, leader) = (cars[i], cars.get(i + 1)?);
                 let sit = RearSituation {
                     speed_mps: f.speed_mps,
@@ -163,12 +163,12 @@ impl ThresholdTraffic {
             });
             match accel {
                 Some(a) if a.abs() > self.params.handback_accel_mps2 => {
-                    step.accelerations.push((index, a));
-                    step.handing_back.push(index);
+                    step.accelerations.push((car, a));
+                    step.handing_back.push(car);
                 }
                 _ => {
-                    self.handing_back.remove(&index);
-                    step.releases.push(index);
+                    self.handing_back.remove(&car);
+                    step.releases.push(car);
                 }
             }
         }
@@ -188,9 +188,9 @@ impl TrafficModel for ThresholdTraffic {
         let pair = rear_pair(cars, ego.s_m);
         if let Some((fi, li)) = pair {
             let (f, l) = (cars[fi], cars[li]);
-            let thresholds = self.thresholds_of(f.index);
+            let thresholds = self.thresholds_of(f.id);
             let mode = threshold::mode(&thresholds, ego.d_m);
-            let own = self.own_idm.get(&f.index).copied().unwrap_or_default();
+            let own = self.own_idm.get(&f.id).copied().unwrap_or_default();
             let sit = RearSituation {
                 speed_mps: f.speed_mps,
                 leader: Leader {
@@ -202,16 +202,16 @@ impl TrafficModel for ThresholdTraffic {
                 ego_in_path: ego_reach_towards_target_m(ego, ego_length_m, ego_width_m) > f.d_m - f.width_m / 2.0,
             };
             let accel = threshold::acceleration_mps2(&self.params, &own, mode, &sit, dt_s);
-            step.accelerations.push((f.index, accel));
+            step.accelerations.push((f.id, accel));
             step.rear = Some(RearDecision {
-                index: f.index,
-                leader_index: l.index,
+                car: f.id,
+                leader: l.id,
                 mode,
                 thresholds,
                 accel_mps2: accel,
             });
         }
-        let now = step.rear.map(|r| r.index);
+        let now = step.rear.map(|r| r.car);
         if let Some(prev) = self.controlled {
             if now != Some(prev) {
                 self.handing_back.insert(prev);
@@ -258,15 +258,15 @@ mod tests {
             ..Default::default()
         };
         let s1 = m.control(&ego, 4.8, 1.9, &cars, 0.1);
-        assert_eq!(s1.rear.map(|r| (r.index, r.mode)), Some((3, Mode::Block)));
+        assert_eq!(s1.rear.map(|r| (r.car, r.mode)), Some((CarId(3), Mode::Block)));
         assert!(s1.releases.is_empty());
         ego.s_m = 10.0 + pitch + 2.0;
         let s2 = m.control(&ego, 4.8, 1.9, &cars, 0.1);
-        assert_eq!(s2.rear.map(|r| r.index), Some(2));
-        assert_eq!(s2.releases, vec![3], "settled at equilibrium: straight back to SUMO");
+        assert_eq!(s2.rear.map(|r| r.car), Some(CarId(2)));
+        assert_eq!(s2.releases, vec![CarId(3)], "settled at equilibrium: straight back to SUMO");
         ego.s_m = 60.0;
         let s3 = m.control(&ego, 4.8, 1.9, &cars, 0.1);
-        assert_eq!((s3.rear, s3.releases.clone()), (None, vec![2]));
+        assert_eq!((s3.rear, s3.releases.clone()), (None, vec![CarId(2)]));
         let s4 = m.control(&ego, 4.8, 1.9, &cars, 0.1);
         assert!(s4.releases.is_empty() && s4.accelerations.is_empty());
     }
@@ -290,8 +290,8 @@ mod tests {
         ego.s_m = 20.0;
         let s = m.control(&ego, 4.8, 1.9, &cars, 0.1);
         assert!(s.releases.is_empty());
-        assert_eq!(s.handing_back, vec![3]);
-        let (_, a) = s.accelerations.iter().find(|(i, _)| *i == 3).copied().expect("driven");
+        assert_eq!(s.handing_back, vec![CarId(3)]);
+        let (_, a) = s.accelerations.iter().find(|(i, _)| *i == CarId(3)).copied().expect("driven");
         assert!(a < 0.0 && a >= -ThresholdParams::default().max_decel_mps2);
     }
 }

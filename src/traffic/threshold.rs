@@ -82,7 +82,8 @@ impl Thresholds {
 }
 
 /// What the rear car does.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, strum::Display, strum::IntoStaticStr)]
+#[strum(serialize_all = "kebab-case")]
 pub enum Mode {
     /// Ordinary IDM on its leader; the ego is ignored.
     Ignore,
@@ -92,16 +93,6 @@ pub enum Mode {
     Yield,
 }
 
-impl Mode {
-    /// Name in traces.
-    pub fn name(self) -> &'static str {
-        match self {
-            Mode::Ignore => "ignore",
-            Mode::Block => "block",
-            Mode::Yield => "yield",
-        }
-    }
-}
 
 /// The mode of a car with thresholds `th` when the ego's centre is at offset `ego_d_m`.
 pub fn mode(th: &Thresholds, ego_d_m: f64) -> Mode {

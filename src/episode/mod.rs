@@ -5,6 +5,10 @@
 //! Tick order per step `k` (state at `t_k` → `t_{k+1}`): observe → policy →
 //! bicycle integration → commands → simulator step → checks on `t_{k+1}`.
 
+mod outcome;
+
+pub use outcome::Outcome;
+
 use crate::geom::{OrientedBox, RoadFrame};
 use crate::policy::EgoPolicy;
 use crate::scenario::Scenario;
@@ -14,28 +18,6 @@ use crate::vehicle::bicycle::{BicycleParams, BicycleState};
 use crate::world::{CarState, EgoState, RoadInfo, WorldView};
 use std::collections::BTreeSet;
 use std::time::Instant;
-
-/// How an episode ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Outcome {
-    /// The ego's whole body is in the target lane.
-    Merged,
-    /// The ego's box overlapped a car (or the end of its lane).
-    Collision,
-    /// Not merged before the timeout.
-    Timeout,
-}
-
-impl Outcome {
-    /// Name used in CSV rows.
-    pub fn name(self) -> &'static str {
-        match self {
-            Outcome::Merged => "merged",
-            Outcome::Collision => "collision",
-            Outcome::Timeout => "timeout",
-        }
-    }
-}
 
 /// Everything the loop needs, taken from a scenario.
 #[derive(Debug, Clone)]
@@ -137,7 +119,7 @@ impl EpisodeSetup {
             .map(|c| {
                 let (s, d) = self.frame.to_road(c.pose.x_m, c.pose.y_m);
                 CarState {
-                    index: c.index,
+                    id: c.id,
                     s_m: s,
                     d_m: d,
                     speed_mps: c.speed_mps,
@@ -147,7 +129,7 @@ impl EpisodeSetup {
                 }
             })
             .collect();
-        cars.sort_by(|a, b| a.s_m.total_cmp(&b.s_m).then(a.index.cmp(&b.index)));
+        cars.sort_by(|a, b| a.s_m.total_cmp(&b.s_m).then(a.id.cmp(&b.id)));
         cars
     }
 }
