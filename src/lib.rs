@@ -8,7 +8,6 @@
 #![warn(missing_docs)]
 
 pub mod batch;
-pub mod cli;
 pub mod episode;
 pub mod geom;
 pub mod netgen;

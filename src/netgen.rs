@@ -5,7 +5,8 @@
 use std::fmt::Write;
 
 /// Which side of the main road the ego lane is on (the side whose lane ends).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, strum::Display, strum::EnumString, strum::VariantNames)]
+#[strum(serialize_all = "kebab-case")]
 pub enum EndingSide {
     /// An added lane on the right (an on-ramp in right-hand traffic).
     Right,
@@ -52,14 +53,34 @@ impl Default for MergeNetParams {
     }
 }
 
+/// A parameter that cannot make a merge: which one, and what was expected.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{parameter}: expected {expected}, got {got}")]
+pub struct NetParamError {
+    /// The parameter, as the `net` command's flag (e.g. `--lanes`).
+    pub parameter: &'static str,
+    /// What it must be.
+    pub expected: String,
+    /// What it was.
+    pub got: String,
+}
+
+fn refuse(parameter: &'static str, expected: impl Into<String>, got: impl std::fmt::Display) -> NetParamError {
+    NetParamError {
+        parameter,
+        expected: expected.into(),
+        got: got.to_string(),
+    }
+}
+
 /// Why parameters cannot make a merge.
-pub fn check(p: &MergeNetParams) -> Result<(), String> {
+pub fn check(p: &MergeNetParams) -> Result<(), NetParamError> {
     let (lo, hi) = crate::network::LANE_WIDTH_RANGE_M;
     if !(1..=4).contains(&p.main_lanes) {
-        return Err(format!("--lanes: expected 1 to 4 main lanes, got {}", p.main_lanes));
+        return Err(refuse("--lanes", "1 to 4 main lanes", p.main_lanes));
     }
     if !(lo..=hi).contains(&p.lane_width_m) {
-        return Err(format!("--lane-width: expected {lo}–{hi} m, got {}", p.lane_width_m));
+        return Err(refuse("--lane-width", format!("{lo}–{hi} m"), p.lane_width_m));
     }
     for (flag, v) in [
         ("--merge-zone", p.merge_zone_m),
@@ -67,23 +88,17 @@ pub fn check(p: &MergeNetParams) -> Result<(), String> {
         ("--exit", p.exit_m),
     ] {
         if !(v.is_finite() && v >= 20.0) {
-            return Err(format!("{flag}: expected at least 20 m, got {v}"));
+            return Err(refuse(flag, "at least 20 m", v));
         }
     }
     if !(p.speed_limit_mps.is_finite() && p.speed_limit_mps > 0.0) {
-        return Err(format!(
-            "--speed-limit: expected a positive speed, got {}",
-            p.speed_limit_mps
-        ));
+        return Err(refuse("--speed-limit", "a positive speed", p.speed_limit_mps));
     }
     if !(0.0..=60.0).contains(&p.ramp_angle_deg) {
-        return Err(format!("--ramp-angle: expected 0–60 degrees, got {}", p.ramp_angle_deg));
+        return Err(refuse("--ramp-angle", "0–60 degrees", p.ramp_angle_deg));
     }
     if !(p.ramp_length_m.is_finite() && p.ramp_length_m >= 20.0) {
-        return Err(format!(
-            "--ramp-length: expected at least 20 m, got {}",
-            p.ramp_length_m
-        ));
+        return Err(refuse("--ramp-length", "at least 20 m", p.ramp_length_m));
     }
     Ok(())
 }

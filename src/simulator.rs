@@ -3,6 +3,7 @@
 //! tests of the loop may script their own.
 
 use crate::world::CarId;
+use std::sync::Arc;
 
 /// A pose in the world frame: centre point and heading.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -63,16 +64,91 @@ pub struct Commands {
     pub car_releases: Vec<CarId>,
 }
 
-/// A simulator error. `Setup` means the simulator could not be made (bad
-/// installation, wrong version); `Command` that a running simulation failed.
-#[derive(Debug, Clone, thiserror::Error)]
-pub enum SimError {
-    /// The simulator is missing or unusable; nothing ran.
-    #[error("{0}")]
-    Setup(String),
+/// What kind of failure a [`SimError`] is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SimErrorKind {
+    /// The simulator is missing or unusable (installation, version); nothing ran.
+    Setup,
+    /// The simulator refused what the scenario gave it (its configuration,
+    /// network or options); nothing ran. The user's to fix, like `Setup`.
+    Rejected,
     /// A command to a running simulation failed.
-    #[error("simulation error: {0}")]
-    Command(String),
+    Command,
+}
+
+/// A simulator error: its kind, what was being done, and the simulator's own
+/// error as its source.
+#[derive(Debug, Clone)]
+pub struct SimError {
+    kind: SimErrorKind,
+    what: String,
+    source: Option<Arc<dyn std::error::Error + Send + Sync>>,
+}
+
+impl SimError {
+    /// The simulator is missing or unusable: `what` says what and how to fix it.
+    pub fn setup(what: impl Into<String>) -> Self {
+        Self {
+            kind: SimErrorKind::Setup,
+            what: what.into(),
+            source: None,
+        }
+    }
+
+    /// The simulator refused the scenario's input while `what`, because of `source`.
+    pub fn rejected(what: impl Into<String>, source: impl std::error::Error + Send + Sync + 'static) -> Self {
+        Self {
+            kind: SimErrorKind::Rejected,
+            what: what.into(),
+            source: Some(Arc::new(source)),
+        }
+    }
+
+    /// A command failed while `what`, because of `source` (`None`: no further cause).
+    pub fn command(what: impl Into<String>, source: Option<Box<dyn std::error::Error + Send + Sync>>) -> Self {
+        Self {
+            kind: SimErrorKind::Command,
+            what: what.into(),
+            source: source.map(Arc::from),
+        }
+    }
+
+    /// Its kind.
+    pub fn kind(&self) -> SimErrorKind {
+        self.kind
+    }
+
+    /// True when the user's input or installation is the cause (exit code 2).
+    pub fn is_bad_input(&self) -> bool {
+        self.kind != SimErrorKind::Command
+    }
+
+    /// The message with every cause after it, on one line.
+    pub fn chain(&self) -> String {
+        let mut text = self.to_string();
+        let mut cause = std::error::Error::source(self);
+        while let Some(c) = cause {
+            text.push_str(": ");
+            text.push_str(&c.to_string());
+            cause = c.source();
+        }
+        text.replace(['\n', '\r'], " ")
+    }
+}
+
+impl std::fmt::Display for SimError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.kind {
+            SimErrorKind::Command => write!(f, "simulation error: {}", self.what),
+            SimErrorKind::Setup | SimErrorKind::Rejected => write!(f, "{}", self.what),
+        }
+    }
+}
+
+impl std::error::Error for SimError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        self.source.as_deref().map(|e| e as &(dyn std::error::Error + 'static))
+    }
 }
 
 /// A step-locked simulator.

@@ -162,7 +162,11 @@ pub fn load(file: &Path) -> Result<BatchSpec, ScenarioError> {
         let variants: Vec<PolicyVariant> = policies
             .iter()
             .flat_map(|&p| {
-                let modes = if p.is_planner() { &modes[..] } else { &[InteractionMode::Single][..] };
+                let modes = if p.is_planner() {
+                    &modes[..]
+                } else {
+                    &[InteractionMode::Single][..]
+                };
                 modes.iter().map(move |&m| PolicyVariant::new(p, m))
             })
             .collect();

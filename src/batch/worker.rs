@@ -8,9 +8,9 @@
 //! worker dies by SIGABRT).
 
 use super::spec::Job;
+use crate::episode::Outcome;
 use crate::report::row::EpisodeRow;
 use crate::runner::{run_scenario, RunOptions};
-use crate::episode::Outcome;
 use crate::scenario::{self, Scenario};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -58,7 +58,7 @@ fn run_job(sc: &Scenario, job: &Job, timings: bool) -> EpisodeRow {
             Some("error") => return Err(format!("injected simulator error for seed {}", job.seed)),
             _ => {}
         }
-        run_scenario(sc, job.seed, &RunOptions::default(), Box::new(()), &mut ()).map_err(|e| e.to_string())
+        run_scenario(sc, job.seed, &RunOptions::default(), Box::new(()), &mut ()).map_err(|e| e.chain())
     }));
     let mut row = match attempt {
         Ok(Ok(report)) => {

@@ -2,14 +2,14 @@
 //! parallel worker processes, resumable, shardable, in a deterministic order.
 
 use super::bad_input;
-use crate::batch::journal::{journal_path, read_rows, Journal};
-use crate::batch::pool::{self, PoolOptions};
-use crate::batch::spec::{self, JobKey, Shard};
-use crate::episode::Outcome;
-use crate::report::atomic::AtomicFile;
-use crate::report::row::{to_csv, EpisodeRow};
 use anyhow::Context;
 use clap::Args;
+use densemerge::batch::journal::{journal_path, read_rows, Journal};
+use densemerge::batch::pool::{self, PoolOptions};
+use densemerge::batch::spec::{self, JobKey, Shard};
+use densemerge::episode::Outcome;
+use densemerge::report::atomic::AtomicFile;
+use densemerge::report::row::{to_csv, EpisodeRow};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::collections::{BTreeMap, BTreeSet};
 use std::io::{IsTerminal, Write};

@@ -1,8 +1,8 @@
 //! `densemerge check`: validate a scenario and its network without running.
 
 use super::bad_input;
-use crate::scenario;
 use clap::Args;
+use densemerge::scenario;
 use std::path::PathBuf;
 use std::process::ExitCode;
 

@@ -22,6 +22,16 @@ pub fn bad_input(e: impl std::fmt::Display) -> anyhow::Error {
     anyhow::Error::new(BadInput(e.to_string()))
 }
 
+/// A simulator error as a CLI error: bad input (exit 2) when the installation
+/// or the scenario's files are the cause, a failure (exit 1) otherwise.
+pub fn sim_error(e: densemerge::simulator::SimError) -> anyhow::Error {
+    if e.is_bad_input() {
+        anyhow::Error::new(BadInput(e.chain()))
+    } else {
+        anyhow::Error::new(e)
+    }
+}
+
 /// The exit code for an error returned by [`run`].
 pub fn exit_code_of(e: &anyhow::Error) -> ExitCode {
     if e.downcast_ref::<BadInput>().is_some() {
@@ -72,7 +82,7 @@ pub fn run() -> anyhow::Result<ExitCode> {
         Command::Net(a) => net::run(a),
         Command::PlotEpisode(a) => plot_episode::run(a),
         Command::Worker { timings } => {
-            crate::batch::worker::serve(timings)?;
+            densemerge::batch::worker::serve(timings)?;
             Ok(ExitCode::SUCCESS)
         }
     }

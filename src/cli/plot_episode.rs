@@ -1,13 +1,12 @@
 //! `densemerge plot-episode`: run one episode and draw its time-space diagram.
 
-use super::bad_input;
-use crate::episode::{DecisionRecord, StepObserver};
-use crate::world::CarId;
-use crate::report::plots::{self, SpaceTime, SpaceTimePoint};
-use crate::runner::{run_scenario, RunOptions};
-use crate::scenario;
-use crate::simulator::SimError;
+use super::{bad_input, sim_error};
 use clap::Args;
+use densemerge::episode::{DecisionRecord, StepObserver};
+use densemerge::report::plots::{self, SpaceTime, SpaceTimePoint};
+use densemerge::runner::{run_scenario, RunOptions};
+use densemerge::scenario;
+use densemerge::world::CarId;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -81,10 +80,7 @@ pub(super) fn run(args: PlotEpisodeArgs) -> anyhow::Result<ExitCode> {
         _ => {}
     }
     let mut col = Collector::default();
-    let report = run_scenario(&sc, seed, &RunOptions::default(), Box::new(()), &mut col).map_err(|e| match e {
-        SimError::Setup(_) => bad_input(e),
-        SimError::Command(_) => anyhow::Error::new(e),
-    })?;
+    let report = run_scenario(&sc, seed, &RunOptions::default(), Box::new(()), &mut col).map_err(sim_error)?;
     let r = &report.result;
     let mut data = std::mem::take(&mut col.data);
     data.cars = col.cars.into_values().collect();

@@ -3,13 +3,13 @@
 //! changes with 95 % CIs, a per-cell CSV and merge-time plots.
 
 use super::bad_input;
-use crate::report::atomic::AtomicFile;
-use crate::report::plots;
-use crate::report::row::EpisodeRow;
-use crate::report::summary::{cells, dedup};
-use crate::report::table::markdown;
 use anyhow::Context;
 use clap::Args;
+use densemerge::report::atomic::AtomicFile;
+use densemerge::report::plots;
+use densemerge::report::row::EpisodeRow;
+use densemerge::report::summary::{cells, dedup};
+use densemerge::report::table::markdown;
 use serde::Serialize;
 use std::io::Write;
 use std::path::PathBuf;

@@ -1,16 +1,15 @@
 //! `densemerge run`: one headless SUMO episode of a scenario, one CSV row.
 
-use super::bad_input;
-use crate::report::decisions::SharedRows;
-use crate::report::atomic::AtomicFile;
-use crate::report::decisions::write_decisions;
-use crate::report::row::{to_csv, EpisodeRow};
-use crate::report::trace::TraceWriter;
-use crate::runner::{run_scenario, threshold_traffic, RunOptions};
-use crate::scenario::{self, PolicyKind, TrafficModelKind};
-use crate::simulator::SimError;
+use super::{bad_input, sim_error};
 use anyhow::Context;
 use clap::Args;
+use densemerge::report::atomic::AtomicFile;
+use densemerge::report::decisions::write_decisions;
+use densemerge::report::decisions::SharedRows;
+use densemerge::report::row::{to_csv, EpisodeRow};
+use densemerge::report::trace::TraceWriter;
+use densemerge::runner::{run_scenario, threshold_traffic, RunOptions};
+use densemerge::scenario::{self, PolicyKind, TrafficModelKind};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -110,10 +109,7 @@ pub(super) fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         Some(t) => run_scenario(&sc, seed, &opts, Box::new(rows.clone()), t),
         None => run_scenario(&sc, seed, &opts, Box::new(rows.clone()), &mut ()),
     }
-    .map_err(|e| match e {
-        SimError::Setup(_) => bad_input(e),
-        SimError::Command(_) => anyhow::Error::new(e),
-    })?;
+    .map_err(sim_error)?;
     if let Some(t) = trace {
         t.finish().context("cannot write the trace file")?;
     }

@@ -1,138 +1,35 @@
-//! The step loop of one episode over a [`Simulator`]: observe, let the policy
-//! act, integrate the ego in Rust, place it into the simulator, step; then check
-//! contact (own oriented boxes, authoritative), merge and timeout.
+//! One episode over a [`Simulator`]: an [`Episode`] whose [`Episode::tick`]
+//! is sense → decide → actuate → step → judge. Rust integrates the ego
+//! (kinematic bicycle) and places it into the simulator; the traffic model
+//! overrides target-lane cars; contact is judged on Rust's own oriented boxes
+//! (authoritative), beside the collisions the simulator reports.
 //!
-//! Tick order per step `k` (state at `t_k` → `t_{k+1}`): observe → policy →
-//! bicycle integration → commands → simulator step → checks on `t_{k+1}`.
+//! Tick order per step `k` (state at `t_k` → `t_{k+1}`): sense what the ego
+//! sees at `t_k` → the policy and the traffic model decide → the ego is
+//! integrated and the commands applied → the simulator steps and is observed
+//! → the world at `t_{k+1}` is judged.
 
+#[cfg(test)]
+mod fake;
+mod judge;
+mod observer;
 mod outcome;
+mod setup;
 
+pub use judge::{ending, judge, Verdict};
+pub use observer::{DecisionRecord, FnDecisionObserver, FnObserver, StepObserver, StepRecord};
 pub use outcome::Outcome;
+pub use setup::EpisodeSetup;
 
-use crate::geom::{OrientedBox, RoadFrame};
+use crate::geom::contact::EgoBody;
 use crate::policy::EgoPolicy;
-use crate::scenario::Scenario;
-use crate::simulator::{Commands, EgoPlacement, Pose, SimError, Simulator, WorldSnapshot};
+use crate::simulator::{Commands, EgoPlacement, SimError, Simulator, WorldSnapshot};
+use crate::sumo::ids::EGO_ID;
 use crate::traffic::rear_car::{TrafficModel, TrafficStep};
-use crate::vehicle::bicycle::{BicycleParams, BicycleState};
-use crate::world::{CarState, EgoState, RoadInfo, WorldView};
+use crate::vehicle::bicycle::{BicycleInput, BicycleState};
+use crate::world::{CarState, WorldView};
 use std::collections::BTreeSet;
-use std::time::Instant;
-
-/// Everything the loop needs, taken from a scenario.
-#[derive(Debug, Clone)]
-pub struct EpisodeSetup {
-    /// Step, s.
-    pub step_s: f64,
-    /// Timeout, s.
-    pub timeout_s: f64,
-    /// Sensing range along `s`, m.
-    pub sensing_range_m: f64,
-    /// Road frame.
-    pub frame: RoadFrame,
-    /// Ego bicycle limits.
-    pub bike: BicycleParams,
-    /// Ego length, m.
-    pub ego_length_m: f64,
-    /// Ego width, m.
-    pub ego_width_m: f64,
-    /// Ego state at t = 0 (road frame as a Cartesian frame: x = s, y = d).
-    pub ego_start: BicycleState,
-    /// Traffic car length, m.
-    pub car_length_m: f64,
-    /// Traffic car width, m.
-    pub car_width_m: f64,
-    /// Road facts given to the policy.
-    pub road: RoadInfo,
-}
-
-impl EpisodeSetup {
-    /// The setup of `scenario`'s episode.
-    pub fn from_scenario(sc: &Scenario) -> Self {
-        let net = &sc.network;
-        let half_ego_lane = net.ego_lane.width_m / 2.0;
-        let half_target = net.target_lane().width_m / 2.0;
-        Self {
-            step_s: sc.step_s,
-            timeout_s: sc.timeout_s,
-            sensing_range_m: sc.sensing_range_m,
-            frame: net.frame.clone(),
-            bike: sc.ego.bicycle(),
-            ego_length_m: sc.ego.length_m,
-            ego_width_m: sc.ego.width_m,
-            ego_start: BicycleState {
-                x_m: net.ego_lane_start_s_m + sc.ego.start_offset_m + sc.ego.length_m / 2.0,
-                y_m: -half_ego_lane,
-                heading_rad: 0.0,
-                speed_mps: sc.traffic.speed_mps,
-                steer_rad: 0.0,
-            },
-            car_length_m: sc.traffic.car_length_m,
-            car_width_m: sc.traffic.car_width_m,
-            road: RoadInfo {
-                ego_lane_d_m: -half_ego_lane,
-                target_lane_d_m: half_target,
-                ego_lane_end_s_m: net.ego_lane_end_s_m,
-                traffic_speed_mps: sc.traffic.speed_mps,
-            },
-        }
-    }
-
-    /// World pose of a road-frame bicycle state.
-    pub fn world_pose(&self, st: &BicycleState) -> Pose {
-        let (x, y) = self.frame.to_world(st.x_m, st.y_m);
-        Pose {
-            x_m: x,
-            y_m: y,
-            heading_rad: self.frame.heading_to_world(st.x_m, st.heading_rad),
-        }
-    }
-
-    /// The ego as the simulator reports it, in the road frame (steering unknown: 0).
-    pub fn ego_from_snapshot(&self, snap: &WorldSnapshot) -> Option<BicycleState> {
-        let pose = snap.ego?;
-        let (s, d) = self.frame.to_road(pose.x_m, pose.y_m);
-        Some(BicycleState {
-            x_m: s,
-            y_m: d,
-            heading_rad: self.frame.heading_to_road(s, pose.heading_rad),
-            speed_mps: snap.ego_speed_mps,
-            steer_rad: 0.0,
-        })
-    }
-
-    fn ego_state(st: &BicycleState) -> EgoState {
-        EgoState {
-            s_m: st.x_m,
-            d_m: st.y_m,
-            heading_rad: st.heading_rad,
-            speed_mps: st.speed_mps,
-            steer_rad: st.steer_rad,
-        }
-    }
-
-    /// Every reported car in the road frame, sorted by `s`.
-    pub fn cars_in_road_frame(&self, snap: &WorldSnapshot) -> Vec<CarState> {
-        let mut cars: Vec<CarState> = snap
-            .cars
-            .iter()
-            .map(|c| {
-                let (s, d) = self.frame.to_road(c.pose.x_m, c.pose.y_m);
-                CarState {
-                    id: c.id,
-                    s_m: s,
-                    d_m: d,
-                    speed_mps: c.speed_mps,
-                    accel_mps2: c.accel_mps2,
-                    length_m: self.car_length_m,
-                    width_m: self.car_width_m,
-                }
-            })
-            .collect();
-        cars.sort_by(|a, b| a.s_m.total_cmp(&b.s_m).then(a.id.cmp(&b.id)));
-        cars
-    }
-}
+use std::time::{Duration, Instant};
 
 /// Wall-clock cost of each part of every step, µs.
 #[derive(Debug, Clone, Default)]
@@ -179,46 +76,6 @@ pub struct EpisodeResult {
     pub timings: StepTimings,
 }
 
-/// What happened in one step, for observers (traces, tests).
-#[derive(Debug, Clone, Copy)]
-pub struct StepRecord<'a> {
-    /// Episode time after the step, s.
-    pub time_s: f64,
-    /// The ego as Rust integrated it.
-    pub ego: EgoState,
-    /// The ego's world pose as Rust placed it.
-    pub ego_pose: Pose,
-    /// The ego's world pose as the simulator reports it.
-    pub ego_reported: Option<Pose>,
-    /// Observed cars in the road frame, sorted by `s`.
-    pub cars: &'a [CarState],
-    /// The raw snapshot.
-    pub snapshot: &'a WorldSnapshot,
-}
-
-/// What was decided at the start of a step, from the world at `time_s`.
-#[derive(Debug, Clone, Copy)]
-pub struct DecisionRecord<'a> {
-    /// Episode time of the observation the decisions were made on, s.
-    pub time_s: f64,
-    /// The ego then.
-    pub ego: EgoState,
-    /// The cars the ego could see then, sorted by `s`.
-    pub visible: &'a [CarState],
-    /// The traffic model's overrides for the coming step.
-    pub traffic: &'a TrafficStep,
-}
-
-/// Receives every step; `()` ignores them.
-pub trait StepObserver {
-    /// Called before each step, once the policy and the traffic model have decided.
-    fn on_decision(&mut self, _record: &DecisionRecord) {}
-    /// Called after each step's checks.
-    fn on_step(&mut self, _record: &StepRecord) {}
-}
-
-impl StepObserver for () {}
-
 /// Who drives the ego.
 pub enum EgoDriver<'a> {
     /// A Rust policy; the ego is integrated in Rust and placed into the simulator.
@@ -228,175 +85,381 @@ pub enum EgoDriver<'a> {
 }
 
 fn lost_ego() -> SimError {
-    SimError::Command("the simulator no longer has the ego".into())
+    SimError::command("the simulator no longer has the ego", None)
+}
+
+/// An episode in progress: the simulator, who drives, and what has been seen so far.
+pub struct Episode<'a, 'd> {
+    sim: &'a mut dyn Simulator,
+    driver: EgoDriver<'d>,
+    traffic: &'a mut dyn TrafficModel,
+    setup: &'a EpisodeSetup,
+    observer: &'a mut dyn StepObserver,
+    /// The ego now (road frame as a Cartesian frame: x = s, y = d).
+    ego: BicycleState,
+    /// The simulator's world now, and its cars in the road frame sorted by `s`.
+    snapshot: WorldSnapshot,
+    cars: Vec<CarState>,
+    steps: u64,
+    max_steps: u64,
+    min_distance_m: f64,
+    /// Distinct collisions involving the ego that the simulator reported.
+    sim_pairs: BTreeSet<(String, String)>,
+    timings: StepTimings,
+}
+
+impl<'a, 'd> Episode<'a, 'd> {
+    /// Observes the simulator's first world and gets ready to tick.
+    pub fn start(
+        sim: &'a mut dyn Simulator,
+        driver: EgoDriver<'d>,
+        traffic: &'a mut dyn TrafficModel,
+        setup: &'a EpisodeSetup,
+        observer: &'a mut dyn StepObserver,
+    ) -> Result<Self, SimError> {
+        let snapshot = sim.observe()?;
+        let cars = setup.cars_in_road_frame(&snapshot);
+        let ego = match driver {
+            EgoDriver::Rust(_) => setup.ego_start,
+            EgoDriver::Simulator => setup.ego_from_snapshot(&snapshot).ok_or_else(lost_ego)?,
+        };
+        Ok(Self {
+            sim,
+            driver,
+            traffic,
+            setup,
+            observer,
+            ego,
+            snapshot,
+            cars,
+            steps: 0,
+            max_steps: (setup.timeout_s / setup.step_s).round() as u64,
+            min_distance_m: f64::INFINITY,
+            sim_pairs: BTreeSet::new(),
+            timings: StepTimings::default(),
+        })
+    }
+
+    /// Ticks until the episode ends.
+    pub fn run(mut self) -> Result<EpisodeResult, SimError> {
+        loop {
+            if let Some(result) = self.tick()? {
+                return Ok(result);
+            }
+        }
+    }
+
+    /// One step: sense → decide → actuate → step → judge. `Some` when the episode has ended.
+    pub fn tick(&mut self) -> Result<Option<EpisodeResult>, SimError> {
+        let t0 = Instant::now();
+        let visible = self.sense();
+        let (input, decided) = self.decide(&visible);
+        let placement = self.actuate(input, decided)?;
+        let t1 = Instant::now();
+        self.sim.step()?;
+        let t2 = Instant::now();
+        self.observe_after_step(placement.is_some())?;
+        let t3 = Instant::now();
+        let verdict = self.judge_step(placement);
+        let t4 = Instant::now();
+        self.record_timings([t0, t1, t2, t3, t4]);
+        let time_s = self.steps as f64 * self.setup.step_s;
+        Ok(
+            ending(&verdict, self.steps, self.max_steps, time_s).map(|(outcome, merge_time_s)| EpisodeResult {
+                outcome,
+                merge_time_s,
+                min_distance_m: self.min_distance_m,
+                collisions_own: verdict.contacts,
+                collisions_sim: self.sim_pairs.len() as u32,
+                sim_steps: self.steps,
+                timings: std::mem::take(&mut self.timings),
+            }),
+        )
+    }
+
+    /// Sense: the target-lane cars within the ego's sensing range.
+    fn sense(&self) -> Vec<CarState> {
+        self.cars
+            .iter()
+            .filter(|c| (c.s_m - self.ego.x_m).abs() <= self.setup.sensing_range_m)
+            .copied()
+            .collect()
+    }
+
+    /// Decide: the policy's inputs (none when the simulator drives the ego) and
+    /// the traffic model's overrides, from the world now; the observer hears them.
+    fn decide(&mut self, visible: &[CarState]) -> (Option<BicycleInput>, TrafficStep) {
+        let setup = self.setup;
+        let view = WorldView {
+            time_s: self.steps as f64 * setup.step_s,
+            ego: EpisodeSetup::ego_state(&self.ego),
+            ego_length_m: setup.ego_length_m,
+            ego_width_m: setup.ego_width_m,
+            cars: visible,
+            road: setup.road,
+        };
+        let input = match &mut self.driver {
+            EgoDriver::Rust(policy) => Some(policy.act(&view)),
+            EgoDriver::Simulator => None,
+        };
+        let decided = self
+            .traffic
+            .control(&view.ego, setup.ego_length_m, setup.ego_width_m, visible, setup.step_s);
+        self.observer.on_decision(&DecisionRecord {
+            time_s: view.time_s,
+            ego: view.ego,
+            visible,
+            traffic: &decided,
+        });
+        (input, decided)
+    }
+
+    /// Actuate: integrate a Rust-driven ego over the step and hand the simulator
+    /// its placement and the traffic overrides.
+    fn actuate(&mut self, input: Option<BicycleInput>, decided: TrafficStep) -> Result<Option<EgoPlacement>, SimError> {
+        let setup = self.setup;
+        let placement = input.map(|input| {
+            self.ego = setup.bike.step(&self.ego, input, setup.step_s);
+            EgoPlacement {
+                pose: setup.world_pose(&self.ego),
+                speed_mps: self.ego.speed_mps,
+            }
+        });
+        self.sim.apply(&Commands {
+            ego: placement,
+            car_accelerations: decided.accelerations,
+            car_releases: decided.releases,
+        })?;
+        Ok(placement)
+    }
+
+    /// After the simulator's step: its new world, and the ego from it when the simulator drives.
+    fn observe_after_step(&mut self, rust_driven: bool) -> Result<(), SimError> {
+        self.snapshot = self.sim.observe()?;
+        if !rust_driven {
+            self.ego = self.setup.ego_from_snapshot(&self.snapshot).ok_or_else(lost_ego)?;
+        }
+        self.steps += 1;
+        Ok(())
+    }
+
+    /// Judge the new world; tally distances and the simulator's collisions; the observer hears the step.
+    fn judge_step(&mut self, placement: Option<EgoPlacement>) -> Verdict {
+        let setup = self.setup;
+        self.cars = setup.cars_in_road_frame(&self.snapshot);
+        let e = &self.ego;
+        let body = EgoBody::new(e.x_m, e.y_m, e.heading_rad, setup.ego_length_m, setup.ego_width_m);
+        let verdict = judge(&body, &self.cars, setup.road.ego_lane_end_s_m);
+        self.min_distance_m = self.min_distance_m.min(verdict.min_distance_m);
+        for (a, b) in &self.snapshot.reported_collisions {
+            if a == EGO_ID || b == EGO_ID {
+                self.sim_pairs.insert((a.clone(), b.clone()));
+            }
+        }
+        self.observer.on_step(&StepRecord {
+            time_s: self.steps as f64 * setup.step_s,
+            ego: EpisodeSetup::ego_state(&self.ego),
+            ego_pose: placement.map_or_else(|| setup.world_pose(&self.ego), |p| p.pose),
+            ego_reported: self.snapshot.ego,
+            cars: &self.cars,
+            snapshot: &self.snapshot,
+        });
+        verdict
+    }
+
+    fn record_timings(&mut self, [t0, t1, t2, t3, t4]: [Instant; 5]) {
+        let us = |d: Duration| d.as_secs_f64() * 1e6;
+        self.timings.control_us.push(us((t1 - t0) + (t4 - t3)));
+        self.timings.sim_step_us.push(us(t2 - t1));
+        self.timings.observe_us.push(us(t3 - t2));
+    }
 }
 
 /// Runs one episode to its outcome.
 pub fn run_episode(
     sim: &mut dyn Simulator,
-    mut driver: EgoDriver,
+    driver: EgoDriver,
     traffic: &mut dyn TrafficModel,
     setup: &EpisodeSetup,
     observer: &mut dyn StepObserver,
 ) -> Result<EpisodeResult, SimError> {
-    let mut ego = setup.ego_start;
-    let mut timings = StepTimings::default();
-    let mut min_distance = f64::INFINITY;
-    let mut sim_pairs: BTreeSet<(String, String)> = BTreeSet::new();
-    let mut steps: u64 = 0;
-    let max_steps = (setup.timeout_s / setup.step_s).round() as u64;
-    let mut snapshot = sim.observe()?;
-    let mut cars = setup.cars_in_road_frame(&snapshot);
-    if let EgoDriver::Simulator = driver {
-        ego = setup.ego_from_snapshot(&snapshot).ok_or_else(lost_ego)?;
-    }
-    loop {
-        let t0 = Instant::now();
-        // `cars` is the road-frame view of `snapshot`, carried over from the last step.
-        let visible: Vec<CarState> = cars
-            .iter()
-            .filter(|c| (c.s_m - ego.x_m).abs() <= setup.sensing_range_m)
-            .copied()
-            .collect();
-        let view = WorldView {
-            time_s: steps as f64 * setup.step_s,
-            ego: EpisodeSetup::ego_state(&ego),
-            ego_length_m: setup.ego_length_m,
-            ego_width_m: setup.ego_width_m,
-            cars: &visible,
-            road: setup.road,
-        };
-        let input = match &mut driver {
-            EgoDriver::Rust(policy) => Some(policy.act(&view)),
-            EgoDriver::Simulator => None,
-        };
-        let decided = traffic.control(&view.ego, setup.ego_length_m, setup.ego_width_m, &visible, setup.step_s);
-        observer.on_decision(&DecisionRecord {
-            time_s: view.time_s,
-            ego: view.ego,
-            visible: &visible,
-            traffic: &decided,
-        });
-        let placement = input.map(|input| {
-            ego = setup.bike.step(&ego, input, setup.step_s);
-            EgoPlacement {
-                pose: setup.world_pose(&ego),
-                speed_mps: ego.speed_mps,
-            }
-        });
-        sim.apply(&Commands {
-            ego: placement,
-            car_accelerations: decided.accelerations,
-            car_releases: decided.releases,
-        })?;
-        let t1 = Instant::now();
-        sim.step()?;
-        let t2 = Instant::now();
-        snapshot = sim.observe()?;
-        if placement.is_none() {
-            ego = setup.ego_from_snapshot(&snapshot).ok_or_else(lost_ego)?;
-        }
-        let ego_pose = placement.map_or_else(|| setup.world_pose(&ego), |p| p.pose);
-        let t3 = Instant::now();
-        steps += 1;
-        let time_s = steps as f64 * setup.step_s;
-
-        cars = setup.cars_in_road_frame(&snapshot);
-        let ego_box = OrientedBox {
-            x_m: ego.x_m,
-            y_m: ego.y_m,
-            heading_rad: ego.heading_rad,
-            length_m: setup.ego_length_m,
-            width_m: setup.ego_width_m,
-        };
-        let mut contacts = 0u32;
-        for c in &cars {
-            let b = OrientedBox {
-                x_m: c.s_m,
-                y_m: c.d_m,
-                heading_rad: 0.0,
-                length_m: c.length_m,
-                width_m: c.width_m,
-            };
-            let dist = ego_box.distance(&b);
-            min_distance = min_distance.min(dist);
-            if dist == 0.0 {
-                contacts += 1;
-            }
-        }
-        let corners = ego_box.corners();
-        let past_lane_end = corners.iter().any(|&(s, d)| s > setup.road.ego_lane_end_s_m && d < 0.0);
-        if past_lane_end {
-            contacts += 1;
-        }
-        for (a, b) in &snapshot.reported_collisions {
-            if a == "ego" || b == "ego" {
-                sim_pairs.insert((a.clone(), b.clone()));
-            }
-        }
-        let merged = corners.iter().all(|&(_, d)| d >= 0.0);
-        observer.on_step(&StepRecord {
-            time_s,
-            ego: EpisodeSetup::ego_state(&ego),
-            ego_pose,
-            ego_reported: snapshot.ego,
-            cars: &cars,
-            snapshot: &snapshot,
-        });
-        let t4 = Instant::now();
-        timings.control_us.push(((t1 - t0) + (t4 - t3)).as_secs_f64() * 1e6);
-        timings.sim_step_us.push((t2 - t1).as_secs_f64() * 1e6);
-        timings.observe_us.push((t3 - t2).as_secs_f64() * 1e6);
-
-        let ended = if contacts > 0 {
-            Some((Outcome::Collision, None))
-        } else if merged {
-            Some((Outcome::Merged, Some(time_s)))
-        } else if steps >= max_steps {
-            Some((Outcome::Timeout, None))
-        } else {
-            None
-        };
-        if let Some((outcome, merge_time_s)) = ended {
-            return Ok(EpisodeResult {
-                outcome,
-                merge_time_s,
-                min_distance_m: min_distance,
-                collisions_own: contacts,
-                collisions_sim: sim_pairs.len() as u32,
-                sim_steps: steps,
-                timings,
-            });
-        }
-    }
+    Episode::start(sim, driver, traffic, setup, observer)?.run()
 }
 
-/// An observer of steps made of a closure.
-pub struct FnObserver<F: FnMut(&StepRecord)>(pub F);
+#[cfg(test)]
+mod tests {
+    use super::fake::{ego_hit_by, setup, FakeCar, FakeSimulator};
+    use super::*;
+    use crate::policy::Scripted;
+    use crate::world::CarId;
 
-impl<F: FnMut(&StepRecord)> StepObserver for FnObserver<F> {
-    fn on_step(&mut self, record: &StepRecord) {
-        (self.0)(record)
+    fn run(
+        setup: &EpisodeSetup,
+        sim: &mut FakeSimulator,
+        policy: &mut dyn EgoPolicy,
+        observer: &mut dyn StepObserver,
+    ) -> EpisodeResult {
+        run_episode(sim, EgoDriver::Rust(policy), &mut (), setup, observer).unwrap_or_else(|e| panic!("{e}"))
     }
-}
 
-/// An observer of decisions made of a closure.
-pub struct FnDecisionObserver<F: FnMut(&DecisionRecord)>(pub F);
-
-impl<F: FnMut(&DecisionRecord)> StepObserver for FnDecisionObserver<F> {
-    fn on_decision(&mut self, record: &DecisionRecord) {
-        (self.0)(record)
+    /// Steers towards the target lane's centre.
+    fn swerve() -> Scripted<impl FnMut(&WorldView) -> BicycleInput> {
+        Scripted(|v: &WorldView| BicycleInput {
+            accel_mps2: 0.0,
+            steer_rad: (0.4 * (v.road.target_lane_d_m - v.ego.d_m) - 1.5 * v.ego.heading_rad).clamp(-0.3, 0.3),
+        })
     }
-}
 
-/// Two observers in one.
-impl<A: StepObserver, B: StepObserver> StepObserver for (A, B) {
-    fn on_decision(&mut self, record: &DecisionRecord) {
-        self.0.on_decision(record);
-        self.1.on_decision(record);
+    #[test]
+    fn an_ego_that_crosses_into_an_empty_lane_merges_when_its_whole_body_is_over() {
+        let s = setup(20.0, 30.0);
+        let mut sim = FakeSimulator::new(&s, vec![]);
+        let mut merged_at_step = None;
+        let mut obs = FnObserver(|r: &StepRecord| {
+            let body = EgoBody::new(r.ego.s_m, r.ego.d_m, r.ego.heading_rad, 4.8, 1.9);
+            if body.beyond_marking() && merged_at_step.is_none() {
+                merged_at_step = Some(r.time_s);
+            }
+        });
+        let r = run(&s, &mut sim, &mut swerve(), &mut obs);
+        assert_eq!(r.outcome, Outcome::Merged);
+        assert_eq!(
+            r.merge_time_s, merged_at_step,
+            "the first step with the whole body over"
+        );
+        assert!(r.merge_time_s.is_some_and(|t| t > 1.0 && t < 10.0), "{r:?}");
+        assert_eq!((r.collisions_own, r.collisions_sim), (0, 0));
+        assert_eq!(r.min_distance_m, f64::INFINITY, "no car was ever seen");
+        assert_eq!(sim.received.len() as u64, r.sim_steps);
+        assert!(
+            sim.received.iter().all(|c| c.ego.is_some()),
+            "Rust places the ego every step"
+        );
     }
-    fn on_step(&mut self, record: &StepRecord) {
-        self.0.on_step(record);
-        self.1.on_step(record);
+
+    #[test]
+    fn swerving_into_a_car_alongside_is_a_collision_with_that_car() {
+        let s = setup(20.0, 30.0);
+        let mut sim = FakeSimulator::new(
+            &s,
+            vec![FakeCar {
+                id: CarId(4),
+                s_m: 20.0,
+                speed_mps: 5.0,
+            }],
+        );
+        let r = run(&s, &mut sim, &mut swerve(), &mut ());
+        assert_eq!(r.outcome, Outcome::Collision);
+        assert_eq!((r.collisions_own, r.min_distance_m, r.merge_time_s), (1, 0.0, None));
+    }
+
+    #[test]
+    fn driving_on_past_the_end_of_the_ego_lane_hits_the_wall() {
+        let s = setup(150.0, 60.0);
+        let mut sim = FakeSimulator::new(&s, vec![]);
+        let mut hold = Scripted(|_: &WorldView| BicycleInput::default());
+        let r = run(&s, &mut sim, &mut hold, &mut ());
+        assert_eq!(r.outcome, Outcome::Collision);
+        assert_eq!(r.collisions_own, 1);
+        // The front corners pass 200 m when the centre passes 197.6 m: 47.6 m at 5 m/s.
+        let t = r.sim_steps as f64 * 0.1;
+        assert!((t - 47.6 / 5.0).abs() <= 0.1 + 1e-9, "{t}");
+    }
+
+    #[test]
+    fn an_ego_that_stops_in_its_lane_times_out_at_the_timeout() {
+        let s = setup(20.0, 12.0);
+        let mut sim = FakeSimulator::new(&s, vec![]);
+        let mut brake = Scripted(|_: &WorldView| BicycleInput {
+            accel_mps2: -3.0,
+            steer_rad: 0.0,
+        });
+        let r = run(&s, &mut sim, &mut brake, &mut ());
+        assert_eq!(r.outcome, Outcome::Timeout);
+        assert_eq!((r.sim_steps, r.merge_time_s, r.collisions_own), (120, None, 0));
+    }
+
+    #[test]
+    fn simulator_collisions_with_the_ego_are_counted_once_per_pair() {
+        let s = setup(20.0, 2.0);
+        let car = FakeCar {
+            id: CarId(7),
+            s_m: 60.0,
+            speed_mps: 5.0,
+        };
+        let mut sim = FakeSimulator::new(&s, vec![car]);
+        let (a, b) = ego_hit_by(CarId(7));
+        sim.collisions_after = vec![
+            (3, a.clone(), b.clone()),
+            (4, a, b),
+            (5, "car0001".into(), "car0002".into()),
+        ];
+        let mut hold = Scripted(|_: &WorldView| BicycleInput::default());
+        let r = run(&s, &mut sim, &mut hold, &mut ());
+        assert_eq!(r.outcome, Outcome::Timeout);
+        assert_eq!(
+            (r.collisions_sim, r.collisions_own),
+            (1, 0),
+            "traffic-only collisions are not the ego's"
+        );
+        assert!(
+            (r.min_distance_m - (60.0 - 20.0 - 4.8f64).hypot(1.8)).abs() < 1e-6,
+            "{}",
+            r.min_distance_m
+        );
+    }
+
+    #[test]
+    fn observers_hear_every_decision_before_its_step_and_every_step_after_it() {
+        let s = setup(20.0, 1.0);
+        let mut sim = FakeSimulator::new(
+            &s,
+            vec![
+                FakeCar {
+                    id: CarId(1),
+                    s_m: 40.0,
+                    speed_mps: 5.0,
+                },
+                FakeCar {
+                    id: CarId(2),
+                    s_m: 120.0,
+                    speed_mps: 5.0,
+                },
+            ],
+        );
+        let mut hold = Scripted(|_: &WorldView| BicycleInput::default());
+        #[derive(Default)]
+        struct Log(Vec<(char, f64, usize)>);
+        impl StepObserver for Log {
+            fn on_decision(&mut self, r: &DecisionRecord) {
+                self.0.push(('d', r.time_s, r.visible.len()));
+            }
+            fn on_step(&mut self, r: &StepRecord) {
+                self.0.push(('s', r.time_s, r.cars.len()));
+            }
+        }
+        let mut log = Log::default();
+        let r = run(&s, &mut sim, &mut hold, &mut log);
+        assert_eq!(r.sim_steps, 10);
+        assert_eq!(log.0.len(), 20);
+        for (k, pair) in log.0.chunks(2).enumerate() {
+            let t = k as f64 * 0.1;
+            assert_eq!(pair[0].0, 'd');
+            assert!((pair[0].1 - t).abs() < 1e-9 && (pair[1].1 - (t + 0.1)).abs() < 1e-9);
+            assert_eq!(pair[0].2, 1, "only the car within 50 m is visible");
+            assert_eq!(pair[1].2, 2, "every reported car is judged");
+        }
+    }
+
+    #[test]
+    fn a_simulator_driven_ego_is_read_back_from_the_simulator() {
+        let s = setup(150.0, 60.0);
+        let mut sim = FakeSimulator::new(&s, vec![]);
+        let r = run_episode(&mut sim, EgoDriver::Simulator, &mut (), &s, &mut ()).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(r.outcome, Outcome::Collision, "it drove on into the end of its lane");
+        assert!(sim.received.iter().all(|c| c.ego.is_none()), "Rust never places it");
+        let mut lost = FakeSimulator::new(&s, vec![]);
+        lost.ego = None;
+        assert!(run_episode(&mut lost, EgoDriver::Simulator, &mut (), &s, &mut ()).is_err());
     }
 }

@@ -1,6 +1,8 @@
-//! Geometry shared by every module: oriented boxes (collision checks and box
-//! distances) and the road frame `(s, d)` built from lane geometry.
+//! Geometry shared by every module: oriented boxes, the one contact model
+//! (ego box against car boxes and the lane-end wall) and the road frame `(s, d)`
+//! built from lane geometry.
 
+pub mod contact;
 pub mod obb;
 pub mod road_frame;
 

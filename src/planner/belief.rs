@@ -115,7 +115,10 @@ mod tests {
     #[test]
     fn observations_classify_yield_close_and_nothing() {
         let p = PlannerParams::default();
-        let before = AgentSnapshot { id: CarId(1), gap_m: 2.4 };
+        let before = AgentSnapshot {
+            id: CarId(1),
+            gap_m: 2.4,
+        };
         assert_eq!(observe(&p, &before, 2.4, -1.0, -1.85), Observation::Yielded);
         assert_eq!(observe(&p, &before, 3.0, 0.0, -1.85), Observation::Yielded);
         assert_eq!(observe(&p, &before, 1.5, 0.0, -1.85), Observation::Closed);

@@ -67,7 +67,7 @@ pub fn reward(p: &PlannerParams, model: &EgoModel, world: &SimWorld, it: &Intera
     let progress = ((e.y_m - road.ego_lane_d_m) / (road.target_lane_d_m - road.ego_lane_d_m)).clamp(0.0, 1.0);
     let f = &world.cars[it.follower];
     let l = &world.cars[it.leader];
-    let (free_lo, free_hi) = (f.s_m + f.length_m / 2.0, l.s_m - l.length_m / 2.0);
+    let (free_lo, free_hi) = (f.car.front_s_m(), l.car.rear_s_m());
     let (body_lo, body_hi) = (e.x_m - model.length_m / 2.0, e.x_m + model.length_m / 2.0);
     let aligned = ((free_hi.min(body_hi) - free_lo.max(body_lo)).max(0.0) / model.length_m).min(1.0);
     let success = if run.first_contact.is_some() {

@@ -62,7 +62,6 @@ pub enum InteractionMode {
     Joint,
 }
 
-
 /// Planner parameters.
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]

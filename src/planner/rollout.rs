@@ -6,27 +6,17 @@
 use super::intentions::{command, Controller, EgoModel, GapTrack};
 use super::params::PlannerParams;
 use super::prediction::{fitted_idm, AgentIntention};
-use crate::geom::obb::PreparedBox;
-use crate::geom::OrientedBox;
+use crate::geom::contact::{car_box, EgoBody};
 use crate::vehicle::bicycle::BicycleState;
-use crate::vehicle::idm::{acceleration_mps2, IdmParams, Leader};
-use crate::world::{CarId, CarState};
+use crate::vehicle::idm::{acceleration_mps2, EgoAhead, IdmParams, Leader};
+use crate::world::CarState;
 
-/// A predicted traffic car.
+/// A predicted traffic car: its state as seen at the replan, advanced by the
+/// rollout, and the IDM it is predicted with.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SimCar {
-    /// The car.
-    pub id: CarId,
-    /// Centre `s`, m.
-    pub s_m: f64,
-    /// Centre `d`, m.
-    pub d_m: f64,
-    /// Speed, m/s.
-    pub speed_mps: f64,
-    /// Length, m.
-    pub length_m: f64,
-    /// Width, m.
-    pub width_m: f64,
+    /// The car's state (position and speed change as the rollout steps).
+    pub car: CarState,
     /// Its prediction IDM.
     pub idm: IdmParams,
 }
@@ -49,12 +39,7 @@ impl SimWorld {
             .map(|(i, c)| {
                 let gap = cars.get(i + 1).map(|l| l.rear_s_m() - c.front_s_m());
                 SimCar {
-                    id: c.id,
-                    s_m: c.s_m,
-                    d_m: c.d_m,
-                    speed_mps: c.speed_mps,
-                    length_m: c.length_m,
-                    width_m: c.width_m,
+                    car: *c,
                     idm: fitted_idm(p, c.speed_mps, gap),
                 }
             })
@@ -132,10 +117,10 @@ impl Stretch {
 
 /// The target gap's track in `world`.
 pub fn gap_track(world: &SimWorld, it: &Interaction) -> GapTrack {
-    let f = &world.cars[it.follower];
-    let l = &world.cars[it.leader];
+    let f = &world.cars[it.follower].car;
+    let l = &world.cars[it.leader].car;
     GapTrack {
-        centre_s_m: ((l.s_m - l.length_m / 2.0) + (f.s_m + f.length_m / 2.0)) / 2.0,
+        centre_s_m: (l.rear_s_m() + f.front_s_m()) / 2.0,
         speed_mps: (l.speed_mps + f.speed_mps) / 2.0,
     }
 }
@@ -145,21 +130,17 @@ fn accelerations(world: &SimWorld, model: &EgoModel, it: &Interaction, live: usi
     out.clear();
     let mut binding = 0u64;
     let ego = &world.ego;
-    let ego_rear = ego.x_m - model.length_m / 2.0;
-    let ego_speed = ego.speed_mps * ego.heading_rad.cos();
-    for (i, c) in world.cars.iter().enumerate().take(live) {
+    let ahead = EgoAhead::new(ego.x_m, model.length_m, ego.speed_mps, ego.heading_rad);
+    for (i, sim) in world.cars.iter().enumerate().take(live) {
+        let c = &sim.car;
         let leader = world.cars.get(i + 1).map(|l| Leader {
-            gap_m: (l.s_m - l.length_m / 2.0) - (c.s_m + c.length_m / 2.0),
-            speed_mps: l.speed_mps,
+            gap_m: l.car.rear_s_m() - c.front_s_m(),
+            speed_mps: l.car.speed_mps,
         });
-        let mut a = acceleration_mps2(&c.idm, c.speed_mps, leader);
+        let mut a = acceleration_mps2(&sim.idm, c.speed_mps, leader);
         let yields = it.yields(i);
         if (yields || it.track_binding) && ego.x_m > c.s_m {
-            let behind_ego = Leader {
-                gap_m: ego_rear - (c.s_m + c.length_m / 2.0),
-                speed_mps: ego_speed,
-            };
-            let y = acceleration_mps2(&c.idm, c.speed_mps, Some(behind_ego));
+            let y = acceleration_mps2(&sim.idm, c.speed_mps, Some(ahead.leader_of(c.front_s_m())));
             if y < a {
                 if i < 64 {
                     binding |= 1 << i;
@@ -169,14 +150,14 @@ fn accelerations(world: &SimWorld, model: &EgoModel, it: &Interaction, live: usi
                 }
             }
         }
-        out.push(a.clamp(-9.0, c.idm.max_accel_mps2.max(0.0)));
+        out.push(a.clamp(-9.0, sim.idm.max_accel_mps2.max(0.0)));
     }
     binding
 }
 
 /// Moves each car with its acceleration in `accel` (rearmost first) over one step.
 fn advance_cars(cars: &mut [SimCar], accel: &[f64], dt_s: f64) {
-    for (c, &a) in cars.iter_mut().zip(accel) {
+    for (c, &a) in cars.iter_mut().map(|sim| &mut sim.car).zip(accel) {
         let v = (c.speed_mps + a * dt_s).max(0.0);
         c.s_m += 0.5 * (c.speed_mps + v) * dt_s;
         c.speed_mps = v;
@@ -203,7 +184,7 @@ impl TrafficTape {
         };
         let mut w = world.clone();
         let mut scratch = Vec::with_capacity(w.cars.len());
-        let snapshot = |w: &SimWorld| w.cars.iter().map(|c| (c.s_m, c.speed_mps)).collect::<Vec<_>>();
+        let snapshot = |w: &SimWorld| w.cars.iter().map(|c| (c.car.s_m, c.car.speed_mps)).collect::<Vec<_>>();
         let mut states = vec![snapshot(&w)];
         for _ in 0..steps {
             accelerations(&w, model, &maintain, w.cars.len(), &mut scratch);
@@ -220,24 +201,11 @@ impl TrafficTape {
 /// skipped without an exact test.
 fn clearance(world: &SimWorld, model: &EgoModel, within_m: f64) -> f64 {
     let e = &world.ego;
-    let ego_box = PreparedBox::new(&OrientedBox {
-        x_m: e.x_m,
-        y_m: e.y_m,
-        heading_rad: e.heading_rad,
-        length_m: model.length_m,
-        width_m: model.width_m,
-    });
-    let corners = ego_box.corners();
-    if corners.iter().any(|&(s, d)| s > model.road.ego_lane_end_s_m && d < 0.0) {
+    let body = EgoBody::new(e.x_m, e.y_m, e.heading_rad, model.length_m, model.width_m);
+    if body.past_lane_end(model.road.ego_lane_end_s_m) {
         return 0.0;
     }
-    let (mut lo_s, mut hi_s, mut lo_d, mut hi_d) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
-    for &(s, d) in &corners {
-        lo_s = lo_s.min(s);
-        hi_s = hi_s.max(s);
-        lo_d = lo_d.min(d);
-        hi_d = hi_d.max(d);
-    }
+    let bounds = body.bounds();
     // SUMO's view: once the ego's front point is in the target lane, SUMO has it
     // on that lane as the stretch [front − length, front], and its cars (and its
     // collision check) see it there. Keep that stretch clear of every car too.
@@ -247,25 +215,17 @@ fn clearance(world: &SimWorld, model: &EgoModel, within_m: f64) -> f64 {
     );
     let in_target_lane = front_d > 0.0;
     let mut best = within_m;
-    for c in &world.cars {
-        let (hl, hw) = (c.length_m / 2.0, c.width_m / 2.0);
+    for c in world.cars.iter().map(|sim| &sim.car) {
         if in_target_lane {
+            let hl = c.length_m / 2.0;
             let lane_gap = (c.s_m - hl - front_s).max(front_s - model.length_m - (c.s_m + hl));
             best = best.min(lane_gap.max(0.0));
         }
-        let gap_s = (c.s_m - hl - hi_s).max(lo_s - (c.s_m + hl)).max(0.0);
-        let gap_d = (c.d_m - hw - hi_d).max(lo_d - (c.d_m + hw)).max(0.0);
-        if gap_s.max(gap_d) >= best {
+        let car = car_box(c.s_m, c.d_m, c.length_m, c.width_m);
+        if body.bounds_gap(bounds, &car) >= best {
             continue;
         }
-        let b = PreparedBox::new(&OrientedBox {
-            x_m: c.s_m,
-            y_m: c.d_m,
-            heading_rad: 0.0,
-            length_m: c.length_m,
-            width_m: c.width_m,
-        });
-        best = best.min(ego_box.distance(&b));
+        best = best.min(body.distance_to(&car));
     }
     best
 }
@@ -330,8 +290,8 @@ pub fn simulate(
         advance_cars(&mut world.cars[..live], scratch, dt_s);
         if let Some(t) = tape {
             for (c, &(s, v)) in world.cars[live..].iter_mut().zip(&t.states[start_step + k][live..]) {
-                c.s_m = s;
-                c.speed_mps = v;
+                c.car.s_m = s;
+                c.car.speed_mps = v;
             }
         }
         out.accel_effort += applied.accel_mps2.abs();

@@ -152,7 +152,10 @@ mod tests {
             PolicyVariant::new(PolicyKind::GapAcceptance, InteractionMode::Joint).to_string(),
             "gap-acceptance"
         );
-        assert_eq!("game-tree/single".parse::<PolicyVariant>().map(|v| v.to_string()).ok(), Some("game-tree".into()));
+        assert_eq!(
+            "game-tree/single".parse::<PolicyVariant>().map(|v| v.to_string()).ok(),
+            Some("game-tree".into())
+        );
     }
 
     #[test]

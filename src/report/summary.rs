@@ -166,7 +166,9 @@ pub fn paired_change(
 ) -> Option<PairedChange> {
     let pick = |(policy, depth): (PolicyVariant, u32)| -> BTreeMap<u64, (&EpisodeRow, f64)> {
         rows.iter()
-            .filter(|r| r.scenario == scenario && r.variant() == policy && r.depth == depth && r.outcome == Outcome::Merged)
+            .filter(|r| {
+                r.scenario == scenario && r.variant() == policy && r.depth == depth && r.outcome == Outcome::Merged
+            })
             .filter_map(|r| r.merge_time_s.map(|t| (r.seed, (r, t))))
             .collect()
     };

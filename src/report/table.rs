@@ -2,8 +2,8 @@
 //! Table I (depth × gap), the paired changes with their CIs, and the outcomes.
 
 use super::row::EpisodeRow;
-use crate::policy::PolicyVariant;
 use super::summary::{paired_change, Cell};
+use crate::policy::PolicyVariant;
 use std::collections::BTreeSet;
 use std::fmt::Write;
 

@@ -5,18 +5,18 @@
 mod error;
 mod raw;
 
-pub use error::ScenarioError;
 pub use crate::policy::variant::PolicyKind;
 use crate::policy::variant::PolicyVariant;
 pub use crate::traffic::queue::TrafficSpec;
 pub use crate::traffic::TrafficModelKind;
+pub use error::ScenarioError;
 pub use raw::{EgoSpec, NetworkSpec, RawScenario, SumoLcSpec};
 
 use crate::network::{net_file_of_config, MergeNetwork};
 use crate::planner::params::PlannerParams;
 use crate::policy::gap_acceptance::GapAcceptanceParams;
-use crate::traffic::threshold::ThresholdParams;
 use crate::traffic::queue::traffic_idm;
+use crate::traffic::threshold::ThresholdParams;
 use crate::vehicle::idm;
 use std::path::{Path, PathBuf};
 

@@ -4,8 +4,8 @@
 //! Function objects are looked up once and cached.
 
 use super::frame;
-use super::python::check_installation;
 use super::ids::{car_of, vehicle_id, EGO_ID};
+use super::python::check_installation;
 use crate::simulator::{CarSnapshot, Commands, SimError, Simulator, WorldSnapshot};
 use crate::world::CarId;
 use pyo3::prelude::*;
@@ -78,7 +78,7 @@ pub struct LibsumoSimulator {
 }
 
 fn cmd_err(what: &str) -> impl Fn(PyErr) -> SimError + '_ {
-    move |e| SimError::Command(format!("{what}: {e}"))
+    move |e| SimError::command(what, Some(Box::new(e)))
 }
 
 impl LibsumoSimulator {
@@ -90,10 +90,10 @@ impl LibsumoSimulator {
         let route_dir = tempfile::Builder::new()
             .prefix("densemerge-")
             .tempdir()
-            .map_err(|e| SimError::Setup(format!("cannot create a temporary folder: {e}")))?;
+            .map_err(|e| SimError::setup(format!("cannot create a temporary folder: {e}")))?;
         let route_file = route_dir.path().join("episode.rou.xml");
         std::fs::write(&route_file, routes_xml)
-            .map_err(|e| SimError::Setup(format!("cannot write {}: {e}", route_file.display())))?;
+            .map_err(|e| SimError::setup(format!("cannot write {}: {e}", route_file.display())))?;
         let program = if opts.gui {
             super::python::sumo_program("sumo-gui")?.to_string_lossy().into_owned()
         } else {
@@ -130,7 +130,7 @@ impl LibsumoSimulator {
             let ls = py.import(module).map_err(cmd_err("import libsumo / traci"))?;
             ls.getattr("start")
                 .and_then(|f| f.call1((args.clone(),)))
-                .map_err(|e| SimError::Command(format!("SUMO did not start with {}: {e}", opts.sumocfg.display())))?;
+                .map_err(|e| SimError::rejected(format!("SUMO refused to start with {}", opts.sumocfg.display()), e))?;
             let get = |path: &str| -> PyResult<Py<PyAny>> {
                 let mut obj = ls.clone().into_any();
                 for part in path.split('.') {
@@ -180,7 +180,7 @@ impl LibsumoSimulator {
             };
             let version = setup().map_err(|e| {
                 let _ = api.close.call0(py);
-                SimError::Command(format!("episode setup: {e}"))
+                SimError::command("episode setup", Some(Box::new(e)))
             })?;
             Ok((api, version))
         })?;

@@ -5,6 +5,7 @@
 pub mod bridge;
 pub mod frame;
 pub mod ids;
+pub mod netconvert;
 mod python;
 pub mod routes;
 

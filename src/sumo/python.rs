@@ -33,7 +33,7 @@ fn site_packages(venv: &Path) -> Option<PathBuf> {
 }
 
 fn missing(venv: &Path, what: &str) -> SimError {
-    SimError::Setup(format!(
+    SimError::setup(format!(
         "libsumo {what}: expected the pinned SUMO (libsumo {PINNED_SUMO_VERSION}) in the venv {} \
          (run scripts/ensure-sumo.sh, or set {VENV_VAR} to a venv with requirements-sumo.txt installed)",
         venv.display()
@@ -62,7 +62,7 @@ fn prepare(py: Python<'_>) -> Result<String, SimError> {
         .and_then(|m| m.getattr("version")?.call1(("libsumo",))?.extract())
         .map_err(py_err)?;
     if version != PINNED_SUMO_VERSION {
-        return Err(SimError::Setup(format!(
+        return Err(SimError::setup(format!(
             "libsumo {version} found in {}, expected {PINNED_SUMO_VERSION} (run scripts/ensure-sumo.sh)",
             site_dir.display()
         )));

@@ -3,8 +3,8 @@
 //! `insertionChecks="none"`, and the ego on its lane. Pure text building; the
 //! bridge writes it to the episode's temporary folder.
 
-use crate::network::MergeNetwork;
 use super::ids::{vehicle_id, EGO_ID};
+use crate::network::MergeNetwork;
 use crate::scenario::SumoLcSpec;
 use crate::traffic::queue::{QueuedCar, TrafficSpec};
 use std::fmt::Write;

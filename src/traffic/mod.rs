@@ -33,4 +33,3 @@ pub enum TrafficModelKind {
     /// Every car stays under SUMO's IDM; nobody reacts to a straddling ego.
     Idm,
 }
-

@@ -67,7 +67,6 @@ pub fn traffic_idm(t: &TrafficSpec, desired_mps: f64, headway_s: f64) -> IdmPara
     }
 }
 
-
 /// One car of the initial queue.
 #[derive(Debug, Clone, PartialEq)]
 pub struct QueuedCar {

@@ -6,7 +6,7 @@
 use super::queue::QueuedCar;
 use super::threshold::{self, Mode, RearSituation, ThresholdParams, Thresholds};
 use crate::seeds;
-use crate::vehicle::idm::{IdmParams, Leader};
+use crate::vehicle::idm::{EgoAhead, IdmParams, Leader};
 use crate::world::{CarId, CarState, EgoState};
 use std::collections::{BTreeMap, BTreeSet};
 
@@ -149,8 +149,10 @@ impl ThresholdTraffic {
                         gap_m: leader.rear_s_m() - f.front_s_m(),
                         speed_mps: leader.speed_mps,
                     },
-                    gap_to_ego_m: f64::INFINITY,
-                    ego_speed_mps: 0.0,
+                    ego_as_leader: Leader {
+                        gap_m: f64::INFINITY,
+                        speed_mps: 0.0,
+                    },
                     ego_in_path: false,
                 };
                 Some(threshold::acceleration_mps2(
@@ -197,8 +199,8 @@ impl TrafficModel for ThresholdTraffic {
                     gap_m: l.rear_s_m() - f.front_s_m(),
                     speed_mps: l.speed_mps,
                 },
-                gap_to_ego_m: ego.s_m - ego_length_m / 2.0 - f.front_s_m(),
-                ego_speed_mps: ego.speed_mps * ego.heading_rad.cos(),
+                ego_as_leader: EgoAhead::new(ego.s_m, ego_length_m, ego.speed_mps, ego.heading_rad)
+                    .leader_of(f.front_s_m()),
                 ego_in_path: ego_reach_towards_target_m(ego, ego_length_m, ego_width_m) > f.d_m - f.width_m / 2.0,
             };
             let accel = threshold::acceleration_mps2(&self.params, &own, mode, &sit, dt_s);
@@ -263,7 +265,11 @@ mod tests {
         ego.s_m = 10.0 + pitch + 2.0;
         let s2 = m.control(&ego, 4.8, 1.9, &cars, 0.1);
         assert_eq!(s2.rear.map(|r| r.car), Some(CarId(2)));
-        assert_eq!(s2.releases, vec![CarId(3)], "settled at equilibrium: straight back to SUMO");
+        assert_eq!(
+            s2.releases,
+            vec![CarId(3)],
+            "settled at equilibrium: straight back to SUMO"
+        );
         ego.s_m = 60.0;
         let s3 = m.control(&ego, 4.8, 1.9, &cars, 0.1);
         assert_eq!((s3.rear, s3.releases.clone()), (None, vec![CarId(2)]));
@@ -291,7 +297,12 @@ mod tests {
         let s = m.control(&ego, 4.8, 1.9, &cars, 0.1);
         assert!(s.releases.is_empty());
         assert_eq!(s.handing_back, vec![CarId(3)]);
-        let (_, a) = s.accelerations.iter().find(|(i, _)| *i == CarId(3)).copied().expect("driven");
+        let (_, a) = s
+            .accelerations
+            .iter()
+            .find(|(i, _)| *i == CarId(3))
+            .copied()
+            .expect("driven");
         assert!(a < 0.0 && a >= -ThresholdParams::default().max_decel_mps2);
     }
 }

@@ -93,7 +93,6 @@ pub enum Mode {
     Yield,
 }
 
-
 /// The mode of a car with thresholds `th` when the ego's centre is at offset `ego_d_m`.
 pub fn mode(th: &Thresholds, ego_d_m: f64) -> Mode {
     if ego_d_m < th.reaction_m {
@@ -112,10 +111,9 @@ pub struct RearSituation {
     pub speed_mps: f64,
     /// Its own leader in the target lane.
     pub leader: Leader,
-    /// Gap from its front bumper to the ego's rear bumper, m (may be negative).
-    pub gap_to_ego_m: f64,
-    /// The ego's speed along the road, m/s.
-    pub ego_speed_mps: f64,
+    /// The ego as its leader: gap from its front bumper to the ego's rear
+    /// bumper (m, may be negative) and the ego's speed along the road.
+    pub ego_as_leader: Leader,
     /// Some of the ego's body (a corner, if it is yawed) reaches into the rear
     /// car's path, in front of it.
     pub ego_in_path: bool,
@@ -146,14 +144,7 @@ pub fn acceleration_mps2(p: &ThresholdParams, own: &IdmParams, mode: Mode, sit: 
                 min_gap_m: p.yield_min_gap_m,
                 ..*own
             };
-            let to_ego = idm::acceleration_mps2(
-                &behind_ego,
-                sit.speed_mps,
-                Some(Leader {
-                    gap_m: sit.gap_to_ego_m,
-                    speed_mps: sit.ego_speed_mps,
-                }),
-            );
+            let to_ego = idm::acceleration_mps2(&behind_ego, sit.speed_mps, Some(sit.ego_as_leader));
             let to_leader = idm::acceleration_mps2(own, sit.speed_mps, Some(sit.leader));
             (to_ego.min(to_leader), own.max_accel_mps2)
         }
@@ -168,10 +159,7 @@ pub fn acceleration_mps2(p: &ThresholdParams, own: &IdmParams, mode: Mode, sit: 
         a.min(idm::acceleration_mps2(
             &behind_ego,
             sit.speed_mps,
-            Some(Leader {
-                gap_m: sit.gap_to_ego_m,
-                speed_mps: sit.ego_speed_mps,
-            }),
+            Some(sit.ego_as_leader),
         ))
     } else {
         a
@@ -288,8 +276,10 @@ mod tests {
                 gap_m: 4.8,
                 speed_mps: v,
             },
-            gap_to_ego_m: 0.5,
-            ego_speed_mps: v,
+            ego_as_leader: Leader {
+                gap_m: 0.5,
+                speed_mps: v,
+            },
             ego_in_path: false,
         };
         let a = |m| acceleration_mps2(&p, &own, m, &sit, 0.1);

@@ -43,6 +43,37 @@ pub struct Leader {
     pub speed_mps: f64,
 }
 
+/// The ego seen from a target-lane car behind it — "IDM with the ego as
+/// leader" (HighwayEnv's `front_vehicle=self`): where its rear bumper is and how
+/// fast it moves along the road. The threshold model's Yield and the planner's
+/// prediction of a yielding car both take the ego as leader through this.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EgoAhead {
+    /// The ego's rear bumper `s`, m.
+    pub rear_s_m: f64,
+    /// The ego's speed along the road, m/s.
+    pub speed_mps: f64,
+}
+
+impl EgoAhead {
+    /// The ego centred at `s_m`, `length_m` long, at `speed_mps` with heading
+    /// `heading_rad` relative to the road.
+    pub fn new(s_m: f64, length_m: f64, speed_mps: f64, heading_rad: f64) -> Self {
+        Self {
+            rear_s_m: s_m - length_m / 2.0,
+            speed_mps: speed_mps * heading_rad.cos(),
+        }
+    }
+
+    /// The ego as the leader of a car whose front bumper is at `front_s_m`, m.
+    pub fn leader_of(&self, front_s_m: f64) -> Leader {
+        Leader {
+            gap_m: self.rear_s_m - front_s_m,
+            speed_mps: self.speed_mps,
+        }
+    }
+}
+
 /// `x^δ`, with integer exponents (the usual δ = 4) taken by multiplication.
 fn pow_delta(x: f64, delta: f64) -> f64 {
     if delta == 4.0 {

@@ -1,0 +1,147 @@
+//! A scripted [`Simulator`] for unit tests of the episode loop, no SUMO: a
+//! straight road whose world frame is the road frame (`x = s`, `y = d`),
+//! target-lane cars at constant speed unless Rust sets their acceleration, an
+//! ego placed by Rust (or driven straight on when the simulator drives it),
+//! and collisions reported at scripted steps.
+
+use super::EpisodeSetup;
+use crate::geom::RoadFrame;
+use crate::simulator::{CarSnapshot, Commands, Pose, SimError, Simulator, WorldSnapshot};
+use crate::sumo::ids::{vehicle_id, EGO_ID};
+use crate::test_support::road;
+use crate::vehicle::bicycle::{BicycleParams, BicycleState};
+use crate::world::CarId;
+use std::collections::BTreeMap;
+
+/// A car of the scripted world: centre `s`, m, and speed, m/s, on the target lane's centre.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FakeCar {
+    pub id: CarId,
+    pub s_m: f64,
+    pub speed_mps: f64,
+}
+
+/// The scripted simulator.
+#[derive(Debug, Clone, Default)]
+pub struct FakeSimulator {
+    pub step_s: f64,
+    pub steps: u64,
+    pub ego: Option<Pose>,
+    pub ego_speed_mps: f64,
+    pub cars: Vec<FakeCar>,
+    /// Accelerations Rust has set, by car (held until released).
+    pub overridden: BTreeMap<CarId, f64>,
+    /// Collisions to report after the given step.
+    pub collisions_after: Vec<(u64, String, String)>,
+    /// Every command received, in order.
+    pub received: Vec<Commands>,
+}
+
+impl FakeSimulator {
+    /// An ego at `ego_s_m` on the ego lane's centre at `speed_mps`, and `cars` on the target lane.
+    pub fn new(setup: &EpisodeSetup, cars: Vec<FakeCar>) -> Self {
+        Self {
+            step_s: setup.step_s,
+            ego: Some(setup.world_pose(&setup.ego_start)),
+            ego_speed_mps: setup.ego_start.speed_mps,
+            cars,
+            ..Self::default()
+        }
+    }
+}
+
+impl Simulator for FakeSimulator {
+    fn observe(&mut self) -> Result<WorldSnapshot, SimError> {
+        let d = road().target_lane_d_m;
+        let after = self.steps;
+        Ok(WorldSnapshot {
+            time_s: self.steps as f64 * self.step_s,
+            ego: self.ego,
+            ego_speed_mps: self.ego_speed_mps,
+            cars: self
+                .cars
+                .iter()
+                .map(|c| CarSnapshot {
+                    id: c.id,
+                    pose: Pose {
+                        x_m: c.s_m,
+                        y_m: d,
+                        heading_rad: 0.0,
+                    },
+                    speed_mps: c.speed_mps,
+                    accel_mps2: self.overridden.get(&c.id).copied().unwrap_or(0.0),
+                })
+                .collect(),
+            reported_collisions: self
+                .collisions_after
+                .iter()
+                .filter(|(k, _, _)| *k == after)
+                .map(|(_, a, b)| (a.clone(), b.clone()))
+                .collect(),
+        })
+    }
+
+    fn apply(&mut self, commands: &Commands) -> Result<(), SimError> {
+        if let Some(p) = commands.ego {
+            self.ego = Some(p.pose);
+            self.ego_speed_mps = p.speed_mps;
+        } else if let Some(pose) = &mut self.ego {
+            pose.x_m += self.ego_speed_mps * self.step_s;
+        }
+        for car in &commands.car_releases {
+            self.overridden.remove(car);
+        }
+        self.overridden.extend(commands.car_accelerations.iter().copied());
+        self.received.push(commands.clone());
+        Ok(())
+    }
+
+    fn step(&mut self) -> Result<(), SimError> {
+        for c in &mut self.cars {
+            let a = self.overridden.get(&c.id).copied().unwrap_or(0.0);
+            let v = (c.speed_mps + a * self.step_s).max(0.0);
+            c.s_m += 0.5 * (c.speed_mps + v) * self.step_s;
+            c.speed_mps = v;
+        }
+        self.steps += 1;
+        Ok(())
+    }
+}
+
+/// The setup of a scripted episode on [`road`]: a straight frame along the
+/// target lane's centre, the ego in its lane's centre at `ego_s_m` and 5 m/s,
+/// 4.8 m × 1.9 m bodies, 0.1 s steps, `timeout_s`.
+pub fn setup(ego_s_m: f64, timeout_s: f64) -> EpisodeSetup {
+    let r = road();
+    let frame = RoadFrame::new(
+        vec![(-1000.0, r.target_lane_d_m), (1000.0, r.target_lane_d_m)],
+        1000.0,
+        true,
+        3.7,
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    EpisodeSetup {
+        step_s: 0.1,
+        timeout_s,
+        sensing_range_m: 50.0,
+        frame,
+        bike: BicycleParams::default(),
+        ego_length_m: 4.8,
+        ego_width_m: 1.9,
+        ego_start: BicycleState {
+            x_m: ego_s_m,
+            y_m: r.ego_lane_d_m,
+            heading_rad: 0.0,
+            speed_mps: 5.0,
+            steer_rad: 0.0,
+        },
+        car_length_m: 4.8,
+        car_width_m: 1.9,
+        road: r,
+    }
+}
+
+/// The SUMO id pair of a collision between the ego and car `car`.
+pub fn ego_hit_by(car: CarId) -> (String, String) {
+    (vehicle_id(car), EGO_ID.to_string())
+}

@@ -1,0 +1,112 @@
+//! The one contact model, in the road frame (`x = s`, `y = d`): the ego's
+//! oriented box against traffic car boxes (aligned with the road) and against
+//! the wall at the end of the ego lane. The episode judges contact and merging
+//! with it; the planner's rollout predicts clearances with it.
+
+use super::obb::{OrientedBox, PreparedBox};
+
+/// A traffic car's box: centred at (`s_m`, `d_m`), aligned with the road, m.
+pub fn car_box(s_m: f64, d_m: f64, length_m: f64, width_m: f64) -> OrientedBox {
+    OrientedBox {
+        x_m: s_m,
+        y_m: d_m,
+        heading_rad: 0.0,
+        length_m,
+        width_m,
+    }
+}
+
+/// The ego's body at one instant, prepared for many queries.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EgoBody {
+    prepared: PreparedBox,
+}
+
+impl EgoBody {
+    /// The ego centred at (`s_m`, `d_m`) with heading `heading_rad` relative to
+    /// the road, `length_m` × `width_m`.
+    pub fn new(s_m: f64, d_m: f64, heading_rad: f64, length_m: f64, width_m: f64) -> Self {
+        Self {
+            prepared: PreparedBox::new(&OrientedBox {
+                x_m: s_m,
+                y_m: d_m,
+                heading_rad,
+                length_m,
+                width_m,
+            }),
+        }
+    }
+
+    /// Its four corners `(s, d)`, counter-clockwise, m.
+    pub fn corners(&self) -> [(f64, f64); 4] {
+        self.prepared.corners()
+    }
+
+    /// True when a corner has run past `lane_end_s_m` while still in the ego
+    /// lane (`d < 0`): contact with the end of the lane.
+    pub fn past_lane_end(&self, lane_end_s_m: f64) -> bool {
+        self.corners().iter().any(|&(s, d)| s > lane_end_s_m && d < 0.0)
+    }
+
+    /// True when the whole body is on the target lane's side of the marking (merged).
+    pub fn beyond_marking(&self) -> bool {
+        self.corners().iter().all(|&(_, d)| d >= 0.0)
+    }
+
+    /// The axis-aligned bounds of the body: `(lo_s, hi_s, lo_d, hi_d)`, m.
+    pub fn bounds(&self) -> (f64, f64, f64, f64) {
+        let (mut lo_s, mut hi_s, mut lo_d, mut hi_d) =
+            (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+        for (s, d) in self.corners() {
+            lo_s = lo_s.min(s);
+            hi_s = hi_s.max(s);
+            lo_d = lo_d.min(d);
+            hi_d = hi_d.max(d);
+        }
+        (lo_s, hi_s, lo_d, hi_d)
+    }
+
+    /// A lower bound on the distance to `car`, m, from the body's axis-aligned
+    /// bounds alone (no larger than [`EgoBody::distance_to`]; cheap).
+    pub fn bounds_gap(&self, bounds: (f64, f64, f64, f64), car: &OrientedBox) -> f64 {
+        let (lo_s, hi_s, lo_d, hi_d) = bounds;
+        let (hl, hw) = (car.length_m / 2.0, car.width_m / 2.0);
+        let gap_s = (car.x_m - hl - hi_s).max(lo_s - (car.x_m + hl)).max(0.0);
+        let gap_d = (car.y_m - hw - hi_d).max(lo_d - (car.y_m + hw)).max(0.0);
+        gap_s.max(gap_d)
+    }
+
+    /// The exact distance to `car`, m; 0 in contact.
+    pub fn distance_to(&self, car: &OrientedBox) -> f64 {
+        self.prepared.distance(&PreparedBox::new(car))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    #[test]
+    fn the_lane_end_is_a_wall_only_for_the_part_still_in_the_ego_lane() {
+        let before = EgoBody::new(197.0, -1.85, 0.0, 4.8, 1.9);
+        assert!(!before.past_lane_end(200.0));
+        let through = EgoBody::new(198.0, -1.85, 0.0, 4.8, 1.9);
+        assert!(through.past_lane_end(200.0), "front corners at 200.4 in the ego lane");
+        let over = EgoBody::new(205.0, 1.0, 0.0, 4.8, 1.9);
+        assert!(!over.past_lane_end(200.0), "wholly beyond the marking");
+        assert!(over.beyond_marking() && !through.beyond_marking());
+    }
+
+    #[test]
+    fn the_bounds_gap_never_exceeds_the_exact_distance() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        for _ in 0..5000 {
+            let ego = EgoBody::new(0.0, rng.random_range(-2.0..1.0), rng.random_range(-0.6..0.6), 4.8, 1.9);
+            let car = car_box(rng.random_range(-12.0..12.0), rng.random_range(-1.0..4.0), 4.8, 1.9);
+            let (lower, exact) = (ego.bounds_gap(ego.bounds(), &car), ego.distance_to(&car));
+            assert!(lower <= exact + 1e-12, "{lower} > {exact}");
+            assert_eq!(exact == 0.0, ego.prepared.overlaps(&PreparedBox::new(&car)));
+        }
+    }
+}
