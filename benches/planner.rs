@@ -23,7 +23,7 @@ fn cars() -> Vec<CarState> {
     for (i, g) in std::iter::once(&0.0).chain(gaps.iter()).enumerate() {
         s += if i == 0 { 0.0 } else { 4.8 + g };
         out.push(CarState {
-            index: 100 - i as u32,
+            id: densemerge::world::CarId(100 - i as u32),
             s_m: s,
             d_m: 1.85,
             speed_mps: 5.0,
@@ -117,7 +117,7 @@ fn bench(c: &mut Criterion) {
             ..p.clone()
         };
         let mut planner = GameTreePlanner::new(params, 2, BicycleParams::default(), 0.1, Box::new(()));
-        c.bench_function(&format!("replan_depth_2_{}", mode.name()), |b| {
+        c.bench_function(&format!("replan_depth_2_{}", mode), |b| {
             b.iter(|| planner.replan(black_box(&view)))
         });
     }

@@ -118,6 +118,18 @@ struct NetFile {
     predecessors: BTreeMap<String, Vec<String>>,
 }
 
+impl NetFile {
+    /// The lane `id` (its `role` named in the error when there is none).
+    fn lane(&self, file: &Path, id: &str, role: &str) -> Result<Lane, NetworkError> {
+        self.lanes.get(id).cloned().ok_or_else(|| {
+            err(
+                file,
+                format!("expected the {role} lane '{id}', but the network has no such lane"),
+            )
+        })
+    }
+}
+
 fn read_net(file: &Path) -> Result<NetFile, NetworkError> {
     let text = std::fs::read_to_string(file).map_err(|e| err(file, format!("cannot read network: {e}")))?;
     let doc = roxmltree::Document::parse(&text)
@@ -179,74 +191,80 @@ fn read_net(file: &Path) -> Result<NetFile, NetworkError> {
     })
 }
 
+/// Every lane is of a usable width; the target lane lies beside the ego lane
+/// on the same edge; the ego lane ends and the target lane continues.
+fn check_merge(net_file: &Path, net: &NetFile, ego: &Lane, target: &Lane) -> Result<(), NetworkError> {
+    for l in net.lanes.values() {
+        let (lo, hi) = LANE_WIDTH_RANGE_M;
+        if !(lo..=hi).contains(&l.width_m) {
+            return Err(err(
+                net_file,
+                format!(
+                    "lane '{}' is {:.2} m wide; expected a width in {lo}–{hi} m",
+                    l.id, l.width_m
+                ),
+            ));
+        }
+    }
+    let (ego_lane, target_lane) = (&ego.id, &target.id);
+    if ego.edge != target.edge || ego.index.abs_diff(target.index) != 1 {
+        return Err(err(
+            net_file,
+            format!("expected target lane '{target_lane}' beside ego lane '{ego_lane}' on the same edge"),
+        ));
+    }
+    if net.successors.get(ego_lane).is_some_and(|s| !s.is_empty()) {
+        return Err(err(
+            net_file,
+            format!("expected ego lane '{ego_lane}' to end (a lane drop), but it continues"),
+        ));
+    }
+    if net.successors.get(target_lane).is_none_or(|s| s.is_empty()) {
+        return Err(err(
+            net_file,
+            format!("expected target lane '{target_lane}' to continue after the merge zone, but it ends"),
+        ));
+    }
+    Ok(())
+}
+
+/// The target lane's chain, upstream to downstream, and the target lane's place in it.
+fn target_chain(net_file: &Path, net: &NetFile, target: &Lane) -> Result<(Vec<Lane>, usize), NetworkError> {
+    let walk = |links: &BTreeMap<String, Vec<String>>| -> Result<Vec<Lane>, NetworkError> {
+        let mut out = Vec::new();
+        let mut cur = target.id.clone();
+        while let Some(next) = links.get(&cur) {
+            if next.len() != 1 {
+                return Err(err(
+                    net_file,
+                    format!("lane '{cur}' branches; expected one lane chain for the target traffic"),
+                ));
+            }
+            cur = next[0].clone();
+            if out.iter().any(|l: &Lane| l.id == cur) || cur == target.id {
+                return Err(err(net_file, format!("lane chain loops at '{cur}'")));
+            }
+            out.push(net.lane(net_file, &cur, "chain")?);
+        }
+        Ok(out)
+    };
+    let mut chain = walk(&net.predecessors)?;
+    chain.reverse();
+    let target_index = chain.len();
+    chain.push(target.clone());
+    chain.extend(walk(&net.successors)?);
+    Ok((chain, target_index))
+}
+
 impl MergeNetwork {
     /// Loads `net_file` and checks it as a merge of `ego_lane` into `target_lane`.
     pub fn load(net_file: &Path, ego_lane: &str, target_lane: &str) -> Result<Self, NetworkError> {
         let net = read_net(net_file)?;
-        let lane = |id: &str, role: &str| {
-            net.lanes.get(id).cloned().ok_or_else(|| {
-                err(
-                    net_file,
-                    format!("expected the {role} lane '{id}', but the network has no such lane"),
-                )
-            })
-        };
-        let ego = lane(ego_lane, "ego")?;
-        let target = lane(target_lane, "target")?;
-        for l in net.lanes.values() {
-            let (lo, hi) = LANE_WIDTH_RANGE_M;
-            if !(lo..=hi).contains(&l.width_m) {
-                return Err(err(
-                    net_file,
-                    format!(
-                        "lane '{}' is {:.2} m wide; expected a width in {lo}–{hi} m",
-                        l.id, l.width_m
-                    ),
-                ));
-            }
-        }
-        if ego.edge != target.edge || ego.index.abs_diff(target.index) != 1 {
-            return Err(err(
-                net_file,
-                format!("expected target lane '{target_lane}' beside ego lane '{ego_lane}' on the same edge"),
-            ));
-        }
-        if net.successors.get(ego_lane).is_some_and(|s| !s.is_empty()) {
-            return Err(err(
-                net_file,
-                format!("expected ego lane '{ego_lane}' to end (a lane drop), but it continues"),
-            ));
-        }
-        if net.successors.get(target_lane).is_none_or(|s| s.is_empty()) {
-            return Err(err(
-                net_file,
-                format!("expected target lane '{target_lane}' to continue after the merge zone, but it ends"),
-            ));
-        }
-        let walk = |start: &str, links: &BTreeMap<String, Vec<String>>| -> Result<Vec<Lane>, NetworkError> {
-            let mut out = Vec::new();
-            let mut cur = start.to_string();
-            while let Some(next) = links.get(&cur) {
-                if next.len() != 1 {
-                    return Err(err(
-                        net_file,
-                        format!("lane '{cur}' branches; expected one lane chain for the target traffic"),
-                    ));
-                }
-                cur = next[0].clone();
-                if out.iter().any(|l: &Lane| l.id == cur) || cur == target_lane {
-                    return Err(err(net_file, format!("lane chain loops at '{cur}'")));
-                }
-                out.push(lane(&cur, "chain")?);
-            }
-            Ok(out)
-        };
-        let mut chain: Vec<Lane> = walk(target_lane, &net.predecessors)?;
-        chain.reverse();
-        let target_index = chain.len();
-        chain.push(target.clone());
-        chain.extend(walk(target_lane, &net.successors)?);
-        for l in &chain {
+        let ego = net.lane(net_file, ego_lane, "ego")?;
+        let target = net.lane(net_file, target_lane, "target")?;
+        check_merge(net_file, &net, &ego, &target)?;
+        let (chain, target_index) = target_chain(net_file, &net, &target)?;
+        for l in chain.iter().chain([&ego]) {
             if l.shape.len() < 2 {
                 return Err(err(net_file, format!("lane '{}' has no shape", l.id)));
             }
@@ -255,8 +273,8 @@ impl MergeNetwork {
         let origin: f64 = chain[..target_index].iter().map(|l| shape_length(&l.shape)).sum();
         let frame = RoadFrame::new(points, origin, target.index > ego.index, target.width_m)
             .map_err(|e| err(net_file, format!("target lane chain: {e}")))?;
-        let (ego_lane_start_s_m, _) = frame.to_road(ego.shape[0].0, ego.shape[0].1);
-        let last = ego.shape[ego.shape.len() - 1];
+        let (first, last) = (ego.shape[0], ego.shape[ego.shape.len() - 1]);
+        let (ego_lane_start_s_m, _) = frame.to_road(first.0, first.1);
         let (ego_lane_end_s_m, _) = frame.to_road(last.0, last.1);
         Ok(Self {
             net_file: net_file.to_path_buf(),

@@ -51,7 +51,7 @@ pub fn traffic_queue(scenario: &Scenario, seed: u64) -> Vec<QueuedCar> {
 }
 
 /// The route file of `scenario` under `seed`.
-pub fn routes_for(scenario: &Scenario, seed: u64) -> String {
+pub(crate) fn routes_for(scenario: &Scenario, seed: u64) -> String {
     let ego = EgoDeparture {
         front_pos_m: scenario.ego.start_offset_m + scenario.ego.length_m,
         speed_mps: scenario.traffic.speed_mps,
@@ -80,11 +80,11 @@ pub fn make_policy(scenario: &Scenario) -> Option<Box<dyn EgoPolicy>> {
 pub fn make_policy_logging(scenario: &Scenario, sink: Box<dyn DecisionSink>) -> Option<Box<dyn EgoPolicy>> {
     Some(match scenario.policy {
         PolicyKind::SumoLc2013 | PolicyKind::SumoSl2015 => return None,
-        PolicyKind::GapAcceptance => Box::new(GapAcceptance::new(scenario.gap_acceptance, scenario.ego.bicycle())),
+        PolicyKind::GapAcceptance => Box::new(GapAcceptance::new(scenario.gap_acceptance, scenario.ego.bicycle)),
         PolicyKind::GameTree => Box::new(GameTreePlanner::new(
             scenario.planner.clone(),
             scenario.depth,
-            scenario.ego.bicycle(),
+            scenario.ego.bicycle,
             scenario.step_s,
             sink,
         )),
@@ -109,7 +109,7 @@ pub fn make_traffic(scenario: &Scenario, seed: u64) -> Box<dyn TrafficModel> {
 }
 
 /// Starts SUMO for `scenario` under `seed`.
-pub fn start_sumo(scenario: &Scenario, seed: u64, opts: &RunOptions) -> Result<LibsumoSimulator, SimError> {
+pub(crate) fn start_sumo(scenario: &Scenario, seed: u64, opts: &RunOptions) -> Result<LibsumoSimulator, SimError> {
     LibsumoSimulator::start(
         SumoOptions {
             sumocfg: scenario.sumocfg.clone(),

@@ -5,6 +5,17 @@
 use crate::world::CarId;
 use std::sync::Arc;
 
+/// A vehicle the simulator names in a report.
+#[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Vehicle {
+    /// The ego.
+    Ego,
+    /// A traffic car.
+    Car(CarId),
+    /// Any other vehicle, by the simulator's own id.
+    Other(String),
+}
+
 /// A pose in the world frame: centre point and heading.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Pose {
@@ -40,8 +51,8 @@ pub struct WorldSnapshot {
     pub ego_speed_mps: f64,
     /// Traffic cars within the observation range, by id.
     pub cars: Vec<CarSnapshot>,
-    /// Collisions the simulator itself reported in the last step, as id pairs.
-    pub reported_collisions: Vec<(String, String)>,
+    /// Collisions the simulator itself reported in the last step: (collider, victim).
+    pub reported_collisions: Vec<(Vehicle, Vehicle)>,
 }
 
 /// Where Rust puts the ego for the next step.

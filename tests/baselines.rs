@@ -12,9 +12,10 @@ use std::collections::BTreeMap;
 use std::process::Command;
 
 fn with_policy(file: &str, policy: PolicyKind, timeout_s: f64) -> Scenario {
-    let mut sc = common::bundled_with_timeout(file, timeout_s);
-    sc.policy = policy;
-    sc
+    common::with(&common::bundled(file), |raw| {
+        raw.timeout_s = timeout_s;
+        raw.policy = policy;
+    })
 }
 
 #[test]

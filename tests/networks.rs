@@ -49,11 +49,11 @@ fn three_generated_geometries_run_an_episode_with_the_planner() {
     }
     // The left-side network's frame: its ego lane centre is at d = −1.6 for 3.2 m lanes.
     let sc = scenario::load(&dir.path().join("left_narrow/left_narrow.toml")).expect("loads");
-    let lane = &sc.network.ego_lane;
+    let lane = &sc.network().ego_lane;
     let mid = lane.shape[lane.shape.len() / 2];
-    let (_, d) = sc.network.frame.to_road(mid.0, mid.1);
+    let (_, d) = sc.network().frame.to_road(mid.0, mid.1);
     assert!((d + 1.6).abs() < 1e-6, "d = {d}");
-    assert!((sc.network.merge_zone_m() - 200.0).abs() < 0.5);
+    assert!((sc.network().merge_zone_m() - 200.0).abs() < 0.5);
 }
 
 fn check_error(scenario: &Path) -> String {

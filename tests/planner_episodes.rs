@@ -11,14 +11,13 @@ use std::collections::BTreeMap;
 #[test]
 fn twenty_episodes_per_density_at_depth_two_all_merge_without_collision() {
     for file in ["gap-2.4.toml", "gap-4.8.toml", "gap-9.6.toml"] {
-        let mut sc = common::bundled(file);
-        sc.depth = 2;
+        let sc = common::with(&common::bundled(file), |raw| raw.depth = 2);
         for seed in 1..=20 {
             let r = run_scenario(&sc, seed, &RunOptions::default(), Box::new(()), &mut ())
                 .expect("episode runs")
                 .result;
             assert_eq!(r.outcome, Outcome::Merged, "{file} seed {seed}");
-            assert!(r.merge_time_s.is_some_and(|t| t < sc.timeout_s));
+            assert!(r.merge_time_s.is_some_and(|t| t < sc.timeout_s()));
             assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{file} seed {seed}");
         }
     }
@@ -68,8 +67,7 @@ fn every_interaction_mode_merges_in_sumo_without_collision() {
     use densemerge::planner::params::InteractionMode;
     for mode in [InteractionMode::AllGaps, InteractionMode::Joint] {
         for file in ["gap-4.8.toml", "gap-9.6.toml"] {
-            let mut sc = common::bundled(file);
-            sc.planner.interaction = mode;
+            let sc = common::with(&common::bundled(file), |raw| raw.planner.interaction = mode);
             for seed in 1..=3 {
                 let r = run_scenario(&sc, seed, &RunOptions::default(), Box::new(()), &mut ())
                     .expect("runs")

@@ -33,10 +33,14 @@ fn paper_densities_are_bundled() {
         ("gap-9.6.toml", 9.6, 1.6),
     ] {
         let sc = common::bundled(file);
-        assert_eq!((sc.traffic.gap_mean_m, sc.traffic.gap_noise_m), (mean, noise), "{file}");
-        assert_eq!(sc.timeout_s, 120.0);
-        assert_eq!(sc.step_s, 0.1);
-        assert!((sc.network.ego_lane.width_m - 3.7).abs() < 1e-9);
+        assert_eq!(
+            (sc.traffic().gap_mean_m, sc.traffic().gap_noise_m),
+            (mean, noise),
+            "{file}"
+        );
+        assert_eq!(sc.timeout_s(), 120.0);
+        assert_eq!(sc.step_s(), 0.1);
+        assert!((sc.network().ego_lane.width_m - 3.7).abs() < 1e-9);
     }
 }
 
@@ -47,8 +51,8 @@ fn omitted_keys_take_the_documented_defaults() {
     let text = format!("[network]\nsumocfg = {:?}\n", cfg.to_string_lossy());
     let path = common::write(dir.path(), "minimal.toml", &text);
     let sc = scenario::load(&path).expect("minimal scenario");
-    assert_eq!(sc.name, "minimal");
-    assert_eq!(sc.timeout_s, 120.0);
-    assert_eq!(sc.sensing_range_m, 50.0);
-    assert_eq!(sc.traffic.car_length_m, 4.8);
+    assert_eq!(sc.name(), "minimal");
+    assert_eq!(sc.timeout_s(), 120.0);
+    assert_eq!(sc.sensing_range_m(), 50.0);
+    assert_eq!(sc.traffic().car_length_m, 4.8);
 }

@@ -16,7 +16,7 @@ use std::process::Command;
 fn each_density_holds_its_gaps_in_the_merge_zone() {
     for file in ["gap-2.4.toml", "gap-4.8.toml", "gap-9.6.toml"] {
         let sc = common::bundled_with_timeout(file, 30.0);
-        let zone_end = sc.network.ego_lane_end_s_m;
+        let zone_end = sc.network().ego_lane_end_s_m;
         let mut gaps = Vec::new();
         let mut obs = FnObserver(|r: &densemerge::episode::StepRecord| {
             let in_zone: Vec<_> = r
@@ -39,7 +39,7 @@ fn each_density_holds_its_gaps_in_the_merge_zone() {
         let n = gaps.len() as f64;
         let mean = gaps.iter().sum::<f64>() / n;
         let sd = (gaps.iter().map(|g| (g - mean).powi(2)).sum::<f64>() / n).sqrt();
-        let (m, noise) = (sc.traffic.gap_mean_m, sc.traffic.gap_noise_m);
+        let (m, noise) = (sc.traffic().gap_mean_m, sc.traffic().gap_noise_m);
         assert!(
             (mean - m).abs() <= 0.1 * m,
             "{file}: measured mean gap {mean:.3} vs {m}"
@@ -78,7 +78,7 @@ fn the_ego_is_where_rust_put_it_every_step() {
 #[test]
 fn a_scripted_side_swipe_is_a_collision_by_the_own_check() {
     let sc = common::bundled_with_timeout("gap-2.4.toml", 30.0);
-    let bike = sc.ego.bicycle();
+    let bike = sc.ego().bicycle;
     let gains = TrackingGains::default();
     // Steer straight into the dense target lane at traffic speed.
     let mut swipe = Scripted(move |v: &densemerge::world::WorldView| BicycleInput {
@@ -112,9 +112,10 @@ fn a_scripted_side_swipe_is_a_collision_by_the_own_check() {
 #[test]
 fn gap_acceptance_merges_at_9_6_m_and_times_out_at_2_4_m() {
     // Against SUMO's IDM alone (nobody reacts to the ego) it always merges at 9.6 m.
-    let mut sparse = common::bundled("gap-9.6.toml");
-    sparse.policy = PolicyKind::GapAcceptance;
-    sparse.traffic.model = TrafficModelKind::Idm;
+    let sparse = common::with(&common::bundled("gap-9.6.toml"), |raw| {
+        raw.policy = PolicyKind::GapAcceptance;
+        raw.traffic.model = TrafficModelKind::Idm;
+    });
     for seed in 1..=5 {
         let mut policy = make_policy(&sparse).expect("a Rust policy");
         let r = run_in_sumo(
@@ -132,8 +133,9 @@ fn gap_acceptance_merges_at_9_6_m_and_times_out_at_2_4_m() {
         assert!(r.merge_time_s.is_some_and(|t| t > 0.0 && t < 60.0));
     }
     // Against the threshold model's blocking cars it still merges mostly, never collides.
-    let mut sparse = common::bundled("gap-9.6.toml");
-    sparse.policy = PolicyKind::GapAcceptance;
+    let sparse = common::with(&common::bundled("gap-9.6.toml"), |raw| {
+        raw.policy = PolicyKind::GapAcceptance
+    });
     let mut merged = 0;
     for seed in 1..=10 {
         let r = run_scenario(&sparse, seed, &RunOptions::default(), Box::new(()), &mut ())
@@ -143,8 +145,9 @@ fn gap_acceptance_merges_at_9_6_m_and_times_out_at_2_4_m() {
         merged += usize::from(r.outcome == Outcome::Merged);
     }
     assert!(merged >= 6, "merged {merged} of 10");
-    let mut dense = common::bundled("gap-2.4.toml");
-    dense.policy = PolicyKind::GapAcceptance;
+    let dense = common::with(&common::bundled("gap-2.4.toml"), |raw| {
+        raw.policy = PolicyKind::GapAcceptance
+    });
     let r = run_scenario(&dense, 1, &RunOptions::default(), Box::new(()), &mut ())
         .expect("runs")
         .result;

@@ -43,10 +43,9 @@ fn scripted_with_shift(
     offset: impl Fn(f64) -> f64,
     shift: impl Fn(f64) -> f64,
 ) -> Vec<Seen> {
-    let mut sc = sc.clone();
-    sc.timeout_s = seconds;
+    let sc = common::with(sc, |raw| raw.timeout_s = seconds);
     let seed = 4;
-    let bike = sc.ego.bicycle();
+    let bike = sc.ego().bicycle;
     let gains = TrackingGains::default();
     let mut leader: Option<CarId> = None;
     let mut ego = Scripted(|v: &WorldView| {
@@ -72,7 +71,7 @@ fn scripted_with_shift(
             steer_rad: steer_towards_offset(&bike, &gains, e.d_m, e.heading_rad, e.speed_mps, offset(v.time_s)),
         }
     });
-    let mut traffic = ThresholdTraffic::new(sc.threshold, ThresholdSource::Fixed(th), &traffic_queue(&sc, seed));
+    let mut traffic = ThresholdTraffic::new(*sc.threshold(), ThresholdSource::Fixed(th), &traffic_queue(&sc, seed));
     let mut seen = Vec::new();
     let mut obs = FnDecisionObserver(|r: &DecisionRecord| {
         let cars = r
@@ -243,7 +242,7 @@ fn a_released_car_goes_back_to_sumo_without_a_speed_jump() {
         for &car in &s.handing_back {
             if let (Some(a), Some(b)) = (speed(k, car), speed(k + 1, car)) {
                 assert!(
-                    (b - a).abs() <= sc.threshold.max_decel_mps2 * sc.step_s + 1e-6,
+                    (b - a).abs() <= sc.threshold().max_decel_mps2 * sc.step_s() + 1e-6,
                     "{car}: {a} → {b}"
                 );
             }
@@ -290,14 +289,14 @@ fn same_seed_same_thresholds_and_identical_trace() {
     let sc = common::bundled("gap-9.6.toml");
     let a = ThresholdSource::PerCar {
         seed: 2,
-        params: sc.threshold,
+        params: *sc.threshold(),
     };
     assert_eq!(a.of(CarId(5)), a.of(CarId(5)));
     assert_ne!(
         a.of(CarId(5)),
         ThresholdSource::PerCar {
             seed: 3,
-            params: sc.threshold
+            params: *sc.threshold()
         }
         .of(CarId(5))
     );

@@ -3,8 +3,8 @@
 //! and depths, so every cell meets identical situations.
 
 use crate::planner::params::InteractionMode;
-use crate::policy::{PolicyKind, PolicyVariant};
 use crate::scenario::{self, ScenarioError};
+use crate::scenario::{PolicyKind, PolicyVariant};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 

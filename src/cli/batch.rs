@@ -6,14 +6,14 @@ use anyhow::Context;
 use clap::Args;
 use densemerge::batch::journal::{journal_path, read_rows, Journal};
 use densemerge::batch::pool::{self, PoolOptions};
-use densemerge::batch::spec::{self, JobKey, Shard};
+use densemerge::batch::spec::{self, Job, JobKey, Shard};
 use densemerge::episode::Outcome;
 use densemerge::report::atomic::AtomicFile;
 use densemerge::report::row::{to_csv, EpisodeRow};
 use indicatif::{ProgressBar, ProgressStyle};
-use std::collections::{BTreeMap, BTreeSet};
+use std::collections::BTreeMap;
 use std::io::{IsTerminal, Write};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -50,45 +50,9 @@ pub(super) fn run(args: BatchArgs) -> anyhow::Result<ExitCode> {
     let spec = spec::load(&args.spec).map_err(bad_input)?;
     let shard = args.shard.unwrap_or(Shard { k: 1, n: 1 });
     let jobs: Vec<_> = spec.jobs.iter().filter(|j| shard.takes(j.index)).cloned().collect();
-    let out = args.out.clone().unwrap_or_else(|| {
-        let name = if shard.n > 1 {
-            format!("{}.shard-{}-of-{}.csv", spec.name, shard.k, shard.n)
-        } else {
-            format!("{}.csv", spec.name)
-        };
-        PathBuf::from("out").join(name)
-    });
-    if let Some(dir) = out.parent().filter(|p| !p.as_os_str().is_empty()) {
-        if args.out.is_none() {
-            std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-        } else if !dir.is_dir() {
-            return Err(bad_input(format!(
-                "{}: --out: the folder {} does not exist",
-                out.display(),
-                dir.display()
-            )));
-        }
-    }
+    let out = output_path(&args, &spec.name, shard)?;
     let journal_file = journal_path(&out);
-    let order: BTreeMap<JobKey, usize> = jobs.iter().map(|j| (j.key(), j.index)).collect();
-    let mut done: BTreeMap<usize, EpisodeRow> = BTreeMap::new();
-    if args.resume {
-        for source in [&out, &journal_file] {
-            if source.exists() {
-                for row in read_rows(source).with_context(|| format!("cannot read {}", source.display()))? {
-                    let key = (row.scenario.clone(), row.variant(), row.depth, row.seed);
-                    if let Some(&i) = order.get(&key) {
-                        done.insert(i, row);
-                    }
-                }
-            }
-        }
-    } else if journal_file.exists() {
-        return Err(bad_input(format!(
-            "{}: an interrupted batch left its journal here; continue it with --resume, or remove the file",
-            journal_file.display()
-        )));
-    }
+    let mut done = finished_rows(&args, &jobs, &out, &journal_file)?;
     let resumed = done.len();
     let mut journal = Journal::rewrite(&journal_file, &done.values().cloned().collect::<Vec<_>>())
         .with_context(|| format!("cannot write {}", journal_file.display()))?;
@@ -111,54 +75,23 @@ pub(super) fn run(args: BatchArgs) -> anyhow::Result<ExitCode> {
         workers.min(todo.len().max(1)),
         out.display()
     );
-    let bar = ProgressBar::new(jobs.len() as u64).with_position(resumed as u64);
-    bar.set_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} episodes  {per_sec}  ETA {eta}  {msg}")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
-    let started = Instant::now();
-    // Plain progress lines (every tenth of the batch) when stderr is not a terminal.
-    let plain_progress_every: Option<u64> = (!std::io::stderr().is_terminal()).then(|| (jobs.len() as u64 / 10).max(1));
+    let mut progress = Progress::new(&spec.name, jobs.len() as u64, resumed as u64);
     let opts = PoolOptions {
         workers,
         exe: std::env::current_exe().context("cannot find the densemerge executable")?,
         timings: args.timings,
     };
-    let mut errors = 0usize;
     pool::run(todo, &spec.scenarios, &opts, |job, row| {
         journal
             .append(&row)
             .with_context(|| format!("cannot append to {}", journal_file.display()))?;
-        if row.outcome == Outcome::Error {
-            errors += 1;
-            bar.set_message(format!("{errors} error(s)"));
-        }
+        progress.finished(row.outcome == Outcome::Error);
         done.insert(job.index, row);
-        bar.inc(1);
-        // Without a terminal the bar is hidden: say where the batch is every tenth.
-        let (pos, len) = (bar.position(), bar.length().unwrap_or(1));
-        if plain_progress_every.is_some_and(|every| pos % every == 0 || pos == len) {
-            let ran = (pos as usize).saturating_sub(resumed).max(1) as f64;
-            let rate = ran / started.elapsed().as_secs_f64().max(1e-9);
-            eprintln!(
-                "batch {}: {pos}/{len} episodes, {rate:.1}/s, ETA {:.0} s{}",
-                spec.name,
-                (len - pos) as f64 / rate,
-                if errors > 0 {
-                    format!(", {errors} error(s)")
-                } else {
-                    String::new()
-                }
-            );
-        }
         Ok(())
     })?;
-    bar.finish_and_clear();
+    progress.bar.finish_and_clear();
     let rows: Vec<EpisodeRow> = done.into_values().collect();
-    let mut file = AtomicFile::create(&out).with_context(|| format!("cannot create {}", out.display()))?;
-    file.write_all(&to_csv(&rows)?)?;
-    file.commit()
-        .with_context(|| format!("cannot write {}", out.display()))?;
+    write_results(&out, &rows)?;
     journal
         .remove()
         .with_context(|| format!("cannot remove {}", journal_file.display()))?;
@@ -167,7 +100,7 @@ pub(super) fn run(args: BatchArgs) -> anyhow::Result<ExitCode> {
         "batch {}: {} episodes in {:.1} s ({} resumed): merged {}, timeout {}, collision {}, error {} → {}",
         spec.name,
         rows.len(),
-        started.elapsed().as_secs_f64(),
+        progress.started.elapsed().as_secs_f64(),
         resumed,
         count(Outcome::Merged),
         count(Outcome::Timeout),
@@ -175,10 +108,122 @@ pub(super) fn run(args: BatchArgs) -> anyhow::Result<ExitCode> {
         count(Outcome::Error),
         out.display()
     );
-    let distinct: BTreeSet<_> = rows
-        .iter()
-        .map(|r| (&r.scenario, r.variant(), r.depth, r.seed))
-        .collect();
-    debug_assert_eq!(distinct.len(), rows.len());
     Ok(ExitCode::SUCCESS)
+}
+
+/// `--out`, or `out/<name>.csv` (`out/<name>.shard-K-of-N.csv` for a shard),
+/// whose folder must exist (the default one is made).
+fn output_path(args: &BatchArgs, name: &str, shard: Shard) -> anyhow::Result<PathBuf> {
+    let out = args.out.clone().unwrap_or_else(|| {
+        let file = if shard.n > 1 {
+            format!("{name}.shard-{}-of-{}.csv", shard.k, shard.n)
+        } else {
+            format!("{name}.csv")
+        };
+        PathBuf::from("out").join(file)
+    });
+    if let Some(dir) = out.parent().filter(|p| !p.as_os_str().is_empty()) {
+        if args.out.is_none() {
+            std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+        } else if !dir.is_dir() {
+            return Err(bad_input(format!(
+                "{}: --out: the folder {} does not exist",
+                out.display(),
+                dir.display()
+            )));
+        }
+    }
+    Ok(out)
+}
+
+/// With `--resume`, the rows of `jobs` already in the output or the journal,
+/// by job index; without it, none (and a journal left behind is refused).
+fn finished_rows(
+    args: &BatchArgs,
+    jobs: &[Job],
+    out: &Path,
+    journal_file: &Path,
+) -> anyhow::Result<BTreeMap<usize, EpisodeRow>> {
+    let mut done = BTreeMap::new();
+    if !args.resume {
+        if journal_file.exists() {
+            return Err(bad_input(format!(
+                "{}: an interrupted batch left its journal here; continue it with --resume, or remove the file",
+                journal_file.display()
+            )));
+        }
+        return Ok(done);
+    }
+    let order: BTreeMap<JobKey, usize> = jobs.iter().map(|j| (j.key(), j.index)).collect();
+    for source in [out, journal_file] {
+        if source.exists() {
+            for row in read_rows(source).with_context(|| format!("cannot read {}", source.display()))? {
+                let key = (row.scenario.clone(), row.variant(), row.depth, row.seed);
+                if let Some(&i) = order.get(&key) {
+                    done.insert(i, row);
+                }
+            }
+        }
+    }
+    Ok(done)
+}
+
+/// The final CSV, written atomically.
+fn write_results(out: &Path, rows: &[EpisodeRow]) -> anyhow::Result<()> {
+    let mut file = AtomicFile::create(out).with_context(|| format!("cannot create {}", out.display()))?;
+    file.write_all(&to_csv(rows)?)?;
+    file.commit().with_context(|| format!("cannot write {}", out.display()))
+}
+
+/// Progress: an indicatif bar on a terminal; a plain line every tenth of the
+/// batch otherwise (CI logs).
+struct Progress {
+    name: String,
+    bar: ProgressBar,
+    started: Instant,
+    resumed: u64,
+    errors: usize,
+    plain_every: Option<u64>,
+}
+
+impl Progress {
+    fn new(name: &str, episodes: u64, resumed: u64) -> Self {
+        let bar = ProgressBar::new(episodes).with_position(resumed);
+        bar.set_style(
+            ProgressStyle::with_template("{bar:40} {pos}/{len} episodes  {per_sec}  ETA {eta}  {msg}")
+                .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        Self {
+            name: name.to_string(),
+            bar,
+            started: Instant::now(),
+            resumed,
+            errors: 0,
+            plain_every: (!std::io::stderr().is_terminal()).then(|| (episodes / 10).max(1)),
+        }
+    }
+
+    /// One more episode finished (`error`: as an error row).
+    fn finished(&mut self, error: bool) {
+        if error {
+            self.errors += 1;
+            self.bar.set_message(format!("{} error(s)", self.errors));
+        }
+        self.bar.inc(1);
+        let (pos, len) = (self.bar.position(), self.bar.length().unwrap_or(1));
+        if self.plain_every.is_some_and(|every| pos % every == 0 || pos == len) {
+            let ran = pos.saturating_sub(self.resumed).max(1) as f64;
+            let rate = ran / self.started.elapsed().as_secs_f64().max(1e-9);
+            eprintln!(
+                "batch {}: {pos}/{len} episodes, {rate:.1}/s, ETA {:.0} s{}",
+                self.name,
+                (len - pos) as f64 / rate,
+                if self.errors > 0 {
+                    format!(", {} error(s)", self.errors)
+                } else {
+                    String::new()
+                }
+            );
+        }
+    }
 }

@@ -20,15 +20,15 @@ pub struct CheckArgs {
 
 pub(super) fn run(args: CheckArgs) -> anyhow::Result<ExitCode> {
     let sc = scenario::load(&args.scenario).map_err(bad_input)?;
-    let net = &sc.network;
+    let net = &sc.network();
     println!(
         "{}: ok — scenario '{}', policy {}, gap {} ± {} m at {} m/s; network {}: ego lane '{}' ends after a {:.1} m merge zone, target lane '{}' continues ({} lanes in its chain, {:.0} m upstream, {:.0} m downstream)",
-        sc.file.display(),
-        sc.name,
-        sc.policy,
-        sc.traffic.gap_mean_m,
-        sc.traffic.gap_noise_m,
-        sc.traffic.speed_mps,
+        sc.file().display(),
+        sc.name(),
+        sc.policy(),
+        sc.traffic().gap_mean_m,
+        sc.traffic().gap_noise_m,
+        sc.traffic().speed_mps,
         net.net_file.display(),
         net.ego_lane.id,
         net.merge_zone_m(),

@@ -109,11 +109,14 @@ pub(super) fn run(args: NetArgs) -> anyhow::Result<ExitCode> {
     write_atomically(&file("nod.xml"), &nod)?;
     write_atomically(&file("edg.xml"), &edg)?;
     write_atomically(&file("con.xml"), &con)?;
-    let text = net_xml(&PlainXml {
-        nodes: &file("nod.xml"),
-        edges: &file("edg.xml"),
-        connections: &file("con.xml"),
-    })
+    let text = net_xml(
+        &PlainXml {
+            nodes: &file("nod.xml"),
+            edges: &file("edg.xml"),
+            connections: &file("con.xml"),
+        },
+        &file("net.xml"),
+    )
     .map_err(sim_error)?;
     write_atomically(&file("net.xml"), &text)?;
     write_atomically(&file("sumocfg"), &netgen::sumocfg(&format!("{name}.net.xml")))?;
@@ -126,10 +129,10 @@ pub(super) fn run(args: NetArgs) -> anyhow::Result<ExitCode> {
     println!(
         "net: {} main lane(s), ego lane '{}' on the {:?} side ends after {:.1} m, target lane '{}' → {} (check: ok)",
         p.main_lanes,
-        sc.network.ego_lane.id,
+        sc.network().ego_lane.id,
         p.ending,
-        sc.network.merge_zone_m(),
-        sc.network.target_lane().id,
+        sc.network().merge_zone_m(),
+        sc.network().target_lane().id,
         scenario_file.display()
     );
     Ok(ExitCode::SUCCESS)

@@ -63,11 +63,11 @@ impl StepObserver for Collector {
 
 pub(super) fn run(args: PlotEpisodeArgs) -> anyhow::Result<ExitCode> {
     let sc = scenario::load(&args.scenario).map_err(bad_input)?;
-    let seed = args.seed.unwrap_or(sc.seed);
+    let seed = args.seed.unwrap_or(sc.seed());
     let stem = args
         .out
         .clone()
-        .unwrap_or_else(|| PathBuf::from("out").join(format!("{}-seed{seed}-spacetime", sc.name)));
+        .unwrap_or_else(|| PathBuf::from("out").join(format!("{}-seed{seed}-spacetime", sc.name())));
     match stem.parent().filter(|p| !p.as_os_str().is_empty()) {
         Some(dir) if args.out.is_none() => std::fs::create_dir_all(dir)?,
         Some(dir) if !dir.is_dir() => {
@@ -86,9 +86,9 @@ pub(super) fn run(args: PlotEpisodeArgs) -> anyhow::Result<ExitCode> {
     data.cars = col.cars.into_values().collect();
     data.title = format!(
         "{} seed {seed} [{} d{}]: {}",
-        sc.name,
-        sc.policy,
-        sc.depth,
+        sc.name(),
+        sc.policy(),
+        sc.depth(),
         match r.merge_time_s {
             Some(t) => format!("{} at {t:.1} s", r.outcome),
             None => r.outcome.to_string(),

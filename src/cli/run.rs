@@ -65,12 +65,12 @@ fn check_parent(path: &Path, flag: &str) -> anyhow::Result<()> {
 
 pub(super) fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     let sc = scenario::load(&args.scenario).map_err(bad_input)?;
-    let seed = args.seed.unwrap_or(sc.seed);
-    if args.decisions.is_some() && sc.policy != PolicyKind::GameTree {
+    let seed = args.seed.unwrap_or(sc.seed());
+    if args.decisions.is_some() && sc.policy() != PolicyKind::GameTree {
         return Err(bad_input(format!(
             "{}: --decisions: expected policy = \"game-tree\" (the policy is \"{}\", which makes no decisions to record)",
-            sc.file.display(),
-            sc.policy
+            sc.file().display(),
+            sc.policy()
         )));
     }
     for (p, flag) in [
@@ -95,7 +95,7 @@ pub(super) fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         gui: args.gui,
     };
     let rows = SharedRows::default();
-    let thresholds = match sc.traffic.model {
+    let thresholds = match sc.traffic().model {
         TrafficModelKind::Threshold => Some(threshold_traffic(&sc, seed).source().clone()),
         TrafficModelKind::Idm => None,
     };

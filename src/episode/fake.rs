@@ -6,8 +6,7 @@
 
 use super::EpisodeSetup;
 use crate::geom::RoadFrame;
-use crate::simulator::{CarSnapshot, Commands, Pose, SimError, Simulator, WorldSnapshot};
-use crate::sumo::ids::{vehicle_id, EGO_ID};
+use crate::simulator::{CarSnapshot, Commands, Pose, SimError, Simulator, Vehicle, WorldSnapshot};
 use crate::test_support::road;
 use crate::vehicle::bicycle::{BicycleParams, BicycleState};
 use crate::world::CarId;
@@ -32,7 +31,7 @@ pub struct FakeSimulator {
     /// Accelerations Rust has set, by car (held until released).
     pub overridden: BTreeMap<CarId, f64>,
     /// Collisions to report after the given step.
-    pub collisions_after: Vec<(u64, String, String)>,
+    pub collisions_after: Vec<(u64, Vehicle, Vehicle)>,
     /// Every command received, in order.
     pub received: Vec<Commands>,
 }
@@ -141,7 +140,7 @@ pub fn setup(ego_s_m: f64, timeout_s: f64) -> EpisodeSetup {
     }
 }
 
-/// The SUMO id pair of a collision between the ego and car `car`.
-pub fn ego_hit_by(car: CarId) -> (String, String) {
-    (vehicle_id(car), EGO_ID.to_string())
+/// A collision in which car `car` hit the ego.
+pub fn ego_hit_by(car: CarId) -> (Vehicle, Vehicle) {
+    (Vehicle::Car(car), Vehicle::Ego)
 }

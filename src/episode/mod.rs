@@ -23,8 +23,7 @@ pub use setup::EpisodeSetup;
 
 use crate::geom::contact::EgoBody;
 use crate::policy::EgoPolicy;
-use crate::simulator::{Commands, EgoPlacement, SimError, Simulator, WorldSnapshot};
-use crate::sumo::ids::EGO_ID;
+use crate::simulator::{Commands, EgoPlacement, SimError, Simulator, Vehicle, WorldSnapshot};
 use crate::traffic::rear_car::{TrafficModel, TrafficStep};
 use crate::vehicle::bicycle::{BicycleInput, BicycleState};
 use crate::world::{CarState, WorldView};
@@ -104,7 +103,7 @@ pub struct Episode<'a, 'd> {
     max_steps: u64,
     min_distance_m: f64,
     /// Distinct collisions involving the ego that the simulator reported.
-    sim_pairs: BTreeSet<(String, String)>,
+    sim_pairs: BTreeSet<(Vehicle, Vehicle)>,
     timings: StepTimings,
 }
 
@@ -252,7 +251,7 @@ impl<'a, 'd> Episode<'a, 'd> {
         let verdict = judge(&body, &self.cars, setup.road.ego_lane_end_s_m);
         self.min_distance_m = self.min_distance_m.min(verdict.min_distance_m);
         for (a, b) in &self.snapshot.reported_collisions {
-            if a == EGO_ID || b == EGO_ID {
+            if *a == Vehicle::Ego || *b == Vehicle::Ego {
                 self.sim_pairs.insert((a.clone(), b.clone()));
             }
         }
@@ -392,7 +391,7 @@ mod tests {
         sim.collisions_after = vec![
             (3, a.clone(), b.clone()),
             (4, a, b),
-            (5, "car0001".into(), "car0002".into()),
+            (5, Vehicle::Car(CarId(1)), Vehicle::Car(CarId(2))),
         ];
         let mut hold = Scripted(|_: &WorldView| BicycleInput::default());
         let r = run(&s, &mut sim, &mut hold, &mut ());

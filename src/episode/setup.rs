@@ -45,7 +45,7 @@ impl EpisodeSetup {
             timeout_s: sc.timeout_s,
             sensing_range_m: sc.sensing_range_m,
             frame: net.frame.clone(),
-            bike: sc.ego.bicycle(),
+            bike: sc.ego.bicycle,
             ego_length_m: sc.ego.length_m,
             ego_width_m: sc.ego.width_m,
             ego_start: BicycleState {

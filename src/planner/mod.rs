@@ -128,34 +128,12 @@ impl GameTreePlanner {
     /// One replan on `view` (also used by benches and tests).
     pub fn replan(&mut self, view: &WorldView) -> Replan {
         self.update_beliefs(view.cars, view.ego.d_m);
-        let p = &self.params;
         let ego = bicycle_state(view);
         let gap_list = gaps::gaps(view.cars);
-        let n = gap_list.len().min(tree::MAX_GAPS);
-        let gap_list = &gap_list[..n];
-        let mut base = Vec::with_capacity(n);
-        let mut offsets = Vec::with_capacity(n);
-        for g in gap_list {
-            base.push(self.beliefs.get(p, g.follower) * gaps::p_gap(p, g.length_m, view.ego_length_m) / p.merge_prior);
-            offsets.push(g.centre_s_m - ego.x_m);
-        }
-        let mut dist = Vec::with_capacity(n + 1);
-        dist.push(
-            gap_list
-                .iter()
-                .map(|g| gaps::p_distance(p, g.centre_s_m, ego.x_m))
-                .collect::<Vec<_>>(),
-        );
-        for r in gap_list {
-            dist.push(
-                gap_list
-                    .iter()
-                    .map(|g| gaps::p_distance(p, g.centre_s_m, r.centre_s_m))
-                    .collect(),
-            );
-        }
-        let input = TreeInput { base, dist };
-        let Some(result) = tree::search(&input, p, self.depth, &offsets) else {
+        let gap_list = &gap_list[..gap_list.len().min(tree::MAX_GAPS)];
+        let offsets: Vec<f64> = gap_list.iter().map(|g| g.centre_s_m - ego.x_m).collect();
+        let Some(mut result) = tree::search(&self.tree_input(view, gap_list), &self.params, self.depth, &offsets)
+        else {
             self.plan = Plan {
                 controller: Controller::Intention(0),
                 gap: None,
@@ -169,67 +147,12 @@ impl GameTreePlanner {
                 chosen: self.plan.controller,
             };
         };
-        let world = SimWorld::new(p, ego, view.cars);
-        let model = self.model(view);
-        let probabilities_of = |i: usize| {
-            let c = &view.cars[i];
-            intention_probabilities(p, c.accel_mps2, self.beliefs.get(p, c.id))
-        };
-        let (chosen_gap, game) = match p.interaction {
-            InteractionMode::Single => {
-                let t = result.target;
-                (
-                    t,
-                    game::play(p, &model, &world, t, t + 1, probabilities_of(t), self.step_s),
-                )
-            }
-            InteractionMode::AllGaps => {
-                // No gap selection: every gap's matrix game, the best choice overall
-                // (largest L1; ties to the tree's order of preference, then the nearer gap).
-                let mut best: Option<(usize, GameResult)> = None;
-                for g in 0..n {
-                    let game = game::play(p, &model, &world, g, g + 1, probabilities_of(g), self.step_s);
-                    let score = |gm: &GameResult| match gm.chosen {
-                        Controller::Intention(i) => Some(gm.evals[i].l1),
-                        Controller::Fallback => None,
-                    };
-                    let better = match &best {
-                        None => true,
-                        Some((bg, bgame)) => match (score(&game), score(bgame)) {
-                            (Some(a), Some(b)) => {
-                                a > b + 1e-12 || ((a - b).abs() <= 1e-12 && offsets[g].abs() < offsets[*bg].abs())
-                            }
-                            (Some(_), None) => true,
-                            _ => false,
-                        },
-                    };
-                    if better {
-                        best = Some((g, game));
-                    }
-                }
-                best.unwrap_or_else(|| {
-                    let t = result.target;
-                    (
-                        t,
-                        game::play(p, &model, &world, t, t + 1, probabilities_of(t), self.step_s),
-                    )
-                })
-            }
-            InteractionMode::Joint => {
-                let t = result.target;
-                let probabilities: Vec<[f64; 2]> = (0..view.cars.len()).map(probabilities_of).collect();
-                (
-                    t,
-                    joint::play(p, &model, &world, (t, t + 1), &probabilities, self.step_s).0,
-                )
-            }
-        };
-        let mut result = result;
+        let (chosen_gap, game) = self.play(view, result.target, &offsets);
         result.target = chosen_gap;
         let target = gap_list[chosen_gap];
         let agent = view.cars[chosen_gap];
-        let belief = self.beliefs.get(p, agent.id);
-        let probabilities = probabilities_of(chosen_gap);
+        let belief = self.beliefs.get(&self.params, agent.id);
+        let probabilities = intention_probabilities(&self.params, agent.accel_mps2, belief);
         self.plan = Plan {
             controller: game.chosen,
             gap: Some((target.follower, target.leader)),
@@ -245,6 +168,55 @@ impl GameTreePlanner {
             agent: Some((agent.id, belief, probabilities)),
             game: Some(game),
             chosen: self.plan.controller,
+        }
+    }
+
+    /// The gap tree's input: each gap's base merge probability and `P(m|d)`
+    /// from the ego (row 0) and from every gap (rows 1..).
+    fn tree_input(&self, view: &WorldView, gap_list: &[gaps::Gap]) -> TreeInput {
+        let p = &self.params;
+        let ego_s = view.ego.s_m;
+        let base = gap_list
+            .iter()
+            .map(|g| self.beliefs.get(p, g.follower) * gaps::p_gap(p, g.length_m, view.ego_length_m) / p.merge_prior)
+            .collect();
+        let mut dist = Vec::with_capacity(gap_list.len() + 1);
+        dist.push(
+            gap_list
+                .iter()
+                .map(|g| gaps::p_distance(p, g.centre_s_m, ego_s))
+                .collect(),
+        );
+        for r in gap_list {
+            dist.push(
+                gap_list
+                    .iter()
+                    .map(|g| gaps::p_distance(p, g.centre_s_m, r.centre_s_m))
+                    .collect(),
+            );
+        }
+        TreeInput { base, dist }
+    }
+
+    /// The matrix game(s) of the interaction mode, for the tree's target gap
+    /// `target`: the gap played and its result.
+    fn play(&self, view: &WorldView, target: usize, offsets: &[f64]) -> (usize, GameResult) {
+        let p = &self.params;
+        let world = SimWorld::new(p, bicycle_state(view), view.cars);
+        let model = self.model(view);
+        let probabilities_of = |i: usize| {
+            let c = &view.cars[i];
+            intention_probabilities(p, c.accel_mps2, self.beliefs.get(p, c.id))
+        };
+        let single = |g: usize| game::play(p, &model, &world, g, g + 1, probabilities_of(g), self.step_s);
+        match p.interaction {
+            InteractionMode::Single => (target, single(target)),
+            InteractionMode::AllGaps => best_of_all_gaps(offsets, single).unwrap_or_else(|| (target, single(target))),
+            InteractionMode::Joint => {
+                let probabilities: Vec<[f64; 2]> = (0..view.cars.len()).map(probabilities_of).collect();
+                let (game, _) = joint::play(p, &model, &world, (target, target + 1), &probabilities, self.step_s);
+                (target, game)
+            }
         }
     }
 
@@ -293,6 +265,35 @@ impl GameTreePlanner {
             self.plan.controller = Controller::Fallback;
         }
     }
+}
+
+/// No gap selection: every gap's matrix game (`play` of the gap), the best
+/// choice overall — the largest L1; ties to the tree's order of preference, then
+/// the nearer gap (`offsets`: gap centres relative to the ego, m). `None` when
+/// there is no gap.
+fn best_of_all_gaps(offsets: &[f64], play: impl Fn(usize) -> GameResult) -> Option<(usize, GameResult)> {
+    let score = |gm: &GameResult| match gm.chosen {
+        Controller::Intention(i) => Some(gm.evals[i].l1),
+        Controller::Fallback => None,
+    };
+    let mut best: Option<(usize, GameResult)> = None;
+    for g in 0..offsets.len() {
+        let game = play(g);
+        let better = match &best {
+            None => true,
+            Some((bg, bgame)) => match (score(&game), score(bgame)) {
+                (Some(a), Some(b)) => {
+                    a > b + 1e-12 || ((a - b).abs() <= 1e-12 && offsets[g].abs() < offsets[*bg].abs())
+                }
+                (Some(_), None) => true,
+                _ => false,
+            },
+        };
+        if better {
+            best = Some((g, game));
+        }
+    }
+    best
 }
 
 /// The ego of `view` as a bicycle state in road coordinates.

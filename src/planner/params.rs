@@ -1,6 +1,7 @@
 //! Every constant of the planner, with the defaults of PLANNER.md §4
 //! (scenario table `[planner]`).
 
+use crate::checks::{in_range, in_range_above, positive, ParamError};
 use crate::vehicle::idm::IdmParams;
 use serde::{Deserialize, Serialize};
 
@@ -122,6 +123,52 @@ pub struct PlannerParams {
     /// Between replans, switch to the fallback when the current intention is
     /// predicted to make contact within the time-to-reaction.
     pub monitor: bool,
+}
+
+impl PlannerParams {
+    /// Checks every key of `[planner]`, for a control step of `step_s` seconds.
+    pub fn validate(&self, step_s: f64) -> Result<(), ParamError> {
+        in_range("replan_period_s", self.replan_period_s, step_s, 10.0)?;
+        in_range("horizon_s", self.horizon_s, step_s, 10.0)?;
+        in_range("time_to_reaction_s", self.time_to_reaction_s, 0.0, self.horizon_s)?;
+        positive("distance_sigma_m", self.distance_sigma_m)?;
+        in_range("distance_offset_m", self.distance_offset_m, -100.0, 100.0)?;
+        in_range("ahead_penalty_m", self.ahead_penalty_m, 0.0, 100.0)?;
+        positive("gap_steepness_per_m", self.gap_steepness_per_m)?;
+        in_range_above("merge_prior", self.merge_prior, 0.0, 1.0)?;
+        in_range("initial_belief", self.initial_belief, 0.0, 1.0)?;
+        positive("success_reward", self.success_reward)?;
+        in_range("discount", self.discount, 0.0, 1.0)?;
+        positive("continuity_scale_mps2", self.continuity_scale_mps2)?;
+        in_range("min_intention_probability", self.min_intention_probability, 0.0, 1.0)?;
+        in_range("belief_alpha", self.belief_alpha, 0.0, 1.0)?;
+        in_range("observe_accel_mps2", self.observe_accel_mps2, 0.0, 10.0)?;
+        in_range("observe_gap_m", self.observe_gap_m, 0.0, 10.0)?;
+        in_range("unresponsive_from_d_m", self.unresponsive_from_d_m, -10.0, 10.0)?;
+        if self.intentions.is_empty() {
+            return Err(ParamError::new("intentions", "expected at least one ego intention"));
+        }
+        for (i, e) in self.intentions.iter().enumerate() {
+            e.validate().map_err(|err| err.within(&format!("intentions[{i}]")))?;
+        }
+        positive("fallback_decel_mps2", self.fallback_decel_mps2)?;
+        in_range("safety_margin_m", self.safety_margin_m, 0.0, 5.0)?;
+        positive("risk_scale_m", self.risk_scale_m)?;
+        for (i, w) in self.weights.iter().enumerate() {
+            in_range(&format!("weights[{i}]"), *w, 0.0, 100.0)?;
+        }
+        in_range("stop_margin_m", self.stop_margin_m, 0.0, 100.0)?;
+        self.prediction_idm.validate().map_err(|e| e.within("prediction_idm"))
+    }
+}
+
+impl IntentionSpec {
+    /// Checks one ego intention.
+    fn validate(&self) -> Result<(), ParamError> {
+        in_range("lateral_d_m", self.lateral_d_m, -5.0, 5.0)?;
+        in_range("position_gain_per_s2", self.position_gain_per_s2, 0.0, 10.0)?;
+        in_range("speed_gain_per_s", self.speed_gain_per_s, 0.0, 10.0)
+    }
 }
 
 impl Default for PlannerParams {

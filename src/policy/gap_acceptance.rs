@@ -5,6 +5,7 @@
 //! and wait.
 
 use super::EgoPolicy;
+use crate::checks::{in_range, ParamError};
 use crate::vehicle::bicycle::{BicycleInput, BicycleParams};
 use crate::vehicle::tracking::{self, TrackingGains};
 use crate::world::{CarState, WorldView};
@@ -25,6 +26,17 @@ pub struct GapAcceptanceParams {
     pub closing_speed_mps: f64,
     /// A gap is refused while its follower accelerates harder than this, m/s².
     pub closing_accel_mps2: f64,
+}
+
+impl GapAcceptanceParams {
+    /// Checks every key of `[gap_acceptance]`.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        in_range("front_margin_m", self.front_margin_m, 0.0, 50.0)?;
+        in_range("rear_margin_m", self.rear_margin_m, 0.0, 50.0)?;
+        in_range("stop_margin_m", self.stop_margin_m, 0.0, 50.0)?;
+        in_range("closing_speed_mps", self.closing_speed_mps, 0.0, 50.0)?;
+        in_range("closing_accel_mps2", self.closing_accel_mps2, 0.0, 50.0)
+    }
 }
 
 impl Default for GapAcceptanceParams {

@@ -2,9 +2,6 @@
 //! for the next step. The planner will be one more implementation.
 
 pub mod gap_acceptance;
-pub mod variant;
-
-pub use variant::{PolicyKind, PolicyVariant};
 
 use crate::vehicle::bicycle::BicycleInput;
 use crate::world::WorldView;

@@ -38,7 +38,7 @@ impl DecisionSink for SharedRows {
 }
 
 /// One row of the decision record.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct DecisionRow {
     /// Replan time, s.
     pub time_s: String,
@@ -93,31 +93,11 @@ fn f(v: f64) -> String {
 impl DecisionRow {
     /// The rows of one replan: one per intention, plus a fallback row if it was chosen.
     pub fn rows_of(p: &PlannerParams, r: &Replan) -> Vec<DecisionRow> {
-        let blank = DecisionRow {
+        let mut head = DecisionRow {
             time_s: format!("{:.1}", r.time_s),
             gaps: r.tree.as_ref().map_or(0, |(g, _)| g.len()),
-            target_follower: String::new(),
-            target_leader: String::new(),
-            target_length_m: String::new(),
-            target_offset_m: String::new(),
-            target_p: String::new(),
-            target_value: String::new(),
-            agent: String::new(),
-            agent_belief: String::new(),
-            p_maintain: String::new(),
-            p_yield: String::new(),
-            intention: String::new(),
-            admissible: String::new(),
-            safe_if_maintain: String::new(),
-            safe_if_yield: String::new(),
-            risk: String::new(),
-            success: String::new(),
-            comfort: String::new(),
-            l1: String::new(),
-            frontier: String::new(),
-            chosen: String::new(),
+            ..DecisionRow::default()
         };
-        let mut head = blank;
         if let Some((gaps, tree)) = &r.tree {
             let g = &gaps[tree.target];
             head.target_follower = vehicle_id(g.follower);

@@ -113,8 +113,8 @@ fn mode_colour(mode: &str) -> RGBColor {
     }
 }
 
-fn draw_space_time<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, d: &SpaceTime) -> anyhow::Result<()> {
-    root.fill(&WHITE).map_err(err)?;
+/// The diagram's extent: last time (at least 1 s), lowest and highest `s`.
+fn extent(d: &SpaceTime) -> (f64, f64, f64) {
     let all = d.cars.iter().flatten().copied().chain(d.ego.iter().map(|e| e.0));
     let (mut t1, mut s0, mut s1) = (1.0f64, f64::INFINITY, f64::NEG_INFINITY);
     for p in all {
@@ -125,6 +125,12 @@ fn draw_space_time<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, d: &SpaceT
     if !s0.is_finite() {
         (s0, s1) = (0.0, 1.0);
     }
+    (t1, s0, s1)
+}
+
+fn draw_space_time<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, d: &SpaceTime) -> anyhow::Result<()> {
+    root.fill(&WHITE).map_err(err)?;
+    let (t1, s0, s1) = extent(d);
     let mut chart = ChartBuilder::on(root)
         .caption(&d.title, ("sans-serif", 20))
         .margin(12)

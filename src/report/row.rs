@@ -4,9 +4,9 @@
 
 use crate::episode::{median, Outcome};
 use crate::planner::params::InteractionMode;
-use crate::policy::{PolicyKind, PolicyVariant};
 use crate::runner::EpisodeReport;
 use crate::scenario::Scenario;
+use crate::scenario::{PolicyKind, PolicyVariant};
 use crate::traffic::TrafficModelKind;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 

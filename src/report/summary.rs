@@ -4,7 +4,7 @@
 
 use super::row::EpisodeRow;
 use crate::episode::Outcome;
-use crate::policy::PolicyVariant;
+use crate::scenario::PolicyVariant;
 use std::collections::BTreeMap;
 
 /// A cell of the report.
@@ -207,7 +207,7 @@ mod tests {
             scenario: "gap-2.4".into(),
             seed_set: seed_set.to_string(),
             seed,
-            policy: crate::policy::PolicyKind::GameTree,
+            policy: crate::scenario::PolicyKind::GameTree,
             depth,
             gap_mean_m: 2.4,
             outcome: Outcome::Merged,
@@ -229,7 +229,7 @@ mod tests {
                 rows.push(row(j as u32, seed, 2, base + c));
             }
         }
-        let planner = PolicyVariant::new(crate::policy::PolicyKind::GameTree, Default::default());
+        let planner = PolicyVariant::new(crate::scenario::PolicyKind::GameTree, Default::default());
         let ch = paired_change(&rows, "gap-2.4", (planner, 1), (planner, 2)).expect("pairs");
         // mean −0.8; sample sd sqrt(0.26/4) = 0.254951; t(4) = 2.776; half-width 0.316513
         assert_eq!((ch.seed_sets, ch.pairs), (5, 10));

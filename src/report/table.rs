@@ -3,7 +3,7 @@
 
 use super::row::EpisodeRow;
 use super::summary::{paired_change, Cell};
-use crate::policy::PolicyVariant;
+use crate::scenario::PolicyVariant;
 use std::collections::BTreeSet;
 use std::fmt::Write;
 
@@ -55,17 +55,34 @@ pub fn markdown(rows: &[EpisodeRow], cells: &[Cell]) -> String {
             policy.to_string()
         }
     };
+    let mut out = String::new();
+    mean_times(&mut out, cells, &cols, &keys, single_policy, &label);
+    paired_changes(&mut out, rows, &cols, &keys, &label);
+    outcomes(&mut out, cells);
+    out
+}
+
+type Key = (PolicyVariant, u32);
+
+/// Table I: mean merge time per (policy, depth) row and scenario column.
+fn mean_times(
+    out: &mut String,
+    cells: &[Cell],
+    cols: &[(String, f64)],
+    keys: &[Key],
+    single_policy: bool,
+    label: &dyn Fn(&Key) -> String,
+) {
     let find = |scenario: &str, key: &(PolicyVariant, u32)| {
         cells
             .iter()
             .find(|c| c.scenario == scenario && c.policy == key.0 && c.depth == key.1)
     };
-    let mut out = String::new();
     let _ = writeln!(out, "### Mean merge time (s), merged episodes\n");
-    header(&mut out, if single_policy { "Depth" } else { "Policy" }, &cols);
-    for key in &keys {
+    header(out, if single_policy { "Depth" } else { "Policy" }, cols);
+    for key in keys {
         let _ = write!(out, "| {} |", label(key));
-        for (sc, _) in &cols {
+        for (sc, _) in cols {
             let text = find(sc, key)
                 .and_then(|c| c.mean_merge_s)
                 .map_or("–".to_string(), |t| format!("{t:.1}s"));
@@ -73,7 +90,16 @@ pub fn markdown(rows: &[EpisodeRow], cells: &[Cell]) -> String {
         }
         out.push('\n');
     }
-    // Paired changes between consecutive depths of each policy.
+}
+
+/// The paired change between consecutive depths of each policy (and 1 → 3), 95 % CI.
+fn paired_changes(
+    out: &mut String,
+    rows: &[EpisodeRow],
+    cols: &[(String, f64)],
+    keys: &[Key],
+    label: &dyn Fn(&Key) -> String,
+) {
     let mut changes = Vec::new();
     for w in keys.windows(2) {
         if w[0].0 == w[1].0 {
@@ -91,10 +117,10 @@ pub fn markdown(rows: &[EpisodeRow], cells: &[Cell]) -> String {
             out,
             "\n### Paired change of mean merge time (s), 95 % CI across seed sets\n"
         );
-        header(&mut out, "Change", &cols);
+        header(out, "Change", cols);
         for (a, b) in &changes {
             let _ = write!(out, "| {} → {} |", label(a), label(b));
-            for (sc, _) in &cols {
+            for (sc, _) in cols {
                 let text = match paired_change(rows, sc, *a, *b) {
                     Some(ch) => match ch.ci95_s {
                         Some(h) => format!("{:+.2} ± {:.2} ({} sets)", ch.mean_s, h, ch.seed_sets),
@@ -107,6 +133,10 @@ pub fn markdown(rows: &[EpisodeRow], cells: &[Cell]) -> String {
             out.push('\n');
         }
     }
+}
+
+/// Every cell's outcomes.
+fn outcomes(out: &mut String, cells: &[Cell]) {
     let _ = writeln!(out, "\n### Outcomes\n");
     let _ = writeln!(
         out,
@@ -133,5 +163,4 @@ pub fn markdown(rows: &[EpisodeRow], cells: &[Cell]) -> String {
             c.mean_min_distance_m.map_or("–".into(), |d| format!("{d:.2}")),
         );
     }
-    out
 }

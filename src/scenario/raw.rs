@@ -2,9 +2,10 @@
 //! field has the default from `shared/design/PLANNER.md`, so a scenario names
 //! only what it changes. Ranges are checked later, in `validate`.
 
+use crate::checks::{in_range, in_range_above, positive, ParamError};
 use crate::planner::params::PlannerParams;
 use crate::policy::gap_acceptance::GapAcceptanceParams;
-use crate::policy::PolicyKind;
+use crate::scenario::PolicyKind;
 use crate::traffic::queue::TrafficSpec;
 use crate::traffic::threshold::ThresholdParams;
 use crate::vehicle::bicycle::BicycleParams;
@@ -91,7 +92,8 @@ impl Default for NetworkSpec {
     }
 }
 
-/// `[ego]`: body and kinematic bicycle limits.
+/// `[ego]`: body, start and kinematic bicycle limits (the bicycle's keys sit
+/// in the same table).
 #[derive(Debug, Clone, Copy, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct EgoSpec {
@@ -99,22 +101,11 @@ pub struct EgoSpec {
     pub length_m: f64,
     /// Body width, m.
     pub width_m: f64,
-    /// Centre of gravity to front axle, m.
-    pub lf_m: f64,
-    /// Centre of gravity to rear axle, m.
-    pub lr_m: f64,
-    /// Largest acceleration, m/s².
-    pub max_accel_mps2: f64,
-    /// Largest braking deceleration (positive), m/s².
-    pub max_brake_mps2: f64,
-    /// Largest front-wheel steering angle, rad.
-    pub max_steer_rad: f64,
-    /// Largest steering rate, rad/s.
-    pub max_steer_rate_radps: f64,
-    /// Largest speed, m/s.
-    pub max_speed_mps: f64,
     /// Distance of the ego's rear bumper from the start of the merge zone at t = 0, m.
     pub start_offset_m: f64,
+    /// Geometry and input limits of the kinematic bicycle.
+    #[serde(flatten)]
+    pub bicycle: BicycleParams,
 }
 
 impl Default for EgoSpec {
@@ -122,30 +113,18 @@ impl Default for EgoSpec {
         Self {
             length_m: 4.8,
             width_m: 1.9,
-            lf_m: 1.4,
-            lr_m: 1.4,
-            max_accel_mps2: 2.0,
-            max_brake_mps2: 6.0,
-            max_steer_rad: 0.5,
-            max_steer_rate_radps: 0.8,
-            max_speed_mps: 15.0,
             start_offset_m: 0.0,
+            bicycle: BicycleParams::default(),
         }
     }
 }
 
 impl EgoSpec {
-    /// The kinematic bicycle limits of this ego.
-    pub fn bicycle(&self) -> BicycleParams {
-        BicycleParams {
-            lf_m: self.lf_m,
-            lr_m: self.lr_m,
-            max_accel_mps2: self.max_accel_mps2,
-            max_brake_mps2: self.max_brake_mps2,
-            max_steer_rad: self.max_steer_rad,
-            max_steer_rate_radps: self.max_steer_rate_radps,
-            max_speed_mps: self.max_speed_mps,
-        }
+    /// Checks every key of `[ego]` but the start offset, which depends on the zone.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        in_range("length_m", self.length_m, 1.0, 20.0)?;
+        in_range("width_m", self.width_m, 0.5, 3.5)?;
+        self.bicycle.validate()
     }
 }
 
@@ -168,6 +147,18 @@ pub struct SumoLcSpec {
     pub lateral_resolution_m: f64,
 }
 
+impl SumoLcSpec {
+    /// Checks every key of `[sumo_lc]`.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        positive("lc_assertive", self.lc_assertive)?;
+        in_range("lc_cooperative", self.lc_cooperative, -1.0, 1.0)?;
+        in_range("lc_impatience", self.lc_impatience, -1.0, 1.0)?;
+        in_range("lc_strategic", self.lc_strategic, -1.0, 100.0)?;
+        in_range("lc_speed_gain", self.lc_speed_gain, 0.0, 100.0)?;
+        in_range_above("lateral_resolution_m", self.lateral_resolution_m, 0.0, 3.7)
+    }
+}
+
 impl Default for SumoLcSpec {
     fn default() -> Self {
         Self {
@@ -178,5 +169,19 @@ impl Default for SumoLcSpec {
             lc_speed_gain: 1.0,
             lateral_resolution_m: 0.25,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_ego_table_holds_the_bicycle_keys_and_refuses_unknown_ones() {
+        let raw: RawScenario = toml::from_str("[ego]\nlength_m = 4.0\nlf_m = 1.1\n").unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!((raw.ego.length_m, raw.ego.bicycle.lf_m), (4.0, 1.1));
+        assert_eq!(raw.ego.bicycle.lr_m, BicycleParams::default().lr_m);
+        let bad = toml::from_str::<RawScenario>("[ego]\nlength_m = 4.0\nwheels = 3\n");
+        assert!(bad.is_err_and(|e| e.to_string().contains("wheels")));
     }
 }

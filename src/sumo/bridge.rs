@@ -4,7 +4,7 @@
 //! Function objects are looked up once and cached.
 
 use super::frame;
-use super::ids::{car_of, vehicle_id, EGO_ID};
+use super::ids::{car_of, vehicle_id, vehicle_of, EGO_ID};
 use super::python::check_installation;
 use crate::simulator::{CarSnapshot, Commands, SimError, Simulator, WorldSnapshot};
 use crate::world::CarId;
@@ -60,6 +60,96 @@ struct Api {
     var_accel: i32,
 }
 
+impl Api {
+    /// Looks every function object and constant up once, in module `ls`.
+    fn load(ls: &Bound<'_, PyModule>) -> PyResult<Api> {
+        let get = |path: &str| -> PyResult<Py<PyAny>> {
+            let mut obj = ls.clone().into_any();
+            for part in path.split('.') {
+                obj = obj.getattr(part)?;
+            }
+            Ok(obj.unbind())
+        };
+        let constant = |name: &str| -> PyResult<i32> { ls.getattr("constants")?.getattr(name)?.extract() };
+        Ok(Api {
+            step: get("simulationStep")?,
+            close: get("close")?,
+            get_time: get("simulation.getTime")?,
+            get_collisions: get("simulation.getCollisions")?,
+            move_to_xy: get("vehicle.moveToXY")?,
+            set_speed: get("vehicle.setSpeed")?,
+            set_acceleration: get("vehicle.setAcceleration")?,
+            set_speed_mode: get("vehicle.setSpeedMode")?,
+            get_position: get("vehicle.getPosition")?,
+            get_angle: get("vehicle.getAngle")?,
+            get_speed: get("vehicle.getSpeed")?,
+            context_results: get("vehicle.getContextSubscriptionResults")?,
+            var_position: constant("VAR_POSITION")?,
+            var_angle: constant("VAR_ANGLE")?,
+            var_speed: constant("VAR_SPEED")?,
+            var_accel: constant("VAR_ACCELERATION")?,
+        })
+    }
+}
+
+/// SUMO's command line for `opts` with the episode's `route_file`.
+fn sumo_args(opts: &SumoOptions, route_file: &std::path::Path) -> Result<Vec<String>, SimError> {
+    let program = if opts.gui {
+        super::python::sumo_program("sumo-gui")?.to_string_lossy().into_owned()
+    } else {
+        "sumo".into()
+    };
+    let mut args: Vec<String> = vec![
+        program,
+        "-c".into(),
+        opts.sumocfg.to_string_lossy().into_owned(),
+        "--route-files".into(),
+        route_file.to_string_lossy().into_owned(),
+        "--step-length".into(),
+        format!("{}", opts.step_s),
+        "--seed".into(),
+        opts.seed.to_string(),
+        "--no-warnings".into(),
+        "true".into(),
+        "--no-step-log".into(),
+        "true".into(),
+    ];
+    if opts.gui {
+        args.extend(["--start", "--quit-on-end", "--delay", "100"].map(String::from));
+    }
+    if let Some(res) = opts.lateral_resolution_m {
+        args.push("--lateral-resolution".into());
+        args.push(format!("{res}"));
+    }
+    if let Some(fcd) = &opts.fcd_output {
+        args.push("--fcd-output".into());
+        args.push(fcd.to_string_lossy().into_owned());
+    }
+    Ok(args)
+}
+
+/// The insertion step, the ego's modes (Rust drives it unless SUMO does), the
+/// context subscription around the ego; returns SUMO's version.
+fn prepare_episode(ls: &Bound<'_, PyModule>, api: &Api, opts: &SumoOptions) -> PyResult<String> {
+    let py = ls.py();
+    api.step.call0(py)?;
+    let vehicle = ls.getattr("vehicle")?;
+    if !opts.ego_driven_by_sumo {
+        vehicle.getattr("setSpeedMode")?.call1((EGO_ID, 0))?;
+        vehicle.getattr("setLaneChangeMode")?.call1((EGO_ID, 0))?;
+    }
+    let c = ls.getattr("constants")?;
+    let vars = vec![api.var_position, api.var_angle, api.var_speed, api.var_accel];
+    vehicle.getattr("subscribeContext")?.call1((
+        EGO_ID,
+        c.getattr("CMD_GET_VEHICLE_VARIABLE")?,
+        opts.observe_range_m,
+        vars,
+    ))?;
+    let (_, v): (i32, String) = ls.getattr("getVersion")?.call0()?.extract()?;
+    Ok(v.trim_start_matches("SUMO ").to_string())
+}
+
 /// SUMO's default speed mode: all safety checks on.
 const SPEED_MODE_DEFAULT: i32 = 31;
 /// No checks: the commanded acceleration is applied as it is (Rust bounds it).
@@ -94,91 +184,15 @@ impl LibsumoSimulator {
         let route_file = route_dir.path().join("episode.rou.xml");
         std::fs::write(&route_file, routes_xml)
             .map_err(|e| SimError::setup(format!("cannot write {}: {e}", route_file.display())))?;
-        let program = if opts.gui {
-            super::python::sumo_program("sumo-gui")?.to_string_lossy().into_owned()
-        } else {
-            "sumo".into()
-        };
-        let mut args: Vec<String> = vec![
-            program,
-            "-c".into(),
-            opts.sumocfg.to_string_lossy().into_owned(),
-            "--route-files".into(),
-            route_file.to_string_lossy().into_owned(),
-            "--step-length".into(),
-            format!("{}", opts.step_s),
-            "--seed".into(),
-            opts.seed.to_string(),
-            "--no-warnings".into(),
-            "true".into(),
-            "--no-step-log".into(),
-            "true".into(),
-        ];
-        if opts.gui {
-            args.extend(["--start", "--quit-on-end", "--delay", "100"].map(String::from));
-        }
-        if let Some(res) = opts.lateral_resolution_m {
-            args.push("--lateral-resolution".into());
-            args.push(format!("{res}"));
-        }
-        if let Some(fcd) = &opts.fcd_output {
-            args.push("--fcd-output".into());
-            args.push(fcd.to_string_lossy().into_owned());
-        }
+        let args = sumo_args(&opts, &route_file)?;
         let (api, version) = Python::attach(|py| -> Result<(Api, String), SimError> {
             let module = if opts.gui { "traci" } else { "libsumo" };
             let ls = py.import(module).map_err(cmd_err("import libsumo / traci"))?;
             ls.getattr("start")
-                .and_then(|f| f.call1((args.clone(),)))
+                .and_then(|f| f.call1((args,)))
                 .map_err(|e| SimError::rejected(format!("SUMO refused to start with {}", opts.sumocfg.display()), e))?;
-            let get = |path: &str| -> PyResult<Py<PyAny>> {
-                let mut obj = ls.clone().into_any();
-                for part in path.split('.') {
-                    obj = obj.getattr(part)?;
-                }
-                Ok(obj.unbind())
-            };
-            let constant = |name: &str| -> PyResult<i32> { ls.getattr("constants")?.getattr(name)?.extract() };
-            let build = || -> PyResult<Api> {
-                Ok(Api {
-                    step: get("simulationStep")?,
-                    close: get("close")?,
-                    get_time: get("simulation.getTime")?,
-                    get_collisions: get("simulation.getCollisions")?,
-                    move_to_xy: get("vehicle.moveToXY")?,
-                    set_speed: get("vehicle.setSpeed")?,
-                    set_acceleration: get("vehicle.setAcceleration")?,
-                    set_speed_mode: get("vehicle.setSpeedMode")?,
-                    get_position: get("vehicle.getPosition")?,
-                    get_angle: get("vehicle.getAngle")?,
-                    get_speed: get("vehicle.getSpeed")?,
-                    context_results: get("vehicle.getContextSubscriptionResults")?,
-                    var_position: constant("VAR_POSITION")?,
-                    var_angle: constant("VAR_ANGLE")?,
-                    var_speed: constant("VAR_SPEED")?,
-                    var_accel: constant("VAR_ACCELERATION")?,
-                })
-            };
-            let api = build().map_err(cmd_err("libsumo API"))?;
-            let setup = || -> PyResult<String> {
-                api.step.call0(py)?;
-                let vehicle = ls.getattr("vehicle")?;
-                if !opts.ego_driven_by_sumo {
-                    vehicle.getattr("setSpeedMode")?.call1((EGO_ID, 0))?;
-                    vehicle.getattr("setLaneChangeMode")?.call1((EGO_ID, 0))?;
-                }
-                let c = ls.getattr("constants")?;
-                let vars = vec![api.var_position, api.var_angle, api.var_speed, api.var_accel];
-                vehicle.getattr("subscribeContext")?.call1((
-                    EGO_ID,
-                    c.getattr("CMD_GET_VEHICLE_VARIABLE")?,
-                    opts.observe_range_m,
-                    vars,
-                ))?;
-                let (_, v): (i32, String) = ls.getattr("getVersion")?.call0()?.extract()?;
-                Ok(v.trim_start_matches("SUMO ").to_string())
-            };
-            let version = setup().map_err(|e| {
+            let api = Api::load(&ls).map_err(cmd_err("libsumo API"))?;
+            let version = prepare_episode(&ls, &api, &opts).map_err(|e| {
                 let _ = api.close.call0(py);
                 SimError::command("episode setup", Some(Box::new(e)))
             })?;
@@ -265,7 +279,9 @@ impl Simulator for LibsumoSimulator {
             let mut reported_collisions = Vec::new();
             for c in api.get_collisions.call0(py)?.bind(py).try_iter()? {
                 let c = c?;
-                reported_collisions.push((c.getattr("collider")?.extract()?, c.getattr("victim")?.extract()?));
+                let (collider, victim): (String, String) =
+                    (c.getattr("collider")?.extract()?, c.getattr("victim")?.extract()?);
+                reported_collisions.push((vehicle_of(collider), vehicle_of(victim)));
             }
             Ok(WorldSnapshot {
                 time_s,

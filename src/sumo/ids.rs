@@ -2,6 +2,7 @@
 //! [`CarId`]`(n)` is `car` followed by `n` in four digits. Nothing outside
 //! `src/sumo/` spells a SUMO id.
 
+use crate::simulator::Vehicle;
 use crate::world::CarId;
 
 /// The SUMO vehicle id of the ego.
@@ -17,6 +18,15 @@ pub fn car_of(id: &str) -> Option<CarId> {
     id.strip_prefix("car")?.parse().ok().map(CarId)
 }
 
+/// The vehicle a SUMO id names.
+pub fn vehicle_of(id: String) -> Vehicle {
+    if id == EGO_ID {
+        Vehicle::Ego
+    } else {
+        car_of(&id).map_or(Vehicle::Other(id), Vehicle::Car)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -27,5 +37,8 @@ mod tests {
         assert_eq!(car_of(&vehicle_id(CarId(17))), Some(CarId(17)));
         assert_eq!(car_of(EGO_ID), None);
         assert_eq!(car_of("carx"), None);
+        assert_eq!(vehicle_of("ego".into()), Vehicle::Ego);
+        assert_eq!(vehicle_of("car0003".into()), Vehicle::Car(CarId(3)));
+        assert_eq!(vehicle_of("truck".into()), Vehicle::Other("truck".into()));
     }
 }

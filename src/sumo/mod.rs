@@ -2,12 +2,12 @@
 //! conversions at SUMO's boundary (front bumper and navigation degrees), and
 //! the per-episode route file. `Bound<PyAny>` never leaves this module.
 
-pub mod bridge;
+pub(crate) mod bridge;
 pub mod frame;
 pub mod ids;
 pub mod netconvert;
 mod python;
-pub mod routes;
+pub(crate) mod routes;
 
-pub use bridge::{LibsumoSimulator, SumoOptions};
+pub(crate) use bridge::{LibsumoSimulator, SumoOptions};
 pub use python::{check_installation, sumo_program, PINNED_SUMO_VERSION};

@@ -18,8 +18,10 @@ pub struct PlainXml<'a> {
 }
 
 /// The `.net.xml` netconvert builds from `plain` (no internal links, no
-/// turnarounds, coordinates as given), with its time-stamp line fixed.
-pub fn net_xml(plain: &PlainXml) -> Result<String, SimError> {
+/// turnarounds, coordinates as given), to be written as `written_as`: its
+/// time-stamp line fixed and its output-file option naming `written_as`, so
+/// that the same parameters give the same bytes.
+pub fn net_xml(plain: &PlainXml, written_as: &Path) -> Result<String, SimError> {
     let netconvert = sumo_program("netconvert")?;
     let out_dir = tempfile::Builder::new()
         .prefix("densemerge-net-")
@@ -56,7 +58,9 @@ pub fn net_xml(plain: &PlainXml) -> Result<String, SimError> {
     }
     let text = std::fs::read_to_string(&out)
         .map_err(|e| SimError::setup(format!("cannot read netconvert's output {}: {e}", out.display())))?;
-    Ok(without_time_stamp(&text))
+    let own_name = format!("value=\"{}\"", out.display());
+    let final_name = format!("value=\"{}\"", written_as.display());
+    Ok(without_time_stamp(&text).replace(&own_name, &final_name))
 }
 
 /// netconvert's last line of complaint.

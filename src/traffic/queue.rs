@@ -4,6 +4,7 @@
 //! traffic speed (its desired speed), so every gap holds while nobody interacts.
 
 use super::TrafficModelKind;
+use crate::checks::{in_range, positive, ParamError};
 use crate::vehicle::idm::{equilibrium_headway_s, IdmParams};
 use crate::world::CarId;
 use rand::Rng;
@@ -52,6 +53,51 @@ impl Default for TrafficSpec {
             idm_decel_mps2: 2.0,
             idm_delta: 4.0,
         }
+    }
+}
+
+impl TrafficSpec {
+    /// Checks every key of `[traffic]` (keys relative to the table).
+    pub fn validate(&self) -> Result<(), ParamError> {
+        positive("gap_mean_m", self.gap_mean_m)?;
+        in_range("gap_noise_m", self.gap_noise_m, 0.0, f64::MAX)?;
+        if self.gap_noise_m >= self.gap_mean_m {
+            return Err(ParamError::new(
+                "gap_noise_m",
+                format!(
+                    "expected noise below the mean gap {} m, got {}",
+                    self.gap_mean_m, self.gap_noise_m
+                ),
+            ));
+        }
+        positive("speed_mps", self.speed_mps)?;
+        if !(self.desired_speed_mps.is_finite() && self.desired_speed_mps > self.speed_mps) {
+            return Err(ParamError::new(
+                "desired_speed_mps",
+                format!(
+                    "expected more than the queue's speed_mps = {}, got {}",
+                    self.speed_mps, self.desired_speed_mps
+                ),
+            ));
+        }
+        in_range("car_length_m", self.car_length_m, 1.0, 20.0)?;
+        in_range("car_width_m", self.car_width_m, 0.5, 3.5)?;
+        in_range("idm_min_gap_m", self.idm_min_gap_m, 0.0, 10.0)?;
+        positive("idm_accel_mps2", self.idm_accel_mps2)?;
+        positive("idm_decel_mps2", self.idm_decel_mps2)?;
+        in_range("idm_delta", self.idm_delta, 1.0, 10.0)?;
+        let smallest_gap = self.gap_mean_m - self.gap_noise_m;
+        let idm = traffic_idm(self, self.desired_speed_mps, 1.0);
+        if equilibrium_headway_s(&idm, self.speed_mps, smallest_gap).is_none() {
+            return Err(ParamError::new(
+                "idm_min_gap_m",
+                format!(
+                    "expected a minimum gap the smallest traffic gap ({smallest_gap} m) can hold at {} m/s, got {}",
+                    self.speed_mps, self.idm_min_gap_m
+                ),
+            ));
+        }
+        Ok(())
     }
 }
 

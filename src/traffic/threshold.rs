@@ -7,6 +7,7 @@
 //! `d_e ≥ η` Yield. Mode is a pure function of the current offset, so it
 //! switches both ways as the ego moves over and back.
 
+use crate::checks::{in_range, positive, ParamError};
 use crate::vehicle::idm::{self, IdmParams, Leader};
 use rand::Rng;
 use serde::{Deserialize, Serialize};
@@ -37,6 +38,36 @@ pub struct ThresholdParams {
     /// control until its IDM acceleration is within ± this, m/s², and only then
     /// goes back to SUMO (so that SUMO's model picks it up without a jump).
     pub handback_accel_mps2: f64,
+}
+
+impl ThresholdParams {
+    /// Checks every key of `[threshold]`.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        for (lo_key, lo, hi_key, hi) in [
+            (
+                "reaction_min_m",
+                self.reaction_min_m,
+                "reaction_max_m",
+                self.reaction_max_m,
+            ),
+            ("yield_min_m", self.yield_min_m, "yield_max_m", self.yield_max_m),
+        ] {
+            in_range(lo_key, lo, -3.7, 3.7)?;
+            in_range(hi_key, hi, -3.7, 3.7)?;
+            if lo > hi {
+                return Err(ParamError::new(
+                    lo_key,
+                    format!("expected at most {hi_key} = {hi}, got {lo}"),
+                ));
+            }
+        }
+        in_range("block_min_gap_m", self.block_min_gap_m, 0.0, 10.0)?;
+        positive("block_time_headway_s", self.block_time_headway_s)?;
+        positive("block_accel_mps2", self.block_accel_mps2)?;
+        in_range("yield_min_gap_m", self.yield_min_gap_m, 0.0, 10.0)?;
+        positive("max_decel_mps2", self.max_decel_mps2)?;
+        in_range("handback_accel_mps2", self.handback_accel_mps2, 0.0, 10.0)
+    }
 }
 
 impl Default for ThresholdParams {

@@ -6,10 +6,12 @@
 //! `ẋ = v cos(ψ+β)`, `ẏ = v sin(ψ+β)`, `ψ̇ = (v/l_r) sin β`, `v̇ = a`.
 //! Integrated with RK4 over each step, inputs held constant within a step.
 
+use crate::checks::{in_range_above, positive, ParamError};
 use serde::{Deserialize, Serialize};
 
 /// Geometry and input limits of the bicycle model.
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
+#[serde(default)]
 pub struct BicycleParams {
     /// Centre of gravity to front axle, m.
     pub lf_m: f64,
@@ -66,6 +68,17 @@ pub struct BicycleInput {
 }
 
 impl BicycleParams {
+    /// Checks every limit (keys as in `[ego]`).
+    pub fn validate(&self) -> Result<(), ParamError> {
+        positive("lf_m", self.lf_m)?;
+        positive("lr_m", self.lr_m)?;
+        positive("max_accel_mps2", self.max_accel_mps2)?;
+        positive("max_brake_mps2", self.max_brake_mps2)?;
+        in_range_above("max_steer_rad", self.max_steer_rad, 0.0, 1.2)?;
+        positive("max_steer_rate_radps", self.max_steer_rate_radps)?;
+        positive("max_speed_mps", self.max_speed_mps)
+    }
+
     /// The input actually applied: acceleration clamped, steering angle moved
     /// towards the command at most `max_steer_rate · dt` and clamped.
     pub fn limit(&self, current_steer_rad: f64, input: BicycleInput, dt_s: f64) -> BicycleInput {

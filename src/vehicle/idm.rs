@@ -1,6 +1,7 @@
 //! The intelligent driver model (Treiber et al.), one acceleration function used
 //! both to drive a car and to predict it.
 
+use crate::checks::{in_range, positive, ParamError};
 use serde::{Deserialize, Serialize};
 
 /// IDM parameters.
@@ -31,6 +32,18 @@ impl Default for IdmParams {
             comfort_decel_mps2: 2.0,
             delta: 4.0,
         }
+    }
+}
+
+impl IdmParams {
+    /// Checks every parameter (keys relative to the IDM's table).
+    pub fn validate(&self) -> Result<(), ParamError> {
+        positive("desired_speed_mps", self.desired_speed_mps)?;
+        positive("time_headway_s", self.time_headway_s)?;
+        in_range("min_gap_m", self.min_gap_m, 0.0, 10.0)?;
+        positive("max_accel_mps2", self.max_accel_mps2)?;
+        positive("comfort_decel_mps2", self.comfort_decel_mps2)?;
+        in_range("delta", self.delta, 1.0, 10.0)
     }
 }
 

@@ -1,7 +1,7 @@
 //! Helpers shared by the integration tests: paths and scenario loading.
 #![allow(dead_code)]
 
-use densemerge::scenario::{self, Scenario};
+use densemerge::scenario::{self, RawScenario, Scenario};
 use std::path::{Path, PathBuf};
 
 /// The repository root.
@@ -16,9 +16,12 @@ pub fn bundled(name: &str) -> Scenario {
 
 /// A bundled scenario with a shorter timeout, s.
 pub fn bundled_with_timeout(name: &str, timeout_s: f64) -> Scenario {
-    let mut sc = bundled(name);
-    sc.timeout_s = timeout_s;
-    sc
+    with(&bundled(name), |raw| raw.timeout_s = timeout_s)
+}
+
+/// `sc` with `edit` applied to its file's contents, validated again.
+pub fn with(sc: &Scenario, edit: impl FnOnce(&mut RawScenario)) -> Scenario {
+    sc.with_raw(edit).unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// Writes `text` as `name` into `dir` and returns the path.

@@ -1,0 +1,143 @@
+//! Phase two of loading a scenario: each section checks itself (its parameter
+//! struct's `validate`, keys relative to the section); then what ties sections
+//! together (depth, step and timeout, speeds across traffic and ego, the start
+//! offset within the zone); then the network it names and whether that network
+//! holds traffic for the whole episode.
+
+use super::{RawScenario, Scenario, ScenarioError};
+use crate::checks::{in_range, in_range_above, positive, ParamError};
+use crate::network::{net_file_of_config, MergeNetwork};
+use std::path::Path;
+
+/// Ranges, paths relative to `file`, and the network.
+pub fn validate(file: &Path, raw: RawScenario) -> Result<Scenario, ScenarioError> {
+    check_sections(&raw).map_err(|e| invalid(file, e))?;
+    let sumocfg = file.parent().unwrap_or(Path::new(".")).join(&raw.network.sumocfg);
+    let net_err = |source| ScenarioError::Network {
+        file: file.to_path_buf(),
+        source,
+    };
+    let net_file = net_file_of_config(&sumocfg).map_err(net_err)?;
+    let network = MergeNetwork::load(&net_file, &raw.network.ego_lane, &raw.network.target_lane).map_err(net_err)?;
+    validate_on(file, raw, &network)
+}
+
+/// Everything but loading the network: `raw` checked against the already loaded `network`.
+pub(super) fn validate_on(file: &Path, raw: RawScenario, network: &MergeNetwork) -> Result<Scenario, ScenarioError> {
+    check_sections(&raw).map_err(|e| invalid(file, e))?;
+    check_network_fit(&raw, network).map_err(|e| invalid(file, e))?;
+    let sumocfg = file.parent().unwrap_or(Path::new(".")).join(&raw.network.sumocfg);
+    let name = raw.name.clone().unwrap_or_else(|| {
+        file.file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default()
+    });
+    Ok(Scenario {
+        file: file.to_path_buf(),
+        name,
+        seed: raw.seed,
+        policy: raw.policy,
+        depth: raw.depth,
+        timeout_s: raw.timeout_s,
+        step_s: raw.step_s,
+        sensing_range_m: raw.sensing_range_m,
+        merge_zone_m: raw.merge_zone_m,
+        sumocfg,
+        network: network.clone(),
+        traffic: raw.traffic,
+        ego: raw.ego,
+        gap_acceptance: raw.gap_acceptance,
+        threshold: raw.threshold,
+        planner: raw.planner.clone(),
+        sumo_lc: raw.sumo_lc,
+        raw,
+    })
+}
+
+fn invalid(file: &Path, e: ParamError) -> ScenarioError {
+    ScenarioError::Invalid {
+        file: file.to_path_buf(),
+        key: e.key,
+        expected: e.expected,
+    }
+}
+
+/// Every section on its own, then the checks across sections.
+fn check_sections(raw: &RawScenario) -> Result<(), ParamError> {
+    check_top_level(raw)?;
+    raw.traffic.validate().map_err(|e| e.within("traffic"))?;
+    raw.ego.validate().map_err(|e| e.within("ego"))?;
+    check_ego_against_traffic(raw)?;
+    raw.gap_acceptance.validate().map_err(|e| e.within("gap_acceptance"))?;
+    raw.threshold.validate().map_err(|e| e.within("threshold"))?;
+    raw.planner.validate(raw.step_s).map_err(|e| e.within("planner"))?;
+    raw.sumo_lc.validate().map_err(|e| e.within("sumo_lc"))
+}
+
+fn check_top_level(raw: &RawScenario) -> Result<(), ParamError> {
+    if !(1..=3).contains(&raw.depth) {
+        return Err(ParamError::new(
+            "depth",
+            format!("expected 1, 2 or 3, got {}", raw.depth),
+        ));
+    }
+    positive("timeout_s", raw.timeout_s)?;
+    in_range_above("step_s", raw.step_s, 0.0, 1.0)?;
+    if raw.timeout_s < raw.step_s {
+        return Err(ParamError::new(
+            "timeout_s",
+            format!("expected at least one step ({} s), got {}", raw.step_s, raw.timeout_s),
+        ));
+    }
+    in_range("sensing_range_m", raw.sensing_range_m, 5.0, 500.0)?;
+    positive("merge_zone_m", raw.merge_zone_m)
+}
+
+fn check_ego_against_traffic(raw: &RawScenario) -> Result<(), ParamError> {
+    let (e, t) = (&raw.ego, &raw.traffic);
+    if e.bicycle.max_speed_mps < t.speed_mps {
+        return Err(ParamError::new(
+            "ego.max_speed_mps",
+            format!(
+                "expected at least traffic.speed_mps = {}, got {}",
+                t.speed_mps, e.bicycle.max_speed_mps
+            ),
+        ));
+    }
+    in_range("ego.start_offset_m", e.start_offset_m, 0.0, raw.merge_zone_m / 2.0)
+}
+
+/// The zone length matches, and the network is long enough upstream and
+/// downstream for the queue to travel for the whole timeout.
+fn check_network_fit(raw: &RawScenario, network: &MergeNetwork) -> Result<(), ParamError> {
+    let net_file = network.net_file.display();
+    if (network.merge_zone_m() - raw.merge_zone_m).abs() > 0.5 {
+        return Err(ParamError::new(
+            "merge_zone_m",
+            format!(
+                "expected the network's merge zone of {:.1} m ({net_file}), got {}",
+                network.merge_zone_m(),
+                raw.merge_zone_m
+            ),
+        ));
+    }
+    let t = &raw.traffic;
+    let travel = t.speed_mps * raw.timeout_s;
+    let margin = raw.sensing_range_m + 2.0 * t.car_length_m;
+    let need_up = travel + margin - network.ego_lane_start_s_m;
+    let have_up = -network.frame.start_s_m();
+    let need_down = travel + margin;
+    let have_down = network.frame.end_s_m() - network.ego_lane_end_s_m;
+    for (need, have, side) in [(need_up, have_up, "upstream of"), (need_down, have_down, "after")] {
+        if have < need {
+            return Err(ParamError::new(
+                "timeout_s",
+                format!(
+                    "expected the network to hold traffic for the whole episode: {net_file} needs {need:.0} m of target lane {side} the zone at traffic.speed_mps = {}, has {have:.0} m",
+                    t.speed_mps
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
