@@ -1,5 +1,7 @@
 //! Oriented rectangles: overlap by the separating-axis test, and the
-//! Euclidean distance between two disjoint boxes.
+//! Euclidean distance between two disjoint boxes (nalgebra points and vectors).
+
+use nalgebra::{Point2, Vector2};
 
 /// A rectangle with centre, heading and size, in any Cartesian frame (m, rad).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -21,12 +23,14 @@ type P = (f64, f64);
 /// A box with its axes and corners worked out once, for many queries.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PreparedBox {
-    centre: P,
+    centre: Point2<f64>,
     /// Unit vector along the length.
-    u: P,
+    u: Vector2<f64>,
+    /// Unit vector across, to the left of `u`.
+    v: Vector2<f64>,
     half_length_m: f64,
     half_width_m: f64,
-    corners: [P; 4],
+    corners: [Point2<f64>; 4],
 }
 
 impl PreparedBox {
@@ -38,10 +42,13 @@ impl PreparedBox {
             b.heading_rad.sin_cos()
         };
         let (hl, hw) = (b.length_m / 2.0, b.width_m / 2.0);
-        let at = |u: f64, v: f64| (b.x_m + u * c - v * s, b.y_m + u * s + v * c);
+        let centre = Point2::new(b.x_m, b.y_m);
+        let (u, v) = (Vector2::new(c, s), Vector2::new(-s, c));
+        let at = |along: f64, across: f64| centre + u * along + v * across;
         Self {
-            centre: (b.x_m, b.y_m),
-            u: (c, s),
+            centre,
+            u,
+            v,
             half_length_m: hl,
             half_width_m: hw,
             corners: [at(hl, hw), at(-hl, hw), at(-hl, -hw), at(hl, -hw)],
@@ -50,26 +57,26 @@ impl PreparedBox {
 
     /// The four corners, counter-clockwise, m.
     pub fn corners(&self) -> [P; 4] {
-        self.corners
+        self.corners.map(|p| (p.x, p.y))
     }
 
     /// Squared distance from point `p` to this box (0 inside), m².
-    fn point_distance_sq(&self, p: P) -> f64 {
-        let (dx, dy) = (p.0 - self.centre.0, p.1 - self.centre.1);
-        let along = (dx * self.u.0 + dy * self.u.1).abs() - self.half_length_m;
-        let across = (-dx * self.u.1 + dy * self.u.0).abs() - self.half_width_m;
+    fn point_distance_sq(&self, p: &Point2<f64>) -> f64 {
+        let d = p - self.centre;
+        let along = d.dot(&self.u).abs() - self.half_length_m;
+        let across = d.dot(&self.v).abs() - self.half_width_m;
         let (a, b) = (along.max(0.0), across.max(0.0));
         a * a + b * b
     }
 
     fn separated_along_own_axes(&self, other: &PreparedBox) -> bool {
-        for (axis, half) in [(self.u, self.half_length_m), ((-self.u.1, self.u.0), self.half_width_m)] {
-            let centre = self.centre.0 * axis.0 + self.centre.1 * axis.1;
+        for (axis, half) in [(self.u, self.half_length_m), (self.v, self.half_width_m)] {
+            let centre = self.centre.coords.dot(&axis);
             let (lo, hi) = other
                 .corners
                 .iter()
                 .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), q| {
-                    let t = q.0 * axis.0 + q.1 * axis.1;
+                    let t = q.coords.dot(&axis);
                     (lo.min(t), hi.max(t))
                 });
             if hi < centre - half || lo > centre + half {
@@ -92,10 +99,10 @@ impl PreparedBox {
             return 0.0;
         }
         let mut best = f64::INFINITY;
-        for &q in &other.corners {
+        for q in &other.corners {
             best = best.min(self.point_distance_sq(q));
         }
-        for &q in &self.corners {
+        for q in &self.corners {
             best = best.min(other.point_distance_sq(q));
         }
         best.sqrt()
@@ -105,7 +112,7 @@ impl PreparedBox {
 impl OrientedBox {
     /// The four corners, counter-clockwise, m.
     pub fn corners(&self) -> [P; 4] {
-        PreparedBox::new(self).corners
+        PreparedBox::new(self).corners()
     }
 
     /// True when the boxes share area (touching counts as overlap).
@@ -189,8 +196,8 @@ mod tests {
                     crossing |= segments_cross(ca[i], ca[(i + 1) % 4], cb[j], cb[(j + 1) % 4]);
                 }
             }
-            let inside = PreparedBox::new(&a).point_distance_sq(cb[0]) == 0.0
-                || PreparedBox::new(&b).point_distance_sq(ca[0]) == 0.0;
+            let inside = PreparedBox::new(&a).point_distance_sq(&Point2::new(cb[0].0, cb[0].1)) == 0.0
+                || PreparedBox::new(&b).point_distance_sq(&Point2::new(ca[0].0, ca[0].1)) == 0.0;
             let overlap = crossing || inside;
             assert_eq!(a.overlaps(&b), overlap, "{b:?}");
             if !overlap {

@@ -4,11 +4,12 @@
 //! Built from a lane's polyline, so any straight or bent merge gives its own frame.
 
 use super::wrap_angle_rad;
+use nalgebra::{Point2, Vector2};
 
 /// A frame along a polyline of the target lane's centre line.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RoadFrame {
-    points: Vec<(f64, f64)>,
+    points: Vec<Point2<f64>>,
     /// Cumulative arc length at each point, m.
     cumulative_m: Vec<f64>,
     /// Arc length of the merge-zone start along the polyline, m.
@@ -37,9 +38,13 @@ impl RoadFrame {
         target_is_left: bool,
         target_width_m: f64,
     ) -> Result<Self, FrameError> {
-        let mut pts: Vec<(f64, f64)> = Vec::with_capacity(points.len());
-        for p in points {
-            if pts.last().is_none_or(|q| (p.0 - q.0).hypot(p.1 - q.1) > 1e-9) {
+        let length = |a: &Point2<f64>, b: &Point2<f64>| {
+            let d = b - a;
+            d.x.hypot(d.y)
+        };
+        let mut pts: Vec<Point2<f64>> = Vec::with_capacity(points.len());
+        for p in points.into_iter().map(|(x, y)| Point2::new(x, y)) {
+            if pts.last().is_none_or(|q| length(q, &p) > 1e-9) {
                 pts.push(p);
             }
         }
@@ -49,7 +54,7 @@ impl RoadFrame {
         let mut cumulative_m = vec![0.0];
         for w in pts.windows(2) {
             let last = *cumulative_m.last().unwrap_or(&0.0);
-            cumulative_m.push(last + (w[1].0 - w[0].0).hypot(w[1].1 - w[0].1));
+            cumulative_m.push(last + length(&w[0], &w[1]));
         }
         Ok(Self {
             points: pts,
@@ -75,11 +80,11 @@ impl RoadFrame {
         self.length_m() - self.origin_m
     }
 
-    fn segment(&self, i: usize) -> ((f64, f64), (f64, f64), f64) {
+    /// Segment `i`: its start, its unit direction and its length, m.
+    fn segment(&self, i: usize) -> (Point2<f64>, Vector2<f64>, f64) {
         let a = self.points[i];
-        let b = self.points[i + 1];
         let len = self.cumulative_m[i + 1] - self.cumulative_m[i];
-        (a, ((b.0 - a.0) / len, (b.1 - a.1) / len), len)
+        (a, (self.points[i + 1] - a) / len, len)
     }
 
     /// World point (m) → road coordinates `(s, d)` (m). Beyond either end the
@@ -87,18 +92,17 @@ impl RoadFrame {
     pub fn to_road(&self, x_m: f64, y_m: f64) -> (f64, f64) {
         let n = self.points.len() - 1;
         let mut best = (f64::INFINITY, 0.0, 0.0);
+        let p = Point2::new(x_m, y_m);
         for i in 0..n {
             let (a, u, len) = self.segment(i);
-            let (px, py) = (x_m - a.0, y_m - a.1);
-            let along = px * u.0 + py * u.1;
+            let from_a = p - a;
             let lo = if i == 0 { f64::NEG_INFINITY } else { 0.0 };
             let hi = if i == n - 1 { f64::INFINITY } else { len };
-            let t = along.clamp(lo, hi);
-            let (qx, qy) = (px - t * u.0, py - t * u.1);
-            let dist = qx.hypot(qy);
+            let t = from_a.dot(&u).clamp(lo, hi);
+            let off = from_a - u * t;
+            let dist = off.x.hypot(off.y);
             if dist < best.0 {
-                let left = u.0 * py - u.1 * px;
-                best = (dist, self.cumulative_m[i] + t, left);
+                best = (dist, self.cumulative_m[i] + t, u.perp(&from_a));
             }
         }
         let (_, arc, left) = best;
@@ -120,13 +124,15 @@ impl RoadFrame {
         let (a, u, _) = self.segment(i);
         let t = arc - self.cumulative_m[i];
         let left = (d_m - self.half_target_width_m) * self.toward_target;
-        (a.0 + t * u.0 - left * u.1, a.1 + t * u.1 + left * u.0)
+        let normal = Vector2::new(-u.y, u.x);
+        let p = a + u * t + normal * left;
+        (p.x, p.y)
     }
 
     /// World heading of the road at `s_m`, rad.
     pub fn road_heading_rad(&self, s_m: f64) -> f64 {
         let (_, u, _) = self.segment(self.segment_index_at(s_m + self.origin_m));
-        u.1.atan2(u.0)
+        u.y.atan2(u.x)
     }
 
     /// Heading relative to the road (positive turns towards the target lane) → world heading, rad.

@@ -7,6 +7,7 @@
 //! Integrated with RK4 over each step, inputs held constant within a step.
 
 use crate::checks::{in_range_above, positive, ParamError};
+use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 /// Geometry and input limits of the bicycle model.
@@ -102,24 +103,25 @@ impl BicycleParams {
         // Speed is piecewise linear: integrate to the stop (or the speed cap) exactly.
         let a = applied.accel_mps2;
         let v0 = state.speed_mps;
-        let deriv = |heading: f64, v: f64| -> [f64; 3] {
-            [
+        // d/dt of (x, y, heading): the velocity along heading + β, and the yaw rate.
+        let deriv = |heading: f64, v: f64| -> Vector3<f64> {
+            Vector3::new(
                 v * (heading + beta).cos(),
                 v * (heading + beta).sin(),
                 v / self.lr_m * beta.sin(),
-            ]
+            )
         };
         let speed_at = |t: f64| (v0 + a * t).clamp(0.0, self.max_speed_mps);
         let h = dt_s;
         let k1 = deriv(state.heading_rad, speed_at(0.0));
-        let k2 = deriv(state.heading_rad + 0.5 * h * k1[2], speed_at(0.5 * h));
-        let k3 = deriv(state.heading_rad + 0.5 * h * k2[2], speed_at(0.5 * h));
-        let k4 = deriv(state.heading_rad + h * k3[2], speed_at(h));
-        let comb = |i: usize| h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        let k2 = deriv(state.heading_rad + 0.5 * h * k1.z, speed_at(0.5 * h));
+        let k3 = deriv(state.heading_rad + 0.5 * h * k2.z, speed_at(0.5 * h));
+        let k4 = deriv(state.heading_rad + h * k3.z, speed_at(h));
+        let pose = Vector3::new(state.x_m, state.y_m, state.heading_rad) + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0);
         BicycleState {
-            x_m: state.x_m + comb(0),
-            y_m: state.y_m + comb(1),
-            heading_rad: state.heading_rad + comb(2),
+            x_m: pose.x,
+            y_m: pose.y,
+            heading_rad: pose.z,
             speed_mps: speed_at(h),
             steer_rad: applied.steer_rad,
         }
