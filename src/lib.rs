@@ -11,6 +11,7 @@
 #![warn(missing_docs)]
 
 pub mod checks;
+pub mod files;
 pub mod geom;
 pub mod seeds;
 pub mod world;

@@ -73,6 +73,9 @@ fn refuse(parameter: &'static str, expected: impl Into<String>, got: impl std::f
     }
 }
 
+/// The longest road piece `net` builds, m (100 km).
+pub const MAX_LENGTH_M: f64 = 100_000.0;
+
 /// Why parameters cannot make a merge.
 pub fn check(p: &MergeNetParams) -> Result<(), NetParamError> {
     let (lo, hi) = crate::network::LANE_WIDTH_RANGE_M;
@@ -87,18 +90,22 @@ pub fn check(p: &MergeNetParams) -> Result<(), NetParamError> {
         ("--approach", p.approach_m),
         ("--exit", p.exit_m),
     ] {
-        if !(v.is_finite() && v >= 20.0) {
-            return Err(refuse(flag, "at least 20 m", v));
+        if !(v.is_finite() && (20.0..=MAX_LENGTH_M).contains(&v)) {
+            return Err(refuse(flag, format!("20 to {MAX_LENGTH_M} m"), v));
         }
     }
-    if !(p.speed_limit_mps.is_finite() && p.speed_limit_mps > 0.0) {
-        return Err(refuse("--speed-limit", "a positive speed", p.speed_limit_mps));
+    if !(p.speed_limit_mps.is_finite() && p.speed_limit_mps > 0.0 && p.speed_limit_mps <= 100.0) {
+        return Err(refuse("--speed-limit", "a speed in (0, 100] m/s", p.speed_limit_mps));
     }
     if !(0.0..=60.0).contains(&p.ramp_angle_deg) {
         return Err(refuse("--ramp-angle", "0–60 degrees", p.ramp_angle_deg));
     }
-    if !(p.ramp_length_m.is_finite() && p.ramp_length_m >= 20.0) {
-        return Err(refuse("--ramp-length", "at least 20 m", p.ramp_length_m));
+    if !(p.ramp_length_m.is_finite() && (20.0..=MAX_LENGTH_M).contains(&p.ramp_length_m)) {
+        return Err(refuse(
+            "--ramp-length",
+            format!("20 to {MAX_LENGTH_M} m"),
+            p.ramp_length_m,
+        ));
     }
     Ok(())
 }

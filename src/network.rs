@@ -45,6 +45,8 @@ pub struct MergeNetwork {
     pub ego_lane_start_s_m: f64,
     /// `s` where the ego lane ends, m.
     pub ego_lane_end_s_m: f64,
+    /// Fingerprint of the `.net.xml` text (FNV-1a).
+    pub text_fnv: u64,
 }
 
 /// Where a point of the chain lies in SUMO terms.
@@ -78,7 +80,7 @@ fn err(file: &Path, message: impl Into<String>) -> NetworkError {
 /// The `.net.xml` a `.sumocfg` names, resolved relative to the configuration.
 pub fn net_file_of_config(sumocfg: &Path) -> Result<PathBuf, NetworkError> {
     let text =
-        std::fs::read_to_string(sumocfg).map_err(|e| err(sumocfg, format!("cannot read SUMO configuration: {e}")))?;
+        crate::files::read_text(sumocfg).map_err(|e| err(sumocfg, format!("cannot read SUMO configuration: {e}")))?;
     let doc = roxmltree::Document::parse(&text).map_err(|e| err(sumocfg, format!("not valid XML: {e}")))?;
     let value = doc
         .descendants()
@@ -89,6 +91,9 @@ pub fn net_file_of_config(sumocfg: &Path) -> Result<PathBuf, NetworkError> {
     Ok(dir.join(value))
 }
 
+/// The largest coordinate a network may use, m (±10 000 km; NaN and infinity are refused too).
+pub const MAX_COORDINATE_M: f64 = 1e7;
+
 fn parse_shape(file: &Path, id: &str, shape: &str) -> Result<Vec<(f64, f64)>, NetworkError> {
     shape
         .split_whitespace()
@@ -97,7 +102,11 @@ fn parse_shape(file: &Path, id: &str, shape: &str) -> Result<Vec<(f64, f64)>, Ne
             let x = it.next().and_then(|v| v.parse::<f64>().ok());
             let y = it.next().and_then(|v| v.parse::<f64>().ok());
             match (x, y) {
-                (Some(x), Some(y)) => Ok((x, y)),
+                (Some(x), Some(y)) if x.abs() <= MAX_COORDINATE_M && y.abs() <= MAX_COORDINATE_M => Ok((x, y)),
+                (Some(_), Some(_)) => Err(err(
+                    file,
+                    format!("lane '{id}': shape point '{pair}': expected coordinates within ±{MAX_COORDINATE_M} m"),
+                )),
                 _ => Err(err(file, format!("lane '{id}': shape point '{pair}' is not x,y"))),
             }
         })
@@ -107,11 +116,14 @@ fn parse_shape(file: &Path, id: &str, shape: &str) -> Result<Vec<(f64, f64)>, Ne
 fn num(file: &Path, node: roxmltree::Node, attr: &str, what: &str) -> Result<f64, NetworkError> {
     node.attribute(attr)
         .and_then(|v| v.parse::<f64>().ok())
-        .ok_or_else(|| err(file, format!("{what}: expected a number in attribute '{attr}'")))
+        .filter(|v| v.is_finite())
+        .ok_or_else(|| err(file, format!("{what}: expected a finite number in attribute '{attr}'")))
 }
 
 /// Lanes and lane-to-lane connections of a network file.
 struct NetFile {
+    /// Fingerprint of the text.
+    text_fnv: u64,
     lanes: BTreeMap<String, Lane>,
     /// from lane id → to lane ids
     successors: BTreeMap<String, Vec<String>>,
@@ -131,7 +143,7 @@ impl NetFile {
 }
 
 fn read_net(file: &Path) -> Result<NetFile, NetworkError> {
-    let text = std::fs::read_to_string(file).map_err(|e| err(file, format!("cannot read network: {e}")))?;
+    let text = crate::files::read_text(file).map_err(|e| err(file, format!("cannot read network: {e}")))?;
     let doc = roxmltree::Document::parse(&text)
         .map_err(|e| err(file, format!("not a valid SUMO network (XML error: {e})")))?;
     if !doc.root_element().has_tag_name("net") {
@@ -185,6 +197,7 @@ fn read_net(file: &Path) -> Result<NetFile, NetworkError> {
         predecessors.entry(b).or_default().push(a);
     }
     Ok(NetFile {
+        text_fnv: crate::files::fnv1a64(text.as_bytes()),
         lanes,
         successors,
         predecessors,
@@ -284,6 +297,7 @@ impl MergeNetwork {
             frame,
             ego_lane_start_s_m,
             ego_lane_end_s_m,
+            text_fnv: net.text_fnv,
         })
     }
 

@@ -130,6 +130,12 @@ pub(crate) fn start_sumo(scenario: &Scenario, seed: u64, opts: &RunOptions) -> R
     )
 }
 
+/// Asks SUMO whether it takes `scenario`: starts it on the scenario's files and
+/// options (one insertion step), then closes it.
+pub fn probe_sumo(scenario: &Scenario) -> Result<(), SimError> {
+    start_sumo(scenario, scenario.seed, &RunOptions::default())?.close()
+}
+
 /// Runs one episode of `scenario` with `seed` with its own policy and traffic
 /// model; a planner records its decisions into `sink`.
 pub fn run_scenario(

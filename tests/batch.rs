@@ -197,3 +197,50 @@ fn a_bad_spec_is_refused_with_its_key() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("colour"));
     assert!(!dir.path().join("x.csv").exists());
 }
+
+#[test]
+fn resume_keeps_only_rows_made_with_the_same_configuration() {
+    let dir = tempfile::tempdir().expect("dir");
+    let net = common::root().join("sumo_nets/merge/merge.sumocfg");
+    let scenario = |noise: f64| {
+        common::write(
+            dir.path(),
+            "s.toml",
+            &format!(
+                "name = \"same-name\"\npolicy = \"gap-acceptance\"\ntimeout_s = 20.0\n[traffic]\ngap_mean_m = 9.6\ngap_noise_m = {noise}\n[network]\nsumocfg = {:?}\n",
+                net.to_string_lossy()
+            ),
+        )
+    };
+    scenario(0.8);
+    let spec = common::write(
+        dir.path(),
+        "spec.toml",
+        "scenarios = [\"s.toml\"]\nseed_sets = 1\nepisodes_per_set = 2\nbase_seed = 40\n",
+    );
+    let out = dir.path().join("out.csv");
+    ok(&batch(&spec, &out, &["--jobs", "1"], &[]));
+    let first = std::fs::read_to_string(&out).expect("csv");
+    // The same configuration resumes everything; another one under the same name nothing.
+    let again = ok(&batch(&spec, &out, &["--jobs", "1", "--resume"], &[]));
+    assert!(again.contains("(2 already done, 0 to run)"), "{again}");
+    assert_eq!(std::fs::read_to_string(&out).expect("csv"), first);
+    scenario(0.4);
+    let changed = ok(&batch(&spec, &out, &["--jobs", "1", "--resume"], &[]));
+    assert!(changed.contains("(0 already done, 2 to run)"), "{changed}");
+    let second = std::fs::read_to_string(&out).expect("csv");
+    let config = |text: &str| -> Vec<String> {
+        let mut r = csv::Reader::from_reader(text.as_bytes());
+        let at = r
+            .headers()
+            .expect("header")
+            .iter()
+            .position(|h| h == "config")
+            .expect("config column");
+        r.records().map(|rec| rec.expect("row")[at].to_string()).collect()
+    };
+    let (a, b) = (config(&first), config(&second));
+    assert_eq!(a.len(), 2);
+    assert!(a.iter().all(|c| c.len() == 16) && a[0] == a[1]);
+    assert_ne!(a, b, "the rows were made again under the new configuration");
+}

@@ -134,6 +134,7 @@ pub fn run(
                         };
                         row.depth = job.depth;
                         row.set_variant(job.policy);
+                        row.config = job.config.clone();
                         row.seed_set = job.seed_set.to_string();
                         row
                     }

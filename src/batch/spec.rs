@@ -3,7 +3,7 @@
 //! and depths, so every cell meets identical situations.
 
 use crate::planner::params::InteractionMode;
-use crate::scenario::{self, ScenarioError};
+use crate::scenario::{self, Scenario, ScenarioError};
 use crate::scenario::{PolicyKind, PolicyVariant};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -57,17 +57,40 @@ pub struct Job {
     pub seed_set: u32,
     /// Seed.
     pub seed: u64,
+    /// Fingerprint of the job's configuration (`Scenario::fingerprint` of the
+    /// scenario with the job's policy and depth).
+    pub config: String,
 }
 
-/// What identifies a finished row: scenario, policy, depth, seed.
-pub type JobKey = (String, PolicyVariant, u32, u64);
+/// What identifies a finished row: scenario, policy, depth, seed, configuration fingerprint.
+pub type JobKey = (String, PolicyVariant, u32, u64, String);
 
 impl Job {
     /// Its key.
     pub fn key(&self) -> JobKey {
-        (self.scenario_name.clone(), self.policy, self.depth, self.seed)
+        (
+            self.scenario_name.clone(),
+            self.policy,
+            self.depth,
+            self.seed,
+            self.config.clone(),
+        )
     }
 }
+
+/// The key of a finished row, to match against [`Job::key`].
+pub fn row_key(row: &crate::report::row::EpisodeRow) -> JobKey {
+    (
+        row.scenario.clone(),
+        row.variant(),
+        row.depth,
+        row.seed,
+        row.config.clone(),
+    )
+}
+
+/// The most episodes one spec may expand to (each job costs ~1 kB before it runs).
+pub const MAX_JOBS: usize = 10_000_000;
 
 /// A validated spec.
 #[derive(Debug, Clone)]
@@ -125,11 +148,32 @@ fn invalid(file: &Path, key: &str, expected: String) -> ScenarioError {
 
 /// Reads and validates a spec; every scenario it names is loaded and checked.
 pub fn load(file: &Path) -> Result<BatchSpec, ScenarioError> {
-    let text = std::fs::read_to_string(file).map_err(|source| ScenarioError::Unreadable {
+    let text = crate::files::read_text(file).map_err(|source| ScenarioError::Unreadable {
         file: file.to_path_buf(),
         source,
     })?;
-    let raw: RawSpec = toml::from_str(&text).map_err(|e| ScenarioError::from_toml(file.to_path_buf(), &text, &e))?;
+    let raw: RawSpec = scenario::parse_toml(file, &text)?;
+    check_counts(file, &raw)?;
+    let base = file.parent().unwrap_or(Path::new("."));
+    let mut jobs = Vec::new();
+    let mut scenarios = std::collections::BTreeMap::new();
+    for path in &raw.scenarios {
+        let path = base.join(path);
+        let sc = scenario::load(&path)?;
+        add_jobs(&raw, &path, &sc, &mut jobs)?;
+        scenarios.insert(path, sc);
+    }
+    let name = raw.name.unwrap_or_else(|| {
+        file.file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default()
+    });
+    Ok(BatchSpec { name, jobs, scenarios })
+}
+
+/// Non-empty lists and counts, depths 1–3, seeds within 64 bits, and at most
+/// [`MAX_JOBS`] episodes — checked before anything is expanded.
+fn check_counts(file: &Path, raw: &RawSpec) -> Result<(), ScenarioError> {
     if raw.scenarios.is_empty() {
         return Err(invalid(file, "scenarios", "expected at least one scenario file".into()));
     }
@@ -142,64 +186,80 @@ pub fn load(file: &Path) -> Result<BatchSpec, ScenarioError> {
     if let Some(d) = raw.depths.iter().find(|d| !(1..=3).contains(*d)) {
         return Err(invalid(file, "depths", format!("expected depths 1, 2 or 3, got {d}")));
     }
-    let base = file.parent().unwrap_or(Path::new("."));
-    let mut jobs = Vec::new();
-    let mut scenarios = std::collections::BTreeMap::new();
-    for path in &raw.scenarios {
-        let path = base.join(path);
-        let sc = scenario::load(&path)?;
-        scenarios.insert(path.clone(), sc.clone());
-        let policies = if raw.policies.is_empty() {
-            vec![sc.policy]
+    let per_cell = u64::from(raw.seed_sets) * u64::from(raw.episodes_per_set);
+    if raw.base_seed.checked_add(per_cell - 1).is_none() {
+        return Err(invalid(
+            file,
+            "base_seed",
+            format!(
+                "expected seeds up to base_seed + seed_sets × episodes_per_set − 1 to fit in 64 bits, got base_seed = {}",
+                raw.base_seed
+            ),
+        ));
+    }
+    let cells = raw.scenarios.len().max(1) as u128
+        * raw.policies.len().max(1) as u128
+        * (raw.interactions.len().max(1) * raw.depths.len().max(1)) as u128;
+    let episodes = cells * u128::from(per_cell);
+    if episodes > MAX_JOBS as u128 {
+        return Err(invalid(
+            file,
+            "episodes_per_set",
+            format!(
+                "expected at most {MAX_JOBS} episodes in a spec, got up to {episodes} ({cells} cell(s) × {} seed sets × {} episodes)",
+                raw.seed_sets, raw.episodes_per_set
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// The jobs of scenario `sc` (file `path`): its policy variants × depths × seed sets × episodes.
+fn add_jobs(raw: &RawSpec, path: &Path, sc: &Scenario, jobs: &mut Vec<Job>) -> Result<(), ScenarioError> {
+    let policies = if raw.policies.is_empty() {
+        vec![sc.policy]
+    } else {
+        raw.policies.clone()
+    };
+    let modes = if raw.interactions.is_empty() {
+        vec![sc.planner.interaction]
+    } else {
+        raw.interactions.clone()
+    };
+    let variants = policies.iter().flat_map(|&p| {
+        let modes = if p.is_planner() {
+            &modes[..]
         } else {
-            raw.policies.clone()
+            &[InteractionMode::Single][..]
         };
-        let modes = if raw.interactions.is_empty() {
-            vec![sc.planner.interaction]
+        modes.iter().map(move |&m| PolicyVariant::new(p, m))
+    });
+    for policy in variants {
+        // Depth is the planner's: other policies run once, at the scenario's depth.
+        let depths = if raw.depths.is_empty() || !policy.policy.is_planner() {
+            vec![sc.depth]
         } else {
-            raw.interactions.clone()
+            raw.depths.clone()
         };
-        let variants: Vec<PolicyVariant> = policies
-            .iter()
-            .flat_map(|&p| {
-                let modes = if p.is_planner() {
-                    &modes[..]
-                } else {
-                    &[InteractionMode::Single][..]
-                };
-                modes.iter().map(move |&m| PolicyVariant::new(p, m))
-            })
-            .collect();
-        for &policy in &variants {
-            // Depth is the planner's: other policies run once, at the scenario's depth.
-            let depths = if raw.depths.is_empty() || !policy.policy.is_planner() {
-                vec![sc.depth]
-            } else {
-                raw.depths.clone()
-            };
-            for &depth in &depths {
-                for set in 0..raw.seed_sets {
-                    for k in 0..raw.episodes_per_set {
-                        jobs.push(Job {
-                            index: jobs.len(),
-                            scenario: path.clone(),
-                            scenario_name: sc.name.clone(),
-                            policy,
-                            depth,
-                            seed_set: set,
-                            seed: raw.base_seed + u64::from(set) * u64::from(raw.episodes_per_set) + u64::from(k),
-                        });
-                    }
+        for depth in depths {
+            let config = sc.with_variant(policy, depth)?.fingerprint();
+            for set in 0..raw.seed_sets {
+                for k in 0..raw.episodes_per_set {
+                    jobs.push(Job {
+                        index: jobs.len(),
+                        scenario: path.to_path_buf(),
+                        scenario_name: sc.name.clone(),
+                        policy,
+                        depth,
+                        seed_set: set,
+                        seed: raw.base_seed + u64::from(set) * u64::from(raw.episodes_per_set) + u64::from(k),
+                        config: config.clone(),
+                    });
                 }
             }
         }
     }
-    let name = raw.name.unwrap_or_else(|| {
-        file.file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default()
-    });
-    Ok(BatchSpec { name, jobs, scenarios })
+    Ok(())
 }
 
 #[cfg(test)]

@@ -58,7 +58,8 @@ fn run_job(sc: &Scenario, job: &Job, timings: bool) -> EpisodeRow {
             Some("error") => return Err(format!("injected simulator error for seed {}", job.seed)),
             _ => {}
         }
-        run_scenario(sc, job.seed, &RunOptions::default(), Box::new(()), &mut ()).map_err(|e| e.chain())
+        run_scenario(sc, job.seed, &RunOptions::default(), Box::new(()), &mut ())
+            .map_err(|e| format!("{}: {}", sc.file().display(), e.chain()))
     }));
     let mut row = match attempt {
         Ok(Ok(report)) => {
@@ -80,6 +81,7 @@ fn run_job(sc: &Scenario, job: &Job, timings: bool) -> EpisodeRow {
         }
     };
     row.seed_set = job.seed_set.to_string();
+    row.config = job.config.clone();
     row
 }
 
@@ -106,6 +108,7 @@ pub fn serve(timings: bool) -> anyhow::Result<()> {
                     depth: job.depth,
                     outcome: Outcome::Error,
                     error: message,
+                    config: job.config.clone(),
                     ..EpisodeRow::default()
                 };
                 row.set_variant(job.policy);

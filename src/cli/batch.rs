@@ -1,15 +1,16 @@
 //! `densemerge batch`: a sweep of scenarios × policies × depths × seeds in
 //! parallel worker processes, resumable, shardable, in a deterministic order.
 
-use super::bad_input;
+use super::{bad_input, outputs, sim_error_in};
 use anyhow::Context;
 use clap::Args;
 use densemerge::batch::journal::{journal_path, read_rows, Journal};
 use densemerge::batch::pool::{self, PoolOptions};
-use densemerge::batch::spec::{self, Job, JobKey, Shard};
+use densemerge::batch::spec::{self, row_key, Job, JobKey, Shard};
 use densemerge::episode::Outcome;
 use densemerge::report::atomic::AtomicFile;
 use densemerge::report::row::{to_csv, EpisodeRow};
+use densemerge::runner::probe_sumo;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::collections::BTreeMap;
 use std::io::{IsTerminal, Write};
@@ -50,17 +51,19 @@ pub(super) fn run(args: BatchArgs) -> anyhow::Result<ExitCode> {
     let spec = spec::load(&args.spec).map_err(bad_input)?;
     let shard = args.shard.unwrap_or(Shard { k: 1, n: 1 });
     let jobs: Vec<_> = spec.jobs.iter().filter(|j| shard.takes(j.index)).cloned().collect();
+    let workers = worker_count(args.jobs)?;
     let out = output_path(&args, &spec.name, shard)?;
     let journal_file = journal_path(&out);
+    outputs::check_file("--out", &journal_file)?;
+    // SUMO must take every scenario before any worker starts.
+    for sc in spec.scenarios.values() {
+        probe_sumo(sc).map_err(sim_error_in(sc.file()))?;
+    }
     let mut done = finished_rows(&args, &jobs, &out, &journal_file)?;
     let resumed = done.len();
     let mut journal = Journal::rewrite(&journal_file, &done.values().cloned().collect::<Vec<_>>())
         .with_context(|| format!("cannot write {}", journal_file.display()))?;
     let todo: Vec<_> = jobs.iter().filter(|j| !done.contains_key(&j.index)).cloned().collect();
-    let workers = args
-        .jobs
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
-        .max(1);
     eprintln!(
         "batch {}: {} episodes{} ({} already done, {} to run) on {} worker process(es) → {}",
         spec.name,
@@ -111,6 +114,36 @@ pub(super) fn run(args: BatchArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// `--jobs`, or the number of cores; at least 1, and no more worker processes
+/// than the machine's memory holds.
+fn worker_count(jobs: Option<usize>) -> anyhow::Result<usize> {
+    let most = max_workers();
+    match jobs {
+        None => Ok(std::thread::available_parallelism().map_or(1, |n| n.get()).min(most)),
+        Some(n) if (1..=most).contains(&n) => Ok(n),
+        Some(n) => Err(bad_input(format!(
+            "--jobs: expected 1 to {most} worker processes ({WORKER_MIB} MiB each in this machine's memory), got {n}"
+        ))),
+    }
+}
+
+/// Memory one worker process (embedded Python and a SUMO) may take, MiB.
+const WORKER_MIB: u64 = 256;
+
+/// How many workers this machine's memory holds (`MemTotal` / [`WORKER_MIB`]), at least 1.
+fn max_workers() -> usize {
+    let total_kib = std::fs::read_to_string("/proc/meminfo")
+        .ok()
+        .and_then(|m| {
+            m.lines()
+                .find(|l| l.starts_with("MemTotal:"))
+                .and_then(|l| l.split_whitespace().nth(1))
+                .and_then(|v| v.parse::<u64>().ok())
+        })
+        .unwrap_or(4 << 20);
+    ((total_kib / 1024 / WORKER_MIB) as usize).max(1)
+}
+
 /// `--out`, or `out/<name>.csv` (`out/<name>.shard-K-of-N.csv` for a shard),
 /// whose folder must exist (the default one is made).
 fn output_path(args: &BatchArgs, name: &str, shard: Shard) -> anyhow::Result<PathBuf> {
@@ -122,17 +155,13 @@ fn output_path(args: &BatchArgs, name: &str, shard: Shard) -> anyhow::Result<Pat
         };
         PathBuf::from("out").join(file)
     });
-    if let Some(dir) = out.parent().filter(|p| !p.as_os_str().is_empty()) {
-        if args.out.is_none() {
+    if args.out.is_none() {
+        if let Some(dir) = out.parent().filter(|p| !p.as_os_str().is_empty()) {
+            outputs::check_folder("--out", dir)?;
             std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-        } else if !dir.is_dir() {
-            return Err(bad_input(format!(
-                "{}: --out: the folder {} does not exist",
-                out.display(),
-                dir.display()
-            )));
         }
     }
+    outputs::check_file("--out", &out)?;
     Ok(out)
 }
 
@@ -157,9 +186,14 @@ fn finished_rows(
     let order: BTreeMap<JobKey, usize> = jobs.iter().map(|j| (j.key(), j.index)).collect();
     for source in [out, journal_file] {
         if source.exists() {
-            for row in read_rows(source).with_context(|| format!("cannot read {}", source.display()))? {
-                let key = (row.scenario.clone(), row.variant(), row.depth, row.seed);
-                if let Some(&i) = order.get(&key) {
+            let rows = read_rows(source).map_err(|e| {
+                bad_input(format!(
+                    "{}: --resume: expected the rows of an earlier run of this batch ({e:#})",
+                    source.display()
+                ))
+            })?;
+            for row in rows {
+                if let Some(&i) = order.get(&row_key(&row)) {
                     done.insert(i, row);
                 }
             }

@@ -1,7 +1,8 @@
 //! `densemerge check`: validate a scenario and its network without running.
 
-use super::bad_input;
+use super::{bad_input, sim_error_in};
 use clap::Args;
+use densemerge::runner::probe_sumo;
 use densemerge::scenario;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -10,8 +11,10 @@ use std::process::ExitCode;
 ///
 /// Checks every key's range, that the network's ego lane ends and the target lane
 /// beside it continues, lane widths, the merge-zone length and that the network is
-/// long enough to hold traffic for the whole episode. Exits 0 when valid, 2 with a
-/// one-line reason when not.
+/// long enough to hold traffic for the whole episode; then asks SUMO itself
+/// whether it takes the scenario's configuration, network and options (SUMO is
+/// started and closed, no episode runs). Exits 0 when valid, 2 with a one-line
+/// reason when not.
 #[derive(Debug, Args)]
 pub struct CheckArgs {
     /// Scenario file (TOML).
@@ -20,6 +23,7 @@ pub struct CheckArgs {
 
 pub(super) fn run(args: CheckArgs) -> anyhow::Result<ExitCode> {
     let sc = scenario::load(&args.scenario).map_err(bad_input)?;
+    probe_sumo(&sc).map_err(sim_error_in(sc.file()))?;
     let net = &sc.network();
     println!(
         "{}: ok — scenario '{}', policy {}, gap {} ± {} m at {} m/s; network {}: ego lane '{}' ends after a {:.1} m merge zone, target lane '{}' continues ({} lanes in its chain, {:.0} m upstream, {:.0} m downstream)",
@@ -36,6 +40,11 @@ pub(super) fn run(args: CheckArgs) -> anyhow::Result<ExitCode> {
         net.chain.len(),
         -net.frame.start_s_m(),
         net.frame.end_s_m() - net.ego_lane_end_s_m,
+    );
+    println!(
+        "{}: ok — SUMO {} takes it",
+        sc.file().display(),
+        densemerge::sumo::PINNED_SUMO_VERSION
     );
     Ok(ExitCode::SUCCESS)
 }

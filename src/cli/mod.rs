@@ -5,6 +5,7 @@
 mod batch;
 mod check;
 mod net;
+mod outputs;
 mod plot_episode;
 mod report;
 mod run;
@@ -29,6 +30,24 @@ pub fn sim_error(e: densemerge::simulator::SimError) -> anyhow::Error {
         anyhow::Error::new(BadInput(e.chain()))
     } else {
         anyhow::Error::new(e)
+    }
+}
+
+/// A simulator error while running `scenario`: as [`sim_error`], with the
+/// scenario file named; SUMO refusing the scenario's files is blamed on its
+/// `network.sumocfg` key.
+pub fn sim_error_in(scenario: &std::path::Path) -> impl Fn(densemerge::simulator::SimError) -> anyhow::Error + '_ {
+    move |e| {
+        use densemerge::simulator::SimErrorKind;
+        match e.kind() {
+            SimErrorKind::Rejected => anyhow::Error::new(BadInput(format!(
+                "{}: key 'network.sumocfg': {}",
+                scenario.display(),
+                e.chain()
+            ))),
+            SimErrorKind::Setup => anyhow::Error::new(BadInput(e.chain())),
+            SimErrorKind::Command => anyhow::Error::new(e).context(format!("{}", scenario.display())),
+        }
     }
 }
 

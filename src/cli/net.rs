@@ -1,10 +1,10 @@
 //! `densemerge net`: generate a merge network and a scenario on it.
 
-use super::{bad_input, sim_error};
+use super::{bad_input, outputs, sim_error};
 use anyhow::Context;
 use clap::{Args, ValueEnum};
 use densemerge::netgen::{self, EndingSide, MergeNetParams};
-use densemerge::report::atomic::AtomicFile;
+use densemerge::report::atomic::{AtomicFile, OutputSet};
 use densemerge::scenario;
 use densemerge::sumo::netconvert::{net_xml, PlainXml};
 use densemerge::sumo::sumo_program;
@@ -74,10 +74,19 @@ pub struct NetArgs {
     ramp_length: f64,
 }
 
-fn write_atomically(path: &Path, text: &str) -> anyhow::Result<()> {
-    let mut f = AtomicFile::create(path).with_context(|| format!("cannot create {}", path.display()))?;
-    f.write_all(text.as_bytes())?;
-    f.commit().with_context(|| format!("cannot write {}", path.display()))
+/// `--name`: a plain file name, so that every file stays inside `--out`.
+fn check_name(name: &str) -> anyhow::Result<()> {
+    let plain = !name.is_empty()
+        && !name.starts_with('.')
+        && name.len() <= 100
+        && name.chars().all(|c| c.is_ascii_alphanumeric() || "._-".contains(c));
+    if plain {
+        Ok(())
+    } else {
+        Err(bad_input(format!(
+            "--name: expected a plain file name (letters, digits, '.', '_', '-'; not starting with '.'), got {name:?}"
+        )))
+    }
 }
 
 pub(super) fn run(args: NetArgs) -> anyhow::Result<ExitCode> {
@@ -93,38 +102,29 @@ pub(super) fn run(args: NetArgs) -> anyhow::Result<ExitCode> {
         ramp_length_m: args.ramp_length,
     };
     netgen::check(&p).map_err(bad_input)?;
-    sumo_program("netconvert").map_err(sim_error)?;
-    std::fs::create_dir_all(&args.out).with_context(|| format!("cannot create {}", args.out.display()))?;
-    let dir = args
-        .out
-        .canonicalize()
-        .with_context(|| format!("cannot resolve {}", args.out.display()))?;
-    let name = args.name.clone().unwrap_or_else(|| {
-        dir.file_name()
+    let dir = std::path::absolute(&args.out).map_err(|e| bad_input(format!("{}: --out: {e}", args.out.display())))?;
+    let name = match &args.name {
+        Some(n) => n.clone(),
+        None => dir
+            .file_name()
             .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_else(|| "merge".into())
-    });
-    let file = |ext: &str| dir.join(format!("{name}.{ext}"));
-    let (nod, edg, con) = netgen::plain_xml(&p);
-    write_atomically(&file("nod.xml"), &nod)?;
-    write_atomically(&file("edg.xml"), &edg)?;
-    write_atomically(&file("con.xml"), &con)?;
-    let text = net_xml(
-        &PlainXml {
-            nodes: &file("nod.xml"),
-            edges: &file("edg.xml"),
-            connections: &file("con.xml"),
-        },
-        &file("net.xml"),
-    )
-    .map_err(sim_error)?;
-    write_atomically(&file("net.xml"), &text)?;
-    write_atomically(&file("sumocfg"), &netgen::sumocfg(&format!("{name}.net.xml")))?;
-    let scenario_file = file("toml");
-    write_atomically(
-        &scenario_file,
-        &netgen::scenario_toml(&p, &name, &format!("{name}.sumocfg")),
-    )?;
+            .unwrap_or_else(|| "merge".into()),
+    };
+    check_name(&name)?;
+    outputs::check_folder("--out", &dir)?;
+    sumo_program("netconvert").map_err(sim_error)?;
+    let texts = build_in_staging(&p, &name, &dir)?;
+    std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let mut files = OutputSet::new();
+    for (ext, text) in &texts {
+        let path = dir.join(format!("{name}.{ext}"));
+        let mut f = AtomicFile::create(&path).with_context(|| format!("cannot create {}", path.display()))?;
+        f.write_all(text.as_bytes())
+            .with_context(|| format!("cannot write {}", path.display()))?;
+        files.add(f);
+    }
+    files.commit()?;
+    let scenario_file = dir.join(format!("{name}.toml"));
     let sc = scenario::load(&scenario_file).map_err(bad_input)?;
     println!(
         "net: {} main lane(s), ego lane '{}' on the {:?} side ends after {:.1} m, target lane '{}' → {} (check: ok)",
@@ -136,4 +136,45 @@ pub(super) fn run(args: NetArgs) -> anyhow::Result<ExitCode> {
         scenario_file.display()
     );
     Ok(ExitCode::SUCCESS)
+}
+
+/// Every file of the network `name`, built and checked in a staging folder
+/// beside `dir` (nothing is written into `dir`): `(extension, text)`, with
+/// the staging folder's path replaced by `dir` in netconvert's header.
+fn build_in_staging(p: &MergeNetParams, name: &str, dir: &Path) -> anyhow::Result<Vec<(&'static str, String)>> {
+    let parent = dir.parent().filter(|d| d.is_dir()).unwrap_or(Path::new("."));
+    let staging = tempfile::Builder::new()
+        .prefix(".densemerge-net.")
+        .tempdir_in(parent)
+        .with_context(|| format!("cannot create a staging folder in {}", parent.display()))?;
+    let file = |ext: &str| staging.path().join(format!("{name}.{ext}"));
+    let (nod, edg, con) = netgen::plain_xml(p);
+    for (ext, text) in [("nod.xml", &nod), ("edg.xml", &edg), ("con.xml", &con)] {
+        std::fs::write(file(ext), text).with_context(|| format!("cannot write {}", file(ext).display()))?;
+    }
+    let plain = PlainXml {
+        nodes: &file("nod.xml"),
+        edges: &file("edg.xml"),
+        connections: &file("con.xml"),
+    };
+    let net = net_xml(&plain, &dir.join(format!("{name}.net.xml"))).map_err(sim_error)?;
+    let net = net.replace(&staging.path().display().to_string(), &dir.display().to_string());
+    let cfg = netgen::sumocfg(&format!("{name}.net.xml"));
+    let toml = netgen::scenario_toml(p, name, &format!("{name}.sumocfg"));
+    for (ext, text) in [("net.xml", &net), ("sumocfg", &cfg), ("toml", &toml)] {
+        std::fs::write(file(ext), text).with_context(|| format!("cannot write {}", file(ext).display()))?;
+    }
+    scenario::load(&file("toml")).map_err(|e| {
+        bad_input(format!(
+            "the network these parameters make does not hold the generated scenario ({e}); lengthen --approach or --exit"
+        ))
+    })?;
+    Ok(vec![
+        ("nod.xml", nod),
+        ("edg.xml", edg),
+        ("con.xml", con),
+        ("net.xml", net),
+        ("sumocfg", cfg),
+        ("toml", toml),
+    ])
 }

@@ -1,8 +1,10 @@
 //! `densemerge plot-episode`: run one episode and draw its time-space diagram.
 
-use super::{bad_input, sim_error};
+use super::{bad_input, outputs, sim_error_in};
+use anyhow::Context;
 use clap::Args;
 use densemerge::episode::{DecisionRecord, StepObserver};
+use densemerge::report::atomic::OutputSet;
 use densemerge::report::plots::{self, SpaceTime, SpaceTimePoint};
 use densemerge::runner::{run_scenario, RunOptions};
 use densemerge::scenario;
@@ -68,19 +70,18 @@ pub(super) fn run(args: PlotEpisodeArgs) -> anyhow::Result<ExitCode> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("out").join(format!("{}-seed{seed}-spacetime", sc.name())));
-    match stem.parent().filter(|p| !p.as_os_str().is_empty()) {
-        Some(dir) if args.out.is_none() => std::fs::create_dir_all(dir)?,
-        Some(dir) if !dir.is_dir() => {
-            return Err(bad_input(format!(
-                "{}: --out: the folder {} does not exist",
-                stem.display(),
-                dir.display()
-            )))
+    if args.out.is_none() {
+        if let Some(dir) = stem.parent().filter(|p| !p.as_os_str().is_empty()) {
+            outputs::check_folder("--out", dir)?;
+            std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
         }
-        _ => {}
     }
+    let (svg, png) = (stem.with_extension("svg"), stem.with_extension("png"));
+    outputs::check_file("--out", &svg)?;
+    outputs::check_file("--out", &png)?;
     let mut col = Collector::default();
-    let report = run_scenario(&sc, seed, &RunOptions::default(), Box::new(()), &mut col).map_err(sim_error)?;
+    let report =
+        run_scenario(&sc, seed, &RunOptions::default(), Box::new(()), &mut col).map_err(sim_error_in(sc.file()))?;
     let r = &report.result;
     let mut data = std::mem::take(&mut col.data);
     data.cars = col.cars.into_values().collect();
@@ -95,7 +96,9 @@ pub(super) fn run(args: PlotEpisodeArgs) -> anyhow::Result<ExitCode> {
         }
     );
     data.end = col.last_ego.map(|p| (p, r.outcome.to_string()));
-    plots::space_time(&stem, &data)?;
+    let mut files = OutputSet::new();
+    files.extend(plots::space_time(&stem, &data)?);
+    files.commit()?;
     eprintln!(
         "plot-episode: {} → {}.svg, {}.png",
         data.title,

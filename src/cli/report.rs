@@ -2,10 +2,10 @@
 //! shards, single runs): Markdown tables like the paper's Table I, paired
 //! changes with 95 % CIs, a per-cell CSV and merge-time plots.
 
-use super::bad_input;
+use super::{bad_input, outputs};
 use anyhow::Context;
 use clap::Args;
-use densemerge::report::atomic::AtomicFile;
+use densemerge::report::atomic::{AtomicFile, OutputSet};
 use densemerge::report::plots;
 use densemerge::report::row::EpisodeRow;
 use densemerge::report::summary::{cells, dedup};
@@ -59,7 +59,9 @@ fn opt(v: Option<f64>, decimals: usize) -> String {
 pub(super) fn run(args: ReportArgs) -> anyhow::Result<ExitCode> {
     let mut rows = Vec::new();
     for path in &args.results {
-        let mut reader = csv::Reader::from_path(path).map_err(|e| bad_input(format!("{}: {e}", path.display())))?;
+        let text = densemerge::files::read_text(path)
+            .map_err(|e| bad_input(format!("{}: cannot read results: {e}", path.display())))?;
+        let mut reader = csv::Reader::from_reader(text.as_bytes());
         for (i, r) in reader.deserialize::<EpisodeRow>().enumerate() {
             let row = r.map_err(|e| {
                 bad_input(format!(
@@ -68,6 +70,13 @@ pub(super) fn run(args: ReportArgs) -> anyhow::Result<ExitCode> {
                     i + 1
                 ))
             })?;
+            if let Some((column, v)) = row.first_non_finite() {
+                return Err(bad_input(format!(
+                    "{}: record {}: column '{column}': expected a finite number, got {v}",
+                    path.display(),
+                    i + 1
+                )));
+            }
             rows.push(row);
         }
     }
@@ -78,8 +87,6 @@ pub(super) fn run(args: ReportArgs) -> anyhow::Result<ExitCode> {
             args.results[0].display()
         )));
     }
-    let cells = cells(&rows);
-    let md = markdown(&rows, &cells);
     let out_dir = args.out_dir.clone().unwrap_or_else(|| {
         let first = &args.results[0];
         let stem = first
@@ -88,10 +95,15 @@ pub(super) fn run(args: ReportArgs) -> anyhow::Result<ExitCode> {
             .unwrap_or_default();
         first.with_file_name(format!("{stem}-report"))
     });
+    outputs::check_folder("--out-dir", &out_dir)?;
+    let cells = cells(&rows);
+    let md = markdown(&rows, &cells);
     std::fs::create_dir_all(&out_dir).with_context(|| format!("cannot create {}", out_dir.display()))?;
+    // Every output is written to its temporary file first; all appear together.
+    let mut files = OutputSet::new();
     let mut f = AtomicFile::create(&out_dir.join("report.md"))?;
     f.write_all(md.as_bytes())?;
-    f.commit()?;
+    files.add(f);
     let mut w = csv::Writer::from_writer(AtomicFile::create(&out_dir.join("cells.csv"))?);
     for c in &cells {
         w.serialize(CellRow {
@@ -110,8 +122,9 @@ pub(super) fn run(args: ReportArgs) -> anyhow::Result<ExitCode> {
             mean_min_distance_m: opt(c.mean_min_distance_m, 3),
         })?;
     }
-    w.into_inner().map_err(|e| e.into_error())?.commit()?;
-    plots::merge_times(&out_dir.join("merge_times"), &cells)?;
+    files.add(w.into_inner().map_err(|e| e.into_error())?);
+    files.extend(plots::merge_times(&out_dir.join("merge_times"), &cells)?);
+    files.commit()?;
     print!("{md}");
     eprintln!(
         "report: {} rows in {} cells → {}/report.md, cells.csv, merge_times.svg, merge_times.png",

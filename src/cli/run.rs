@@ -1,9 +1,9 @@
 //! `densemerge run`: one headless SUMO episode of a scenario, one CSV row.
 
-use super::{bad_input, sim_error};
+use super::{bad_input, outputs, sim_error_in};
 use anyhow::Context;
 use clap::Args;
-use densemerge::report::atomic::AtomicFile;
+use densemerge::report::atomic::{AtomicFile, OutputSet};
 use densemerge::report::decisions::write_decisions;
 use densemerge::report::decisions::SharedRows;
 use densemerge::report::row::{to_csv, EpisodeRow};
@@ -48,21 +48,6 @@ pub struct RunArgs {
     gui: bool,
 }
 
-fn check_parent(path: &Path, flag: &str) -> anyhow::Result<()> {
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    if !dir.is_dir() {
-        return Err(bad_input(format!(
-            "{}: {flag}: the folder {} does not exist",
-            path.display(),
-            dir.display()
-        )));
-    }
-    Ok(())
-}
-
 pub(super) fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     let sc = scenario::load(&args.scenario).map_err(bad_input)?;
     let seed = args.seed.unwrap_or(sc.seed());
@@ -73,16 +58,19 @@ pub(super) fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
             sc.policy()
         )));
     }
-    for (p, flag) in [
-        (&args.out, "--out"),
-        (&args.fcd, "--fcd"),
-        (&args.trace, "--trace"),
-        (&args.decisions, "--decisions"),
-    ] {
-        if let Some(p) = p {
-            check_parent(p, flag)?;
-        }
+    let outputs: Vec<(&str, &Path)> = [
+        ("--out", &args.out),
+        ("--fcd", &args.fcd),
+        ("--trace", &args.trace),
+        ("--decisions", &args.decisions),
+    ]
+    .into_iter()
+    .filter_map(|(flag, p)| p.as_deref().map(|p| (flag, p)))
+    .collect();
+    for (flag, p) in &outputs {
+        outputs::check_file(flag, p)?;
     }
+    outputs::check_distinct(&outputs)?;
     let fcd = args
         .fcd
         .as_deref()
@@ -109,29 +97,30 @@ pub(super) fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         Some(t) => run_scenario(&sc, seed, &opts, Box::new(rows.clone()), t),
         None => run_scenario(&sc, seed, &opts, Box::new(rows.clone()), &mut ()),
     }
-    .map_err(sim_error)?;
+    .map_err(sim_error_in(sc.file()))?;
+    // Every output is written to its temporary file first; all appear together.
+    let mut files = OutputSet::new();
     if let Some(t) = trace {
-        t.finish().context("cannot write the trace file")?;
+        files.add(t.finish().context("cannot write the trace file")?);
     }
     if let Some(path) = &args.decisions {
-        write_decisions(path, &rows.0.borrow()).context("cannot write the decisions file")?;
+        files.add(write_decisions(path, &rows.0.borrow()).context("cannot write the decisions file")?);
     }
     let row = EpisodeRow::new(&sc, &report);
     let bytes = to_csv(std::slice::from_ref(&row)).context("cannot format the CSV row")?;
     if let Some(f) = fcd {
-        f.commit().context("cannot write the FCD file")?;
+        files.add(f);
     }
-    match &args.out {
-        Some(path) => {
-            let mut f = AtomicFile::create(path).with_context(|| format!("cannot create {}", path.display()))?;
-            f.write_all(&bytes)?;
-            f.commit().with_context(|| format!("cannot write {}", path.display()))?;
-            eprintln!("{}", row.summary());
-        }
-        None => {
-            eprintln!("{}", row.summary());
-            std::io::stdout().write_all(&bytes)?;
-        }
+    if let Some(path) = &args.out {
+        let mut f = AtomicFile::create(path).with_context(|| format!("cannot create {}", path.display()))?;
+        f.write_all(&bytes)
+            .with_context(|| format!("cannot write {}", path.display()))?;
+        files.add(f);
+    }
+    files.commit()?;
+    eprintln!("{}", row.summary());
+    if args.out.is_none() {
+        std::io::stdout().write_all(&bytes)?;
     }
     Ok(ExitCode::SUCCESS)
 }

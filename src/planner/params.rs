@@ -114,6 +114,7 @@ pub struct PlannerParams {
     /// Box distance at which the risk reward reaches 1, m.
     pub risk_scale_m: f64,
     /// Weights of (risk, success, comfort) in the L1 selection.
+    #[serde(deserialize_with = "three_weights")]
     pub weights: [f64; 3],
     /// The ego's front stops this far before the end of its lane while any of it is in it, m.
     pub stop_margin_m: f64,
@@ -123,6 +124,14 @@ pub struct PlannerParams {
     /// Between replans, switch to the fallback when the current intention is
     /// predicted to make contact within the time-to-reaction.
     pub monitor: bool,
+}
+
+/// `weights`: exactly three numbers (serde's arrays take the first three of more).
+fn three_weights<'de, D: serde::Deserializer<'de>>(d: D) -> Result<[f64; 3], D::Error> {
+    let v: Vec<f64> = Vec::deserialize(d)?;
+    let n = v.len();
+    v.try_into()
+        .map_err(|_| serde::de::Error::invalid_length(n, &"3 weights: [risk, success, comfort]"))
 }
 
 impl PlannerParams {

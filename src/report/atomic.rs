@@ -22,9 +22,14 @@ impl AtomicFile {
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_default();
+        // The temporary name keeps the extension: some writers (PNG) choose the format by it.
+        let suffix = match target.extension() {
+            Some(ext) => format!(".tmp.{}", ext.to_string_lossy()),
+            None => ".tmp".to_string(),
+        };
         let temp = tempfile::Builder::new()
             .prefix(&format!(".{name}."))
-            .suffix(".tmp")
+            .suffix(&suffix)
             .tempfile_in(dir)?;
         Ok(Self {
             target: target.to_path_buf(),
@@ -41,6 +46,42 @@ impl AtomicFile {
     pub fn commit(self) -> std::io::Result<()> {
         self.temp.as_file().sync_all()?;
         self.temp.persist(&self.target).map(|_| ()).map_err(|e| e.error)
+    }
+}
+
+/// Several files that appear together or not at all: each is written to its
+/// own temporary file first, and [`OutputSet::commit`] renames them into
+/// place only once every one of them was written. Dropped without commit,
+/// nothing is left behind and no existing file is touched.
+#[derive(Default)]
+pub struct OutputSet {
+    files: Vec<AtomicFile>,
+}
+
+impl OutputSet {
+    /// An empty set.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Adds a written (not yet committed) file.
+    pub fn add(&mut self, file: AtomicFile) {
+        self.files.push(file);
+    }
+
+    /// Adds several.
+    pub fn extend(&mut self, files: impl IntoIterator<Item = AtomicFile>) {
+        self.files.extend(files);
+    }
+
+    /// Renames every file into place, in the order added.
+    pub fn commit(self) -> std::io::Result<()> {
+        for f in self.files {
+            let target = f.target.clone();
+            f.commit()
+                .map_err(|e| std::io::Error::new(e.kind(), format!("cannot write {}: {e}", target.display())))?;
+        }
+        Ok(())
     }
 }
 

@@ -13,8 +13,8 @@ use crate::sumo::ids::vehicle_id;
 use serde::Serialize;
 use std::path::Path;
 
-/// Writes `rows` (header first) to `path` atomically.
-pub fn write_decisions(path: &Path, rows: &[DecisionRow]) -> anyhow::Result<()> {
+/// Writes `rows` (header first) for `path` into a file not yet committed.
+pub fn write_decisions(path: &Path, rows: &[DecisionRow]) -> anyhow::Result<AtomicFile> {
     let mut w = csv::Writer::from_writer(AtomicFile::create(path)?);
     for r in rows {
         w.serialize(r)?;
@@ -22,9 +22,7 @@ pub fn write_decisions(path: &Path, rows: &[DecisionRow]) -> anyhow::Result<()> 
     if rows.is_empty() {
         w.write_record(["time_s"])?;
     }
-    let file = w.into_inner().map_err(|e| e.into_error())?;
-    file.commit()?;
-    Ok(())
+    Ok(w.into_inner().map_err(|e| e.into_error())?)
 }
 
 /// Rows collected where the caller can still read them after the planner is gone.

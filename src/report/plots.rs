@@ -1,6 +1,7 @@
 //! Plots (SVG and PNG, the same drawing on both backends): merge-time
 //! distributions per cell as box plots, and an episode's time-space diagram.
 
+use super::atomic::AtomicFile;
 use super::summary::Cell;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -70,14 +71,19 @@ fn draw_merge_times<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, cells: &[
     Ok(())
 }
 
-/// Writes `stem.svg` and `stem.png` with the merge-time box plots of `cells`.
-pub fn merge_times(stem: &Path, cells: &[Cell]) -> anyhow::Result<()> {
-    let (w, h) = ((120 * cells.len() as u32).clamp(640, 1800), 480);
-    let svg = stem.with_extension("svg");
-    let png = stem.with_extension("png");
-    draw_merge_times(&SVGBackend::new(&svg, (w, h)).into_drawing_area(), cells)?;
-    draw_merge_times(&BitMapBackend::new(&png, (w, h)).into_drawing_area(), cells)?;
-    Ok(())
+/// Draws `stem.svg` and `stem.png` with the merge-time box plots of `cells`,
+/// into files not yet committed.
+pub fn merge_times(stem: &Path, cells: &[Cell]) -> anyhow::Result<[AtomicFile; 2]> {
+    let (w, h) = ((120 * cells.len().min(1000) as u32).clamp(640, 1800), 480);
+    let (svg, png) = (stem_file(stem, "svg")?, stem_file(stem, "png")?);
+    draw_merge_times(&SVGBackend::new(svg.temp_path(), (w, h)).into_drawing_area(), cells)?;
+    draw_merge_times(&BitMapBackend::new(png.temp_path(), (w, h)).into_drawing_area(), cells)?;
+    Ok([svg, png])
+}
+
+fn stem_file(stem: &Path, ext: &str) -> anyhow::Result<AtomicFile> {
+    let path = stem.with_extension(ext);
+    AtomicFile::create(&path).map_err(|e| anyhow::anyhow!("cannot create {}: {e}", path.display()))
 }
 
 /// One sample of a time-space diagram.
@@ -206,11 +212,10 @@ fn draw_space_time<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, d: &SpaceT
     Ok(())
 }
 
-/// Writes `stem.svg` and `stem.png` with the time-space diagram `d`.
-pub fn space_time(stem: &Path, d: &SpaceTime) -> anyhow::Result<()> {
-    let svg = stem.with_extension("svg");
-    let png = stem.with_extension("png");
-    draw_space_time(&SVGBackend::new(&svg, (1000, 650)).into_drawing_area(), d)?;
-    draw_space_time(&BitMapBackend::new(&png, (1000, 650)).into_drawing_area(), d)?;
-    Ok(())
+/// Draws `stem.svg` and `stem.png` with the time-space diagram `d`, into files not yet committed.
+pub fn space_time(stem: &Path, d: &SpaceTime) -> anyhow::Result<[AtomicFile; 2]> {
+    let (svg, png) = (stem_file(stem, "svg")?, stem_file(stem, "png")?);
+    draw_space_time(&SVGBackend::new(svg.temp_path(), (1000, 650)).into_drawing_area(), d)?;
+    draw_space_time(&BitMapBackend::new(png.temp_path(), (1000, 650)).into_drawing_area(), d)?;
+    Ok([svg, png])
 }

@@ -58,6 +58,10 @@ pub struct EpisodeRow {
     pub sumo_version: String,
     /// densemerge version.
     pub densemerge_version: String,
+    /// Fingerprint of the configuration the row was made with (`Scenario::fingerprint`:
+    /// every key, the network and the SUMO configuration); `--resume` keeps only
+    /// rows whose fingerprint is the job's.
+    pub config: String,
     /// Why the episode failed (outcome `error`); empty otherwise.
     pub error: String,
     /// Wall time of the episode including SUMO start-up, s.
@@ -96,6 +100,7 @@ impl EpisodeRow {
                 th.block_min_gap_m, th.block_time_headway_s, th.block_accel_mps2
             ),
             densemerge_version: env!("CARGO_PKG_VERSION").to_string(),
+            config: scenario.fingerprint(),
             ..Self::default()
         }
     }
@@ -126,6 +131,23 @@ impl EpisodeRow {
             error: message.replace(['\n', '\r'], " "),
             ..Self::describing(scenario, seed)
         }
+    }
+
+    /// The first number column that is not finite (NaN or infinite), with its value.
+    pub fn first_non_finite(&self) -> Option<(&'static str, f64)> {
+        [
+            ("gap_mean_m", Some(self.gap_mean_m)),
+            ("gap_noise_m", Some(self.gap_noise_m)),
+            ("traffic_speed_mps", Some(self.traffic_speed_mps)),
+            ("merge_time_s", self.merge_time_s),
+            ("min_distance_m", self.min_distance_m),
+            ("wall_episode_s", self.wall_episode_s),
+            ("wall_sumo_step_us", self.wall_sumo_step_us),
+            ("wall_observe_us", self.wall_observe_us),
+            ("wall_control_us", self.wall_control_us),
+        ]
+        .into_iter()
+        .find_map(|(column, v)| v.filter(|v| !v.is_finite()).map(|v| (column, v)))
     }
 
     /// Blanks the wall-clock columns (batch output is byte-identical across runs).

@@ -42,7 +42,7 @@ pub struct TraceRow {
     pub commanded_accel_mps2: String,
 }
 
-/// Writes the trace while the episode runs; [`TraceWriter::finish`] commits it.
+/// Writes the trace while the episode runs; [`TraceWriter::finish`] hands back the file to commit.
 pub struct TraceWriter {
     writer: csv::Writer<AtomicFile>,
     thresholds: Option<ThresholdSource>,
@@ -63,14 +63,12 @@ impl TraceWriter {
         })
     }
 
-    /// Flushes and renames the trace into place, or returns the first write error.
-    pub fn finish(self) -> anyhow::Result<()> {
+    /// Flushes the trace and hands back its file, not yet committed, or the first write error.
+    pub fn finish(self) -> anyhow::Result<AtomicFile> {
         if let Some(e) = self.error {
             return Err(e.into());
         }
-        let file = self.writer.into_inner().map_err(|e| e.into_error())?;
-        file.commit()?;
-        Ok(())
+        Ok(self.writer.into_inner().map_err(|e| e.into_error())?)
     }
 }
 

@@ -57,7 +57,13 @@ impl ScenarioError {
                 .map(|t| format!("{}.", t.trim_matches(['[', ']', ' '])))
                 .unwrap_or_default();
             let key = line.split('=').next().unwrap_or_default().trim();
-            message = if line.contains('=') && !key.is_empty() {
+            let header = line.trim().strip_prefix('[').and_then(|l| l.split(']').next());
+            message = if let Some(name) = header.filter(|_| !line.contains('=')) {
+                format!(
+                    "line {line_no}: table '{}': {message}",
+                    name.trim_matches(['[', ']', ' '])
+                )
+            } else if line.contains('=') && !key.is_empty() {
                 format!("line {line_no}: key '{table}{key}': {message}")
             } else {
                 format!("line {line_no}: {message}")

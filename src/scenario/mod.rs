@@ -4,6 +4,7 @@
 //! resolves paths relative to the file and loads the network it names.
 
 mod error;
+mod finite;
 mod raw;
 mod validate;
 mod variant;
@@ -44,6 +45,8 @@ pub struct Scenario {
     pub(crate) sumo_lc: SumoLcSpec,
     /// What it was validated from (for re-validation with overrides).
     pub(crate) raw: RawScenario,
+    /// Fingerprint of the SUMO configuration's text.
+    pub(crate) sumocfg_fnv: u64,
 }
 
 impl Scenario {
@@ -141,18 +144,49 @@ impl Scenario {
     pub fn with_raw(&self, edit: impl FnOnce(&mut RawScenario)) -> Result<Scenario, ScenarioError> {
         let mut raw = self.raw.clone();
         edit(&mut raw);
-        validate::validate_on(&self.file, raw, &self.network)
+        validate::validate_on(&self.file, raw, &self.network, self.sumocfg_fnv)
+    }
+
+    /// A fingerprint of everything that decides an episode of this scenario
+    /// but the seed: every key as validated (defaults filled in, policy,
+    /// interaction and depth included), the network's and the SUMO
+    /// configuration's text. 16 hex digits; the same on every platform.
+    pub fn fingerprint(&self) -> String {
+        let keys = serde_json::to_vec(&self.raw).unwrap_or_default();
+        let mut bytes = keys;
+        bytes.extend_from_slice(&self.network.text_fnv.to_le_bytes());
+        bytes.extend_from_slice(&self.sumocfg_fnv.to_le_bytes());
+        bytes.extend_from_slice(env!("CARGO_PKG_VERSION").as_bytes());
+        format!("{:016x}", crate::files::fnv1a64(&bytes))
     }
 }
 
-/// Phase one: text → raw structs. Unknown keys and wrong types are refused.
+/// Phase one: text → raw structs. Unknown keys, wrong types and non-finite
+/// numbers (in any key) are refused.
 pub fn parse(file: &Path, text: &str) -> Result<RawScenario, ScenarioError> {
-    toml::from_str(text).map_err(|e| ScenarioError::from_toml(file.to_path_buf(), text, &e))
+    parse_toml(file, text)
+}
+
+/// Any TOML document of densemerge's (scenario, batch spec) → its raw struct:
+/// syntax, unknown keys and wrong types refused with the line and key, then
+/// every non-finite float refused with its key.
+pub(crate) fn parse_toml<T: serde::de::DeserializeOwned>(file: &Path, text: &str) -> Result<T, ScenarioError> {
+    let raw = toml::from_str(text).map_err(|e| ScenarioError::from_toml(file.to_path_buf(), text, &e))?;
+    let table: toml::Table =
+        toml::from_str(text).map_err(|e| ScenarioError::from_toml(file.to_path_buf(), text, &e))?;
+    if let Some((key, v)) = finite::first_non_finite(&table) {
+        return Err(ScenarioError::Invalid {
+            file: file.to_path_buf(),
+            key,
+            expected: format!("expected a finite number, got {v}"),
+        });
+    }
+    Ok(raw)
 }
 
 /// Reads, parses and validates a scenario file.
 pub fn load(file: &Path) -> Result<Scenario, ScenarioError> {
-    let text = std::fs::read_to_string(file).map_err(|source| ScenarioError::Unreadable {
+    let text = crate::files::read_text(file).map_err(|source| ScenarioError::Unreadable {
         file: file.to_path_buf(),
         source,
     })?;

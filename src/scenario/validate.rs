@@ -19,11 +19,18 @@ pub fn validate(file: &Path, raw: RawScenario) -> Result<Scenario, ScenarioError
     };
     let net_file = net_file_of_config(&sumocfg).map_err(net_err)?;
     let network = MergeNetwork::load(&net_file, &raw.network.ego_lane, &raw.network.target_lane).map_err(net_err)?;
-    validate_on(file, raw, &network)
+    let sumocfg_fnv = crate::files::read_text(&sumocfg).map_or(0, |t| crate::files::fnv1a64(t.as_bytes()));
+    validate_on(file, raw, &network, sumocfg_fnv)
 }
 
 /// Everything but loading the network: `raw` checked against the already loaded `network`.
-pub(super) fn validate_on(file: &Path, raw: RawScenario, network: &MergeNetwork) -> Result<Scenario, ScenarioError> {
+/// `sumocfg_fnv` fingerprints the SUMO configuration's text.
+pub(super) fn validate_on(
+    file: &Path,
+    raw: RawScenario,
+    network: &MergeNetwork,
+    sumocfg_fnv: u64,
+) -> Result<Scenario, ScenarioError> {
     check_sections(&raw).map_err(|e| invalid(file, e))?;
     check_network_fit(&raw, network).map_err(|e| invalid(file, e))?;
     let sumocfg = file.parent().unwrap_or(Path::new(".")).join(&raw.network.sumocfg);
@@ -51,6 +58,7 @@ pub(super) fn validate_on(file: &Path, raw: RawScenario, network: &MergeNetwork)
         planner: raw.planner.clone(),
         sumo_lc: raw.sumo_lc,
         raw,
+        sumocfg_fnv,
     })
 }
 
@@ -74,6 +82,9 @@ fn check_sections(raw: &RawScenario) -> Result<(), ParamError> {
     raw.sumo_lc.validate().map_err(|e| e.within("sumo_lc"))
 }
 
+/// The longest episode, s (a day).
+const MAX_TIMEOUT_S: f64 = 86_400.0;
+
 fn check_top_level(raw: &RawScenario) -> Result<(), ParamError> {
     if !(1..=3).contains(&raw.depth) {
         return Err(ParamError::new(
@@ -81,8 +92,19 @@ fn check_top_level(raw: &RawScenario) -> Result<(), ParamError> {
             format!("expected 1, 2 or 3, got {}", raw.depth),
         ));
     }
-    positive("timeout_s", raw.timeout_s)?;
-    in_range_above("step_s", raw.step_s, 0.0, 1.0)?;
+    in_range_above("timeout_s", raw.timeout_s, 0.0, MAX_TIMEOUT_S)?;
+    // SUMO counts time in whole milliseconds: a step it would round is refused.
+    in_range("step_s", raw.step_s, 0.001, 1.0)?;
+    let ms = raw.step_s * 1000.0;
+    if (ms - ms.round()).abs() > 1e-6 {
+        return Err(ParamError::new(
+            "step_s",
+            format!(
+                "expected a whole number of milliseconds (SUMO's resolution), got {}",
+                raw.step_s
+            ),
+        ));
+    }
     if raw.timeout_s < raw.step_s {
         return Err(ParamError::new(
             "timeout_s",

@@ -92,6 +92,48 @@ impl Api {
     }
 }
 
+/// sumo-gui needs an X display: `DISPLAY` set, and for a local one (`:N`) its
+/// socket present. Checked before starting it, which would otherwise wait.
+fn check_display() -> Result<(), SimError> {
+    let headless = "sumo-gui needs a display; on a headless machine run the command under xvfb-run -a (apt-get install xvfb), see the README";
+    let display = std::env::var("DISPLAY").unwrap_or_default();
+    if display.is_empty() {
+        return Err(SimError::setup(format!("{headless} (DISPLAY is not set)")));
+    }
+    let local = display.strip_prefix("unix:").unwrap_or(&display);
+    if let Some(n) = local.strip_prefix(':') {
+        let number = n.split('.').next().unwrap_or_default();
+        let socket = std::path::Path::new("/tmp/.X11-unix").join(format!("X{number}"));
+        if !socket.exists() {
+            return Err(SimError::setup(format!(
+                "{headless} (DISPLAY={display}, but there is no X server at {})",
+                socket.display()
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// Runs `f` with the process's standard error (file descriptor 2, where SUMO
+/// writes its complaints) sent to a temporary file; returns `f`'s result and
+/// what was written there.
+fn with_stderr_captured<T>(py: Python<'_>, f: impl FnOnce() -> PyResult<T>) -> PyResult<(PyResult<T>, String)> {
+    let os = py.import("os")?;
+    let sink = py.import("tempfile")?.getattr("TemporaryFile")?.call1(("w+b",))?;
+    let saved = os.getattr("dup")?.call1((2,))?;
+    os.getattr("dup2")?.call1((sink.getattr("fileno")?.call0()?, 2))?;
+    let result = f();
+    os.getattr("dup2")?.call1((&saved, 2))?;
+    os.getattr("close")?.call1((saved,))?;
+    sink.getattr("seek")?.call1((0,))?;
+    let bytes: Vec<u8> = sink.getattr("read")?.call0()?.extract()?;
+    sink.getattr("close")?.call0()?;
+    Ok((result, String::from_utf8_lossy(&bytes).into_owned()))
+}
+
+/// How often traci retries connecting to sumo-gui (waits 1 + 2 + … s).
+const GUI_CONNECT_RETRIES: u32 = 4;
+
 /// SUMO's command line for `opts` with the episode's `route_file`.
 fn sumo_args(opts: &SumoOptions, route_file: &std::path::Path) -> Result<Vec<String>, SimError> {
     let program = if opts.gui {
@@ -176,6 +218,9 @@ impl LibsumoSimulator {
     /// insertion step (t = 0 → one step) and subscribes to the ego's surroundings.
     pub fn start(opts: SumoOptions, routes_xml: &str) -> Result<Self, SimError> {
         check_installation()?;
+        if opts.gui {
+            check_display()?;
+        }
         let lock = LIBSUMO.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
         let route_dir = tempfile::Builder::new()
             .prefix("densemerge-")
@@ -188,9 +233,38 @@ impl LibsumoSimulator {
         let (api, version) = Python::attach(|py| -> Result<(Api, String), SimError> {
             let module = if opts.gui { "traci" } else { "libsumo" };
             let ls = py.import(module).map_err(cmd_err("import libsumo / traci"))?;
-            ls.getattr("start")
-                .and_then(|f| f.call1((args,)))
-                .map_err(|e| SimError::rejected(format!("SUMO refused to start with {}", opts.sumocfg.display()), e))?;
+            let (started, said) = with_stderr_captured(py, || {
+                if opts.gui {
+                    let kwargs = PyDict::new(py);
+                    kwargs.set_item("numRetries", GUI_CONNECT_RETRIES)?;
+                    ls.getattr("start")
+                        .and_then(|f| f.call((args,), Some(&kwargs)))
+                        .map(drop)
+                } else {
+                    ls.getattr("start").and_then(|f| f.call1((args,))).map(drop)
+                }
+            })
+            .map_err(cmd_err("capturing SUMO's messages"))?;
+            started.map_err(|e| {
+                let reason = said
+                    .lines()
+                    .map(str::trim)
+                    .filter(|l| !l.is_empty())
+                    .collect::<Vec<_>>()
+                    .join(" ");
+                let reason = if reason.is_empty() {
+                    String::new()
+                } else {
+                    format!(" ({reason})")
+                };
+                SimError::rejected(
+                    format!("SUMO refused to start with {}{reason}", opts.sumocfg.display()),
+                    e,
+                )
+            })?;
+            if !said.is_empty() {
+                eprint!("{said}");
+            }
             let api = Api::load(&ls).map_err(cmd_err("libsumo API"))?;
             let version = prepare_episode(&ls, &api, &opts).map_err(|e| {
                 let _ = api.close.call0(py);

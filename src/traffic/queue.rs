@@ -4,7 +4,7 @@
 //! traffic speed (its desired speed), so every gap holds while nobody interacts.
 
 use super::TrafficModelKind;
-use crate::checks::{in_range, positive, ParamError};
+use crate::checks::{in_range, in_range_above, positive, ParamError};
 use crate::vehicle::idm::{equilibrium_headway_s, IdmParams};
 use crate::world::CarId;
 use rand::Rng;
@@ -59,7 +59,7 @@ impl Default for TrafficSpec {
 impl TrafficSpec {
     /// Checks every key of `[traffic]` (keys relative to the table).
     pub fn validate(&self) -> Result<(), ParamError> {
-        positive("gap_mean_m", self.gap_mean_m)?;
+        in_range_above("gap_mean_m", self.gap_mean_m, 0.0, 1000.0)?;
         in_range("gap_noise_m", self.gap_noise_m, 0.0, f64::MAX)?;
         if self.gap_noise_m >= self.gap_mean_m {
             return Err(ParamError::new(
@@ -70,7 +70,8 @@ impl TrafficSpec {
                 ),
             ));
         }
-        positive("speed_mps", self.speed_mps)?;
+        // SUMO rounds speeds to 0.01 m/s in its inputs; a queue must move.
+        in_range("speed_mps", self.speed_mps, 0.1, 70.0)?;
         if !(self.desired_speed_mps.is_finite() && self.desired_speed_mps > self.speed_mps) {
             return Err(ParamError::new(
                 "desired_speed_mps",
