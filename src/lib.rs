@@ -20,6 +20,8 @@ pub mod vehicle;
 
 pub mod traffic;
 
+pub mod palette;
+
 pub mod policy;
 
 pub mod planner;

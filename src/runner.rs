@@ -9,6 +9,7 @@ use crate::policy::EgoPolicy;
 use crate::scenario::{PolicyKind, Scenario, TrafficModelKind};
 use crate::seeds;
 use crate::simulator::SimError;
+use crate::sumo::gui::GuiOptions;
 use crate::sumo::routes::{route_xml, EgoDeparture};
 use crate::sumo::{LibsumoSimulator, SumoOptions};
 use crate::traffic::queue::{build_queue, QueuedCar};
@@ -23,8 +24,8 @@ pub struct RunOptions {
     pub fcd_output: Option<PathBuf>,
     /// Radius of the observation around the ego, m (default: sensing range + 3 car lengths).
     pub observe_range_m: Option<f64>,
-    /// Watch the episode in sumo-gui (through traci) instead of headless libsumo.
-    pub gui: bool,
+    /// Watch the episode in sumo-gui (through traci) instead of headless libsumo, shown so.
+    pub gui: Option<GuiOptions>,
 }
 
 /// What an episode produced.
@@ -122,7 +123,7 @@ pub(crate) fn start_sumo(scenario: &Scenario, seed: u64, opts: &RunOptions) -> R
             ego_length_m: scenario.ego.length_m,
             car_length_m: scenario.traffic.car_length_m,
             ego_driven_by_sumo: scenario.policy.sumo_lane_change_model().is_some(),
-            gui: opts.gui,
+            gui: opts.gui.clone(),
             lateral_resolution_m: (scenario.policy == PolicyKind::SumoSl2015)
                 .then_some(scenario.sumo_lc.lateral_resolution_m),
         },
@@ -172,6 +173,13 @@ pub fn run_in_sumo(
     let mut sim = start_sumo(scenario, seed, opts)?;
     let setup = EpisodeSetup::from_scenario(scenario);
     let result = run_episode(&mut sim, driver, traffic, &setup, observer)?;
+    if opts.gui.is_some() {
+        let text = match result.merge_time_s {
+            Some(t) => format!("{} in {t:.1} s", result.outcome),
+            None => result.outcome.to_string(),
+        };
+        sim.show_outcome(&text)?;
+    }
     let sumo_version = sim.sumo_version().to_string();
     sim.close()?;
     Ok(EpisodeReport {

@@ -2,6 +2,8 @@
 //! commands out, one step at a time. `sumo::LibsumoSimulator` is the real one;
 //! tests of the loop may script their own.
 
+use crate::policy::PolicyStatus;
+use crate::traffic::threshold::Mode;
 use crate::world::CarId;
 use std::sync::Arc;
 
@@ -73,6 +75,20 @@ pub struct Commands {
     pub car_accelerations: Vec<(CarId, f64)>,
     /// Traffic cars handed back to the simulator's own model this step.
     pub car_releases: Vec<CarId>,
+    /// What a viewer may show of this step (a headless simulator ignores it).
+    pub annotations: Annotations,
+}
+
+/// What a viewer (sumo-gui) may show of a step: the roles cars play in the merge
+/// and what the ego's policy intends. Changes no simulation.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Annotations {
+    /// The rear car and its threshold-model mode.
+    pub rear: Option<(CarId, Mode)>,
+    /// Former rear cars still driven from Rust while they settle.
+    pub handing_back: Vec<CarId>,
+    /// The ego policy's intention and target gap.
+    pub plan: Option<PolicyStatus>,
 }
 
 /// What kind of failure a [`SimError`] is.
@@ -170,4 +186,8 @@ pub trait Simulator {
     fn apply(&mut self, commands: &Commands) -> Result<(), SimError>;
     /// Advances one step.
     fn step(&mut self) -> Result<(), SimError>;
+    /// True when the simulator shows [`Commands::annotations`] (a viewer); they are built only then.
+    fn wants_annotations(&self) -> bool {
+        false
+    }
 }

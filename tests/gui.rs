@@ -28,11 +28,84 @@ fn the_gui_episode_is_the_headless_episode() {
         let mut cmd = Command::new(env!("CARGO_BIN_EXE_densemerge"));
         cmd.arg("run").arg(&scenario).args(["--seed", "2", "--out"]).arg(&out);
         if gui {
-            cmd.arg("--gui");
+            cmd.args(["--gui", "--gui-close", "--gui-delay", "0"]);
         }
         let status = cmd.status().expect("runs");
         assert!(status.success(), "gui = {gui}");
         rows.push(row_without_wall(&out));
     }
     assert_eq!(rows[0], rows[1]);
+}
+
+/// Pixels of `img` with exactly colour `rgb` within the central `share` of its width and height.
+fn count_colour(img: &image::RgbaImage, rgb: (u8, u8, u8), share: f64) -> usize {
+    let (w, h) = img.dimensions();
+    let (x0, x1) = (
+        (w as f64 * (0.5 - share / 2.0)) as u32,
+        (w as f64 * (0.5 + share / 2.0)) as u32,
+    );
+    let (y0, y1) = (
+        (h as f64 * (0.5 - share / 2.0)) as u32,
+        (h as f64 * (0.5 + share / 2.0)) as u32,
+    );
+    let mut n = 0;
+    for y in y0..y1 {
+        for x in x0..x1 {
+            let p = img.get_pixel(x, y);
+            if (p[0], p[1], p[2]) == rgb {
+                n += 1;
+            }
+        }
+    }
+    n
+}
+
+#[test]
+#[ignore = "needs a display: scripts/test.sh runs it under xvfb-run"]
+fn screenshots_track_the_ego_and_colour_the_rear_car_by_its_mode() {
+    use densemerge::palette;
+    use densemerge::traffic::threshold::Mode;
+    assert!(std::env::var_os("DISPLAY").is_some(), "no DISPLAY: run under xvfb-run");
+    let dir = tempfile::tempdir().expect("dir");
+    let shots = dir.path().join("shots");
+    let scenario = common::root().join("scenarios/gap-2.4.toml");
+    let run = |gui: bool, out: &std::path::Path| {
+        let mut cmd = Command::new(env!("CARGO_BIN_EXE_densemerge"));
+        cmd.arg("run").arg(&scenario).args(["--seed", "3", "--out"]).arg(out);
+        if gui {
+            cmd.args([
+                "--gui",
+                "--gui-close",
+                "--gui-delay",
+                "0",
+                "--gui-screenshot-every",
+                "20",
+                "--gui-screenshots",
+            ])
+            .arg(&shots);
+        }
+        assert!(cmd.status().expect("runs").success(), "gui = {gui}");
+        row_without_wall(out)
+    };
+    let headless = run(false, &dir.path().join("headless.csv"));
+    let shown = run(true, &dir.path().join("gui.csv"));
+    assert_eq!(headless, shown, "the viewer changes nothing");
+    let mut frames: Vec<_> = std::fs::read_dir(&shots)
+        .expect("screenshots")
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .collect();
+    frames.sort();
+    assert!(frames.len() >= 5, "{} screenshots", frames.len());
+    let modes = [Mode::Ignore, Mode::Block, Mode::Yield].map(palette::mode);
+    let mut rear_seen = 0;
+    for f in &frames {
+        let img = image::open(f).expect("png").to_rgba8();
+        assert!(
+            count_colour(&img, palette::EGO, 0.3) > 50,
+            "{}: the ego's colour near the centre (the view tracks it)",
+            f.display()
+        );
+        rear_seen += usize::from(modes.iter().any(|&m| count_colour(&img, m, 1.0) > 50));
+    }
+    assert!(rear_seen > 0, "a rear car in its mode's colour in some frame");
 }

@@ -10,6 +10,7 @@ use densemerge::report::row::{to_csv, EpisodeRow};
 use densemerge::report::trace::TraceWriter;
 use densemerge::runner::{run_scenario, threshold_traffic, RunOptions};
 use densemerge::scenario::{self, PolicyKind, TrafficModelKind};
+use densemerge::sumo::gui::GuiOptions;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -42,10 +43,56 @@ pub struct RunArgs {
     /// and its intention probabilities, admissibility, rewards, frontier, choice.
     #[arg(long, value_name = "FILE")]
     decisions: Option<PathBuf>,
-    /// Watch the episode in sumo-gui (through traci, the same API as libsumo);
-    /// needs a display (see the README).
+    /// Watch the episode in sumo-gui (through traci, the same API as libsumo):
+    /// the view tracks the ego, cars are coloured by role (ego red; rear car by
+    /// mode: ignore blue, block orange, yield green, hand-back purple; target
+    /// gap leader cyan, follower yellow), the planner's intention labels its
+    /// target gap, the outcome is shown at the end and the window stays open.
+    /// Needs a display (see the README).
     #[arg(long)]
     gui: bool,
+    /// With --gui: delay per step, ms (default: the step length, real time).
+    #[arg(long, value_name = "MS", requires = "gui")]
+    gui_delay: Option<f64>,
+    /// With --gui: close sumo-gui at the end instead of leaving it open (scripts).
+    #[arg(long, requires = "gui")]
+    gui_close: bool,
+    /// With --gui: save a screenshot (PNG) every --gui-screenshot-every steps into DIR.
+    #[arg(long, value_name = "DIR", requires = "gui")]
+    gui_screenshots: Option<PathBuf>,
+    /// With --gui-screenshots: steps between screenshots.
+    #[arg(long, value_name = "N", default_value_t = 10, requires = "gui_screenshots")]
+    gui_screenshot_every: u32,
+}
+
+/// What `--gui` and its options ask for (`None` headless); the screenshot folder
+/// is checked and made before the episode.
+fn gui_options(args: &RunArgs) -> anyhow::Result<Option<GuiOptions>> {
+    if !args.gui {
+        return Ok(None);
+    }
+    if let Some(ms) = args.gui_delay {
+        if !(ms.is_finite() && (0.0..=60_000.0).contains(&ms)) {
+            return Err(bad_input(format!("--gui-delay: expected 0 to 60000 ms, got {ms}")));
+        }
+    }
+    if args.gui_screenshot_every == 0 {
+        return Err(bad_input("--gui-screenshot-every: expected at least 1 step, got 0"));
+    }
+    if let Some(dir) = &args.gui_screenshots {
+        outputs::check_folder("--gui-screenshots", dir)?;
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    }
+    let screenshots = match &args.gui_screenshots {
+        Some(dir) => Some((std::path::absolute(dir)?, args.gui_screenshot_every)),
+        None => None,
+    };
+    Ok(Some(GuiOptions {
+        delay_ms: args.gui_delay,
+        close_at_end: args.gui_close,
+        screenshots,
+        ..GuiOptions::default()
+    }))
 }
 
 pub(super) fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
@@ -80,7 +127,7 @@ pub(super) fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     let opts = RunOptions {
         fcd_output: fcd.as_ref().map(|f| f.temp_path().to_path_buf()),
         observe_range_m: None,
-        gui: args.gui,
+        gui: gui_options(&args)?,
     };
     let rows = SharedRows::default();
     let thresholds = match sc.traffic().model {

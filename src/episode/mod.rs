@@ -23,7 +23,7 @@ pub use setup::EpisodeSetup;
 
 use crate::geom::contact::EgoBody;
 use crate::policy::EgoPolicy;
-use crate::simulator::{Commands, EgoPlacement, SimError, Simulator, Vehicle, WorldSnapshot};
+use crate::simulator::{Annotations, Commands, EgoPlacement, SimError, Simulator, Vehicle, WorldSnapshot};
 use crate::traffic::rear_car::{TrafficModel, TrafficStep};
 use crate::vehicle::bicycle::{BicycleInput, BicycleState};
 use crate::world::{CarState, WorldView};
@@ -224,10 +224,23 @@ impl<'a, 'd> Episode<'a, 'd> {
                 speed_mps: self.ego.speed_mps,
             }
         });
+        let annotations = if self.sim.wants_annotations() {
+            Annotations {
+                rear: decided.rear.map(|r| (r.car, r.mode)),
+                handing_back: decided.handing_back,
+                plan: match &self.driver {
+                    EgoDriver::Rust(policy) => policy.status(),
+                    EgoDriver::Simulator => None,
+                },
+            }
+        } else {
+            Annotations::default()
+        };
         self.sim.apply(&Commands {
             ego: placement,
             car_accelerations: decided.accelerations,
             car_releases: decided.releases,
+            annotations,
         })?;
         Ok(placement)
     }

@@ -17,7 +17,7 @@ pub mod prediction;
 pub mod rollout;
 pub mod tree;
 
-use crate::policy::EgoPolicy;
+use crate::policy::{EgoPolicy, PolicyStatus};
 use crate::vehicle::bicycle::{BicycleInput, BicycleParams, BicycleState};
 use crate::world::{CarId, CarState, WorldView};
 use belief::{observe, AgentSnapshot, Beliefs};
@@ -308,6 +308,17 @@ fn bicycle_state(view: &WorldView) -> BicycleState {
 }
 
 impl EgoPolicy for GameTreePlanner {
+    fn status(&self) -> Option<PolicyStatus> {
+        let intention = match self.plan.controller {
+            Controller::Intention(i) => self.params.intentions[i].name.clone(),
+            Controller::Fallback => "fallback".to_string(),
+        };
+        Some(PolicyStatus {
+            intention,
+            target: self.plan.gap,
+        })
+    }
+
     fn act(&mut self, view: &WorldView) -> BicycleInput {
         if self.steps % self.replan_every == 0 {
             let replan = self.replan(view);

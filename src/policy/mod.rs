@@ -4,12 +4,26 @@
 pub mod gap_acceptance;
 
 use crate::vehicle::bicycle::BicycleInput;
-use crate::world::WorldView;
+use crate::world::{CarId, WorldView};
+
+/// What a policy is doing, for viewers (sumo-gui); no policy needs to say.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct PolicyStatus {
+    /// The intention being driven (e.g. `probe`, `fallback`).
+    pub intention: String,
+    /// The target gap: (follower, leader).
+    pub target: Option<(CarId, CarId)>,
+}
 
 /// Something that drives the ego.
 pub trait EgoPolicy {
     /// Inputs for the next step, given what the ego sees now.
     fn act(&mut self, view: &WorldView) -> BicycleInput;
+
+    /// What it is doing now, if it says.
+    fn status(&self) -> Option<PolicyStatus> {
+        None
+    }
 }
 
 /// A policy made of a closure: scripted ego motions for tests and tools.

@@ -111,12 +111,15 @@ pub struct SpaceTime {
 }
 
 fn mode_colour(mode: &str) -> RGBColor {
-    match mode {
-        "block" => RGBColor(230, 120, 0),
-        "yield" => RGBColor(0, 160, 60),
-        "handback" => RGBColor(150, 60, 200),
-        _ => RGBColor(40, 90, 220),
-    }
+    use crate::palette;
+    use crate::traffic::threshold::Mode;
+    let (r, g, b) = match mode {
+        "block" => palette::mode(Mode::Block),
+        "yield" => palette::mode(Mode::Yield),
+        "handback" => palette::HANDBACK,
+        _ => palette::mode(Mode::Ignore),
+    };
+    RGBColor(r, g, b)
 }
 
 /// The diagram's extent: last time (at least 1 s), lowest and highest `s`.

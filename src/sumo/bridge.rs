@@ -4,13 +4,14 @@
 //! Function objects are looked up once and cached.
 
 use super::frame;
+use super::gui::{GuiOptions, GuiView};
 use super::ids::{car_of, vehicle_id, vehicle_of, EGO_ID};
 use super::python::check_installation;
 use crate::simulator::{CarSnapshot, Commands, SimError, Simulator, WorldSnapshot};
 use crate::world::CarId;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
 use std::path::PathBuf;
 use std::sync::{Mutex, MutexGuard};
 
@@ -38,7 +39,7 @@ pub struct SumoOptions {
     /// `--lateral-resolution` (the sublane model), m; `None`: off.
     pub lateral_resolution_m: Option<f64>,
     /// Run in sumo-gui through `traci` (the same API) instead of headless libsumo.
-    pub gui: bool,
+    pub gui: Option<GuiOptions>,
 }
 
 struct Api {
@@ -115,14 +116,26 @@ fn check_display() -> Result<(), SimError> {
 }
 
 /// Runs `f` with the process's standard error (file descriptor 2, where SUMO
-/// writes its complaints) sent to a temporary file; returns `f`'s result and
-/// what was written there.
+/// writes its complaints) sent to a temporary file, and Python's `sys.stdout`
+/// (where traci prints its retries) sent there too, so that nothing lands in a
+/// CSV on standard output; returns `f`'s result and what was written.
 fn with_stderr_captured<T>(py: Python<'_>, f: impl FnOnce() -> PyResult<T>) -> PyResult<(PyResult<T>, String)> {
+    let sys = py.import("sys")?;
+    let saved_stdout = sys.getattr("stdout")?;
+    sys.setattr("stdout", sys.getattr("stderr")?)?;
+    let captured = capture_fd2(py, f);
+    sys.getattr("stderr")?.getattr("flush")?.call0()?;
+    sys.setattr("stdout", saved_stdout)?;
+    captured
+}
+
+fn capture_fd2<T>(py: Python<'_>, f: impl FnOnce() -> PyResult<T>) -> PyResult<(PyResult<T>, String)> {
     let os = py.import("os")?;
     let sink = py.import("tempfile")?.getattr("TemporaryFile")?.call1(("w+b",))?;
     let saved = os.getattr("dup")?.call1((2,))?;
     os.getattr("dup2")?.call1((sink.getattr("fileno")?.call0()?, 2))?;
     let result = f();
+    py.import("sys")?.getattr("stderr")?.getattr("flush")?.call0()?;
     os.getattr("dup2")?.call1((&saved, 2))?;
     os.getattr("close")?.call1((saved,))?;
     sink.getattr("seek")?.call1((0,))?;
@@ -131,12 +144,54 @@ fn with_stderr_captured<T>(py: Python<'_>, f: impl FnOnce() -> PyResult<T>) -> P
     Ok((result, String::from_utf8_lossy(&bytes).into_owned()))
 }
 
+/// `start` of libsumo or traci with `args`; SUMO's complaints on standard error
+/// are kept in the error (one line), and repeated on standard error otherwise.
+fn start_sumo(py: Python<'_>, ls: &Bound<'_, PyModule>, args: Vec<String>, opts: &SumoOptions) -> Result<(), SimError> {
+    let (started, said) = with_stderr_captured(py, || {
+        if opts.gui.is_some() {
+            let kwargs = PyDict::new(py);
+            kwargs.set_item("numRetries", GUI_CONNECT_RETRIES)?;
+            ls.getattr("start")
+                .and_then(|f| f.call((args,), Some(&kwargs)))
+                .map(drop)
+        } else {
+            ls.getattr("start").and_then(|f| f.call1((args,))).map(drop)
+        }
+    })
+    .map_err(cmd_err("capturing SUMO's messages"))?;
+    started.map_err(|e| {
+        let reason = said
+            .lines()
+            .map(str::trim)
+            .filter(|l| !l.is_empty())
+            .collect::<Vec<_>>()
+            .join(" ");
+        let reason = if reason.is_empty() {
+            String::new()
+        } else {
+            format!(" ({reason})")
+        };
+        SimError::rejected(
+            format!("SUMO refused to start with {}{reason}", opts.sumocfg.display()),
+            e,
+        )
+    })?;
+    if !said.is_empty() {
+        eprint!("{said}");
+    }
+    Ok(())
+}
+
 /// How often traci retries connecting to sumo-gui (waits 1 + 2 + … s).
 const GUI_CONNECT_RETRIES: u32 = 4;
 
 /// SUMO's command line for `opts` with the episode's `route_file`.
-fn sumo_args(opts: &SumoOptions, route_file: &std::path::Path) -> Result<Vec<String>, SimError> {
-    let program = if opts.gui {
+fn sumo_args(
+    opts: &SumoOptions,
+    route_file: &std::path::Path,
+    settings_file: &std::path::Path,
+) -> Result<Vec<String>, SimError> {
+    let program = if opts.gui.is_some() {
         super::python::sumo_program("sumo-gui")?.to_string_lossy().into_owned()
     } else {
         "sumo".into()
@@ -156,8 +211,17 @@ fn sumo_args(opts: &SumoOptions, route_file: &std::path::Path) -> Result<Vec<Str
         "--no-step-log".into(),
         "true".into(),
     ];
-    if opts.gui {
-        args.extend(["--start", "--quit-on-end", "--delay", "100"].map(String::from));
+    if let Some(g) = &opts.gui {
+        let delay_ms = g.delay_ms.unwrap_or(opts.step_s * 1000.0);
+        args.extend(["--start".to_string(), "--window-size".into(), "1280,800".into()]);
+        args.extend(["--delay".to_string(), format!("{delay_ms}")]);
+        args.extend([
+            "--gui-settings-file".to_string(),
+            settings_file.to_string_lossy().into_owned(),
+        ]);
+        if g.close_at_end {
+            args.push("--quit-on-end".into());
+        }
     }
     if let Some(res) = opts.lateral_resolution_m {
         args.push("--lateral-resolution".into());
@@ -205,6 +269,11 @@ pub struct LibsumoSimulator {
     closed: bool,
     /// Cars currently under Rust's acceleration control.
     overridden: BTreeSet<CarId>,
+    /// The viewer, in sumo-gui.
+    view: Option<GuiView>,
+    /// Where the last observation had each car and the ego (world centres, m), for the viewer.
+    positions: BTreeMap<CarId, (f64, f64)>,
+    ego_position: Option<(f64, f64)>,
     _route_dir: tempfile::TempDir,
     _lock: MutexGuard<'static, ()>,
 }
@@ -218,7 +287,7 @@ impl LibsumoSimulator {
     /// insertion step (t = 0 → one step) and subscribes to the ego's surroundings.
     pub fn start(opts: SumoOptions, routes_xml: &str) -> Result<Self, SimError> {
         check_installation()?;
-        if opts.gui {
+        if opts.gui.is_some() {
             check_display()?;
         }
         let lock = LIBSUMO.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
@@ -229,48 +298,29 @@ impl LibsumoSimulator {
         let route_file = route_dir.path().join("episode.rou.xml");
         std::fs::write(&route_file, routes_xml)
             .map_err(|e| SimError::setup(format!("cannot write {}: {e}", route_file.display())))?;
-        let args = sumo_args(&opts, &route_file)?;
-        let (api, version) = Python::attach(|py| -> Result<(Api, String), SimError> {
-            let module = if opts.gui { "traci" } else { "libsumo" };
+        let settings_file = route_dir.path().join("densemerge.view.xml");
+        if opts.gui.is_some() {
+            std::fs::write(&settings_file, super::gui::VIEW_SETTINGS)
+                .map_err(|e| SimError::setup(format!("cannot write {}: {e}", settings_file.display())))?;
+        }
+        let args = sumo_args(&opts, &route_file, &settings_file)?;
+        let (api, version, view) = Python::attach(|py| -> Result<(Api, String, Option<GuiView>), SimError> {
+            let module = if opts.gui.is_some() { "traci" } else { "libsumo" };
             let ls = py.import(module).map_err(cmd_err("import libsumo / traci"))?;
-            let (started, said) = with_stderr_captured(py, || {
-                if opts.gui {
-                    let kwargs = PyDict::new(py);
-                    kwargs.set_item("numRetries", GUI_CONNECT_RETRIES)?;
-                    ls.getattr("start")
-                        .and_then(|f| f.call((args,), Some(&kwargs)))
-                        .map(drop)
-                } else {
-                    ls.getattr("start").and_then(|f| f.call1((args,))).map(drop)
-                }
-            })
-            .map_err(cmd_err("capturing SUMO's messages"))?;
-            started.map_err(|e| {
-                let reason = said
-                    .lines()
-                    .map(str::trim)
-                    .filter(|l| !l.is_empty())
-                    .collect::<Vec<_>>()
-                    .join(" ");
-                let reason = if reason.is_empty() {
-                    String::new()
-                } else {
-                    format!(" ({reason})")
-                };
-                SimError::rejected(
-                    format!("SUMO refused to start with {}{reason}", opts.sumocfg.display()),
-                    e,
-                )
-            })?;
-            if !said.is_empty() {
-                eprint!("{said}");
-            }
+            start_sumo(py, &ls, args, &opts)?;
             let api = Api::load(&ls).map_err(cmd_err("libsumo API"))?;
             let version = prepare_episode(&ls, &api, &opts).map_err(|e| {
                 let _ = api.close.call0(py);
                 SimError::command("episode setup", Some(Box::new(e)))
             })?;
-            Ok((api, version))
+            let view = match &opts.gui {
+                Some(g) => Some(GuiView::start(&ls, g.clone()).map_err(|e| {
+                    let _ = api.close.call0(py);
+                    SimError::command("sumo-gui view", Some(Box::new(e)))
+                })?),
+                None => None,
+            };
+            Ok((api, version, view))
         })?;
         Ok(Self {
             api,
@@ -278,9 +328,20 @@ impl LibsumoSimulator {
             version,
             closed: false,
             overridden: BTreeSet::new(),
+            view,
+            positions: BTreeMap::new(),
+            ego_position: None,
             _route_dir: route_dir,
             _lock: lock,
         })
+    }
+
+    /// In sumo-gui, the episode's outcome as a label at the ego.
+    pub fn show_outcome(&mut self, text: &str) -> Result<(), SimError> {
+        let (Some(view), Some(at)) = (self.view.as_mut(), self.ego_position) else {
+            return Ok(());
+        };
+        Python::attach(|py| view.outcome(py, at, text)).map_err(cmd_err("sumo-gui label"))
     }
 
     /// SUMO's version as it reports itself, e.g. `1.28.0`.
@@ -314,7 +375,42 @@ impl Drop for LibsumoSimulator {
 }
 
 impl Simulator for LibsumoSimulator {
+    fn wants_annotations(&self) -> bool {
+        self.view.is_some()
+    }
+
     fn observe(&mut self) -> Result<WorldSnapshot, SimError> {
+        let snapshot = self.observe_sumo()?;
+        if self.view.is_some() {
+            self.positions = snapshot.cars.iter().map(|c| (c.id, (c.pose.x_m, c.pose.y_m))).collect();
+            self.ego_position = snapshot.ego.map(|p| (p.x_m, p.y_m));
+        }
+        Ok(snapshot)
+    }
+
+    fn apply(&mut self, cmd: &Commands) -> Result<(), SimError> {
+        self.apply_sumo(cmd)?;
+        if let Some(view) = self.view.as_mut() {
+            let positions = &self.positions;
+            Python::attach(|py| view.show(py, &cmd.annotations, positions)).map_err(cmd_err("sumo-gui view"))?;
+        }
+        Ok(())
+    }
+
+    fn step(&mut self) -> Result<(), SimError> {
+        Python::attach(|py| -> PyResult<()> {
+            self.api.step.call0(py)?;
+            if let Some(view) = self.view.as_mut() {
+                view.after_step(py)?;
+            }
+            Ok(())
+        })
+        .map_err(cmd_err("simulationStep"))
+    }
+}
+
+impl LibsumoSimulator {
+    fn observe_sumo(&mut self) -> Result<WorldSnapshot, SimError> {
         let api = &self.api;
         Python::attach(|py| -> PyResult<WorldSnapshot> {
             let time_s: f64 = api.get_time.call0(py)?.extract(py)?;
@@ -368,7 +464,7 @@ impl Simulator for LibsumoSimulator {
         .map_err(cmd_err("observe"))
     }
 
-    fn apply(&mut self, cmd: &Commands) -> Result<(), SimError> {
+    fn apply_sumo(&mut self, cmd: &Commands) -> Result<(), SimError> {
         let api = &self.api;
         let placement = cmd
             .ego
@@ -397,9 +493,5 @@ impl Simulator for LibsumoSimulator {
             Ok(())
         })
         .map_err(cmd_err("apply"))
-    }
-
-    fn step(&mut self) -> Result<(), SimError> {
-        Python::attach(|py| self.api.step.call0(py).map(|_| ())).map_err(cmd_err("simulationStep"))
     }
 }

@@ -4,6 +4,7 @@
 
 pub(crate) mod bridge;
 pub mod frame;
+pub mod gui;
 pub mod ids;
 pub mod netconvert;
 mod python;
