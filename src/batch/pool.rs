@@ -56,22 +56,25 @@ impl Worker {
     }
 
     /// Sends `job` and waits for its reply; `Err` if the worker died or garbled it.
-    fn run(&mut self, job: &Job) -> Result<EpisodeRow, String> {
-        let line = serde_json::to_string(job).map_err(|e| e.to_string())?;
+    fn run(&mut self, job: &Job) -> Result<EpisodeRow, WorkerError> {
+        let line = serde_json::to_string(job).map_err(WorkerError::Reply)?;
         writeln!(self.stdin, "{line}")
             .and_then(|_| self.stdin.flush())
-            .map_err(|e| e.to_string())?;
+            .map_err(WorkerError::Io)?;
         let mut buf = String::new();
         loop {
             buf.clear();
-            let n = self.stdout.read_line(&mut buf).map_err(|e| e.to_string())?;
+            let n = self.stdout.read_line(&mut buf).map_err(WorkerError::Io)?;
             if n == 0 {
-                return Err("worker closed its output".into());
+                return Err(WorkerError::Closed);
             }
             if let Some(json) = buf.trim_end().strip_prefix(REPLY_PREFIX) {
-                let reply: Reply = serde_json::from_str(json).map_err(|e| format!("bad reply: {e}"))?;
+                let reply: Reply = serde_json::from_str(json).map_err(WorkerError::Reply)?;
                 if reply.index != job.index {
-                    return Err(format!("reply for job {} while waiting for {}", reply.index, job.index));
+                    return Err(WorkerError::OutOfOrder {
+                        got: reply.index,
+                        want: job.index,
+                    });
                 }
                 return Ok(reply.row);
             }
@@ -95,6 +98,34 @@ impl Worker {
     }
 }
 
+/// Why a worker gave no row for a job.
+#[derive(Debug, thiserror::Error)]
+pub enum WorkerError {
+    /// Talking to the worker failed.
+    #[error("{0}")]
+    Io(std::io::Error),
+    /// It closed its output (it died).
+    #[error("worker closed its output")]
+    Closed,
+    /// Its reply (or the job) was not valid JSON of the expected shape.
+    #[error("bad reply: {0}")]
+    Reply(serde_json::Error),
+    /// It answered another job.
+    #[error("reply for job {got} while waiting for {want}")]
+    OutOfOrder {
+        /// The job it answered.
+        got: usize,
+        /// The job asked.
+        want: usize,
+    },
+    /// It could not be started.
+    #[error("cannot start a worker: {0}")]
+    Spawn(std::io::Error),
+    /// The job queue's lock was poisoned (another worker thread panicked).
+    #[error("the job queue is poisoned")]
+    Poisoned,
+}
+
 /// Runs `jobs` on the pool, calling `on_row` (on this thread) with every
 /// finished job and its row, in completion order.
 pub fn run(
@@ -110,16 +141,16 @@ pub fn run(
     let mut handles = Vec::new();
     for _ in 0..workers {
         let (queue, tx, opts, scenarios) = (queue.clone(), tx.clone(), opts.clone(), scenarios.clone());
-        handles.push(std::thread::spawn(move || -> Result<(), String> {
+        handles.push(std::thread::spawn(move || -> Result<(), WorkerError> {
             let mut worker: Option<Worker> = None;
             loop {
-                let Some(job) = queue.lock().map_err(|e| e.to_string())?.pop_front() else {
+                let Some(job) = queue.lock().map_err(|_| WorkerError::Poisoned)?.pop_front() else {
                     break;
                 };
-                if worker.is_none() {
-                    worker = Some(Worker::spawn(&opts).map_err(|e| format!("cannot start a worker: {e}"))?);
-                }
-                let w = worker.as_mut().ok_or("no worker")?;
+                let w = match worker.as_mut() {
+                    Some(w) => w,
+                    None => worker.insert(Worker::spawn(&opts).map_err(WorkerError::Spawn)?),
+                };
                 let row = match w.run(&job) {
                     Ok(row) => row,
                     Err(why) => {

@@ -112,20 +112,20 @@ pub struct Shard {
     pub n: usize,
 }
 
+/// A `--shard` that is not `K/N` with whole numbers 1 ≤ K ≤ N.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("expected K/N with whole numbers 1 ≤ K ≤ N, got {0:?}")]
+pub struct ShardError(String);
+
 impl std::str::FromStr for Shard {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        let (k, n) = s.split_once('/').ok_or_else(|| format!("expected K/N, got {s:?}"))?;
-        let k: usize = k
-            .trim()
-            .parse()
-            .map_err(|_| format!("expected K/N with whole numbers, got {s:?}"))?;
-        let n: usize = n
-            .trim()
-            .parse()
-            .map_err(|_| format!("expected K/N with whole numbers, got {s:?}"))?;
+    type Err = ShardError;
+    fn from_str(s: &str) -> Result<Self, ShardError> {
+        let bad = || ShardError(s.to_string());
+        let (k, n) = s.split_once('/').ok_or_else(bad)?;
+        let k: usize = k.trim().parse().map_err(|_| bad())?;
+        let n: usize = n.trim().parse().map_err(|_| bad())?;
         if n == 0 || k == 0 || k > n {
-            return Err(format!("expected 1 ≤ K ≤ N, got {s:?}"));
+            return Err(bad());
         }
         Ok(Shard { k, n })
     }

@@ -11,7 +11,7 @@ use super::spec::Job;
 use crate::episode::Outcome;
 use crate::report::row::EpisodeRow;
 use crate::runner::{run_scenario, RunOptions};
-use crate::scenario::{self, Scenario};
+use crate::scenario::{self, Scenario, ScenarioError};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::io::{BufRead, Write};
@@ -39,14 +39,12 @@ fn injected_fault(seed: u64) -> Option<String> {
 }
 
 /// The scenario of `job`, with the job's policy and depth.
-fn scenario_of(cache: &mut BTreeMap<PathBuf, Scenario>, job: &Job) -> Result<Scenario, String> {
+fn scenario_of(cache: &mut BTreeMap<PathBuf, Scenario>, job: &Job) -> Result<Scenario, ScenarioError> {
     if !cache.contains_key(&job.scenario) {
-        let sc = scenario::load(&job.scenario).map_err(|e| e.to_string())?;
+        let sc = scenario::load(&job.scenario)?;
         cache.insert(job.scenario.clone(), sc);
     }
-    cache[&job.scenario]
-        .with_variant(job.policy, job.depth)
-        .map_err(|e| e.to_string())
+    cache[&job.scenario].with_variant(job.policy, job.depth)
 }
 
 fn run_job(sc: &Scenario, job: &Job, timings: bool) -> EpisodeRow {
@@ -107,7 +105,7 @@ pub fn serve(timings: bool) -> anyhow::Result<()> {
                     seed_set: job.seed_set.to_string(),
                     depth: job.depth,
                     outcome: Outcome::Error,
-                    error: message,
+                    error: message.to_string(),
                     config: job.config.clone(),
                     ..EpisodeRow::default()
                 };
