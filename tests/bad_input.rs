@@ -3,6 +3,10 @@
 
 mod common;
 
+/// Every class of bad input, table-driven, with the file system compared before and after.
+#[path = "bad_input/classes.rs"]
+mod classes;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 

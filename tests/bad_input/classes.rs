@@ -1,9 +1,9 @@
-//! Every class of bad input, each case asserting exit code 2, a one-line
+//! (A part of `tests/bad_input.rs`.) Every class of bad input, each case asserting exit code 2, a one-line
 //! message naming the file, key or flag, and the file system unchanged: a
 //! folder holding the case's inputs and a pre-existing output is snapshot
 //! before and after, byte for byte.
 
-mod common;
+use super::common;
 
 use std::collections::BTreeMap;
 use std::ffi::OsString;
