@@ -2,7 +2,8 @@
 # Runs the whole test suite with the real SUMO: installs the pinned SUMO into
 # the git-ignored .venv if missing, then `cargo test` (unit tests, and
 # integration tests that start SUMO through libsumo), then the sumo-gui test
-# under a virtual display (installing Debian's xvfb first when run as root).
+# under a virtual display (installing Debian's xvfb first when run as root;
+# without xvfb-run it fails, unless DENSEMERGE_SKIP_GUI_TEST=1 says to skip them).
 # Extra arguments go to cargo test. Idempotent.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -16,8 +17,11 @@ if ! command -v xvfb-run >/dev/null 2>&1 && [ "$(id -u)" = 0 ] && command -v apt
     (apt-get install -y -qq xvfb >/dev/null 2>&1 || { apt-get update -qq >/dev/null && apt-get install -y -qq xvfb >/dev/null; })
 fi
 if command -v xvfb-run >/dev/null 2>&1; then
-    echo "test.sh: the sumo-gui test under xvfb-run"
+    echo "test.sh: the sumo-gui tests under xvfb-run"
     xvfb-run -a cargo test --test gui -- --ignored
+elif [ "${DENSEMERGE_SKIP_GUI_TEST:-}" = 1 ]; then
+    echo "test.sh: NOT RUN (DENSEMERGE_SKIP_GUI_TEST=1): the sumo-gui tests"
 else
-    echo "test.sh: NOT RUN: the sumo-gui test needs xvfb-run (apt-get install xvfb)"
+    echo "test.sh: FAILED: the sumo-gui tests need xvfb-run (apt-get install xvfb), or set DENSEMERGE_SKIP_GUI_TEST=1 to skip them knowingly" >&2
+    exit 1
 fi

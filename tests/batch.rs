@@ -244,3 +244,68 @@ fn resume_keeps_only_rows_made_with_the_same_configuration() {
     assert!(a.iter().all(|c| c.len() == 16) && a[0] == a[1]);
     assert_ne!(a, b, "the rows were made again under the new configuration");
 }
+
+#[test]
+fn two_workers_run_and_a_resumed_row_is_kept_as_it_was() {
+    let dir = tempfile::tempdir().expect("dir");
+    let spec = spec(dir.path(), 2);
+    let out = dir.path().join("out.csv");
+    let log = dir.path().join("workers.log");
+    let log_s = log.to_string_lossy().into_owned();
+    ok(&batch(
+        &spec,
+        &out,
+        &["--jobs", "2"],
+        &[("DENSEMERGE_WORKER_LOG", &log_s)],
+    ));
+    let pids: std::collections::BTreeSet<String> = std::fs::read_to_string(&log)
+        .expect("log")
+        .lines()
+        .map(String::from)
+        .collect();
+    assert_eq!(pids.len(), 2, "two worker processes ran: {pids:?}");
+
+    // A row edited in the finished output survives --resume: it is kept, not re-run.
+    let text = std::fs::read_to_string(&out).expect("csv");
+    let mut reader = csv::Reader::from_reader(text.as_bytes());
+    let header = reader.headers().expect("header").clone();
+    let at = header.iter().position(|h| h == "min_distance_m").expect("column");
+    let mut records: Vec<csv::StringRecord> = reader.records().map(|r| r.expect("row")).collect();
+    let mut edited: Vec<String> = records[3].iter().map(String::from).collect();
+    edited[at] = "123.456".into();
+    records[3] = csv::StringRecord::from(edited);
+    let mut w = csv::Writer::from_path(&out).expect("writer");
+    w.write_record(&header).expect("header");
+    for r in &records {
+        w.write_record(r).expect("row");
+    }
+    w.flush().expect("flush");
+    drop(w);
+    let err = ok(&batch(&spec, &out, &["--jobs", "2", "--resume"], &[]));
+    assert!(err.contains("(16 already done, 0 to run)"), "{err}");
+    let after = std::fs::read_to_string(&out).expect("csv");
+    assert!(after.contains("123.456"), "the edited row was kept");
+    assert_eq!(after.matches("123.456").count(), 1);
+}
+
+#[test]
+fn another_seed_gives_another_episode() {
+    let sc = common::root().join("scenarios/gap-4.8.toml");
+    let row = |seed: &str| {
+        let out = Command::new(env!("CARGO_BIN_EXE_densemerge"))
+            .arg("run")
+            .arg(&sc)
+            .args(["--seed", seed])
+            .output()
+            .expect("runs");
+        assert!(out.status.success());
+        let text = String::from_utf8_lossy(&out.stdout).into_owned();
+        let line = text.lines().nth(1).expect("row").to_string();
+        // Everything but the seed and the wall-clock columns.
+        let cols: Vec<&str> = line.split(',').collect();
+        (cols[14].to_string(), cols[15].to_string(), cols[18].to_string())
+    };
+    let (a, b, c) = (row("1"), row("2"), row("1"));
+    assert_eq!(a, c, "the same seed gives the same episode");
+    assert_ne!(a, b, "another seed gives another (merge time, distance, steps)");
+}

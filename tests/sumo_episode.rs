@@ -218,3 +218,142 @@ fn fcd_output_is_sumo_xml_with_the_ego() {
         .count();
     assert!(ego_points > 10, "{ego_points} ego samples");
 }
+
+#[test]
+fn at_time_zero_every_car_and_the_ego_are_where_the_scenario_puts_them() {
+    use densemerge::episode::{DecisionRecord, FnDecisionObserver};
+    use densemerge::runner::traffic_queue;
+    let sc = common::bundled_with_timeout("gap-2.4.toml", 1.0);
+    let seed = 11;
+    let planned: std::collections::BTreeMap<_, _> = traffic_queue(&sc, seed)
+        .into_iter()
+        .map(|c| (c.id, c.front_s_m))
+        .collect();
+    let mut first: Option<(densemerge::world::EgoState, Vec<densemerge::world::CarState>)> = None;
+    let mut obs = FnDecisionObserver(|r: &DecisionRecord| {
+        if first.is_none() {
+            first = Some((r.ego, r.visible.to_vec()));
+        }
+    });
+    let opts = RunOptions {
+        observe_range_m: Some(60.0),
+        ..RunOptions::default()
+    };
+    run_scenario(&sc, seed, &opts, Box::new(()), &mut obs).expect("runs");
+    let (ego, cars) = first.expect("a first decision");
+    assert!(cars.len() > 5, "{} cars seen", cars.len());
+    for c in &cars {
+        let want = planned[&c.id];
+        assert!(
+            (c.front_s_m() - want).abs() < 1e-3,
+            "{:?}: front at {} m, planned {want} m",
+            c.id,
+            c.front_s_m()
+        );
+        assert!(
+            (c.d_m - 1.85).abs() < 1e-3,
+            "{:?} on the target lane's centre: d = {}",
+            c.id,
+            c.d_m
+        );
+    }
+    let net = sc.network();
+    let front = ego.s_m + sc.ego().length_m / 2.0;
+    let want = net.ego_lane_start_s_m + sc.ego().start_offset_m + sc.ego().length_m;
+    assert!(
+        (front - want).abs() < 1e-3,
+        "ego front at {front} m, the scenario puts it at {want} m"
+    );
+    assert!(
+        (ego.d_m + net.ego_lane.width_m / 2.0).abs() < 1e-3,
+        "ego on its lane's centre: d = {}",
+        ego.d_m
+    );
+}
+
+/// The ego, straddling with its front point over the marking (so SUMO has it on
+/// the target lane), accelerates into the car ahead of it.
+fn rear_end_into_the_leader(seed: u64) -> densemerge::episode::EpisodeResult {
+    let sc = common::with(&common::bundled("gap-9.6.toml"), |raw| {
+        raw.policy = PolicyKind::GapAcceptance;
+        raw.traffic.model = TrafficModelKind::Idm;
+        raw.timeout_s = 30.0;
+    });
+    let bike = sc.ego().bicycle;
+    let gains = TrackingGains::default();
+    // Centre the ego on a gap first (no car alongside), then move over and ram its leader.
+    let mut ram = Scripted(move |v: &densemerge::world::WorldView| {
+        let ahead = v.cars.iter().find(|c| c.s_m > v.ego.s_m);
+        let behind = v.cars.iter().rev().find(|c| c.s_m <= v.ego.s_m);
+        let (front, rear) = (v.ego.s_m + 2.4, v.ego.s_m - 2.4);
+        let centred = match (ahead, behind) {
+            (Some(a), Some(b)) => a.rear_s_m() - front > 1.0 && rear - b.front_s_m() > 1.0,
+            _ => false,
+        };
+        let over = v.ego.d_m > -0.3;
+        let accel = if over {
+            2.0
+        } else {
+            let centre = match (ahead, behind) {
+                (Some(a), Some(b)) => (a.rear_s_m() + b.front_s_m()) / 2.0,
+                _ => v.ego.s_m,
+            };
+            (0.5 * (centre - v.ego.s_m) - 1.0 * (v.ego.speed_mps - v.road.traffic_speed_mps)).clamp(-3.0, 2.0)
+        };
+        let target = if centred || over { 0.25 } else { v.road.ego_lane_d_m };
+        BicycleInput {
+            accel_mps2: accel,
+            steer_rad: steer_towards_offset(&bike, &gains, v.ego.d_m, v.ego.heading_rad, v.ego.speed_mps, target),
+        }
+    });
+    run_in_sumo(
+        &sc,
+        seed,
+        &RunOptions::default(),
+        EgoDriver::Rust(&mut ram),
+        &mut (),
+        &mut (),
+    )
+    .expect("episode runs")
+    .result
+}
+
+#[test]
+fn a_scripted_rear_end_is_reported_by_sumo_and_by_the_own_check() {
+    for seed in [1, 2, 3] {
+        let r = rear_end_into_the_leader(seed);
+        assert_eq!(r.outcome, Outcome::Collision, "seed {seed}: {r:?}");
+        assert!(r.collisions_own >= 1, "seed {seed}: {r:?}");
+        assert!(r.collisions_sim >= 1, "seed {seed}: SUMO must report it: {r:?}");
+    }
+}
+
+#[test]
+fn holding_the_lane_to_its_end_hits_the_wall() {
+    let sc = common::with(&common::bundled("gap-9.6.toml"), |raw| {
+        raw.traffic.model = TrafficModelKind::Idm;
+        raw.timeout_s = 80.0;
+    });
+    let mut hold = Scripted(|_: &densemerge::world::WorldView| BicycleInput::default());
+    let r = run_in_sumo(
+        &sc,
+        4,
+        &RunOptions::default(),
+        EgoDriver::Rust(&mut hold),
+        &mut (),
+        &mut (),
+    )
+    .expect("episode runs")
+    .result;
+    assert_eq!(r.outcome, Outcome::Collision, "{r:?}");
+    assert_eq!(r.collisions_own, 1, "the wall alone: {r:?}");
+    // The front passes the lane end when the ego has driven zone − length at the traffic speed.
+    let net = sc.network();
+    let travel = net.ego_lane_end_s_m - (net.ego_lane_start_s_m + sc.ego().start_offset_m + sc.ego().length_m);
+    let t = r.sim_steps as f64 * sc.step_s();
+    assert!(
+        (t - travel / sc.traffic().speed_mps).abs() <= 0.2,
+        "hit at {t} s, expected {} s",
+        travel / sc.traffic().speed_mps
+    );
+}

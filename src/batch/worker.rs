@@ -23,6 +23,10 @@ pub const REPLY_PREFIX: &str = "densemerge-reply ";
 /// Environment variable of the fault-injection hook.
 pub const FAULT_VAR: &str = "DENSEMERGE_FAULT";
 
+/// Environment variable naming a file to which each worker appends its process
+/// id when it starts (for tests that must see how many workers ran).
+pub const WORKER_LOG_VAR: &str = "DENSEMERGE_WORKER_LOG";
+
 /// A worker's answer to one job.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Reply {
@@ -85,6 +89,10 @@ fn run_job(sc: &Scenario, job: &Job, timings: bool) -> EpisodeRow {
 
 /// The worker's main loop; returns when stdin closes.
 pub fn serve(timings: bool) -> anyhow::Result<()> {
+    if let Some(log) = std::env::var_os(WORKER_LOG_VAR) {
+        let mut f = std::fs::OpenOptions::new().create(true).append(true).open(log)?;
+        writeln!(f, "{}", std::process::id())?;
+    }
     // Panics are reported in the row; keep them off the parent's terminal.
     std::panic::set_hook(Box::new(|_| {}));
     let mut cache = BTreeMap::new();

@@ -38,6 +38,51 @@ pub fn from_sumo(front_x_m: f64, front_y_m: f64, angle_deg: f64, length_m: f64) 
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn known_poses_give_known_front_bumpers_and_navigation_degrees() {
+        // Heading east (+x): front bumper 2.4 m ahead in x, SUMO angle 90°.
+        let east = super::to_sumo(
+            &super::Pose {
+                x_m: 10.0,
+                y_m: 5.0,
+                heading_rad: 0.0,
+            },
+            4.8,
+        );
+        assert_eq!(east, (12.4, 5.0, 90.0));
+        // Heading north (+y): front 2.4 m up, SUMO angle 0°.
+        let (x, y, deg) = super::to_sumo(
+            &super::Pose {
+                x_m: 0.0,
+                y_m: 0.0,
+                heading_rad: std::f64::consts::FRAC_PI_2,
+            },
+            4.8,
+        );
+        assert!(
+            x.abs() < 1e-12 && (y - 2.4).abs() < 1e-12 && deg.abs() < 1e-12,
+            "{x} {y} {deg}"
+        );
+        // Heading west: SUMO 270°; heading 30° left of east: SUMO 60°.
+        assert!(
+            (super::to_sumo(
+                &super::Pose {
+                    x_m: 0.0,
+                    y_m: 0.0,
+                    heading_rad: std::f64::consts::PI
+                },
+                4.8
+            )
+            .2 - 270.0)
+                .abs()
+                < 1e-9
+        );
+        assert!((super::heading_to_sumo_deg(30f64.to_radians()) - 60.0).abs() < 1e-9);
+        // And back: SUMO's front at (12.4, 5), 90°, is our centre (10, 5), heading 0.
+        let c = super::from_sumo(12.4, 5.0, 90.0, 4.8);
+        assert!((c.x_m - 10.0).abs() < 1e-12 && (c.y_m - 5.0).abs() < 1e-12 && c.heading_rad.abs() < 1e-12);
+    }
+
     use super::*;
 
     #[test]
