@@ -41,7 +41,7 @@ pub fn route_xml(net: &MergeNetwork, traffic: &TrafficSpec, queue: &[QueuedCar],
             let _ = writeln!(x, "    <route id=\"ego_route\" edges=\"{}\"/>", net.ego_lane.edge);
             let _ = writeln!(
                 x,
-                "    <vType id=\"ego_type\" length=\"{:.3}\" width=\"{:.3}\" minGap=\"0.5\" carFollowModel=\"IDM\" color=\"1,0,0\" guiShape=\"passenger\"/>",
+                "    <vType id=\"ego_type\" length=\"{:.3}\" width=\"{:.3}\" minGap=\"0.5\" carFollowModel=\"IDM\" color=\"220,0,0\" guiShape=\"passenger\"/>",
                 ego.length_m, ego.width_m
             );
         }
@@ -53,7 +53,7 @@ pub fn route_xml(net: &MergeNetwork, traffic: &TrafficSpec, queue: &[QueuedCar],
             let _ = writeln!(x, "    <route id=\"ego_route\" edges=\"{}\"/>", edges.join(" "));
             let _ = writeln!(
                 x,
-                "    <vType id=\"ego_type\" length=\"{:.3}\" width=\"{:.3}\" minGap=\"0.5\" carFollowModel=\"IDM\" maxSpeed=\"{speed:.4}\" speedFactor=\"1\" speedDev=\"0\" laneChangeModel=\"{model}\" lcAssertive=\"{}\" lcCooperative=\"{}\" lcImpatience=\"{}\" lcStrategic=\"{}\" lcSpeedGain=\"{}\" color=\"1,0,0\" guiShape=\"passenger\"/>",
+                "    <vType id=\"ego_type\" length=\"{:.3}\" width=\"{:.3}\" minGap=\"0.5\" carFollowModel=\"IDM\" maxSpeed=\"{speed:.4}\" speedFactor=\"1\" speedDev=\"0\" laneChangeModel=\"{model}\" lcAssertive=\"{}\" lcCooperative=\"{}\" lcImpatience=\"{}\" lcStrategic=\"{}\" lcSpeedGain=\"{}\" color=\"220,0,0\" guiShape=\"passenger\"/>",
                 ego.length_m, ego.width_m, lc.lc_assertive, lc.lc_cooperative, lc.lc_impatience, lc.lc_strategic, lc.lc_speed_gain
             );
         }
