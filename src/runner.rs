@@ -52,7 +52,7 @@ pub fn traffic_queue(scenario: &Scenario, seed: u64) -> Vec<QueuedCar> {
 }
 
 /// The route file of `scenario` under `seed`.
-pub(crate) fn routes_for(scenario: &Scenario, seed: u64) -> String {
+pub fn routes_for(scenario: &Scenario, seed: u64) -> String {
     let ego = EgoDeparture {
         front_pos_m: scenario.ego.start_offset_m + scenario.ego.length_m,
         speed_mps: scenario.traffic.speed_mps,

@@ -31,10 +31,9 @@ fn every_baseline_runs_at_every_density_and_yields_a_well_formed_row() {
             let row = EpisodeRow::new(&sc, &report);
             assert_eq!(row.policy, policy);
             assert_eq!(row.sumo_version, "1.28.0");
-            assert!(
-                [Outcome::Merged, Outcome::Timeout, Outcome::Collision].contains(&row.outcome),
-                "{row:?}"
-            );
+            // The README's claim: no baseline collides, in any density.
+            assert!([Outcome::Merged, Outcome::Timeout].contains(&row.outcome), "{row:?}");
+            assert_eq!((row.collisions_own, row.collisions_sumo), (0, 0), "{row:?}");
             assert_eq!(row.merge_time_s.is_none(), row.outcome != Outcome::Merged);
             assert!(row.sim_steps > 0 && row.sim_steps <= 200);
             assert!(row.min_distance_m.is_some_and(|d| d >= 0.0), "{row:?}");
@@ -154,4 +153,99 @@ fn the_report_lists_every_policy_side_by_side() {
     ] {
         assert!(md.contains(name), "{name} missing in\n{md}");
     }
+}
+
+#[test]
+fn sumo_s_own_models_time_out_in_dense_traffic() {
+    for policy in [PolicyKind::SumoLc2013, PolicyKind::SumoSl2015] {
+        let sc = with_policy("gap-2.4.toml", policy, 60.0);
+        for seed in [2001, 2002] {
+            let r = run_scenario(&sc, seed, &RunOptions::default(), Box::new(()), &mut ())
+                .expect("runs")
+                .result;
+            assert_eq!(r.outcome, Outcome::Timeout, "{policy:?} seed {seed}: {r:?}");
+            assert_eq!((r.collisions_own, r.collisions_sim), (0, 0));
+        }
+    }
+}
+
+#[test]
+fn lc_keys_reach_sumo_and_are_read_back_from_it() {
+    let sc = common::with(&common::bundled("gap-4.8.toml"), |raw| {
+        raw.policy = PolicyKind::SumoLc2013;
+        raw.sumo_lc.lc_assertive = 3.5;
+    });
+    let dir = tempfile::tempdir().expect("dir");
+    let routes = common::write(dir.path(), "ego.rou.xml", &densemerge::runner::routes_for(&sc, 5));
+    let venv = std::env::var_os("DENSEMERGE_VENV").map_or(common::root().join(".venv"), std::path::PathBuf::from);
+    let site = std::fs::read_dir(venv.join("lib"))
+        .expect("venv lib")
+        .filter_map(|e| e.ok().map(|e| e.path().join("site-packages")))
+        .find(|p| p.is_dir())
+        .expect("site-packages");
+    let script = format!(
+        "import libsumo\nlibsumo.start(['sumo', '-c', {cfg:?}, '--route-files', {rou:?}, '--no-step-log', 'true', '--no-warnings', 'true'])\nlibsumo.simulationStep()\nprint(libsumo.vehicle.getParameter('ego', 'laneChangeModel.lcAssertive'))\nlibsumo.close()\n",
+        cfg = sc.sumocfg().to_string_lossy(),
+        rou = routes.to_string_lossy(),
+    );
+    let out = Command::new(venv.join("bin/python"))
+        .arg("-c")
+        .arg(script)
+        .env("SUMO_HOME", site.join("sumo"))
+        .output()
+        .expect("python runs");
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let values: Vec<f64> = text.split_whitespace().filter_map(|v| v.parse().ok()).collect();
+    assert_eq!(values, [3.5], "SUMO's ego has lcAssertive as given: {text}");
+}
+
+/// Every car's `s` per step, for cars more than 10 m ahead of the ego's front
+/// all episode long (nobody reacts to a car behind it, so the ego never meets them).
+#[derive(Default)]
+struct AheadOfTheEgo {
+    positions: Vec<BTreeMap<densemerge::world::CarId, f64>>,
+}
+
+impl StepObserver for AheadOfTheEgo {
+    fn on_step(&mut self, r: &StepRecord) {
+        let front = r.ego.s_m + 2.4;
+        self.positions.push(
+            r.cars
+                .iter()
+                .filter(|c| c.rear_s_m() > front + 10.0)
+                .map(|c| (c.id, c.s_m))
+                .collect(),
+        );
+    }
+}
+
+#[test]
+fn cars_the_ego_never_meets_drive_the_same_whatever_the_policy() {
+    let opts = RunOptions {
+        observe_range_m: Some(300.0),
+        ..RunOptions::default()
+    };
+    let mut runs = Vec::new();
+    for policy in [PolicyKind::GapAcceptance, PolicyKind::GameTree, PolicyKind::SumoLc2013] {
+        let sc = with_policy("gap-4.8.toml", policy, 20.0);
+        let mut obs = AheadOfTheEgo::default();
+        run_scenario(&sc, 2004, &opts, Box::new(()), &mut obs).expect("runs");
+        runs.push((policy, obs.positions));
+    }
+    let steps = runs.iter().map(|r| r.1.len()).min().unwrap_or(0);
+    assert!(steps > 50, "{steps} common steps");
+    let (_, first) = &runs[0];
+    let mut compared = 0;
+    for (policy, other) in &runs[1..] {
+        for k in 0..steps {
+            for (car, s) in &first[k] {
+                if let Some(s2) = other[k].get(car) {
+                    assert!((s - s2).abs() < 1e-6, "{policy:?} step {k} {car:?}: {s} vs {s2}");
+                    compared += 1;
+                }
+            }
+        }
+    }
+    assert!(compared > 1000, "{compared} positions compared");
 }

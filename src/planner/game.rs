@@ -292,6 +292,62 @@ mod tests {
 
     use crate::test_support::ego_model as model;
 
+    fn eval(i: usize, admissible: bool, expected: [f64; 3]) -> IntentionEval {
+        IntentionEval::new(
+            &PlannerParams::default(),
+            Controller::Intention(i),
+            Vec::new(),
+            admissible,
+            expected,
+        )
+    }
+
+    #[test]
+    fn select_keeps_the_admissible_frontier_and_takes_its_largest_l1() {
+        // 1 dominates 0; 2 is off in another direction; 3 dominates all but is inadmissible.
+        let r = select(vec![
+            eval(0, true, [0.5, 0.5, 0.5]),
+            eval(1, true, [0.6, 0.6, 0.5]),
+            eval(2, true, [0.9, 0.1, 0.4]),
+            eval(3, false, [1.0, 1.0, 1.0]),
+        ]);
+        let frontier: Vec<bool> = r.evals.iter().map(|e| e.on_frontier).collect();
+        assert_eq!(
+            frontier,
+            [false, true, true, false],
+            "an inadmissible intention dominates nothing"
+        );
+        let w = PlannerParams::default().weights;
+        let l1 = |e: [f64; 3]| e[0] * w[0] + e[1] * w[1] + e[2] * w[2];
+        let want = if l1([0.6, 0.6, 0.5]) >= l1([0.9, 0.1, 0.4]) {
+            1
+        } else {
+            2
+        };
+        assert_eq!(r.chosen, Controller::Intention(want));
+        assert!((r.evals[1].l1 - l1([0.6, 0.6, 0.5])).abs() < 1e-12);
+    }
+
+    #[test]
+    fn select_breaks_ties_to_the_earlier_and_falls_back_with_nothing_admissible() {
+        let tie = select(vec![eval(0, true, [0.2, 0.8, 0.5]), eval(1, true, [0.8, 0.2, 0.5])]);
+        let w = PlannerParams::default().weights;
+        if (w[0] - w[1]).abs() < 1e-12 {
+            assert_eq!(tie.chosen, Controller::Intention(0), "equal L1: the earlier");
+        }
+        assert!(tie.evals.iter().all(|e| e.on_frontier), "neither dominates the other");
+        let none = select(vec![eval(0, false, [1.0, 1.0, 1.0]), eval(1, false, [0.0, 0.0, 0.0])]);
+        assert_eq!(none.chosen, Controller::Fallback);
+        assert!(none.evals.iter().all(|e| !e.on_frontier));
+        let equal = select(vec![eval(0, true, [0.5, 0.5, 0.5]), eval(1, true, [0.5, 0.5, 0.5])]);
+        assert_eq!(
+            equal.chosen,
+            Controller::Intention(0),
+            "identical rewards: neither dominates, the earlier wins"
+        );
+        assert!(equal.evals.iter().all(|e| e.on_frontier));
+    }
+
     fn car(index: u32, s: f64, v: f64) -> CarState {
         CarState {
             speed_mps: v,

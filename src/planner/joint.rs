@@ -216,6 +216,27 @@ pub fn play_brute(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_intention_is_admissible_only_below_the_unsafe_mass_threshold() {
+        let p = PlannerParams::default();
+        let at = |mass: f64| {
+            finish(
+                &p,
+                Controller::Intention(0),
+                Accumulator {
+                    expected: [0.0; 3],
+                    unsafe_mass: mass,
+                },
+            )
+            .admissible
+        };
+        let t = p.min_intention_probability;
+        assert!(at(0.0));
+        assert!(at(t - 1e-9), "just below");
+        assert!(!at(t), "at the threshold");
+        assert!(!at(t + 1e-9), "just above");
+    }
     use crate::vehicle::bicycle::BicycleState;
     use crate::world::CarState;
     use rand::{Rng, SeedableRng};

@@ -366,6 +366,32 @@ mod tests {
     }
 
     #[test]
+    fn the_monitor_falls_back_when_the_intention_would_touch_a_car_within_the_reaction_time() {
+        let mut planner =
+            GameTreePlanner::new(PlannerParams::default(), 2, BicycleParams::default(), 0.1, Box::new(()));
+        let commit = planner
+            .params
+            .intentions
+            .iter()
+            .position(|i| i.name == "commit")
+            .expect("commit");
+        let plan = Plan {
+            controller: Controller::Intention(commit),
+            gap: Some((CarId(7), CarId(6))),
+        };
+        // Its gap's follower is right beside the ego: committing now would touch it.
+        let beside = [car(7, 50.5, 0.0), car(6, 62.0, 0.0)];
+        planner.plan = plan;
+        planner.monitor(&view(&beside, 0.1));
+        assert_eq!(planner.plan.controller, Controller::Fallback);
+        // A wide gap around the ego: committing is safe, the plan stays.
+        let wide = [car(7, 35.0, 0.0), car(6, 65.0, 0.0)];
+        planner.plan = plan;
+        planner.monitor(&view(&wide, 0.1));
+        assert_eq!(planner.plan.controller, Controller::Intention(commit));
+    }
+
+    #[test]
     fn beliefs_follow_the_agent_replan_after_replan() {
         let mut planner =
             GameTreePlanner::new(PlannerParams::default(), 2, BicycleParams::default(), 0.1, Box::new(()));

@@ -304,3 +304,42 @@ pub fn simulate(
     }
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geom::contact::car_box;
+    use crate::test_support::{car_at, ego_model};
+    use rand::{Rng, SeedableRng};
+
+    #[test]
+    fn the_bounds_skip_gives_the_exact_clearance_on_random_worlds() {
+        let model = ego_model();
+        let p = PlannerParams::default();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(23);
+        for _ in 0..3000 {
+            let ego = BicycleState {
+                x_m: 100.0,
+                y_m: rng.random_range(-2.0..-0.5),
+                heading_rad: rng.random_range(-0.3..0.3),
+                speed_mps: 5.0,
+                steer_rad: 0.0,
+            };
+            let mut cars: Vec<CarState> = (0..6)
+                .map(|i| car_at(i, 100.0 + rng.random_range(-30.0..30.0)))
+                .collect();
+            cars.sort_by(|a, b| a.s_m.total_cmp(&b.s_m));
+            let world = SimWorld::new(&p, ego, &cars);
+            let body = EgoBody::new(ego.x_m, ego.y_m, ego.heading_rad, 4.8, 1.9);
+            let front_d = ego.y_m + 2.4 * ego.heading_rad.sin();
+            if front_d > 0.0 {
+                continue; // SUMO's lane view adds to the boxes there; compared elsewhere.
+            }
+            let exact = cars
+                .iter()
+                .map(|c| body.distance_to(&car_box(c.s_m, c.d_m, c.length_m, c.width_m)))
+                .fold(FAR_M, f64::min);
+            assert_eq!(clearance(&world, &model, FAR_M), exact, "{ego:?} {cars:?}");
+        }
+    }
+}

@@ -132,6 +132,46 @@ impl BicycleParams {
 mod tests {
     use super::*;
 
+    #[test]
+    fn unequal_axle_distances_give_the_slip_and_yaw_rate_of_the_formula() {
+        let p = BicycleParams {
+            lf_m: 1.0,
+            lr_m: 1.8,
+            max_steer_rate_radps: 10.0,
+            ..BicycleParams::default()
+        };
+        let (delta, v, dt) = (0.2f64, 5.0, 0.001);
+        let beta = (1.8 / (1.0 + 1.8) * delta.tan()).atan();
+        assert!((p.slip_rad(delta) - beta).abs() < 1e-15);
+        let start = BicycleState {
+            speed_mps: v,
+            steer_rad: delta,
+            ..BicycleState::default()
+        };
+        let next = p.step(
+            &start,
+            BicycleInput {
+                accel_mps2: 0.0,
+                steer_rad: delta,
+            },
+            dt,
+        );
+        let yaw_rate = (next.heading_rad - start.heading_rad) / dt;
+        assert!((yaw_rate - v / 1.8 * beta.sin()).abs() < 1e-6, "yaw rate {yaw_rate}");
+        let course = next.y_m.atan2(next.x_m);
+        assert!(
+            (course - beta).abs() < 1e-3,
+            "moves along heading + β: {course} vs {beta}"
+        );
+        // lf and lr swapped give another slip: the test above would fail.
+        let swapped = BicycleParams {
+            lf_m: 1.8,
+            lr_m: 1.0,
+            ..p
+        };
+        assert!((swapped.slip_rad(delta) - beta).abs() > 0.01);
+    }
+
     fn params() -> BicycleParams {
         BicycleParams::default()
     }
