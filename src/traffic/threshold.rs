@@ -204,6 +204,127 @@ mod tests {
     use super::*;
     use crate::seeds;
 
+    #[test]
+    fn ranges_are_checked_with_their_keys() {
+        assert!(ThresholdParams::default().validate().is_ok());
+        let key = |p: ThresholdParams| p.validate().map_err(|e| e.key).err();
+        let d = ThresholdParams::default();
+        assert_eq!(
+            key(ThresholdParams {
+                reaction_min_m: 0.5,
+                ..d
+            }),
+            Some("reaction_min_m".into()),
+            "min above max"
+        );
+        assert_eq!(
+            key(ThresholdParams { yield_min_m: -3.7, ..d }),
+            None,
+            "the lower bound is −3.7 m"
+        );
+        assert_eq!(
+            key(ThresholdParams { yield_min_m: -3.8, ..d }),
+            Some("yield_min_m".into())
+        );
+        assert_eq!(
+            key(ThresholdParams {
+                reaction_max_m: 3.8,
+                ..d
+            }),
+            Some("reaction_max_m".into())
+        );
+        let equal = ThresholdParams {
+            reaction_min_m: 0.2,
+            reaction_max_m: 0.2,
+            ..d
+        };
+        assert_eq!(key(equal), None, "an empty range is a fixed threshold");
+        assert_eq!(
+            key(ThresholdParams {
+                max_decel_mps2: 0.0,
+                ..d
+            }),
+            Some("max_decel_mps2".into())
+        );
+        assert_eq!(
+            key(ThresholdParams {
+                handback_accel_mps2: -0.1,
+                ..d
+            }),
+            Some("handback_accel_mps2".into())
+        );
+    }
+
+    #[test]
+    fn each_mode_is_the_idm_with_its_own_parameters() {
+        let p = ThresholdParams::default();
+        let own = IdmParams {
+            desired_speed_mps: 10.0,
+            time_headway_s: 1.2,
+            min_gap_m: 2.0,
+            max_accel_mps2: 1.5,
+            comfort_decel_mps2: 2.0,
+            delta: 4.0,
+        };
+        let leader = Leader {
+            gap_m: 6.0,
+            speed_mps: 5.0,
+        };
+        let ego = Leader {
+            gap_m: 4.0,
+            speed_mps: 5.0,
+        };
+        let sit = |in_path| RearSituation {
+            speed_mps: 5.0,
+            leader,
+            ego_as_leader: ego,
+            ego_in_path: in_path,
+        };
+        let idm = |q: &IdmParams, l: Leader| idm::acceleration_mps2(q, 5.0, Some(l));
+        let block = IdmParams {
+            min_gap_m: 0.5,
+            time_headway_s: 0.1,
+            max_accel_mps2: 2.5,
+            ..own
+        };
+        let got = |m, in_path| acceleration_mps2(&p, &own, m, &sit(in_path), 0.1);
+        let close = |a: f64, b: f64| (a - b).abs() < 1e-12;
+        assert!(
+            close(got(Mode::Block, false), idm(&block, leader).min(2.5)),
+            "block: s0, T and a_max of [threshold]"
+        );
+        assert!(close(got(Mode::Ignore, false), idm(&own, leader).clamp(-4.5, 1.5)));
+        let behind = IdmParams { min_gap_m: 1.0, ..own };
+        let want_yield = idm(&behind, ego).min(idm(&own, leader)).clamp(-4.5, 1.5);
+        assert!(
+            close(got(Mode::Yield, false), want_yield),
+            "yield: IDM behind the ego with yield_min_gap_m"
+        );
+        // With the ego in its path, a blocking car also keeps IDM's distance behind it.
+        let guarded = idm(&block, leader).min(idm(&behind, ego)).clamp(-4.5, 2.5);
+        assert!(
+            close(got(Mode::Block, true), guarded),
+            "{} vs {guarded}",
+            got(Mode::Block, true)
+        );
+        assert!(got(Mode::Block, true) < got(Mode::Block, false));
+    }
+
+    #[test]
+    fn an_empty_range_gives_its_one_value_and_modes_switch_at_the_thresholds() {
+        let p = ThresholdParams {
+            reaction_min_m: 0.2,
+            reaction_max_m: 0.2,
+            ..ThresholdParams::default()
+        };
+        assert_eq!(Thresholds::sample(&p, &mut seeds::stream(1, "x")).reaction_m, 0.2);
+        let t = th(-0.5, 0.3);
+        assert_eq!(mode(&t, -0.5), Mode::Block, "at ρ the car reacts");
+        assert_eq!(mode(&t, -0.5 - 1e-9), Mode::Ignore);
+        assert_eq!(mode(&t, 0.3), Mode::Yield, "at η it yields");
+        assert_eq!(mode(&t, 0.3 - 1e-9), Mode::Block);
+    }
+
     fn th(r: f64, y: f64) -> Thresholds {
         Thresholds {
             reaction_m: r,
