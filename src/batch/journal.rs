@@ -73,3 +73,39 @@ impl Journal {
         std::fs::remove_file(&self.path)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::episode::Outcome;
+
+    fn row(seed: u64) -> EpisodeRow {
+        EpisodeRow {
+            scenario: "s".into(),
+            seed,
+            outcome: Outcome::Merged,
+            merge_time_s: Some(seed as f64),
+            ..EpisodeRow::default()
+        }
+    }
+
+    #[test]
+    fn appended_rows_read_back_and_a_torn_last_line_is_dropped() {
+        assert_eq!(journal_path(Path::new("out/x.csv")), PathBuf::from("out/x.csv.journal"));
+        let dir = tempfile::tempdir().unwrap_or_else(|e| panic!("{e}"));
+        let path = dir.path().join("j.csv.journal");
+        let mut j = Journal::rewrite(&path, &[row(1)]).unwrap_or_else(|e| panic!("{e}"));
+        j.append(&row(2)).unwrap_or_else(|e| panic!("{e}"));
+        j.append(&row(3)).unwrap_or_else(|e| panic!("{e}"));
+        let seeds = |rows: Vec<EpisodeRow>| rows.iter().map(|r| (r.seed, r.merge_time_s)).collect::<Vec<_>>();
+        let read = read_rows(&path).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(seeds(read), [(1, Some(1.0)), (2, Some(2.0)), (3, Some(3.0))]);
+        // A kill mid-write leaves a line without its newline: that row runs again.
+        let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{e}"));
+        std::fs::write(&path, &text[..text.len() - 5]).unwrap_or_else(|e| panic!("{e}"));
+        let torn = read_rows(&path).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(seeds(torn), [(1, Some(1.0)), (2, Some(2.0))]);
+        j.remove().unwrap_or_else(|e| panic!("{e}"));
+        assert!(!path.exists());
+    }
+}
