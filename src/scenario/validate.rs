@@ -20,7 +20,7 @@ pub fn validate(file: &Path, raw: RawScenario) -> Result<Scenario, ScenarioError
     let net_file = net_file_of_config(&sumocfg).map_err(net_err)?;
     let network = MergeNetwork::load(&net_file, &raw.network.ego_lane, &raw.network.target_lane).map_err(net_err)?;
     let sumocfg_fnv = crate::files::read_text(&sumocfg).map_or(0, |t| crate::files::fnv1a64(t.as_bytes()));
-    validate_on(file, raw, &network, sumocfg_fnv)
+    on_network(file, raw, &network, sumocfg_fnv)
 }
 
 /// Everything but loading the network: `raw` checked against the already loaded `network`.
@@ -32,6 +32,16 @@ pub(super) fn validate_on(
     sumocfg_fnv: u64,
 ) -> Result<Scenario, ScenarioError> {
     check_sections(&raw).map_err(|e| invalid(file, e))?;
+    on_network(file, raw, network, sumocfg_fnv)
+}
+
+/// `raw`, its sections already checked, fitted to `network` and made a `Scenario`.
+fn on_network(
+    file: &Path,
+    raw: RawScenario,
+    network: &MergeNetwork,
+    sumocfg_fnv: u64,
+) -> Result<Scenario, ScenarioError> {
     check_network_fit(&raw, network).map_err(|e| invalid(file, e))?;
     let sumocfg = file.parent().unwrap_or(Path::new(".")).join(&raw.network.sumocfg);
     let name = raw.name.clone().unwrap_or_else(|| {

@@ -56,21 +56,9 @@ fn os(args: &[&dyn AsRef<std::ffi::OsStr>]) -> Vec<OsString> {
     args.iter().map(|a| a.as_ref().to_os_string()).collect()
 }
 
-fn cfg() -> String {
-    format!(
-        "{:?}",
-        common::root().join("sumo_nets/merge/merge.sumocfg").to_string_lossy()
-    )
-}
-
 /// `bad.toml` in `dir` with `body` and the bundled network (unless `body` names one).
 fn scenario(dir: &Path, body: &str) -> PathBuf {
-    let text = if body.contains("[network]") {
-        body.to_string()
-    } else {
-        format!("{body}\n[network]\nsumocfg = {}\n", cfg())
-    };
-    common::write(dir, "bad.toml", &text)
+    super::scenario_with(dir, body)
 }
 
 /// `run bad.toml --out out.csv`, with an `out.csv` already there.
