@@ -12,6 +12,7 @@ use crate::simulator::SimError;
 use crate::sumo::gui::GuiOptions;
 use crate::sumo::routes::{route_xml, EgoDeparture};
 use crate::sumo::{LibsumoSimulator, SumoOptions};
+use crate::traffic::guard::Guarded;
 use crate::traffic::queue::{build_queue, QueuedCar};
 use crate::traffic::rear_car::{ThresholdSource, ThresholdTraffic, TrafficModel};
 use std::path::PathBuf;
@@ -47,7 +48,7 @@ pub fn traffic_queue(scenario: &Scenario, seed: u64) -> Vec<QueuedCar> {
     let t = &scenario.traffic;
     let margin = scenario.sensing_range_m + 2.0 * t.car_length_m;
     let front = net.ego_lane_end_s_m + margin;
-    let back = net.ego_lane_start_s_m - t.speed_mps * scenario.timeout_s - margin;
+    let back = net.ego_lane_start_s_m - t.leader_speed().travel_m(scenario.timeout_s) - margin;
     build_queue(t, front, back, &mut seeds::stream(seed, "traffic"))
 }
 
@@ -101,11 +102,17 @@ pub fn threshold_traffic(scenario: &Scenario, seed: u64) -> ThresholdTraffic {
     ThresholdTraffic::new(scenario.threshold, source, &traffic_queue(scenario, seed))
 }
 
-/// The scenario's own traffic model.
+/// The scenario's own traffic model, under the co-simulation safety guard
+/// (no car SUMO drives moves into the ego's body; `traffic::guard`).
 pub fn make_traffic(scenario: &Scenario, seed: u64) -> Box<dyn TrafficModel> {
+    let own_idm = traffic_queue(scenario, seed).iter().map(|c| (c.id, c.idm)).collect();
     match scenario.traffic.model {
-        TrafficModelKind::Threshold => Box::new(threshold_traffic(scenario, seed)),
-        TrafficModelKind::Idm => Box::new(()),
+        TrafficModelKind::Threshold => Box::new(Guarded::new(
+            threshold_traffic(scenario, seed),
+            scenario.threshold,
+            own_idm,
+        )),
+        TrafficModelKind::Idm => Box::new(Guarded::new((), scenario.threshold, own_idm)),
     }
 }
 

@@ -75,6 +75,9 @@ pub struct Commands {
     pub car_accelerations: Vec<(CarId, f64)>,
     /// Traffic cars handed back to the simulator's own model this step.
     pub car_releases: Vec<CarId>,
+    /// Traffic cars whose speed the simulator's model is to follow this step,
+    /// within its own acceleration limits: (car, m/s). The queue leader's profile.
+    pub car_speeds: Vec<(CarId, f64)>,
     /// What a viewer may show of this step (a headless simulator ignores it).
     pub annotations: Annotations,
 }

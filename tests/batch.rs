@@ -309,3 +309,63 @@ fn another_seed_gives_another_episode() {
     assert_eq!(a, c, "the same seed gives the same episode");
     assert_ne!(a, b, "another seed gives another (merge time, distance, steps)");
 }
+
+#[test]
+fn vary_cases_reach_the_workers_and_report_groups_them() {
+    let dir = tempfile::tempdir().expect("dir");
+    let sc = format!("{:?}", common::root().join("scenarios/gap-9.6.toml").to_string_lossy());
+    let spec = common::write(
+        dir.path(),
+        "vary.toml",
+        &format!(
+            "scenarios = [{sc}]\nseed_sets = 1\nepisodes_per_set = 2\n\
+             [[vary]]\nlabel = \"speed\"\nkey = \"traffic.speed_mps\"\nvalues = [3.0, 6.0]\n\
+             [[vary]]\nlabel = \"regime\"\nnames = [\"paper\", \"none\"]\n\
+             values = [{{}}, {{ \"threshold.reaction_min_m\" = 3.7, \"threshold.reaction_max_m\" = 3.7 }}]\n"
+        ),
+    );
+    let (a, b) = (dir.path().join("a.csv"), dir.path().join("b.csv"));
+    ok(&batch(&spec, &a, &["--jobs", "2"], &[]));
+    ok(&batch(&spec, &b, &["--jobs", "1"], &[]));
+    let text = std::fs::read_to_string(&a).expect("csv");
+    assert_eq!(
+        text,
+        std::fs::read_to_string(&b).expect("csv"),
+        "the same on any number of workers"
+    );
+    let mut reader = csv::Reader::from_reader(text.as_bytes());
+    let rows: Vec<densemerge::report::row::EpisodeRow> = reader.deserialize().map(|r| r.expect("row")).collect();
+    assert_eq!(rows.len(), 2 * 2 * 2);
+    for r in &rows {
+        let speed = if r.case.contains("speed=3.0") { 3.0 } else { 6.0 };
+        assert_eq!(
+            r.traffic_speed_mps, speed,
+            "the case's speed reached the episode: {}",
+            r.case
+        );
+        let reacts = if r.case.contains("regime=none") {
+            "3.7:3.7"
+        } else {
+            "-1.5:0.4"
+        };
+        assert_eq!(r.reaction_range_m, reacts, "{}", r.case);
+    }
+    let cases: std::collections::BTreeSet<&str> = rows.iter().map(|r| r.case.as_str()).collect();
+    assert_eq!(cases.len(), 4);
+    let report = Command::new(env!("CARGO_BIN_EXE_densemerge"))
+        .arg("report")
+        .arg(&a)
+        .arg("--out-dir")
+        .arg(dir.path().join("rep"))
+        .args(["--by", "regime"])
+        .output()
+        .expect("report runs");
+    assert!(report.status.success(), "{}", String::from_utf8_lossy(&report.stderr));
+    let md = String::from_utf8_lossy(&report.stdout);
+    assert!(md.contains("### Outcomes by regime"), "{md}");
+    assert!(md.contains("| none | 4 |") && md.contains("| paper | 4 |"), "{md}");
+    assert!(
+        md.contains("gap-9.6 [speed=3.0 regime=none]"),
+        "cells are named by their case: {md}"
+    );
+}

@@ -111,3 +111,103 @@ fn sumo_lane_view_a_front_point_at_a_leaders_rear_counts_as_contact() {
     assert!(stretch.min_distance_m < p.safety_margin_m, "{stretch:?}");
     assert_eq!(stretch.first_contact, Some(1));
 }
+
+/// Runs `sc` under `seed` with its own policy and the guarded traffic.
+fn episode(sc: &densemerge::scenario::Scenario, seed: u64) -> densemerge::episode::EpisodeResult {
+    run_scenario(sc, seed, &RunOptions::default(), Box::new(()), &mut ())
+        .expect("runs")
+        .result
+}
+
+/// Depth 1 at 9.6 m, seed 20389 (issue #12): the ego stood with its centre short
+/// of the marking, every intention inadmissible (a maintaining follower was
+/// predicted to ram it), `fallback` for 11 s; then the car behind it, no longer
+/// the rear car once its leader left the sensing range, went back to SUMO, which
+/// drove it into the ego's front corner. Before (de1bb3e): collision at 19.7 s.
+#[test]
+fn gap_9_6_depth_1_seed_20389_the_straddling_freeze_that_ended_in_a_collision() {
+    let sc = common::with(&common::bundled("gap-9.6.toml"), |raw| raw.depth = 1);
+    let r = episode(&sc, 20389);
+    assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
+    assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
+    assert!(r.straddle_stall_s <= 3.0, "{r:?}");
+}
+
+/// Depth 1 at 4.8 m, seed 20540: the ego waited to the timeout. Before (de1bb3e): timeout.
+#[test]
+fn gap_4_8_depth_1_seed_20540_no_longer_waits_to_the_timeout() {
+    let sc = common::with(&common::bundled("gap-4.8.toml"), |raw| raw.depth = 1);
+    let r = episode(&sc, 20540);
+    assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
+}
+
+/// A queue at 1 m/s (issue #12): `hold` won every replan — 2 s at 1 m/s reach
+/// 0.3 m of lateral motion, so success stayed near 0 against comfort 0.98 — and
+/// the ego waited to its lane's end; beliefs then fell for gaps the ego was not
+/// beside. Before (de1bb3e): 0 of 3 merged (seeds 500–502 at 2.4 and 4.8 m).
+#[test]
+fn slow_queue_1_mps_seeds_500_to_502_merge_at_2_4_and_4_8_m() {
+    for file in ["gap-2.4.toml", "gap-4.8.toml"] {
+        let sc = common::with(&common::bundled(file), |raw| raw.traffic.speed_mps = 1.0);
+        for seed in 500..503 {
+            let r = episode(&sc, seed);
+            assert_eq!(r.outcome, Outcome::Merged, "{file} seed {seed}: {r:?}");
+            assert_eq!(
+                (r.collisions_own, r.collisions_sim),
+                (0, 0),
+                "{file} seed {seed}: {r:?}"
+            );
+        }
+    }
+}
+
+/// The slow queue again with the paper's 2 s horizon and a maintaining agent that
+/// ignores the ego in its path (`horizon_distance_m = 0`, `in_path_decel_mps2 = 0`):
+/// the distance horizon and the in-path prediction are what make it merge.
+#[test]
+fn slow_queue_1_mps_without_the_distance_horizon_and_in_path_prediction_merges_less() {
+    let sc = common::with(&common::bundled("gap-4.8.toml"), |raw| raw.traffic.speed_mps = 1.0);
+    let paper = common::with(&sc, |raw| {
+        raw.planner.horizon_distance_m = 0.0;
+        raw.planner.in_path_decel_mps2 = 0.0;
+    });
+    let merged = |sc: &densemerge::scenario::Scenario| {
+        (500..506)
+            .filter(|&seed| episode(sc, seed).outcome == Outcome::Merged)
+            .count()
+    };
+    let (now, before) = (merged(&sc), merged(&paper));
+    eprintln!("1 m/s, 4.8 m, seeds 500–505: merged {now} of 6, {before} without the two readings");
+    assert!(
+        now == 6 && before < now,
+        "merged {now} of 6, {before} without the two readings"
+    );
+}
+
+/// Stop-and-go (`scenarios/stop-and-go.toml`): the queue really stops, and the
+/// planner merges without contact or a stall across the marking.
+#[test]
+fn stop_and_go_the_queue_stands_still_and_the_planner_merges() {
+    let sc = common::bundled("stop-and-go.toml");
+    let mut slowest = f64::INFINITY;
+    let opts = RunOptions {
+        observe_range_m: Some(400.0),
+        ..RunOptions::default()
+    };
+    let mut obs = densemerge::episode::FnObserver(|r: &densemerge::episode::StepRecord| {
+        for c in r.cars {
+            slowest = slowest.min(c.speed_mps);
+        }
+    });
+    let r = run_scenario(&sc, 3, &opts, Box::new(()), &mut obs)
+        .expect("runs")
+        .result;
+    assert!(slowest < 0.05, "the queue never stopped: slowest {slowest} m/s");
+    assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
+    for seed in 1..6 {
+        let r = episode(&sc, seed);
+        assert_eq!(r.outcome, Outcome::Merged, "seed {seed}: {r:?}");
+        assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "seed {seed}: {r:?}");
+        assert!(r.straddle_stall_s <= 3.0, "seed {seed}: {r:?}");
+    }
+}

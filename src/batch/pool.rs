@@ -130,7 +130,7 @@ pub enum WorkerError {
 /// finished job and its row, in completion order.
 pub fn run(
     jobs: Vec<Job>,
-    scenarios: &BTreeMap<PathBuf, Scenario>,
+    scenarios: &BTreeMap<(PathBuf, String), Scenario>,
     opts: &PoolOptions,
     mut on_row: impl FnMut(&Job, EpisodeRow) -> anyhow::Result<()>,
 ) -> anyhow::Result<()> {
@@ -156,7 +156,7 @@ pub fn run(
                     Err(why) => {
                         let death = worker.take().map_or_else(String::new, Worker::bury);
                         let message = format!("{death} ({why})");
-                        let mut row = match scenarios.get(&job.scenario) {
+                        let mut row = match scenarios.get(&(job.scenario.clone(), job.case.clone())) {
                             Some(sc) => EpisodeRow::failed(sc, job.seed, &message),
                             None => EpisodeRow {
                                 error: message,
@@ -164,6 +164,7 @@ pub fn run(
                             },
                         };
                         row.depth = job.depth;
+                        row.case = job.case.clone();
                         row.set_variant(job.policy);
                         row.config = job.config.clone();
                         row.seed_set = job.seed_set.to_string();

@@ -3,7 +3,7 @@
 //! and depths, so every cell meets identical situations.
 
 use crate::planner::params::InteractionMode;
-use crate::scenario::{self, Scenario, ScenarioError};
+use crate::scenario::{self, Override, Scenario, ScenarioError};
 use crate::scenario::{PolicyKind, PolicyVariant};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -34,6 +34,35 @@ pub struct RawSpec {
     /// First seed; episode `k` of set `j` has seed `base_seed + j · episodes_per_set + k`.
     #[serde(default = "default_base_seed")]
     pub base_seed: u64,
+    /// Axes along which every scenario is varied (`[[vary]]`); the cases are
+    /// their product, each a cell of its own.
+    #[serde(default)]
+    pub vary: Vec<VaryAxis>,
+}
+
+/// One axis of `[[vary]]`: either one scenario `key` and its `values`, or
+/// `values` that are tables of dotted keys, one per name in `names`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VaryAxis {
+    /// The axis' name in case labels (default: the key's last part).
+    pub label: Option<String>,
+    /// The scenario key it sets (dotted, e.g. `traffic.speed_mps`).
+    pub key: Option<String>,
+    /// The values (of `key`), or tables of `"dotted.key" = value` overrides.
+    pub values: Vec<toml::Value>,
+    /// With tables: each case's name in labels.
+    #[serde(default)]
+    pub names: Vec<String>,
+}
+
+/// One case of the `[[vary]]` product: its label (`speed=1 regime=yield`) and overrides.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Case {
+    /// `label=name` per axis, space-separated (empty without `[[vary]]`).
+    pub label: String,
+    /// The scenario keys it sets.
+    pub overrides: Vec<Override>,
 }
 
 fn default_base_seed() -> u64 {
@@ -41,7 +70,7 @@ fn default_base_seed() -> u64 {
 }
 
 /// One episode to run.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Job {
     /// Position in the spec's order.
     pub index: usize,
@@ -49,6 +78,12 @@ pub struct Job {
     pub scenario: PathBuf,
     /// Scenario name (as in rows).
     pub scenario_name: String,
+    /// Its `[[vary]]` case label (empty without `[[vary]]`).
+    #[serde(default)]
+    pub case: String,
+    /// The scenario keys its case sets.
+    #[serde(default)]
+    pub overrides: Vec<Override>,
     /// Policy, with the planner's interaction mode.
     pub policy: PolicyVariant,
     /// Planner depth.
@@ -62,14 +97,15 @@ pub struct Job {
     pub config: String,
 }
 
-/// What identifies a finished row: scenario, policy, depth, seed, configuration fingerprint.
-pub type JobKey = (String, PolicyVariant, u32, u64, String);
+/// What identifies a finished row: scenario, case, policy, depth, seed, configuration fingerprint.
+pub type JobKey = (String, String, PolicyVariant, u32, u64, String);
 
 impl Job {
     /// Its key.
     pub fn key(&self) -> JobKey {
         (
             self.scenario_name.clone(),
+            self.case.clone(),
             self.policy,
             self.depth,
             self.seed,
@@ -82,6 +118,7 @@ impl Job {
 pub fn row_key(row: &crate::report::row::EpisodeRow) -> JobKey {
     (
         row.scenario.clone(),
+        row.case.clone(),
         row.variant(),
         row.depth,
         row.seed,
@@ -99,8 +136,8 @@ pub struct BatchSpec {
     pub name: String,
     /// Every job, in order.
     pub jobs: Vec<Job>,
-    /// The scenarios it names, by file.
-    pub scenarios: std::collections::BTreeMap<PathBuf, crate::scenario::Scenario>,
+    /// The scenarios it names, by file and case label.
+    pub scenarios: std::collections::BTreeMap<(PathBuf, String), crate::scenario::Scenario>,
 }
 
 /// `K/N`: run the jobs whose index is `K − 1` modulo `N`.
@@ -157,11 +194,17 @@ pub fn load(file: &Path) -> Result<BatchSpec, ScenarioError> {
     let base = file.parent().unwrap_or(Path::new("."));
     let mut jobs = Vec::new();
     let mut scenarios = std::collections::BTreeMap::new();
+    let cases = cases(file, &raw.vary)?;
     for path in &raw.scenarios {
         let path = base.join(path);
-        let sc = scenario::load(&path)?;
-        add_jobs(&raw, &path, &sc, &mut jobs)?;
-        scenarios.insert(path, sc);
+        for case in &cases {
+            let sc = scenario::load_with(&path, &case.overrides).map_err(|e| match case.label.as_str() {
+                "" => e,
+                label => invalid(file, "vary", format!("case '{label}': {e}")),
+            })?;
+            add_jobs(&raw, &path, &sc, case, &mut jobs)?;
+            scenarios.insert((path.clone(), case.label.clone()), sc);
+        }
     }
     let name = raw.name.unwrap_or_else(|| {
         file.file_stem()
@@ -197,7 +240,9 @@ fn check_counts(file: &Path, raw: &RawSpec) -> Result<(), ScenarioError> {
             ),
         ));
     }
-    let cells = raw.scenarios.len().max(1) as u128
+    let cases: u128 = raw.vary.iter().map(|a| a.values.len().max(1) as u128).product();
+    let cells = cases
+        * raw.scenarios.len().max(1) as u128
         * raw.policies.len().max(1) as u128
         * (raw.interactions.len().max(1) * raw.depths.len().max(1)) as u128;
     let episodes = cells * u128::from(per_cell);
@@ -215,7 +260,7 @@ fn check_counts(file: &Path, raw: &RawSpec) -> Result<(), ScenarioError> {
 }
 
 /// The jobs of scenario `sc` (file `path`): its policy variants × depths × seed sets × episodes.
-fn add_jobs(raw: &RawSpec, path: &Path, sc: &Scenario, jobs: &mut Vec<Job>) -> Result<(), ScenarioError> {
+fn add_jobs(raw: &RawSpec, path: &Path, sc: &Scenario, case: &Case, jobs: &mut Vec<Job>) -> Result<(), ScenarioError> {
     let policies = if raw.policies.is_empty() {
         vec![sc.policy]
     } else {
@@ -249,6 +294,8 @@ fn add_jobs(raw: &RawSpec, path: &Path, sc: &Scenario, jobs: &mut Vec<Job>) -> R
                         index: jobs.len(),
                         scenario: path.to_path_buf(),
                         scenario_name: sc.name.clone(),
+                        case: case.label.clone(),
+                        overrides: case.overrides.clone(),
                         policy,
                         depth,
                         seed_set: set,
@@ -262,9 +309,126 @@ fn add_jobs(raw: &RawSpec, path: &Path, sc: &Scenario, jobs: &mut Vec<Job>) -> R
     Ok(())
 }
 
+/// The product of the `[[vary]]` axes, in order (the last axis varies fastest);
+/// one empty case without axes.
+fn cases(file: &Path, axes: &[VaryAxis]) -> Result<Vec<Case>, ScenarioError> {
+    let mut out = vec![Case::default()];
+    for (i, axis) in axes.iter().enumerate() {
+        let key = |k: &str| format!("vary[{i}].{k}");
+        let steps = axis_cases(axis).map_err(|(k, expected)| invalid(file, &key(k), expected))?;
+        out = out
+            .iter()
+            .flat_map(|c| {
+                steps.iter().map(move |step| Case {
+                    label: if c.label.is_empty() {
+                        step.label.clone()
+                    } else {
+                        format!("{} {}", c.label, step.label)
+                    },
+                    overrides: c.overrides.iter().chain(&step.overrides).cloned().collect(),
+                })
+            })
+            .collect();
+    }
+    Ok(out)
+}
+
+/// One axis' cases: `label=name` and the overrides of each; errors name the axis' key.
+fn axis_cases(axis: &VaryAxis) -> Result<Vec<Case>, (&'static str, String)> {
+    if axis.values.is_empty() {
+        return Err(("values", "expected at least one value".into()));
+    }
+    let name_of = |v: &toml::Value| match v {
+        toml::Value::String(s) => s.clone(),
+        other => other.to_string(),
+    };
+    match &axis.key {
+        Some(key) => {
+            let label = axis
+                .label
+                .clone()
+                .unwrap_or_else(|| key.rsplit('.').next().unwrap_or(key).to_string());
+            Ok(axis
+                .values
+                .iter()
+                .map(|v| Case {
+                    label: format!("{label}={}", name_of(v)),
+                    overrides: vec![(key.clone(), v.clone())],
+                })
+                .collect())
+        }
+        None => {
+            let label = axis
+                .label
+                .clone()
+                .ok_or(("label", "expected a label for an axis of override tables".to_string()))?;
+            if axis.names.len() != axis.values.len() {
+                return Err((
+                    "names",
+                    format!(
+                        "expected one name per value ({}), got {}",
+                        axis.values.len(),
+                        axis.names.len()
+                    ),
+                ));
+            }
+            axis.values
+                .iter()
+                .zip(&axis.names)
+                .map(|(v, name)| {
+                    let table = v.as_table().ok_or((
+                        "values",
+                        format!("expected tables of \"dotted.key\" = value without `key`, got {v}"),
+                    ))?;
+                    Ok(Case {
+                        label: format!("{label}={name}"),
+                        overrides: table.iter().map(|(k, v)| (k.clone(), v.clone())).collect(),
+                    })
+                })
+                .collect()
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn vary_axes_expand_to_their_product_in_order() {
+        let axes: Vec<VaryAxis> = toml::from_str::<toml::Table>(
+            r#"
+            [[vary]]
+            key = "traffic.speed_mps"
+            values = [1.0, 2.0]
+            [[vary]]
+            label = "regime"
+            names = ["paper", "none"]
+            values = [{}, { "threshold.reaction_min_m" = 3.7, "threshold.reaction_max_m" = 3.7 }]
+            "#,
+        )
+        .ok()
+        .and_then(|t| t.get("vary").cloned())
+        .and_then(|v| v.try_into().ok())
+        .expect("axes parse");
+        let product = cases(Path::new("s.toml"), &axes).expect("cases");
+        let labels: Vec<&str> = product.iter().map(|c| c.label.as_str()).collect();
+        assert_eq!(
+            labels,
+            [
+                "speed_mps=1.0 regime=paper",
+                "speed_mps=1.0 regime=none",
+                "speed_mps=2.0 regime=paper",
+                "speed_mps=2.0 regime=none"
+            ]
+        );
+        assert_eq!(product[1].overrides.len(), 3);
+        assert_eq!(
+            product[1].overrides[0],
+            ("traffic.speed_mps".to_string(), toml::Value::Float(1.0))
+        );
+        assert_eq!(cases(Path::new("s.toml"), &[]).expect("none"), vec![Case::default()]);
+    }
 
     #[test]
     fn shards_partition_the_jobs() {

@@ -43,12 +43,13 @@ fn injected_fault(seed: u64) -> Option<String> {
 }
 
 /// The scenario of `job`, with the job's policy and depth.
-fn scenario_of(cache: &mut BTreeMap<PathBuf, Scenario>, job: &Job) -> Result<Scenario, ScenarioError> {
-    if !cache.contains_key(&job.scenario) {
-        let sc = scenario::load(&job.scenario)?;
-        cache.insert(job.scenario.clone(), sc);
+fn scenario_of(cache: &mut BTreeMap<(PathBuf, String), Scenario>, job: &Job) -> Result<Scenario, ScenarioError> {
+    let key = (job.scenario.clone(), job.case.clone());
+    if !cache.contains_key(&key) {
+        let sc = scenario::load_with(&job.scenario, &job.overrides)?;
+        cache.insert(key.clone(), sc);
     }
-    cache[&job.scenario].with_variant(job.policy, job.depth)
+    cache[&key].with_variant(job.policy, job.depth)
 }
 
 fn run_job(sc: &Scenario, job: &Job, timings: bool) -> EpisodeRow {
@@ -83,6 +84,7 @@ fn run_job(sc: &Scenario, job: &Job, timings: bool) -> EpisodeRow {
         }
     };
     row.seed_set = job.seed_set.to_string();
+    row.case = job.case.clone();
     row.config = job.config.clone();
     row
 }
@@ -109,6 +111,7 @@ pub fn serve(timings: bool) -> anyhow::Result<()> {
             Err(message) => {
                 let mut row = EpisodeRow {
                     scenario: job.scenario_name.clone(),
+                    case: job.case.clone(),
                     seed: job.seed,
                     seed_set: job.seed_set.to_string(),
                     depth: job.depth,

@@ -55,9 +55,13 @@ pub(super) fn run(args: BatchArgs) -> anyhow::Result<ExitCode> {
     let out = output_path(&args, &spec.name, shard)?;
     let journal_file = journal_path(&out);
     outputs::check_file("--out", &journal_file)?;
-    // SUMO must take every scenario before any worker starts.
-    for sc in spec.scenarios.values() {
-        probe_sumo(sc).map_err(sim_error_in(sc.file()))?;
+    // SUMO must take every scenario file before any worker starts (one case
+    // each: `[[vary]]` cases change keys, not SUMO's files).
+    let mut probed = std::collections::BTreeSet::new();
+    for ((path, _), sc) in &spec.scenarios {
+        if probed.insert(path.clone()) {
+            probe_sumo(sc).map_err(sim_error_in(sc.file()))?;
+        }
     }
     let mut done = finished_rows(&args, &jobs, &out, &journal_file)?;
     let resumed = done.len();

@@ -6,6 +6,7 @@ use super::{bad_input, outputs};
 use anyhow::Context;
 use clap::Args;
 use densemerge::report::atomic::{AtomicFile, OutputSet};
+use densemerge::report::groups::{self, GroupKey};
 use densemerge::report::plots;
 use densemerge::report::row::EpisodeRow;
 use densemerge::report::summary::{cells, dedup};
@@ -17,15 +18,21 @@ use std::process::ExitCode;
 
 /// Summarise result CSVs into tables, confidence intervals and plots.
 ///
-/// Per cell (scenario × policy × depth): mean merge time, success rate,
+/// Per cell (scenario and its `[[vary]]` case × policy × depth): mean merge time, success rate,
 /// collisions, timeouts; the paired change between depths with a
 /// 95 % CI across seed sets; a Markdown table laid out like the paper's Table I;
 /// SVG and PNG plots of the merge-time distributions.
 ///
 /// Several CSVs (for example the shards of one batch) are read as one; a row
-/// that appears twice (same scenario, policy, depth, seed) counts once.
+/// that appears twice (same scenario, case, policy, depth, seed) counts once.
 #[derive(Debug, Args)]
 pub struct ReportArgs {
+    /// Also sum the outcomes over groups sharing these keys: scenario, policy,
+    /// depth, interaction, gap, speed, or a batch `[[vary]]` axis label (e.g.
+    /// `--by regime`): episodes, merged %, collisions (own and SUMO's),
+    /// timeouts, errors, longest stall, stalls over 3 s, mean merge time.
+    #[arg(long, num_args = 1.., value_name = "KEY")]
+    by: Vec<String>,
     /// Result CSVs written by `batch` or `run`.
     #[arg(required = true)]
     results: Vec<PathBuf>,
@@ -56,9 +63,10 @@ fn opt(v: Option<f64>, decimals: usize) -> String {
     v.map(|x| format!("{x:.decimals$}")).unwrap_or_default()
 }
 
-pub(super) fn run(args: ReportArgs) -> anyhow::Result<ExitCode> {
+/// Every row of every results CSV, checked: a densemerge row with finite numbers.
+fn read_rows(results: &[PathBuf]) -> anyhow::Result<Vec<EpisodeRow>> {
     let mut rows = Vec::new();
-    for path in &args.results {
+    for path in results {
         let text = densemerge::files::read_text(path)
             .map_err(|e| bad_input(format!("{}: cannot read results: {e}", path.display())))?;
         let mut reader = csv::Reader::from_reader(text.as_bytes());
@@ -80,6 +88,11 @@ pub(super) fn run(args: ReportArgs) -> anyhow::Result<ExitCode> {
             rows.push(row);
         }
     }
+    Ok(rows)
+}
+
+pub(super) fn run(args: ReportArgs) -> anyhow::Result<ExitCode> {
+    let rows = read_rows(&args.results)?;
     let rows = dedup(rows);
     if rows.is_empty() {
         return Err(bad_input(format!(
@@ -97,7 +110,11 @@ pub(super) fn run(args: ReportArgs) -> anyhow::Result<ExitCode> {
     });
     outputs::check_folder("--out-dir", &out_dir)?;
     let cells = cells(&rows);
-    let md = markdown(&rows, &cells);
+    let mut md = markdown(&rows, &cells);
+    if !args.by.is_empty() {
+        let keys: Vec<GroupKey> = args.by.iter().map(|k| GroupKey::parse(k)).collect();
+        md.push_str(&groups::markdown(&keys, &groups::groups(&rows, &keys)));
+    }
     std::fs::create_dir_all(&out_dir).with_context(|| format!("cannot create {}", out_dir.display()))?;
     // Every output is written to its temporary file first; all appear together.
     let mut files = OutputSet::new();

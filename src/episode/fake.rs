@@ -137,6 +137,7 @@ pub fn setup(ego_s_m: f64, timeout_s: f64) -> EpisodeSetup {
         car_length_m: 4.8,
         car_width_m: 1.9,
         road: r,
+        leader_speed: None,
     }
 }
 

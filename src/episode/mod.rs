@@ -26,7 +26,7 @@ use crate::policy::EgoPolicy;
 use crate::simulator::{Annotations, Commands, EgoPlacement, SimError, Simulator, Vehicle, WorldSnapshot};
 use crate::traffic::rear_car::{TrafficModel, TrafficStep};
 use crate::vehicle::bicycle::{BicycleInput, BicycleState};
-use crate::world::{CarState, WorldView};
+use crate::world::{CarId, CarState, WorldView};
 use std::collections::BTreeSet;
 use std::time::{Duration, Instant};
 
@@ -71,6 +71,9 @@ pub struct EpisodeResult {
     pub collisions_sim: u32,
     /// Steps simulated.
     pub sim_steps: u64,
+    /// Longest stall, s: the ego standing still (below [`STALL_SPEED_MPS`])
+    /// across the marking while its policy falls back with nothing admissible.
+    pub straddle_stall_s: f64,
     /// Where the time went.
     pub timings: StepTimings,
 }
@@ -82,6 +85,12 @@ pub enum EgoDriver<'a> {
     /// The simulator's own models; Rust only observes the ego.
     Simulator,
 }
+
+/// The queue's leader, whose speed follows `traffic.leader_profile`/`leader_wave`.
+pub const QUEUE_LEADER: CarId = CarId(0);
+
+/// Below this speed the ego counts as standing still, m/s.
+pub const STALL_SPEED_MPS: f64 = 0.1;
 
 fn lost_ego() -> SimError {
     SimError::command("the simulator no longer has the ego", None)
@@ -104,6 +113,8 @@ pub struct Episode<'a, 'd> {
     min_distance_m: f64,
     /// Distinct collisions involving the ego that the simulator reported.
     sim_pairs: BTreeSet<(Vehicle, Vehicle)>,
+    /// Steps of the current stall, and of the longest.
+    stall_steps: (u64, u64),
     timings: StepTimings,
 }
 
@@ -135,6 +146,7 @@ impl<'a, 'd> Episode<'a, 'd> {
             max_steps: (setup.timeout_s / setup.step_s).round() as u64,
             min_distance_m: f64::INFINITY,
             sim_pairs: BTreeSet::new(),
+            stall_steps: (0, 0),
             timings: StepTimings::default(),
         })
     }
@@ -171,6 +183,7 @@ impl<'a, 'd> Episode<'a, 'd> {
                 collisions_own: verdict.contacts,
                 collisions_sim: self.sim_pairs.len() as u32,
                 sim_steps: self.steps,
+                straddle_stall_s: self.stall_steps.1 as f64 * self.setup.step_s,
                 timings: std::mem::take(&mut self.timings),
             }),
         )
@@ -236,10 +249,16 @@ impl<'a, 'd> Episode<'a, 'd> {
         } else {
             Annotations::default()
         };
+        let next_s = (self.steps + 1) as f64 * setup.step_s;
+        let car_speeds = match &setup.leader_speed {
+            Some(profile) => vec![(QUEUE_LEADER, profile.speed_at(next_s))],
+            None => Vec::new(),
+        };
         self.sim.apply(&Commands {
             ego: placement,
             car_accelerations: decided.accelerations,
             car_releases: decided.releases,
+            car_speeds,
             annotations,
         })?;
         Ok(placement)
@@ -262,6 +281,7 @@ impl<'a, 'd> Episode<'a, 'd> {
         let e = &self.ego;
         let body = EgoBody::new(e.x_m, e.y_m, e.heading_rad, setup.ego_length_m, setup.ego_width_m);
         let verdict = judge(&body, &self.cars, setup.road.ego_lane_end_s_m);
+        self.count_stall(&body);
         self.min_distance_m = self.min_distance_m.min(verdict.min_distance_m);
         for (a, b) in &self.snapshot.reported_collisions {
             if *a == Vehicle::Ego || *b == Vehicle::Ego {
@@ -277,6 +297,18 @@ impl<'a, 'd> Episode<'a, 'd> {
             snapshot: &self.snapshot,
         });
         verdict
+    }
+
+    /// Extends or ends the current stall (see [`EpisodeResult::straddle_stall_s`]).
+    fn count_stall(&mut self, body: &EgoBody) {
+        let falling_back = match &self.driver {
+            EgoDriver::Rust(policy) => policy.falling_back(),
+            EgoDriver::Simulator => true,
+        };
+        let stalled = self.ego.speed_mps < STALL_SPEED_MPS && body.straddles_marking() && falling_back;
+        let (current, longest) = &mut self.stall_steps;
+        *current = if stalled { *current + 1 } else { 0 };
+        *longest = (*longest).max(*current);
     }
 
     fn record_timings(&mut self, [t0, t1, t2, t3, t4]: [Instant; 5]) {
@@ -376,6 +408,46 @@ mod tests {
         // The front corners pass 200 m when the centre passes 197.6 m: 47.6 m at 5 m/s.
         let t = r.sim_steps as f64 * 0.1;
         assert!((t - 47.6 / 5.0).abs() <= 0.1 + 1e-9, "{t}");
+    }
+
+    /// Steers over until its centre is at `stop_d_m`, then brakes and stands.
+    fn stop_over(stop_d_m: f64) -> Scripted<impl FnMut(&WorldView) -> BicycleInput> {
+        Scripted(move |v: &WorldView| {
+            let over = v.ego.d_m >= stop_d_m;
+            BicycleInput {
+                accel_mps2: if over { -6.0 } else { 0.0 },
+                steer_rad: if over {
+                    0.0
+                } else {
+                    (0.4 * (v.road.target_lane_d_m - v.ego.d_m) - 1.5 * v.ego.heading_rad).clamp(-0.3, 0.3)
+                },
+            }
+        })
+    }
+
+    #[test]
+    fn standing_across_the_marking_counts_as_a_stall_and_standing_in_lane_does_not() {
+        let s = setup(20.0, 12.0);
+        let mut sim = FakeSimulator::new(&s, vec![]);
+        let mut stand_over = stop_over(-0.5);
+        let mut stopped_at = None;
+        let mut obs = FnObserver(|r: &StepRecord| {
+            if r.ego.speed_mps < STALL_SPEED_MPS && stopped_at.is_none() {
+                stopped_at = Some(r.time_s);
+            }
+        });
+        let r = run(&s, &mut sim, &mut stand_over, &mut obs);
+        assert_eq!(r.outcome, Outcome::Timeout, "{r:?}");
+        let stopped_at = stopped_at.unwrap_or_else(|| panic!("never stopped: {r:?}"));
+        assert!(
+            (r.straddle_stall_s - (12.0 - stopped_at)).abs() < 0.1 + 1e-9,
+            "stood from {stopped_at} s to the timeout, stall {} s",
+            r.straddle_stall_s
+        );
+        let mut sim = FakeSimulator::new(&s, vec![]);
+        let mut stand_in_lane = stop_over(-1.8);
+        let r = run(&s, &mut sim, &mut stand_in_lane, &mut ());
+        assert_eq!((r.outcome, r.straddle_stall_s), (Outcome::Timeout, 0.0), "{r:?}");
     }
 
     #[test]

@@ -4,6 +4,7 @@
 use crate::geom::RoadFrame;
 use crate::scenario::Scenario;
 use crate::simulator::{Pose, WorldSnapshot};
+use crate::traffic::leader::LeaderSpeed;
 use crate::vehicle::bicycle::{BicycleParams, BicycleState};
 use crate::world::{CarState, EgoState, RoadInfo};
 
@@ -32,6 +33,9 @@ pub struct EpisodeSetup {
     pub car_width_m: f64,
     /// Road facts given to the policy.
     pub road: RoadInfo,
+    /// The queue leader's speed over time, when it varies (`None`: it keeps
+    /// the traffic speed on its own).
+    pub leader_speed: Option<LeaderSpeed>,
 }
 
 impl EpisodeSetup {
@@ -41,6 +45,7 @@ impl EpisodeSetup {
         let half_ego_lane = net.ego_lane.width_m / 2.0;
         let half_target = net.target_lane().width_m / 2.0;
         Self {
+            leader_speed: Some(sc.traffic.leader_speed()).filter(LeaderSpeed::varies),
             step_s: sc.step_s,
             timeout_s: sc.timeout_s,
             sensing_range_m: sc.sensing_range_m,

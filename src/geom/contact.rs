@@ -16,6 +16,22 @@ pub fn car_box(s_m: f64, d_m: f64, length_m: f64, width_m: f64) -> OrientedBox {
     }
 }
 
+/// The ego's box within this of a car's near side counts as in the car's path, m.
+pub const IN_PATH_MARGIN_M: f64 = 0.05;
+
+/// How far towards the target lane a box centred at offset `d_m` with heading
+/// `heading_rad` reaches: the largest `d` of its corners, m.
+pub fn reach_d_m(d_m: f64, heading_rad: f64, length_m: f64, width_m: f64) -> f64 {
+    let (s, c) = heading_rad.sin_cos();
+    d_m + (length_m / 2.0) * s.abs() + (width_m / 2.0) * c.abs()
+}
+
+/// Whether a body reaching to `reach_m` ([`reach_d_m`]) is in the path of a
+/// car centred at `car_d_m`, `car_width_m` wide, or within [`IN_PATH_MARGIN_M`] of it.
+pub fn in_path(reach_m: f64, car_d_m: f64, car_width_m: f64) -> bool {
+    reach_m > car_d_m - car_width_m / 2.0 - IN_PATH_MARGIN_M
+}
+
 /// The ego's body at one instant, prepared for many queries.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EgoBody {
@@ -51,6 +67,12 @@ impl EgoBody {
     /// True when the whole body is on the target lane's side of the marking (merged).
     pub fn beyond_marking(&self) -> bool {
         self.corners().iter().all(|&(_, d)| d >= 0.0)
+    }
+
+    /// True when the body lies across the marking: some corners on each side.
+    pub fn straddles_marking(&self) -> bool {
+        let c = self.corners();
+        c.iter().any(|&(_, d)| d > 0.0) && c.iter().any(|&(_, d)| d < 0.0)
     }
 
     /// The axis-aligned bounds of the body: `(lo_s, hi_s, lo_d, hi_d)`, m.
@@ -96,6 +118,29 @@ mod tests {
         let over = EgoBody::new(205.0, 1.0, 0.0, 4.8, 1.9);
         assert!(!over.past_lane_end(200.0), "wholly beyond the marking");
         assert!(over.beyond_marking() && !through.beyond_marking());
+    }
+
+    #[test]
+    fn the_lane_end_wall_starts_strictly_past_the_end_and_below_the_marking() {
+        // Exactly representable corners: s = 197.5 ± 2.5, d = −0.95 ± 0.95.
+        let at_end = EgoBody::new(197.5, -1.85, 0.0, 5.0, 1.9);
+        assert!(
+            !at_end.past_lane_end(200.0),
+            "front corners exactly at the end: not past it"
+        );
+        assert!(at_end.past_lane_end(199.999), "a hair before the end: past it");
+        let on_marking = EgoBody::new(198.0, -0.95, 0.0, 5.0, 1.9);
+        assert!(
+            on_marking.past_lane_end(200.0),
+            "its lower front corner is in the ego lane"
+        );
+        let above_marking = EgoBody::new(198.0, 0.95, 0.0, 5.0, 1.9);
+        assert!(
+            !above_marking.past_lane_end(200.0),
+            "corners at d = 0 exactly are on the marking, not in the ego lane"
+        );
+        assert!(above_marking.beyond_marking() && !above_marking.straddles_marking());
+        assert!(!on_marking.straddles_marking() && EgoBody::new(0.0, 0.0, 0.0, 5.0, 1.9).straddles_marking());
     }
 
     #[test]

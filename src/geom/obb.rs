@@ -141,6 +141,26 @@ mod tests {
     }
 
     #[test]
+    fn boxes_that_exactly_touch_overlap() {
+        // Exactly representable: A spans x ∈ [−2.5, 2.5], B ∈ [2.5, 7.5].
+        let a = OrientedBox {
+            length_m: 5.0,
+            width_m: 2.0,
+            ..car(0.0, 0.0, 0.0)
+        };
+        let b = OrientedBox { x_m: 5.0, ..a };
+        let (pa, pb) = (PreparedBox::new(&a), PreparedBox::new(&b));
+        assert!(pa.overlaps(&pb) && pb.overlaps(&pa), "end to end");
+        let side = PreparedBox::new(&OrientedBox { y_m: 2.0, ..a });
+        assert!(pa.overlaps(&side), "side by side");
+        let apart = PreparedBox::new(&OrientedBox {
+            x_m: 5.0 + 1.0 / 1024.0,
+            ..a
+        });
+        assert!(!pa.overlaps(&apart), "1/1024 m apart");
+    }
+
+    #[test]
     fn aligned_boxes_distance_is_bumper_gap() {
         let a = car(0.0, 0.0, 0.0);
         let b = car(7.2, 0.0, 0.0);

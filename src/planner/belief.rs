@@ -16,6 +16,10 @@ pub struct AgentSnapshot {
     pub id: CarId,
     /// Its gap to its leader then, m.
     pub gap_m: f64,
+    /// The ego was aligned between it and its leader then.
+    pub aligned: bool,
+    /// The ego's lateral offset then, m.
+    pub ego_d_m: f64,
 }
 
 /// What the agent did since.
@@ -32,20 +36,27 @@ pub enum Observation {
 }
 
 /// Classifies the agent's response from its snapshot, its gap now (m), its
-/// acceleration now (m/s²) and the ego's lateral offset now (m).
+/// acceleration now (m/s²), the ego's lateral offset now (m) and the ego's
+/// length (m). Unresponsive needs the ego over by `unresponsive_from_d_m`
+/// both at the decision and now (the car had a whole replan to respond); a car
+/// holding a gap the ego fits in with IDM's minimum gap at both ends is not
+/// unresponsive: it is letting the ego in.
 pub fn observe(
     p: &PlannerParams,
     before: &AgentSnapshot,
     gap_now_m: f64,
     accel_now_mps2: f64,
     ego_d_m: f64,
+    ego_length_m: f64,
 ) -> Observation {
     let growth = gap_now_m - before.gap_m;
     if accel_now_mps2 <= -p.observe_accel_mps2 || growth >= p.observe_gap_m {
         Observation::Yielded
     } else if accel_now_mps2 >= p.observe_accel_mps2 || growth <= -p.observe_gap_m {
         Observation::Closed
-    } else if ego_d_m >= p.unresponsive_from_d_m {
+    } else if before.ego_d_m.min(ego_d_m) >= p.unresponsive_from_d_m
+        && gap_now_m < ego_length_m + 2.0 * p.prediction_idm.min_gap_m
+    {
         Observation::Unresponsive
     } else {
         Observation::Nothing
@@ -116,18 +127,31 @@ mod tests {
     fn observations_classify_yield_close_and_nothing() {
         let p = PlannerParams::default();
         let before = AgentSnapshot {
+            aligned: true,
+            ego_d_m: -0.2,
             id: CarId(1),
             gap_m: 2.4,
         };
-        assert_eq!(observe(&p, &before, 2.4, -1.0, -1.85), Observation::Yielded);
-        assert_eq!(observe(&p, &before, 3.0, 0.0, -1.85), Observation::Yielded);
-        assert_eq!(observe(&p, &before, 1.5, 0.0, -1.85), Observation::Closed);
-        assert_eq!(observe(&p, &before, 2.4, 1.0, -1.85), Observation::Closed);
-        assert_eq!(observe(&p, &before, 2.5, 0.1, -1.85), Observation::Nothing);
+        assert_eq!(observe(&p, &before, 2.4, -1.0, -1.85, 4.8), Observation::Yielded);
+        assert_eq!(observe(&p, &before, 3.0, 0.0, -1.85, 4.8), Observation::Yielded);
+        assert_eq!(observe(&p, &before, 1.5, 0.0, -1.85, 4.8), Observation::Closed);
+        assert_eq!(observe(&p, &before, 2.4, 1.0, -1.85, 4.8), Observation::Closed);
+        assert_eq!(observe(&p, &before, 2.5, 0.1, -1.85, 4.8), Observation::Nothing);
         assert_eq!(
-            observe(&p, &before, 2.5, 0.1, -0.2),
+            observe(&p, &before, 2.5, 0.1, -0.2, 4.8),
             Observation::Unresponsive,
             "probed, no response"
+        );
+        let wide = AgentSnapshot { gap_m: 6.8, ..before };
+        assert_eq!(
+            observe(&p, &wide, 6.8, 0.1, -0.2, 4.8),
+            Observation::Nothing,
+            "probed, holding a gap the ego fits in: letting it in"
+        );
+        assert_eq!(
+            observe(&p, &AgentSnapshot { gap_m: 6.7, ..before }, 6.7, 0.1, -0.2, 4.8),
+            Observation::Unresponsive,
+            "a gap the ego fits in only bumper to bumper is not an invitation"
         );
     }
 }

@@ -11,10 +11,10 @@
 //! intentions' expected vectors, then the largest weighted L1 norm; ties go to
 //! the earlier (more cautious) intention. Nothing admissible: the fallback.
 
-use super::intentions::{Controller, EgoModel};
+use super::intentions::{command, Controller, EgoModel};
 use super::params::PlannerParams;
 use super::prediction::AgentIntention;
-use super::rollout::{simulate, Interaction, RunSpec, SimWorld, Stretch, TrafficTape};
+use super::rollout::{gap_track, simulate, Interaction, RunSpec, SimWorld, Stretch, TrafficTape};
 
 /// One cell of the matrix: ego intention × agent response.
 #[derive(Debug, Clone, PartialEq)]
@@ -59,12 +59,59 @@ pub struct GameResult {
     pub chosen: Controller,
 }
 
+/// Lateral progress of an ego centre at `d_m`: 0 at the ego lane centre, 1 at the target lane centre.
+pub fn lateral_progress(model: &EgoModel, d_m: f64) -> f64 {
+    let road = &model.road;
+    ((d_m - road.ego_lane_d_m) / (road.target_lane_d_m - road.ego_lane_d_m)).clamp(0.0, 1.0)
+}
+
+/// The lateral progress reachable at the horizon: the most lateral intention
+/// driven from `world`'s ego for `steps` steps on an empty road, tracking the
+/// target gap as it moves at its current speed. At speed this is the whole
+/// lane change (1); at a crawl, what the ego's kinematics allow.
+pub fn reachable_progress(
+    p: &PlannerParams,
+    model: &EgoModel,
+    world: &SimWorld,
+    it: &Interaction,
+    steps: usize,
+    dt_s: f64,
+) -> f64 {
+    let widest = (0..p.intentions.len())
+        .max_by(|&a, &b| p.intentions[a].lateral_d_m.total_cmp(&p.intentions[b].lateral_d_m))
+        .unwrap_or(0);
+    let mut ego = world.ego;
+    let mut gap = gap_track(world, it);
+    let mut best = lateral_progress(model, ego.y_m);
+    for _ in 0..steps {
+        let input = command(p, model, Controller::Intention(widest), &ego, Some(gap));
+        ego = model.bike.step(&ego, input, dt_s);
+        gap.centre_s_m += gap.speed_mps * dt_s;
+        best = best.max(lateral_progress(model, ego.y_m));
+    }
+    best
+}
+
 /// The (risk, success, comfort) reward of the stretch `run` ending in `world`.
-pub fn reward(p: &PlannerParams, model: &EgoModel, world: &SimWorld, it: &Interaction, run: &Stretch) -> [f64; 3] {
+/// Success is the lateral progress as a share of the `reachable` progress
+/// ([`reachable_progress`]), times the share of the ego's length inside the
+/// target gap's free stretch; 0 on contact.
+pub fn reward(
+    p: &PlannerParams,
+    model: &EgoModel,
+    world: &SimWorld,
+    it: &Interaction,
+    run: &Stretch,
+    reachable: f64,
+) -> [f64; 3] {
     let risk = (run.min_distance_m / p.risk_scale_m).clamp(0.0, 1.0);
     let e = &world.ego;
-    let road = &model.road;
-    let progress = ((e.y_m - road.ego_lane_d_m) / (road.target_lane_d_m - road.ego_lane_d_m)).clamp(0.0, 1.0);
+    let progress = lateral_progress(model, e.y_m);
+    let progress = if progress > 0.0 {
+        (progress / reachable.max(progress)).min(1.0)
+    } else {
+        0.0
+    };
     let f = &world.cars[it.follower];
     let l = &world.cars[it.leader];
     let (free_lo, free_hi) = (f.car.front_s_m(), l.car.rear_s_m());
@@ -79,6 +126,12 @@ pub fn reward(p: &PlannerParams, model: &EgoModel, world: &SimWorld, it: &Intera
     let accel_scale = model.bike.max_accel_mps2.max(model.bike.max_brake_mps2);
     let effort = 0.5 * (run.accel_effort / n / accel_scale + run.steer_effort / n / model.bike.max_steer_rad);
     [risk, success, 1.0 - effort.clamp(0.0, 1.0)]
+}
+
+/// The speed that sets the horizon's length: the faster of the ego and the
+/// target gap of `it`, m/s.
+pub fn reference_speed_mps(world: &SimWorld, it: &Interaction) -> f64 {
+    world.ego.speed_mps.max(gap_track(world, it).speed_mps)
 }
 
 /// Plays the game from `world` for the target gap between the cars at
@@ -107,10 +160,11 @@ pub fn play_with(
     dt_s: f64,
     use_tape: bool,
 ) -> GameResult {
-    let steps = CellSteps::of(p, dt_s);
-    let mut scratch = Vec::with_capacity(world.cars.len());
     let base = Interaction::single(follower, leader, AgentIntention::Maintain);
-    let tape = use_tape.then(|| TrafficTape::record(world, model, &base, steps.horizon(), dt_s));
+    let steps = CellSteps::of(p, dt_s, reference_speed_mps(world, &base));
+    let mut scratch = Vec::with_capacity(world.cars.len());
+    let tape = use_tape.then(|| TrafficTape::record(p, world, model, &base, steps.horizon(), dt_s));
+    let reachable = reachable_progress(p, model, world, &base, steps.horizon(), dt_s);
     let evals: Vec<IntentionEval> = (0..p.intentions.len())
         .map(|i| {
             let controller = Controller::Intention(i);
@@ -125,7 +179,7 @@ pub fn play_with(
                         probability,
                         safe: c.run.first_contact.is_none(),
                         rerouted: c.rerouted,
-                        reward: reward(p, model, &c.end, &it, &c.run),
+                        reward: reward(p, model, &c.end, &it, &c.run, reachable),
                         min_distance_m: c.run.min_distance_m,
                     }
                 })
@@ -157,10 +211,19 @@ pub struct CellSteps {
 }
 
 impl CellSteps {
-    /// The step counts of `p` at step `dt_s`.
-    pub fn of(p: &PlannerParams, dt_s: f64) -> Self {
+    /// The step counts of `p` at step `dt_s` when the ego or its target gap
+    /// moves at `speed_mps` (the faster of the two): the horizon is
+    /// `horizon_s`, or the time to cover `horizon_distance_m` at that speed if
+    /// longer, at most `max_horizon_s`.
+    pub fn of(p: &PlannerParams, dt_s: f64, speed_mps: f64) -> Self {
         let to_reaction = (p.time_to_reaction_s / dt_s).round() as usize;
-        let horizon = ((p.horizon_s / dt_s).round() as usize).max(to_reaction);
+        let by_distance = if speed_mps > 0.0 {
+            (p.horizon_distance_m / speed_mps).min(p.max_horizon_s)
+        } else {
+            p.max_horizon_s
+        };
+        let horizon_s = p.horizon_s.max(by_distance);
+        let horizon = ((horizon_s / dt_s).round() as usize).max(to_reaction);
         Self {
             to_reaction,
             rest: horizon - to_reaction,
@@ -364,6 +427,86 @@ mod tests {
         }
     }
 
+    #[test]
+    fn the_horizon_also_spans_a_distance_at_low_speed() {
+        let p = PlannerParams::default();
+        let horizon = |v: f64| CellSteps::of(&p, 0.1, v).horizon();
+        assert_eq!(horizon(5.0), 20, "10 m at 5 m/s is the 2 s horizon");
+        assert_eq!(horizon(10.0), 20, "never shorter than horizon_s");
+        assert_eq!(horizon(2.0), 50, "10 m at 2 m/s");
+        assert_eq!(horizon(0.5), 100, "at most max_horizon_s");
+        assert_eq!(horizon(0.0), 100, "standing: max_horizon_s");
+        assert_eq!(
+            CellSteps::of(&p, 0.1, 2.0).to_reaction,
+            10,
+            "the reaction time is not stretched"
+        );
+    }
+
+    #[test]
+    fn success_is_progress_as_a_share_of_what_is_reachable() {
+        let p = PlannerParams::default();
+        let m = model();
+        // The gap's free stretch is [2.4, 17.6]; the ego (7.6–12.4) lies inside it.
+        let cars = [car(1, 0.0, 5.0), car(0, 20.0, 5.0)];
+        let e = ego(10.0, -1.85 + 0.25 * 3.7, 5.0);
+        let world = SimWorld::new(&p, e, &cars);
+        let it = Interaction::single(0, 1, AgentIntention::Maintain);
+        let run = Stretch {
+            min_distance_m: 1.0,
+            first_contact: None,
+            accel_effort: 0.0,
+            steer_effort: 0.0,
+            steps: 20,
+            binding: 0,
+        };
+        let success = |reachable: f64| reward(&p, &m, &world, &it, &run, reachable)[1];
+        assert!(
+            (success(1.0) - 0.25).abs() < 1e-12,
+            "the whole lane reachable: plain progress"
+        );
+        assert!((success(0.5) - 0.5).abs() < 1e-12, "half of what is reachable");
+        assert!(
+            (success(0.2) - 1.0).abs() < 1e-12,
+            "beyond what was thought reachable: 1"
+        );
+        let touched = Stretch {
+            first_contact: Some(3),
+            ..run
+        };
+        assert_eq!(
+            reward(&p, &m, &world, &it, &touched, 0.5)[1],
+            0.0,
+            "contact: no success"
+        );
+    }
+
+    #[test]
+    fn what_is_reachable_depends_on_the_distance_driven_not_the_speed() {
+        let p = PlannerParams::default();
+        let m = model();
+        let cars = [car(1, 0.0, 5.0), car(0, 60.0, 5.0)];
+        let reach = |v: f64, steps: usize| {
+            let mut slow_cars = cars;
+            for c in &mut slow_cars {
+                c.speed_mps = v;
+            }
+            let world = SimWorld::new(&p, ego(30.0, -1.85, v), &slow_cars);
+            let it = Interaction::single(0, 1, AgentIntention::Maintain);
+            reachable_progress(&p, &m, &world, &it, steps, 0.1)
+        };
+        let (fast, slow_same_time, slow_same_distance) = (reach(5.0, 20), reach(1.0, 20), reach(1.0, 100));
+        assert!(
+            slow_same_time < 0.5 * fast,
+            "2 s at 1 m/s reaches less: {slow_same_time} vs {fast}"
+        );
+        assert!(
+            (slow_same_distance - fast).abs() < 0.15,
+            "the same 10 m reach about as far: {slow_same_distance} vs {fast}"
+        );
+        assert!(fast > 0.3 && fast <= 1.0, "{fast}");
+    }
+
     /// The paper's figure: the ego is already probing right behind the gap's
     /// leader; the follower's front still overlaps the ego's rear by 0.3 m.
     /// Committing pays most if the follower brakes, and hits it if it does not.
@@ -452,8 +595,9 @@ mod tests {
         let p = PlannerParams::default();
         let m = model();
         // Half in the target lane with a fast follower right behind: whatever the
-        // ego does, a follower that keeps its speed hits it within a second.
-        let cars = [car(2, 10.0, 9.0), car(1, 24.0, 5.0)];
+        // ego does, a follower closing at 7 m/s hits it within a second, even
+        // braking for it as a car with the ego in its path is predicted to.
+        let cars = [car(2, 10.0, 12.0), car(1, 24.0, 5.0)];
         let e = ego(17.0, 0.4, 5.0);
         let world = SimWorld::new(&p, e, &cars);
         let g = play(&p, &m, &world, 0, 1, [0.9, 0.1], 0.1);

@@ -65,8 +65,12 @@ pub fn command(
             let spec: &IntentionSpec = &p.intentions[i];
             let accel = match gap {
                 Some(g) => {
-                    spec.position_gain_per_s2 * (g.centre_s_m - ego.x_m)
-                        + spec.speed_gain_per_s * (g.speed_mps - ego.speed_mps)
+                    let track = spec.position_gain_per_s2 * (g.centre_s_m - ego.x_m)
+                        + spec.speed_gain_per_s * (g.speed_mps - ego.speed_mps);
+                    // A gap behind is waited for rolling, not standing: the
+                    // ego keeps `roll_share` of the gap's speed (and so can
+                    // still steer) while the gap catches up.
+                    track.max(spec.speed_gain_per_s * (p.roll_share * g.speed_mps - ego.speed_mps))
                 }
                 None => spec.speed_gain_per_s * (model.road.traffic_speed_mps - ego.speed_mps),
             };

@@ -15,7 +15,9 @@
 //! of the outcomes in which it is unsafe is below `min_intention_probability`
 //! (with the single agent's two outcomes this is the matrix game's rule).
 
-use super::game::{reward, run_cell, select, CellRun, CellSteps, GameResult, IntentionEval};
+use super::game::{
+    reachable_progress, reference_speed_mps, reward, run_cell, select, CellRun, CellSteps, GameResult, IntentionEval,
+};
 use super::intentions::{Controller, EgoModel};
 use super::params::PlannerParams;
 use super::prediction::AgentIntention;
@@ -45,6 +47,8 @@ struct Ctx<'a> {
     controller: Controller,
     steps: CellSteps,
     all: u64,
+    /// Lateral progress reachable at the horizon (`game::reachable_progress`).
+    reachable: f64,
 }
 
 impl Ctx<'_> {
@@ -73,7 +77,14 @@ impl Ctx<'_> {
     }
 
     fn add(&self, acc: &mut Accumulator, yielding: u64, probability: f64, cell: &CellRun) {
-        let r = reward(self.p, self.model, &cell.end, &self.interaction(yielding), &cell.run);
+        let r = reward(
+            self.p,
+            self.model,
+            &cell.end,
+            &self.interaction(yielding),
+            &cell.run,
+            self.reachable,
+        );
         for (e, x) in acc.expected.iter_mut().zip(r) {
             *e += probability * x;
         }
@@ -146,7 +157,9 @@ fn evaluate(
     mut explore: impl FnMut(&Ctx, &mut Accumulator, &mut Vec<f64>),
 ) -> GameResult {
     let mut scratch = Vec::with_capacity(n);
-    let steps = CellSteps::of(p, dt_s);
+    let base = Interaction::single(follower, leader, AgentIntention::Maintain);
+    let steps = CellSteps::of(p, dt_s, reference_speed_mps(world, &base));
+    let reachable = reachable_progress(p, model, world, &base, steps.horizon(), dt_s);
     let evals = (0..p.intentions.len())
         .map(|i| {
             let ctx = Ctx {
@@ -159,6 +172,7 @@ fn evaluate(
                 controller: Controller::Intention(i),
                 steps,
                 all: (1u64 << n) - 1,
+                reachable,
             };
             let mut acc = Accumulator {
                 expected: [0.0; 3],

@@ -110,7 +110,11 @@ impl GameTreePlanner {
         }
     }
 
-    fn update_beliefs(&mut self, cars: &[CarState], ego_d_m: f64) {
+    /// Observes the last agent's response, only when the ego was aligned
+    /// between it and its leader both at the decision and now: a car further
+    /// away cannot be responding to the ego, and its gap changes are the
+    /// traffic's own.
+    fn update_beliefs(&mut self, cars: &[CarState], ego_s_m: f64, ego_d_m: f64, ego_length_m: f64) {
         let Some(before) = self.last_agent.take() else {
             return;
         };
@@ -120,14 +124,24 @@ impl GameTreePlanner {
         let Some(leader) = cars.get(i + 1) else {
             return;
         };
+        if !(before.aligned && aligned(&cars[i], leader, ego_s_m)) {
+            return;
+        }
         let gap_now = leader.rear_s_m() - cars[i].front_s_m();
-        let o = observe(&self.params, &before, gap_now, cars[i].accel_mps2, ego_d_m);
+        let o = observe(
+            &self.params,
+            &before,
+            gap_now,
+            cars[i].accel_mps2,
+            ego_d_m,
+            ego_length_m,
+        );
         self.beliefs.update(&self.params, before.id, o);
     }
 
     /// One replan on `view` (also used by benches and tests).
     pub fn replan(&mut self, view: &WorldView) -> Replan {
-        self.update_beliefs(view.cars, view.ego.d_m);
+        self.update_beliefs(view.cars, view.ego.s_m, view.ego.d_m, view.ego_length_m);
         let ego = bicycle_state(view);
         let gap_list = gaps::gaps(view.cars);
         let gap_list = &gap_list[..gap_list.len().min(tree::MAX_GAPS)];
@@ -147,6 +161,9 @@ impl GameTreePlanner {
                 chosen: self.plan.controller,
             };
         };
+        if let Some(inside) = gap_containing_ego(view) {
+            result.target = inside.min(gap_list.len() - 1);
+        }
         let (chosen_gap, game) = self.play(view, result.target, &offsets);
         result.target = chosen_gap;
         let target = gap_list[chosen_gap];
@@ -159,6 +176,11 @@ impl GameTreePlanner {
         };
         self.last_agent = Some(AgentSnapshot {
             id: agent.id,
+            ego_d_m: view.ego.d_m,
+            aligned: view
+                .cars
+                .get(chosen_gap + 1)
+                .is_some_and(|l| aligned(&agent, l, ego.x_m)),
             gap_m: target.length_m,
         });
         Replan {
@@ -296,6 +318,22 @@ fn best_of_all_gaps(offsets: &[f64], play: impl Fn(usize) -> GameResult) -> Opti
     best
 }
 
+/// Once the ego's centre is over the marking it is in a gap: the gap between
+/// the cars behind and ahead of it (their index in `view.cars`), the only
+/// sensible target from there.
+fn gap_containing_ego(view: &WorldView) -> Option<usize> {
+    if view.ego.d_m <= 0.0 {
+        return None;
+    }
+    let ahead = view.cars.iter().position(|c| c.s_m >= view.ego.s_m)?;
+    ahead.checked_sub(1)
+}
+
+/// The ego's centre at `ego_s_m` is between `follower` and its `leader`.
+fn aligned(follower: &CarState, leader: &CarState, ego_s_m: f64) -> bool {
+    follower.s_m < ego_s_m && ego_s_m <= leader.s_m
+}
+
 /// The ego of `view` as a bicycle state in road coordinates.
 fn bicycle_state(view: &WorldView) -> BicycleState {
     BicycleState {
@@ -308,6 +346,10 @@ fn bicycle_state(view: &WorldView) -> BicycleState {
 }
 
 impl EgoPolicy for GameTreePlanner {
+    fn falling_back(&self) -> bool {
+        self.plan.controller == Controller::Fallback
+    }
+
     fn status(&self) -> Option<PolicyStatus> {
         let intention = match self.plan.controller {
             Controller::Intention(i) => self.params.intentions[i].name.clone(),

@@ -71,8 +71,14 @@ pub struct PlannerParams {
     pub interaction: InteractionMode,
     /// Time between replans, s.
     pub replan_period_s: f64,
-    /// Length of an intention and of the forward simulation, s.
+    /// Length of an intention and of the forward simulation, s (at least; see
+    /// `horizon_distance_m`).
     pub horizon_s: f64,
+    /// The horizon also spans this distance at the speed of the ego or of its
+    /// target gap (the faster), so that a lane change fits in it at any speed, m.
+    pub horizon_distance_m: f64,
+    /// The longest horizon the distance may ask for (slow and standing traffic), s.
+    pub max_horizon_s: f64,
     /// Time-to-reaction: the window that must be contact-free under every likely response, s.
     pub time_to_reaction_s: f64,
     /// σ of `P(m|d)`, m.
@@ -107,6 +113,10 @@ pub struct PlannerParams {
     pub unresponsive_from_d_m: f64,
     /// The ego's intentions (N_e of them).
     pub intentions: Vec<IntentionSpec>,
+    /// While an intention waits for a gap behind, the ego keeps at least this
+    /// share of the gap's speed (it rolls and can steer, rather than standing
+    /// while the gap catches up); 0: it may stop.
+    pub roll_share: f64,
     /// Fallback: braking deceleration while returning to the ego lane centre, m/s².
     pub fallback_decel_mps2: f64,
     /// A box distance below this counts as contact in the forward simulation, m.
@@ -118,6 +128,15 @@ pub struct PlannerParams {
     pub weights: [f64; 3],
     /// The ego's front stops this far before the end of its lane while any of it is in it, m.
     pub stop_margin_m: f64,
+    /// A car behind the ego whose path the ego's box reaches into (within
+    /// `geom::contact::IN_PATH_MARGIN_M`) is predicted to keep IDM's distance
+    /// behind the ego whatever its intention, braking at most this, m/s²
+    /// (nobody drives into a car in front of it); 0: it is predicted to ignore the ego.
+    pub in_path_decel_mps2: f64,
+    /// A car ahead of the interactive agent that is braking at the replan is
+    /// predicted to keep braking at least as hard for this long, s (in a wave,
+    /// what it brakes for may be beyond the sensing range); 0: IDM alone.
+    pub braking_persists_s: f64,
     /// IDM the planner predicts traffic with; each car's headway is fitted to its
     /// current gap (its equilibrium), the other parameters are these.
     pub prediction_idm: IdmParams,
@@ -139,6 +158,8 @@ impl PlannerParams {
     pub fn validate(&self, step_s: f64) -> Result<(), ParamError> {
         in_range("replan_period_s", self.replan_period_s, step_s, 10.0)?;
         in_range("horizon_s", self.horizon_s, step_s, 10.0)?;
+        in_range("horizon_distance_m", self.horizon_distance_m, 0.0, 1000.0)?;
+        in_range("max_horizon_s", self.max_horizon_s, self.horizon_s, 60.0)?;
         in_range("time_to_reaction_s", self.time_to_reaction_s, 0.0, self.horizon_s)?;
         positive("distance_sigma_m", self.distance_sigma_m)?;
         in_range("distance_offset_m", self.distance_offset_m, -100.0, 100.0)?;
@@ -160,6 +181,7 @@ impl PlannerParams {
         for (i, e) in self.intentions.iter().enumerate() {
             e.validate().map_err(|err| err.within(&format!("intentions[{i}]")))?;
         }
+        in_range("roll_share", self.roll_share, 0.0, 1.0)?;
         positive("fallback_decel_mps2", self.fallback_decel_mps2)?;
         in_range("safety_margin_m", self.safety_margin_m, 0.0, 5.0)?;
         positive("risk_scale_m", self.risk_scale_m)?;
@@ -167,6 +189,8 @@ impl PlannerParams {
             in_range(&format!("weights[{i}]"), *w, 0.0, 100.0)?;
         }
         in_range("stop_margin_m", self.stop_margin_m, 0.0, 100.0)?;
+        in_range("in_path_decel_mps2", self.in_path_decel_mps2, 0.0, 9.0)?;
+        in_range("braking_persists_s", self.braking_persists_s, 0.0, 60.0)?;
         self.prediction_idm.validate().map_err(|e| e.within("prediction_idm"))
     }
 }
@@ -186,6 +210,8 @@ impl Default for PlannerParams {
             interaction: InteractionMode::Single,
             replan_period_s: 1.0,
             horizon_s: 2.0,
+            horizon_distance_m: 10.0,
+            max_horizon_s: 10.0,
             time_to_reaction_s: 1.0,
             distance_sigma_m: 25.0,
             distance_offset_m: 0.0,
@@ -207,11 +233,14 @@ impl Default for PlannerParams {
                 IntentionSpec::new("probe", -0.2, 0.35, 1.0),
                 IntentionSpec::new("commit", 1.85, 0.5, 1.2),
             ],
+            roll_share: 0.3,
             fallback_decel_mps2: 2.0,
             safety_margin_m: 0.1,
             risk_scale_m: 0.15,
             weights: [1.0, 1.0, 1.0],
             stop_margin_m: 12.0,
+            in_path_decel_mps2: 3.0,
+            braking_persists_s: 1.0,
             prediction_idm: IdmParams::default(),
             monitor: true,
         }

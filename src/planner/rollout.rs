@@ -6,7 +6,7 @@
 use super::intentions::{command, Controller, EgoModel, GapTrack};
 use super::params::PlannerParams;
 use super::prediction::{fitted_idm, AgentIntention};
-use crate::geom::contact::{car_box, EgoBody};
+use crate::geom::contact::{car_box, in_path, reach_d_m, EgoBody};
 use crate::vehicle::bicycle::BicycleState;
 use crate::vehicle::idm::{acceleration_mps2, EgoAhead, IdmParams, Leader};
 use crate::world::CarState;
@@ -28,12 +28,22 @@ pub struct SimWorld {
     pub ego: BicycleState,
     /// Cars, rear first.
     pub cars: Vec<SimCar>,
+    /// Cars behind the ego's centre at the replan (the rearmost ones): with
+    /// the agent and those behind it, the cars that may brake for an ego in
+    /// their path, simulated live.
+    pub cars_behind_ego: usize,
+    /// A box distance below this counts as contact: the safety margin, or
+    /// less when the replan starts closer than that (then not getting closer
+    /// is what counts; a standing ego already inside the margin of a standing
+    /// car could otherwise never be admissible). Set by the first simulation.
+    pub contact_below_m: Option<f64>,
 }
 
 impl SimWorld {
     /// The world a replan starts from: `cars` sorted by `s`, headways fitted.
     pub fn new(p: &PlannerParams, ego: BicycleState, cars: &[CarState]) -> Self {
-        let cars = cars
+        let cars_behind_ego = cars.iter().filter(|c| c.s_m < ego.x_m).count();
+        let cars: Vec<SimCar> = cars
             .iter()
             .enumerate()
             .map(|(i, c)| {
@@ -44,7 +54,20 @@ impl SimWorld {
                 }
             })
             .collect();
-        Self { ego, cars }
+        Self {
+            ego,
+            cars,
+            cars_behind_ego,
+            contact_below_m: None,
+        }
+    }
+}
+
+impl SimWorld {
+    /// How many of the rearmost cars may brake for the ego in their path:
+    /// those at or behind the agent of `it` and those behind the ego at the replan.
+    pub fn reacting_to_ego(&self, it: &Interaction) -> usize {
+        (it.follower + 1).max(self.cars_behind_ego)
     }
 }
 
@@ -125,12 +148,28 @@ pub fn gap_track(world: &SimWorld, it: &Interaction) -> GapTrack {
     }
 }
 
-/// Accelerations of the `live` rearmost cars (all when `live` is the car count).
-fn accelerations(world: &SimWorld, model: &EgoModel, it: &Interaction, live: usize, out: &mut Vec<f64>) -> u64 {
+/// Accelerations of the `live` rearmost cars (all when `live` is the car count)
+/// at step `step` from the replan. A car at or behind the agent, or behind the
+/// ego at the replan ([`SimWorld::reacting_to_ego`]), with the ego ahead of it
+/// and the ego's box in its path keeps IDM's distance behind the ego, braking
+/// at most `in_path_decel_mps2` for it, whatever its intention. A
+/// car ahead of the agent that was braking at the replan keeps braking at least
+/// as hard for `braking_persists_s` (what it brakes for may be out of sight).
+fn accelerations(
+    p: &PlannerParams,
+    world: &SimWorld,
+    model: &EgoModel,
+    it: &Interaction,
+    (live, step, dt_s): (usize, usize, f64),
+    out: &mut Vec<f64>,
+) -> u64 {
+    let persisting = (step as f64) * dt_s < p.braking_persists_s - 1e-9;
+    let reacting = world.reacting_to_ego(it);
     out.clear();
     let mut binding = 0u64;
     let ego = &world.ego;
     let ahead = EgoAhead::new(ego.x_m, model.length_m, ego.speed_mps, ego.heading_rad);
+    let reach = reach_d_m(ego.y_m, ego.heading_rad, model.length_m, model.width_m);
     for (i, sim) in world.cars.iter().enumerate().take(live) {
         let c = &sim.car;
         let leader = world.cars.get(i + 1).map(|l| Leader {
@@ -139,7 +178,8 @@ fn accelerations(world: &SimWorld, model: &EgoModel, it: &Interaction, live: usi
         });
         let mut a = acceleration_mps2(&sim.idm, c.speed_mps, leader);
         let yields = it.yields(i);
-        if (yields || it.track_binding) && ego.x_m > c.s_m {
+        let ego_ahead = ego.x_m > c.s_m;
+        if (yields || it.track_binding) && ego_ahead {
             let y = acceleration_mps2(&sim.idm, c.speed_mps, Some(ahead.leader_of(c.front_s_m())));
             if y < a {
                 if i < 64 {
@@ -149,6 +189,13 @@ fn accelerations(world: &SimWorld, model: &EgoModel, it: &Interaction, live: usi
                     a = y;
                 }
             }
+        }
+        if p.in_path_decel_mps2 > 0.0 && i < reacting && ego_ahead && in_path(reach, c.d_m, c.width_m) {
+            let behind = acceleration_mps2(&sim.idm, c.speed_mps, Some(ahead.leader_of(c.front_s_m())));
+            a = a.min(behind.max(-p.in_path_decel_mps2));
+        }
+        if persisting && i > it.follower && c.accel_mps2 < 0.0 {
+            a = a.min(c.accel_mps2);
         }
         out.push(a.clamp(-9.0, sim.idm.max_accel_mps2.max(0.0)));
     }
@@ -176,7 +223,14 @@ pub struct TrafficTape {
 
 impl TrafficTape {
     /// Records `steps` steps of `world`'s traffic with the agent of `it` maintaining.
-    pub fn record(world: &SimWorld, model: &EgoModel, it: &Interaction, steps: usize, dt_s: f64) -> Self {
+    pub fn record(
+        p: &PlannerParams,
+        world: &SimWorld,
+        model: &EgoModel,
+        it: &Interaction,
+        steps: usize,
+        dt_s: f64,
+    ) -> Self {
         let maintain = Interaction {
             also_yielding: 0,
             intention: AgentIntention::Maintain,
@@ -186,8 +240,8 @@ impl TrafficTape {
         let mut scratch = Vec::with_capacity(w.cars.len());
         let snapshot = |w: &SimWorld| w.cars.iter().map(|c| (c.car.s_m, c.car.speed_mps)).collect::<Vec<_>>();
         let mut states = vec![snapshot(&w)];
-        for _ in 0..steps {
-            accelerations(&w, model, &maintain, w.cars.len(), &mut scratch);
+        for k in 0..steps {
+            accelerations(p, &w, model, &maintain, (w.cars.len(), k, dt_s), &mut scratch);
             advance_cars(&mut w.cars, &scratch, dt_s);
             states.push(snapshot(&w));
         }
@@ -230,6 +284,9 @@ fn clearance(world: &SimWorld, model: &EgoModel, within_m: f64) -> f64 {
     best
 }
 
+/// Starting inside the safety margin, getting closer by more than this counts as contact, m.
+const CLOSER_TOLERANCE_M: f64 = 0.01;
+
 /// Distance beyond which clearances are not resolved (risk saturates well before), m.
 const FAR_M: f64 = 50.0;
 
@@ -271,8 +328,18 @@ pub fn simulate(
     let n = world.cars.len();
     let live = match (tape, it.intention) {
         (None, _) => n,
-        (Some(_), AgentIntention::Maintain) => 0,
-        (Some(_), AgentIntention::Yield) => (it.follower + 1).min(n),
+        // The agent, the cars behind it and those behind the ego may brake
+        // for the ego in their path.
+        (Some(_), _) => world.reacting_to_ego(it).min(n),
+    };
+    let contact_below = match world.contact_below_m {
+        Some(c) => c,
+        None => {
+            let start = clearance(world, model, FAR_M);
+            let c = p.safety_margin_m.min(start - CLOSER_TOLERANCE_M).max(0.0);
+            world.contact_below_m = Some(c);
+            c
+        }
     };
     let mut out = Stretch {
         min_distance_m: FAR_M,
@@ -284,7 +351,7 @@ pub fn simulate(
     };
     for k in 1..=steps {
         let input = command(p, model, controller, &world.ego, Some(gap_track(world, it)));
-        out.binding |= accelerations(world, model, it, live, scratch);
+        out.binding |= accelerations(p, world, model, it, (live, start_step + k - 1, dt_s), scratch);
         let applied = model.bike.limit(world.ego.steer_rad, input, dt_s);
         world.ego = model.bike.step(&world.ego, input, dt_s);
         advance_cars(&mut world.cars[..live], scratch, dt_s);
@@ -298,7 +365,7 @@ pub fn simulate(
         out.steer_effort += applied.steer_rad.abs();
         let dist = clearance(world, model, out.min_distance_m);
         out.min_distance_m = out.min_distance_m.min(dist);
-        if dist < p.safety_margin_m && out.first_contact.is_none() {
+        if dist < contact_below && out.first_contact.is_none() {
             out.first_contact = Some(k);
         }
     }
@@ -311,6 +378,66 @@ mod tests {
     use crate::geom::contact::car_box;
     use crate::test_support::{car_at, ego_model};
     use rand::{Rng, SeedableRng};
+
+    #[test]
+    fn a_car_with_the_ego_in_its_path_is_predicted_to_keep_behind_it() {
+        let p = PlannerParams::default();
+        let model = ego_model();
+        // A car 3 m behind the ego's rear bumper, closing at 3 m/s, its leader far ahead.
+        let mut follower = car_at(1, 100.0 - 2.4 - 3.0 - 2.4);
+        follower.speed_mps = 5.0;
+        let cars = [follower, car_at(0, 160.0)];
+        let accel_with_ego_at = |d_m: f64| {
+            let ego = BicycleState {
+                x_m: 100.0,
+                y_m: d_m,
+                speed_mps: 2.0,
+                ..Default::default()
+            };
+            let world = SimWorld::new(&p, ego, &cars);
+            let mut out = Vec::new();
+            let it = Interaction::single(0, 1, AgentIntention::Maintain);
+            accelerations(&p, &world, &model, &it, (2, 0, 0.1), &mut out);
+            out[0]
+        };
+        let in_lane = accel_with_ego_at(-1.85);
+        let in_path = accel_with_ego_at(-0.04);
+        assert!(
+            in_lane > 0.0,
+            "ego in its own lane: the car follows its far leader ({in_lane})"
+        );
+        assert!(
+            (in_path + p.in_path_decel_mps2).abs() < 1e-12,
+            "ego's side 1 cm in its path: it brakes, at most in_path_decel ({in_path})"
+        );
+        let ignoring = PlannerParams {
+            in_path_decel_mps2: 0.0,
+            ..p.clone()
+        };
+        let world = SimWorld::new(
+            &ignoring,
+            BicycleState {
+                x_m: 100.0,
+                y_m: -0.04,
+                speed_mps: 2.0,
+                ..Default::default()
+            },
+            &cars,
+        );
+        let mut out = Vec::new();
+        accelerations(
+            &ignoring,
+            &world,
+            &model,
+            &Interaction::single(0, 1, AgentIntention::Maintain),
+            (2, 0, 0.1),
+            &mut out,
+        );
+        assert!(
+            out[0] > 0.0,
+            "in_path_decel_mps2 = 0: the paper's maintain ignores the ego"
+        );
+    }
 
     #[test]
     fn the_bounds_skip_gives_the_exact_clearance_on_random_worlds() {

@@ -24,6 +24,13 @@ pub trait EgoPolicy {
     fn status(&self) -> Option<PolicyStatus> {
         None
     }
+
+    /// Whether it is falling back for want of anything admissible (a standstill
+    /// across the marking then counts as a stall). A policy that cannot say
+    /// counts every such standstill.
+    fn falling_back(&self) -> bool {
+        true
+    }
 }
 
 /// A policy made of a closure: scripted ego motions for tests and tools.

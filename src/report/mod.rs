@@ -4,6 +4,7 @@
 
 pub mod atomic;
 pub mod decisions;
+pub mod groups;
 pub mod plots;
 pub mod row;
 pub mod summary;

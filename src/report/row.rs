@@ -15,6 +15,9 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 pub struct EpisodeRow {
     /// Scenario name.
     pub scenario: String,
+    /// The batch's `[[vary]]` case (`speed=1 regime=yield`; empty otherwise).
+    #[serde(default)]
+    pub case: String,
     /// Seed set of a batch (empty for a single run).
     pub seed_set: String,
     /// Master seed.
@@ -54,6 +57,10 @@ pub struct EpisodeRow {
     pub collisions_sumo: u32,
     /// Steps simulated.
     pub sim_steps: u64,
+    /// Longest stall, s: the ego standing still across the marking while its
+    /// policy falls back with nothing admissible (written to 0.1 s).
+    #[serde(with = "decimals_1", default)]
+    pub straddle_stall_s: Option<f64>,
     /// SUMO version.
     pub sumo_version: String,
     /// densemerge version.
@@ -79,6 +86,16 @@ pub struct EpisodeRow {
 }
 
 impl EpisodeRow {
+    /// The name of the cell the row belongs to: the scenario, then its
+    /// `[[vary]]` case in brackets if it has one.
+    pub fn cell_name(&self) -> String {
+        if self.case.is_empty() {
+            self.scenario.clone()
+        } else {
+            format!("{} [{}]", self.scenario, self.case)
+        }
+    }
+
     /// The columns that describe `scenario` and `seed`, with an empty result.
     fn describing(scenario: &Scenario, seed: u64) -> Self {
         let th = &scenario.threshold;
@@ -115,6 +132,7 @@ impl EpisodeRow {
             collisions_own: r.collisions_own,
             collisions_sumo: r.collisions_sim,
             sim_steps: r.sim_steps,
+            straddle_stall_s: Some(r.straddle_stall_s),
             sumo_version: report.sumo_version.clone(),
             wall_episode_s: Some(report.wall_s),
             wall_sumo_step_us: Some(median(&r.timings.sim_step_us)),

@@ -10,7 +10,7 @@ use std::collections::BTreeMap;
 /// A cell of the report.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Cell {
-    /// Scenario name.
+    /// Scenario name, with its `[[vary]]` case ([`EpisodeRow::cell_name`]).
     pub scenario: String,
     /// Configured mean gap, m.
     pub gap_mean_m: f64,
@@ -65,7 +65,7 @@ fn sd(v: &[f64]) -> Option<f64> {
 pub fn dedup(rows: Vec<EpisodeRow>) -> Vec<EpisodeRow> {
     let mut seen = std::collections::BTreeSet::new();
     rows.into_iter()
-        .filter(|r| seen.insert((r.scenario.clone(), r.variant(), r.depth, r.seed)))
+        .filter(|r| seen.insert((r.cell_name(), r.variant(), r.depth, r.seed)))
         .collect()
 }
 
@@ -73,9 +73,7 @@ pub fn dedup(rows: Vec<EpisodeRow>) -> Vec<EpisodeRow> {
 pub fn cells(rows: &[EpisodeRow]) -> Vec<Cell> {
     let mut by: BTreeMap<CellKey, Vec<&EpisodeRow>> = BTreeMap::new();
     for r in rows {
-        by.entry((r.scenario.clone(), r.variant(), r.depth))
-            .or_default()
-            .push(r);
+        by.entry((r.cell_name(), r.variant(), r.depth)).or_default().push(r);
     }
     let mut out: Vec<Cell> = by
         .into_iter()
@@ -167,7 +165,7 @@ pub fn paired_change(
     let pick = |(policy, depth): (PolicyVariant, u32)| -> BTreeMap<u64, (&EpisodeRow, f64)> {
         rows.iter()
             .filter(|r| {
-                r.scenario == scenario && r.variant() == policy && r.depth == depth && r.outcome == Outcome::Merged
+                r.cell_name() == scenario && r.variant() == policy && r.depth == depth && r.outcome == Outcome::Merged
             })
             .filter_map(|r| r.merge_time_s.map(|t| (r.seed, (r, t))))
             .collect()
@@ -184,7 +182,7 @@ pub fn paired_change(
     let (mean_s, ci95_s) = mean_ci95(&set_means)?;
     let gap_mean_m = rows
         .iter()
-        .find(|r| r.scenario == scenario)
+        .find(|r| r.cell_name() == scenario)
         .map_or(0.0, |r| r.gap_mean_m);
     Some(PairedChange {
         scenario: scenario.to_string(),

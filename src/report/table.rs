@@ -29,10 +29,21 @@ fn row_keys(cells: &[Cell]) -> Vec<(PolicyVariant, u32)> {
     keys
 }
 
+/// Column labels: the gap, as in the paper's Table I, while every column has
+/// a gap of its own; the cell names otherwise (never two equal labels).
+fn column_labels(cols: &[(String, f64)]) -> Vec<String> {
+    let gaps: BTreeSet<String> = cols.iter().map(|(_, g)| gap_label(*g)).collect();
+    if gaps.len() == cols.len() {
+        cols.iter().map(|(_, g)| gap_label(*g)).collect()
+    } else {
+        cols.iter().map(|(name, _)| name.clone()).collect()
+    }
+}
+
 fn header(out: &mut String, first: &str, cols: &[(String, f64)]) {
     let _ = write!(out, "| {first} |");
-    for (_, g) in cols {
-        let _ = write!(out, " {} |", gap_label(*g));
+    for label in column_labels(cols) {
+        let _ = write!(out, " {label} |");
     }
     let _ = write!(out, "\n|---|");
     for _ in cols {

@@ -184,6 +184,57 @@ pub(crate) fn parse_toml<T: serde::de::DeserializeOwned>(file: &Path, text: &str
     Ok(raw)
 }
 
+/// One key of a scenario set from outside its file: a dotted path
+/// (`traffic.speed_mps`) and the TOML value it takes.
+pub type Override = (String, toml::Value);
+
+/// Reads a scenario file, sets each of `overrides` in it (creating tables as
+/// needed), then parses and validates the result like a file.
+pub fn load_with(file: &Path, overrides: &[Override]) -> Result<Scenario, ScenarioError> {
+    if overrides.is_empty() {
+        return load(file);
+    }
+    let text = crate::files::read_text(file).map_err(|source| ScenarioError::Unreadable {
+        file: file.to_path_buf(),
+        source,
+    })?;
+    let mut table: toml::Table =
+        toml::from_str(&text).map_err(|e| ScenarioError::from_toml(file.to_path_buf(), &text, &e))?;
+    for (key, value) in overrides {
+        set_dotted(&mut table, key, value.clone()).map_err(|expected| ScenarioError::Invalid {
+            file: file.to_path_buf(),
+            key: key.clone(),
+            expected,
+        })?;
+    }
+    let text = toml::to_string(&table).map_err(|e| ScenarioError::Invalid {
+        file: file.to_path_buf(),
+        key: overrides[0].0.clone(),
+        expected: format!("expected values TOML can hold ({e})"),
+    })?;
+    validate(file, parse(file, &text)?)
+}
+
+/// Sets `key` (dotted) in `table` to `value`; an existing non-table on the way is an error.
+fn set_dotted(table: &mut toml::Table, key: &str, value: toml::Value) -> Result<(), String> {
+    let mut parts: Vec<&str> = key.split('.').collect();
+    let last = parts
+        .pop()
+        .filter(|k| !k.is_empty())
+        .ok_or("expected a dotted key such as traffic.speed_mps")?;
+    let mut at = table;
+    for part in parts {
+        let next = at
+            .entry(part.to_string())
+            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        at = next
+            .as_table_mut()
+            .ok_or_else(|| format!("expected '{part}' to be a table in the scenario"))?;
+    }
+    at.insert(last.to_string(), value);
+    Ok(())
+}
+
 /// Reads, parses and validates a scenario file.
 pub fn load(file: &Path) -> Result<Scenario, ScenarioError> {
     let text = crate::files::read_text(file).map_err(|source| ScenarioError::Unreadable {

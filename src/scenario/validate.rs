@@ -61,7 +61,7 @@ fn on_network(
         merge_zone_m: raw.merge_zone_m,
         sumocfg,
         network: network.clone(),
-        traffic: raw.traffic,
+        traffic: raw.traffic.clone(),
         ego: raw.ego,
         gap_acceptance: raw.gap_acceptance,
         threshold: raw.threshold,
@@ -154,7 +154,7 @@ fn check_network_fit(raw: &RawScenario, network: &MergeNetwork) -> Result<(), Pa
         ));
     }
     let t = &raw.traffic;
-    let travel = t.speed_mps * raw.timeout_s;
+    let travel = t.leader_speed().travel_m(raw.timeout_s);
     let margin = raw.sensing_range_m + 2.0 * t.car_length_m;
     let need_up = travel + margin - network.ego_lane_start_s_m;
     let have_up = -network.frame.start_s_m();
@@ -165,8 +165,8 @@ fn check_network_fit(raw: &RawScenario, network: &MergeNetwork) -> Result<(), Pa
             return Err(ParamError::new(
                 "timeout_s",
                 format!(
-                    "expected the network to hold traffic for the whole episode: {net_file} needs {need:.0} m of target lane {side} the zone at traffic.speed_mps = {}, has {have:.0} m",
-                    t.speed_mps
+                    "expected the network to hold traffic for the whole episode: {net_file} needs {need:.0} m of target lane {side} the zone for the {travel:.0} m the queue travels in timeout_s = {} s, has {have:.0} m",
+                    raw.timeout_s
                 ),
             ));
         }

@@ -483,6 +483,9 @@ impl LibsumoSimulator {
                     api.set_speed.call1(py, (id.as_str(), -1.0))?;
                 }
             }
+            for &(car, speed) in &cmd.car_speeds {
+                api.set_speed.call1(py, (vehicle_id(car).as_str(), speed))?;
+            }
             for &(car, accel) in &cmd.car_accelerations {
                 let id = vehicle_id(car);
                 if overridden.insert(car) {

@@ -2,6 +2,8 @@
 //! and each car's IDM headway) and the paper's stochastic threshold model that
 //! overrides the rear car.
 
+pub mod guard;
+pub mod leader;
 pub mod queue;
 pub mod rear_car;
 pub mod threshold;

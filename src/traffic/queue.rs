@@ -3,6 +3,7 @@
 //! equilibrium by its own headway `T`; the queue's leader drives at exactly the
 //! traffic speed (its desired speed), so every gap holds while nobody interacts.
 
+use super::leader::{self, LeaderSpeed, LeaderWave};
 use super::TrafficModelKind;
 use crate::checks::{in_range, in_range_above, positive, ParamError};
 use crate::vehicle::idm::{equilibrium_headway_s, IdmParams};
@@ -11,7 +12,7 @@ use rand::Rng;
 use serde::{Deserialize, Serialize};
 
 /// `[traffic]`: the target-lane queue and its SUMO IDM parameters.
-#[derive(Debug, Clone, Copy, Deserialize, Serialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct TrafficSpec {
     /// What drives the rear car: the paper's threshold model, or SUMO's IDM alone.
@@ -20,8 +21,13 @@ pub struct TrafficSpec {
     pub gap_mean_m: f64,
     /// Half-width of the uniform noise on each gap, m.
     pub gap_noise_m: f64,
-    /// Speed at which the queue travels, m/s.
+    /// Speed at which the queue travels, m/s (its leader's speed at t = 0).
     pub speed_mps: f64,
+    /// The queue leader's speed over time: `[[t_s, v_mps], …]`, linear from
+    /// `speed_mps` at t = 0 through each point, then held (empty: constant).
+    pub leader_profile: Vec<[f64; 2]>,
+    /// Or a stop-and-go wave of the leader: `{ period_s, min_speed_mps }`.
+    pub leader_wave: Option<LeaderWave>,
     /// IDM desired speed of every car but the queue's leader, m/s.
     pub desired_speed_mps: f64,
     /// Car length, m.
@@ -45,6 +51,8 @@ impl Default for TrafficSpec {
             gap_mean_m: 4.8,
             gap_noise_m: 0.8,
             speed_mps: 5.0,
+            leader_profile: Vec::new(),
+            leader_wave: None,
             desired_speed_mps: 10.0,
             car_length_m: 4.8,
             car_width_m: 1.9,
@@ -72,12 +80,14 @@ impl TrafficSpec {
         }
         // SUMO rounds speeds to 0.01 m/s in its inputs; a queue must move.
         in_range("speed_mps", self.speed_mps, 0.1, 70.0)?;
-        if !(self.desired_speed_mps.is_finite() && self.desired_speed_mps > self.speed_mps) {
+        leader::validate(self.speed_mps, &self.leader_profile, self.leader_wave)?;
+        let fastest = self.leader_speed().max_speed_mps();
+        if !(self.desired_speed_mps.is_finite() && self.desired_speed_mps > fastest) {
             return Err(ParamError::new(
                 "desired_speed_mps",
                 format!(
-                    "expected more than the queue's speed_mps = {}, got {}",
-                    self.speed_mps, self.desired_speed_mps
+                    "expected more than the queue's fastest speed ({fastest} m/s, speed_mps or its leader's profile), got {}",
+                    self.desired_speed_mps
                 ),
             ));
         }
@@ -99,6 +109,13 @@ impl TrafficSpec {
             ));
         }
         Ok(())
+    }
+}
+
+impl TrafficSpec {
+    /// The queue leader's speed over time.
+    pub fn leader_speed(&self) -> LeaderSpeed {
+        LeaderSpeed::new(self.speed_mps, &self.leader_profile, self.leader_wave)
     }
 }
 
@@ -137,7 +154,7 @@ pub fn build_queue<R: Rng>(spec: &TrafficSpec, front_s_m: f64, back_s_m: f64, rn
         id: CarId(0),
         front_s_m: front,
         gap_ahead_m: None,
-        idm: traffic_idm(spec, spec.speed_mps, 1.0),
+        idm: traffic_idm(spec, spec.leader_speed().max_speed_mps(), 1.0),
     }];
     loop {
         let gap = if spec.gap_noise_m > 0.0 {

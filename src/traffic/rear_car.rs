@@ -5,6 +5,7 @@
 
 use super::queue::QueuedCar;
 use super::threshold::{self, Mode, RearSituation, ThresholdParams, Thresholds};
+use crate::geom::contact::reach_d_m;
 use crate::seeds;
 use crate::vehicle::idm::{EgoAhead, IdmParams, Leader};
 use crate::world::{CarId, CarState, EgoState};
@@ -87,8 +88,7 @@ impl ThresholdSource {
 /// How far towards the target lane the ego's body reaches, m: the largest `d`
 /// of its (possibly yawed) box.
 pub fn ego_reach_towards_target_m(ego: &EgoState, length_m: f64, width_m: f64) -> f64 {
-    let (s, c) = ego.heading_rad.sin_cos();
-    ego.d_m + (length_m / 2.0) * s.abs() + (width_m / 2.0) * c.abs()
+    reach_d_m(ego.d_m, ego.heading_rad, length_m, width_m)
 }
 
 /// Indices `(rear, leader)` in `cars` (sorted by `s`) of the car behind the ego
@@ -96,6 +96,49 @@ pub fn ego_reach_towards_target_m(ego: &EgoState, length_m: f64, width_m: f64) -
 pub fn rear_pair(cars: &[CarState], ego_s_m: f64) -> Option<(usize, usize)> {
     let ahead = cars.iter().position(|c| c.s_m > ego_s_m)?;
     (ahead > 0).then(|| (ahead - 1, ahead))
+}
+
+/// Acceleration, m/s², of the car at `i` of `cars` (sorted by `s`) settling on
+/// its own IDM `own` behind its leader before it goes back to SUMO, bounded as
+/// the threshold model's commands are; `None` when it has no leader in view.
+pub fn settling_accel_mps2(
+    p: &ThresholdParams,
+    own: &IdmParams,
+    cars: &[CarState],
+    i: usize,
+    dt_s: f64,
+) -> Option<f64> {
+    let (f, leader) = (cars[i], cars.get(i + 1)?);
+    let sit = RearSituation {
+        speed_mps: f.speed_mps,
+        leader: Leader {
+            gap_m: leader.rear_s_m() - f.front_s_m(),
+            speed_mps: leader.speed_mps,
+        },
+        ego_as_leader: Leader {
+            gap_m: f64::INFINITY,
+            speed_mps: 0.0,
+        },
+        ego_in_path: false,
+    };
+    Some(threshold::acceleration_mps2(p, own, Mode::Ignore, &sit, dt_s))
+}
+
+/// One step of handing `car` back: its settling acceleration `accel` from Rust
+/// while that asks for more than `handback_accel_mps2`, else a release to SUMO
+/// (also when it has none). True when released.
+pub fn settle_or_release(p: &ThresholdParams, car: CarId, accel: Option<f64>, step: &mut TrafficStep) -> bool {
+    match accel {
+        Some(a) if a.abs() > p.handback_accel_mps2 => {
+            step.accelerations.push((car, a));
+            step.handing_back.push(car);
+            false
+        }
+        _ => {
+            step.releases.push(car);
+            true
+        }
+    }
 }
 
 /// The threshold model over a queue of cars.
@@ -140,38 +183,10 @@ impl ThresholdTraffic {
         let pending: Vec<CarId> = self.handing_back.iter().copied().collect();
         for car in pending {
             let at = cars.iter().position(|c| c.id == car);
-            let accel = at.and_then(|i| {
-                let own = self.own_idm.get(&car).copied().unwrap_or_default();
-                let (f, leader) = (cars[i], cars.get(i + 1)?);
-                let sit = RearSituation {
-                    speed_mps: f.speed_mps,
-                    leader: Leader {
-                        gap_m: leader.rear_s_m() - f.front_s_m(),
-                        speed_mps: leader.speed_mps,
-                    },
-                    ego_as_leader: Leader {
-                        gap_m: f64::INFINITY,
-                        speed_mps: 0.0,
-                    },
-                    ego_in_path: false,
-                };
-                Some(threshold::acceleration_mps2(
-                    &self.params,
-                    &own,
-                    Mode::Ignore,
-                    &sit,
-                    dt_s,
-                ))
-            });
-            match accel {
-                Some(a) if a.abs() > self.params.handback_accel_mps2 => {
-                    step.accelerations.push((car, a));
-                    step.handing_back.push(car);
-                }
-                _ => {
-                    self.handing_back.remove(&car);
-                    step.releases.push(car);
-                }
+            let own = self.own_idm.get(&car).copied().unwrap_or_default();
+            let accel = at.and_then(|i| settling_accel_mps2(&self.params, &own, cars, i, dt_s));
+            if settle_or_release(&self.params, car, accel, step) {
+                self.handing_back.remove(&car);
             }
         }
     }

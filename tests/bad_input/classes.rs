@@ -100,7 +100,7 @@ fn batch_jobs(d: &Path, jobs: &str) -> Vec<OsString> {
 
 /// A result CSV with one valid row whose column `column` holds `value`.
 fn results_with(d: &Path, column: &str, value: &str) -> PathBuf {
-    let header = "scenario,seed_set,seed,policy,depth,interaction,gap_mean_m,gap_noise_m,traffic_speed_mps,traffic_model,reaction_range_m,yield_range_m,block_idm,outcome,merge_time_s,min_distance_m,collisions_own,collisions_sumo,sim_steps,sumo_version,densemerge_version,config,error,wall_episode_s,wall_sumo_step_us,wall_observe_us,wall_control_us";
+    let header = "scenario,case,seed_set,seed,policy,depth,interaction,gap_mean_m,gap_noise_m,traffic_speed_mps,traffic_model,reaction_range_m,yield_range_m,block_idm,outcome,merge_time_s,min_distance_m,collisions_own,collisions_sumo,sim_steps,straddle_stall_s,sumo_version,densemerge_version,config,error,wall_episode_s,wall_sumo_step_us,wall_observe_us,wall_control_us";
     let mut row: BTreeMap<&str, String> = header.split(',').map(|c| (c, String::new())).collect();
     for (k, v) in [
         ("scenario", "gap-2.4"),
@@ -156,6 +156,14 @@ fn cases() -> Vec<Case> {
         run_scenario_case("negative handback", "[threshold]\nhandback_accel_mps2 = -1.0", &["bad.toml", "threshold.handback_accel_mps2"]),
         run_scenario_case("no intentions", "[planner]\nintentions = []", &["bad.toml", "planner.intentions"]),
         run_scenario_case("seed as text", "seed = \"one\"", &["bad.toml", "seed"]),
+        run_scenario_case("profile going back in time", "[traffic]\nleader_profile = [[10.0, 2.0], [5.0, 3.0]]", &["bad.toml", "traffic.leader_profile[1]", "later"]),
+        run_scenario_case("negative profile speed", "[traffic]\nleader_profile = [[10.0, -2.0]]", &["bad.toml", "traffic.leader_profile[0]"]),
+        run_scenario_case("profile point of one number", "[traffic]\nleader_profile = [[10.0]]", &["bad.toml", "traffic.leader_profile"]),
+        run_scenario_case("profile and wave", "[traffic]\nleader_profile = [[10.0, 2.0]]\nleader_wave = { period_s = 20.0, min_speed_mps = 0.0 }", &["bad.toml", "traffic.leader_wave", "either"]),
+        run_scenario_case("wave above the traffic speed", "[traffic]\nleader_wave = { period_s = 20.0, min_speed_mps = 9.0 }", &["bad.toml", "traffic.leader_wave.min_speed_mps"]),
+        run_scenario_case("profile faster than the queue wants", "[traffic]\nleader_profile = [[10.0, 12.0]]", &["bad.toml", "traffic.desired_speed_mps", "fastest"]),
+        run_scenario_case("nan horizon distance", "[planner]\nhorizon_distance_m = nan", &["bad.toml", "planner.horizon_distance_m", "finite"]),
+        run_scenario_case("max horizon below the horizon", "[planner]\nmax_horizon_s = 1.0", &["bad.toml", "planner.max_horizon_s"]),
         // Input files that are not files, or hang.
         case("scenario is a folder", &["folder"], |d| {
             std::fs::create_dir(d.join("s.toml")).expect("dir");
@@ -227,6 +235,11 @@ fn cases() -> Vec<Case> {
         batch_case("unknown interaction", "scenarios = [SCENARIO]\ninteractions = [\"solo\"]\nseed_sets = 1\nepisodes_per_set = 1", &["spec.toml", "interactions", "joint"]),
         batch_case("depth 5", "scenarios = [SCENARIO]\ndepths = [5]\nseed_sets = 1\nepisodes_per_set = 1", &["spec.toml", "depths"]),
         batch_case("no scenarios", "scenarios = []\nseed_sets = 1\nepisodes_per_set = 1", &["spec.toml", "scenarios"]),
+        batch_case("vary case out of range", "scenarios = [SCENARIO]\nseed_sets = 1\nepisodes_per_set = 1\n[[vary]]\nkey = \"traffic.speed_mps\"\nvalues = [5.0, 0.0]", &["spec.toml", "vary", "speed_mps=0.0", "traffic.speed_mps"]),
+        batch_case("vary unknown key", "scenarios = [SCENARIO]\nseed_sets = 1\nepisodes_per_set = 1\n[[vary]]\nkey = \"traffic.colour\"\nvalues = [1]", &["spec.toml", "vary", "colour"]),
+        batch_case("vary tables without names", "scenarios = [SCENARIO]\nseed_sets = 1\nepisodes_per_set = 1\n[[vary]]\nlabel = \"regime\"\nvalues = [{}, {}]", &["spec.toml", "vary[0].names", "one name per value"]),
+        batch_case("vary without values", "scenarios = [SCENARIO]\nseed_sets = 1\nepisodes_per_set = 1\n[[vary]]\nkey = \"depth\"\nvalues = []", &["spec.toml", "vary[0].values"]),
+        batch_case("vary through a number", "scenarios = [SCENARIO]\nseed_sets = 1\nepisodes_per_set = 1\n[[vary]]\nkey = \"depth.x\"\nvalues = [1]", &["spec.toml", "vary", "depth.x", "table"]),
         batch_case("no seed sets", "scenarios = [SCENARIO]\nseed_sets = 0\nepisodes_per_set = 1", &["spec.toml", "seed_sets"]),
         batch_case("unknown spec key", "scenarios = [SCENARIO]\nseed_sets = 1\nepisodes_per_set = 1\nworkers = 3", &["spec.toml", "workers"]),
         case("spec names a missing scenario", &["nope.toml", "cannot read"], |d| {

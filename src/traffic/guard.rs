@@ -1,0 +1,243 @@
+//! The co-simulation safety invariant: no car that SUMO drives moves into the
+//! ego's body. SUMO does not see an ego that straddles the marking (it puts the
+//! ego in the target lane only once its front point is over), so after the
+//! traffic model has decided, [`Guarded`] takes the nearest target-lane car
+//! behind the ego whose path the ego's box reaches into (or comes within
+//! [`IN_PATH_MARGIN_M`] of) under Rust's control, whoever it is and whatever the
+//! model decided for it: it keeps IDM's distance behind the ego. Once the ego
+//! is clear of its path the car settles on its own IDM from Rust and then goes
+//! back to SUMO, like a former rear car.
+
+use super::rear_car::{ego_reach_towards_target_m, settle_or_release, settling_accel_mps2, TrafficModel, TrafficStep};
+use super::threshold::ThresholdParams;
+use crate::geom::contact::in_path;
+use crate::vehicle::idm::{self, EgoAhead, IdmParams, Leader};
+use crate::world::{CarId, CarState, EgoState};
+use std::collections::{BTreeMap, BTreeSet};
+
+/// The strongest deceleration the guard commands, m/s² (SUMO's emergency
+/// deceleration of a passenger car).
+pub const GUARD_MAX_DECEL_MPS2: f64 = 9.0;
+
+/// Index in `cars` (sorted by `s`) of the nearest car behind the ego's centre
+/// whose path the ego's box reaches into, or comes within [`IN_PATH_MARGIN_M`] of.
+pub fn threatened_car(ego: &EgoState, length_m: f64, width_m: f64, cars: &[CarState]) -> Option<usize> {
+    let behind = cars.iter().rposition(|c| c.s_m < ego.s_m)?;
+    let c = &cars[behind];
+    in_path(ego_reach_towards_target_m(ego, length_m, width_m), c.d_m, c.width_m).then_some(behind)
+}
+
+/// Acceleration, m/s², of the car at `i` kept behind the ego: the smaller of
+/// its own IDM on its leader and IDM behind the ego's rear bumper, never below
+/// a stop within the step.
+pub fn guard_accel_mps2(
+    p: &ThresholdParams,
+    own: &IdmParams,
+    ego: &EgoState,
+    ego_length_m: f64,
+    cars: &[CarState],
+    i: usize,
+    dt_s: f64,
+) -> f64 {
+    let c = &cars[i];
+    let leader = cars.get(i + 1).map(|l| Leader {
+        gap_m: l.rear_s_m() - c.front_s_m(),
+        speed_mps: l.speed_mps,
+    });
+    let behind_ego = IdmParams {
+        min_gap_m: p.yield_min_gap_m.min(own.min_gap_m),
+        ..*own
+    };
+    let ego_ahead = EgoAhead::new(ego.s_m, ego_length_m, ego.speed_mps, ego.heading_rad).leader_of(c.front_s_m());
+    let a = idm::acceleration_mps2(own, c.speed_mps, leader).min(idm::acceleration_mps2(
+        &behind_ego,
+        c.speed_mps,
+        Some(ego_ahead),
+    ));
+    let stop = -c.speed_mps / dt_s;
+    a.clamp(-GUARD_MAX_DECEL_MPS2, own.max_accel_mps2.max(0.0))
+        .max(stop.max(-GUARD_MAX_DECEL_MPS2))
+}
+
+/// A traffic model with the safety guard applied after it.
+#[derive(Debug, Clone)]
+pub struct Guarded<M> {
+    inner: M,
+    params: ThresholdParams,
+    own_idm: BTreeMap<CarId, IdmParams>,
+    guarded: Option<CarId>,
+    handing_back: BTreeSet<CarId>,
+}
+
+impl<M: TrafficModel> Guarded<M> {
+    /// `inner` guarded; `own_idm` gives each car's IDM (default IDM for others),
+    /// `params` the yield gap and hand-back threshold.
+    pub fn new(inner: M, params: ThresholdParams, own_idm: BTreeMap<CarId, IdmParams>) -> Self {
+        Self {
+            inner,
+            params,
+            own_idm,
+            guarded: None,
+            handing_back: BTreeSet::new(),
+        }
+    }
+
+    /// The model inside.
+    pub fn inner(&self) -> &M {
+        &self.inner
+    }
+
+    fn own(&self, car: CarId) -> IdmParams {
+        self.own_idm.get(&car).copied().unwrap_or_default()
+    }
+
+    /// Keeps the threatened car (if any) behind the ego, overriding the model.
+    fn guard(
+        &mut self,
+        ego: &EgoState,
+        length_m: f64,
+        width_m: f64,
+        cars: &[CarState],
+        dt_s: f64,
+        step: &mut TrafficStep,
+    ) {
+        let now = threatened_car(ego, length_m, width_m, cars).map(|i| {
+            let c = cars[i].id;
+            let a = guard_accel_mps2(&self.params, &self.own(c), ego, length_m, cars, i, dt_s);
+            match step.accelerations.iter_mut().find(|(id, _)| *id == c) {
+                Some(cmd) => cmd.1 = cmd.1.min(a),
+                None => step.accelerations.push((c, a)),
+            }
+            step.releases.retain(|id| *id != c);
+            self.handing_back.remove(&c);
+            c
+        });
+        if let Some(prev) = self.guarded {
+            if now != Some(prev) {
+                self.handing_back.insert(prev);
+            }
+        }
+        self.guarded = now;
+    }
+
+    /// Cars the guard let go: their own IDM from Rust until settled, then SUMO
+    /// (unless the model drives them now).
+    fn hand_back(&mut self, cars: &[CarState], dt_s: f64, step: &mut TrafficStep) {
+        let pending: Vec<CarId> = self.handing_back.iter().copied().collect();
+        for car in pending {
+            if step.accelerations.iter().any(|(id, _)| *id == car) {
+                self.handing_back.remove(&car);
+                continue;
+            }
+            let accel = cars
+                .iter()
+                .position(|c| c.id == car)
+                .and_then(|i| settling_accel_mps2(&self.params, &self.own(car), cars, i, dt_s));
+            step.releases.retain(|id| *id != car);
+            if settle_or_release(&self.params, car, accel, step) {
+                self.handing_back.remove(&car);
+            }
+        }
+    }
+}
+
+impl<M: TrafficModel> TrafficModel for Guarded<M> {
+    fn control(
+        &mut self,
+        ego: &EgoState,
+        ego_length_m: f64,
+        ego_width_m: f64,
+        cars: &[CarState],
+        dt_s: f64,
+    ) -> TrafficStep {
+        let mut step = self.inner.control(ego, ego_length_m, ego_width_m, cars, dt_s);
+        self.guard(ego, ego_length_m, ego_width_m, cars, dt_s, &mut step);
+        self.hand_back(cars, dt_s, &mut step);
+        step
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::test_support::car_at as car;
+
+    fn straddling(s_m: f64) -> EgoState {
+        EgoState {
+            s_m,
+            d_m: -0.13,
+            heading_rad: 0.05,
+            speed_mps: 0.0,
+            ..Default::default()
+        }
+    }
+
+    #[test]
+    fn the_threatened_car_is_the_nearest_behind_with_the_ego_in_its_path() {
+        let cars = [car(3, 10.0), car(2, 20.0), car(1, 40.0)];
+        assert_eq!(threatened_car(&straddling(30.0), 4.8, 1.9, &cars), Some(1));
+        assert_eq!(threatened_car(&straddling(5.0), 4.8, 1.9, &cars), None, "nobody behind");
+        let in_lane = EgoState {
+            d_m: -1.85,
+            ..straddling(30.0)
+        };
+        assert_eq!(threatened_car(&in_lane, 4.8, 1.9, &cars), None, "ego in its own lane");
+        // The margin: near side at 0.9 m; reach = d + 0.95 at zero yaw.
+        let at = |d_m: f64| EgoState {
+            d_m,
+            heading_rad: 0.0,
+            ..straddling(30.0)
+        };
+        assert_eq!(threatened_car(&at(-0.09), 4.8, 1.9, &cars), Some(1));
+        assert_eq!(threatened_car(&at(-0.11), 4.8, 1.9, &cars), None);
+        assert_eq!(threatened_car(&at(-0.2), 4.8, 1.9, &cars), None, "probe keeps 0.15 m");
+    }
+
+    #[test]
+    fn a_car_released_by_the_model_is_kept_behind_a_straddling_ego() {
+        let mut g = Guarded::new((), ThresholdParams::default(), BTreeMap::new());
+        // The car behind closes on a standing ego 6 m ahead of its front.
+        let mut c = car(1, 20.0);
+        c.speed_mps = 5.0;
+        let cars = [c];
+        let ego = straddling(20.0 + 2.4 + 6.0 + 2.4);
+        let s = g.control(&ego, 4.8, 1.9, &cars, 0.1);
+        let a = s.accelerations.iter().find(|(id, _)| *id == CarId(1)).map(|c| c.1);
+        assert!(a.is_some_and(|a| a < -1.0), "{s:?}");
+        assert!(s.releases.is_empty());
+        // Ego clear: the car settles on its own IDM, then goes back to SUMO.
+        let clear = EgoState {
+            d_m: -1.85,
+            heading_rad: 0.0,
+            ..ego
+        };
+        let s = g.control(&clear, 4.8, 1.9, &[c, car(2, 60.0)], 0.1);
+        assert_eq!(s.handing_back, vec![CarId(1)], "free road ahead: it accelerates first");
+        // At the default IDM's equilibrium gap at 5 m/s it asks for nothing: released.
+        let eq = (1.0 + 5.0 * 1.0) / (1.0f64 - (5.0f64 / 10.0).powi(4)).sqrt();
+        let s = g.control(&clear, 4.8, 1.9, &[c, car(2, 20.0 + 4.8 + eq)], 0.1);
+        assert_eq!(s.releases, vec![CarId(1)]);
+        assert!(s.accelerations.is_empty());
+    }
+
+    #[test]
+    fn the_guard_only_ever_lowers_the_model_s_command() {
+        struct Floor;
+        impl TrafficModel for Floor {
+            fn control(&mut self, _: &EgoState, _: f64, _: f64, cars: &[CarState], _: f64) -> TrafficStep {
+                TrafficStep {
+                    accelerations: cars.iter().map(|c| (c.id, -3.0)).collect(),
+                    ..Default::default()
+                }
+            }
+        }
+        let mut g = Guarded::new(Floor, ThresholdParams::default(), BTreeMap::new());
+        let cars = [car(1, 0.0)];
+        // Ego far ahead: the guard's IDM would accelerate; the model's −3 stays.
+        let s = g.control(&straddling(60.0), 4.8, 1.9, &cars, 0.1);
+        assert_eq!(s.accelerations, vec![(CarId(1), -3.0)]);
+        // Ego just ahead: the guard brakes harder than the model.
+        let s = g.control(&straddling(7.0), 4.8, 1.9, &cars, 0.1);
+        assert!(s.accelerations[0].1 < -3.0, "{s:?}");
+    }
+}
