@@ -99,6 +99,9 @@ fn sumo_lane_view_a_front_point_at_a_leaders_rear_counts_as_contact() {
         "the boxes alone are {box_distance} m apart: the old check saw no contact"
     );
     let mut world = SimWorld::new(&p, ego, &cars);
+    // Judged against the plain safety margin, as from a replan that started
+    // outside it (one that starts inside counts getting closer instead).
+    world.contact_below_m = Some(p.safety_margin_m);
     let run = RunSpec {
         controller: Controller::Intention(0),
         interaction: Interaction::single(0, 1, AgentIntention::Maintain),

@@ -380,6 +380,45 @@ mod tests {
     use rand::{Rng, SeedableRng};
 
     #[test]
+    fn starting_inside_the_margin_only_getting_closer_counts_as_contact() {
+        let p = PlannerParams::default();
+        let model = ego_model();
+        // Both standing in the target lane, the ego's front 5 cm behind the car's rear.
+        let mut ahead = car_at(1, 100.0 + 2.4 + 0.05 + 2.4);
+        ahead.speed_mps = 0.0;
+        let mut behind = car_at(0, 60.0);
+        behind.speed_mps = 0.0;
+        let ego = BicycleState {
+            x_m: 100.0,
+            y_m: 1.85,
+            ..Default::default()
+        };
+        let run = RunSpec {
+            controller: Controller::Fallback,
+            interaction: Interaction::single(0, 1, AgentIntention::Maintain),
+            steps: 10,
+            dt_s: 0.1,
+            tape: None,
+            start_step: 0,
+        };
+        let mut world = SimWorld::new(&p, ego, &[behind, ahead]);
+        let standing = simulate(&p, &model, &mut world, &run, &mut Vec::new());
+        assert_eq!(
+            standing.first_contact, None,
+            "standing still is not getting closer: {standing:?}"
+        );
+        assert!((world.contact_below_m.unwrap_or(1.0) - 0.04).abs() < 1e-9);
+        let mut fresh = SimWorld::new(&p, ego, &[behind, ahead]);
+        fresh.contact_below_m = Some(p.safety_margin_m);
+        let judged_by_margin = simulate(&p, &model, &mut fresh, &run, &mut Vec::new());
+        assert_eq!(
+            judged_by_margin.first_contact,
+            Some(1),
+            "by the plain margin it would be contact"
+        );
+    }
+
+    #[test]
     fn a_car_with_the_ego_in_its_path_is_predicted_to_keep_behind_it() {
         let p = PlannerParams::default();
         let model = ego_model();
