@@ -192,7 +192,11 @@ fn same_scenario_and_seed_give_identical_csv() {
         outs.push(csv_without_wall_columns(&out));
     }
     assert_eq!(outs[0], outs[1]);
-    assert!(outs[0].contains("gap-9.6,,7,game-tree"));
+    assert!(
+        outs[0].contains("gap-9.6,,,7,game-tree"),
+        "scenario, empty case and seed set, seed: {}",
+        outs[0]
+    );
 }
 
 #[test]
