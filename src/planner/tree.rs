@@ -90,6 +90,39 @@ mod tests {
     }
 
     #[test]
+    fn a_tried_gap_is_not_tried_again_and_the_reward_scales_the_values() {
+        // Gap 0 is hopeless from anywhere, gap 1 likely (0.6) from the ego and from itself.
+        let input = explicit(vec![vec![0.0, 0.6], vec![0.0, 0.6], vec![0.0, 0.6]]);
+        let p = PlannerParams::default();
+        let r = search(&input, &p, 2, &[1.0, 2.0]).expect("gaps");
+        assert!(
+            (r.values[1] - 0.6).abs() < 1e-12,
+            "after failing gap 1 only gap 0 is left: {:?}",
+            r.values
+        );
+        let doubled = PlannerParams {
+            success_reward: 2.0,
+            ..p.clone()
+        };
+        let r = search(&input, &doubled, 1, &[1.0, 2.0]).expect("gaps");
+        assert!((r.values[1] - 1.2).abs() < 1e-12, "p R with R = 2: {:?}", r.values);
+        let r = search(&input, &doubled, 2, &[1.0, 2.0]).expect("gaps");
+        assert!((r.values[1] - 1.2).abs() < 1e-12, "{:?}", r.values);
+        let two = explicit(vec![vec![0.5, 0.5], vec![0.0, 0.5], vec![0.5, 0.0]]);
+        let r = search(&two, &doubled, 2, &[1.0, 2.0]).expect("gaps");
+        // Depth 3: after gaps 0 then 1 failed, neither is tried a third time.
+        let retry = explicit(vec![vec![0.5, 0.0], vec![0.5, 0.0], vec![0.0, 0.5]]);
+        let r = search(&retry, &p, 3, &[1.0, 2.0]).expect("gaps");
+        assert!((r.values[0] - 0.5).abs() < 1e-12, "{:?}", r.values);
+        // 0.5 · 2 + 0.5 · 0.9 · (0.5 · 2) = 1.45 for either gap.
+        assert!(
+            (r.values[0] - 1.45).abs() < 1e-12 && (r.values[1] - 1.45).abs() < 1e-12,
+            "{:?}",
+            r.values
+        );
+    }
+
+    #[test]
     fn depth_one_is_greedy_and_depth_two_prefers_a_gap_with_back_ups() {
         let p = PlannerParams::default();
         // Gap 0: isolated, most likely (0.6), but from there nothing else is reachable.
