@@ -110,16 +110,16 @@ mod tests {
         assert!((r.values[1] - 1.2).abs() < 1e-12, "{:?}", r.values);
         let two = explicit(vec![vec![0.5, 0.5], vec![0.0, 0.5], vec![0.5, 0.0]]);
         let r = search(&two, &doubled, 2, &[1.0, 2.0]).expect("gaps");
-        // Depth 3: after gaps 0 then 1 failed, neither is tried a third time.
-        let retry = explicit(vec![vec![0.5, 0.0], vec![0.5, 0.0], vec![0.0, 0.5]]);
-        let r = search(&retry, &p, 3, &[1.0, 2.0]).expect("gaps");
-        assert!((r.values[0] - 0.5).abs() < 1e-12, "{:?}", r.values);
         // 0.5 · 2 + 0.5 · 0.9 · (0.5 · 2) = 1.45 for either gap.
         assert!(
             (r.values[0] - 1.45).abs() < 1e-12 && (r.values[1] - 1.45).abs() < 1e-12,
             "{:?}",
             r.values
         );
+        // Depth 3: after gaps 0 then 1 failed, neither is tried a third time.
+        let retry = explicit(vec![vec![0.5, 0.0], vec![0.5, 0.0], vec![0.0, 0.5]]);
+        let r = search(&retry, &p, 3, &[1.0, 2.0]).expect("gaps");
+        assert!((r.values[0] - 0.5).abs() < 1e-12, "{:?}", r.values);
     }
 
     #[test]
