@@ -185,11 +185,13 @@ fn edges_xml(p: &MergeNetParams) -> String {
         "    <edge id=\"upstream\" from=\"entry\" to=\"zone_start\" numLanes=\"{n}\" speed=\"{speed}\" width=\"{w}\"/>"
     );
     // The merge edge's lanes spread to the right of its line; for a left ego lane
-    // the line is moved up one lane so that the main lanes stay aligned.
+    // the line is moved up one lane so that the main lanes stay aligned. Its
+    // length is given: netconvert would add the line's distance from the nodes
+    // (a 100 m zone in 3.2 m lanes became 106.4 m lanes on a 100 m shape).
     if p.ending == EndingSide::Left {
         let _ = writeln!(
             edg,
-            "    <edge id=\"merge\" from=\"zone_start\" to=\"zone_end\" numLanes=\"{}\" speed=\"{speed}\" width=\"{w}\" shape=\"0.00,{w:.2} {z:.2},{w:.2}\"/>",
+            "    <edge id=\"merge\" from=\"zone_start\" to=\"zone_end\" numLanes=\"{}\" speed=\"{speed}\" width=\"{w}\" length=\"{z:.2}\" shape=\"0.00,{w:.2} {z:.2},{w:.2}\"/>",
             n + 1
         );
     } else {

@@ -56,7 +56,7 @@ pub struct LanePosition<'a> {
     pub lane: &'a Lane,
     /// Index of that lane in the chain.
     pub chain_index: usize,
-    /// Distance from the lane's start, m.
+    /// Distance from the lane's start as SUMO measures it (its `length`), m.
     pub pos_m: f64,
 }
 
@@ -321,10 +321,13 @@ impl MergeNetwork {
         for (i, l) in self.chain.iter().enumerate() {
             let len = shape_length(&l.shape);
             if s_m < start + len || i + 1 == self.chain.len() {
+                // SUMO measures positions in the lane's own length, which
+                // netconvert may make differ from its drawn shape's.
+                let scale = if len > 0.0 { l.length_m / len } else { 1.0 };
                 return LanePosition {
                     lane: l,
                     chain_index: i,
-                    pos_m: (s_m - start).clamp(0.0, len),
+                    pos_m: (s_m - start).clamp(0.0, len) * scale,
                 };
             }
             start += len;
@@ -363,6 +366,33 @@ mod tests {
         assert_eq!((p.lane.id.as_str(), p.pos_m), ("downstream_0", 50.0));
         let (_, d) = n.frame.to_road(100.0, -5.55);
         assert!((d + 1.85).abs() < 1e-9);
+    }
+
+    /// `densemerge net --ending left` once made a 100 m zone's lanes 106.4 m
+    /// long on a 100 m shape (envelope network 2): SUMO positions are in that
+    /// length, so a car placed by the shape's distance stood 6 % short and dense
+    /// queues overlapped. Here env2 with its lengths stretched so again.
+    #[test]
+    fn positions_are_in_the_lanes_own_length_when_it_differs_from_the_shape() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let text = std::fs::read_to_string(root.join("sumo_nets/envelope/env2/env2.net.xml")).expect("env2");
+        let stretched = text.replace("length=\"100.00\"", "length=\"106.40\"");
+        assert_ne!(stretched, text, "the merge lanes are 100 m");
+        let dir = tempfile::tempdir().expect("temp dir");
+        let net = dir.path().join("stretched.net.xml");
+        std::fs::write(&net, stretched).expect("write");
+        let n = MergeNetwork::load(&net, "merge_2", "merge_1").expect("valid merge");
+        let p = n.locate(50.0);
+        assert_eq!(p.lane.id, "merge_1");
+        assert!((p.pos_m - 53.2).abs() < 1e-9, "{}", p.pos_m);
+        let up = n.locate(-10.0);
+        assert!((up.pos_m - 1190.0).abs() < 1e-9, "{}", up.pos_m);
+        let plain = MergeNetwork::load(&root.join("sumo_nets/envelope/env2/env2.net.xml"), "merge_2", "merge_1")
+            .expect("valid merge");
+        assert!(
+            (plain.locate(50.0).pos_m - 50.0).abs() < 1e-9,
+            "regenerated env2 is unstretched"
+        );
     }
 
     #[test]

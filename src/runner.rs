@@ -12,6 +12,7 @@ use crate::simulator::SimError;
 use crate::sumo::gui::GuiOptions;
 use crate::sumo::routes::{route_xml, EgoDeparture};
 use crate::sumo::{LibsumoSimulator, SumoOptions};
+use crate::traffic::feed::QueueFeed;
 use crate::traffic::guard::Guarded;
 use crate::traffic::queue::{build_queue, QueuedCar};
 use crate::traffic::rear_car::{ThresholdSource, ThresholdTraffic, TrafficModel};
@@ -52,7 +53,26 @@ pub fn traffic_queue(scenario: &Scenario, seed: u64) -> Vec<QueuedCar> {
     build_queue(t, front, back, &mut seeds::stream(seed, "traffic"))
 }
 
-/// The route file of `scenario` under `seed`.
+/// How far behind the ego's centre the queue's cars enter SUMO, m: beyond the
+/// sensing range by 2 car lengths, and beyond the observation radius.
+pub fn entry_behind_ego_m(scenario: &Scenario) -> f64 {
+    scenario.sensing_range_m + 4.0 * scenario.traffic.car_length_m
+}
+
+/// The queue of `scenario` under `seed`, split into the cars SUMO holds at
+/// t = 0 and the feed of the rest (`traffic::feed`).
+pub fn placed_queue(scenario: &Scenario, seed: u64) -> (Vec<QueuedCar>, Option<QueueFeed>) {
+    QueueFeed::split(
+        traffic_queue(scenario, seed),
+        EpisodeSetup::from_scenario(scenario).ego_start.x_m,
+        entry_behind_ego_m(scenario),
+        scenario.traffic.car_length_m,
+        &scenario.network,
+    )
+}
+
+/// The route file of `scenario` under `seed`: a vehicle type for every car of
+/// the queue, a vehicle for those placed at t = 0.
 pub fn routes_for(scenario: &Scenario, seed: u64) -> String {
     let ego = EgoDeparture {
         front_pos_m: scenario.ego.start_offset_m + scenario.ego.length_m,
@@ -68,6 +88,7 @@ pub fn routes_for(scenario: &Scenario, seed: u64) -> String {
         &scenario.network,
         &scenario.traffic,
         &traffic_queue(scenario, seed),
+        &placed_queue(scenario, seed).0,
         &ego,
     )
 }
@@ -178,7 +199,10 @@ pub fn run_in_sumo(
 ) -> Result<EpisodeReport, SimError> {
     let started = Instant::now();
     let mut sim = start_sumo(scenario, seed, opts)?;
-    let setup = EpisodeSetup::from_scenario(scenario);
+    let setup = EpisodeSetup {
+        feed: placed_queue(scenario, seed).1,
+        ..EpisodeSetup::from_scenario(scenario)
+    };
     let result = run_episode(&mut sim, driver, traffic, &setup, observer)?;
     if opts.gui.is_some() {
         let text = match result.merge_time_s {

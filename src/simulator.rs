@@ -3,6 +3,7 @@
 //! tests of the loop may script their own.
 
 use crate::policy::PolicyStatus;
+use crate::traffic::feed::CarInsertion;
 use crate::traffic::threshold::Mode;
 use crate::world::CarId;
 use std::sync::Arc;
@@ -78,6 +79,8 @@ pub struct Commands {
     /// Traffic cars whose speed the simulator's model is to follow this step,
     /// within its own acceleration limits: (car, m/s). The queue leader's profile.
     pub car_speeds: Vec<(CarId, f64)>,
+    /// Queue cars that enter the simulation now, at their place (the bounded queue).
+    pub insertions: Vec<CarInsertion>,
     /// What a viewer may show of this step (a headless simulator ignores it).
     pub annotations: Annotations,
 }
@@ -189,6 +192,8 @@ pub trait Simulator {
     fn apply(&mut self, commands: &Commands) -> Result<(), SimError>;
     /// Advances one step.
     fn step(&mut self) -> Result<(), SimError>;
+    /// Where traffic car `id` is now, wherever it is (`None`: not in the simulation).
+    fn car(&mut self, id: CarId) -> Result<Option<CarSnapshot>, SimError>;
     /// True when the simulator shows [`Commands::annotations`] (a viewer); they are built only then.
     fn wants_annotations(&self) -> bool {
         false

@@ -214,3 +214,27 @@ fn stop_and_go_the_queue_stands_still_and_the_planner_merges() {
         assert!(r.straddle_stall_s <= 3.0, "seed {seed}: {r:?}");
     }
 }
+
+/// Envelope, network 1, 3.5 m/s, 1.5 m gaps, stop-and-go, depth 3 joint, seed
+/// 40000 (the envelope soak's one collision): the gap leader stopped in a wave
+/// while the ego, mostly over the marking, crept behind it at 0.1 m/s; from a
+/// start within 1 cm of it the contact threshold was zero, so no prediction
+/// could see contact and the ego drove into its rear. Before (38635f4): collision at 17.3 s.
+#[test]
+fn envelope_env1_3_5_mps_1_5_m_wave_depth_3_joint_seed_40000_no_creep_into_a_stopped_leader() {
+    let sc = common::with(&common::bundled("envelope/env1.toml"), |raw| {
+        raw.depth = 3;
+        raw.planner.interaction = densemerge::planner::params::InteractionMode::Joint;
+        raw.traffic.speed_mps = 3.5;
+        raw.traffic.gap_mean_m = 1.5;
+        raw.traffic.gap_noise_m = 0.25;
+        raw.traffic.leader_wave = Some(densemerge::traffic::leader::LeaderWave {
+            period_s: 40.0,
+            min_speed_mps: 0.0,
+        });
+    });
+    let r = episode(&sc, 40000);
+    assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
+    assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
+    assert!(r.straddle_stall_s <= 3.0, "{r:?}");
+}

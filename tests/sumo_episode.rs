@@ -15,7 +15,29 @@ use std::process::Command;
 #[test]
 fn each_density_holds_its_gaps_in_the_merge_zone() {
     for file in ["gap-2.4.toml", "gap-4.8.toml", "gap-9.6.toml"] {
-        let sc = common::bundled_with_timeout(file, 30.0);
+        assert_gaps_held(file, &common::bundled_with_timeout(file, 30.0));
+    }
+}
+
+/// Envelope network 2 (ego lane on the left, 100 m zone): `densemerge net`
+/// had made its merge lanes 106.4 m long for a 100 m shape, and SUMO's 1.5 m
+/// queue measured 0.9 m gaps there (38635f4). Regenerated, and positions in
+/// SUMO's lane length, it holds them.
+#[test]
+fn envelope_network_2_holds_its_gaps_at_1_5_m() {
+    let sc = common::with(&common::bundled("envelope/env2.toml"), |raw| {
+        raw.timeout_s = 20.0;
+        raw.traffic.speed_mps = 3.5;
+        raw.traffic.gap_mean_m = 1.5;
+        raw.traffic.gap_noise_m = 0.25;
+    });
+    assert_gaps_held("envelope/env2.toml at 1.5 m", &sc);
+}
+
+/// Runs `sc` with the ego holding its lane and checks the gaps SUMO's cars keep
+/// in the merge zone against the scenario's distribution.
+fn assert_gaps_held(file: &str, sc: &densemerge::scenario::Scenario) {
+    {
         let zone_end = sc.network().ego_lane_end_s_m;
         let mut gaps = Vec::new();
         let mut obs = FnObserver(|r: &densemerge::episode::StepRecord| {
@@ -34,7 +56,7 @@ fn each_density_holds_its_gaps_in_the_merge_zone() {
             observe_range_m: Some(400.0),
             ..RunOptions::default()
         };
-        let report = run_in_sumo(&sc, 11, &opts, EgoDriver::Rust(&mut hold), &mut (), &mut obs).expect("episode runs");
+        let report = run_in_sumo(sc, 11, &opts, EgoDriver::Rust(&mut hold), &mut (), &mut obs).expect("episode runs");
         assert_eq!(report.result.outcome, Outcome::Timeout, "{file}");
         let n = gaps.len() as f64;
         let mean = gaps.iter().sum::<f64>() / n;

@@ -91,8 +91,29 @@ impl Simulator for FakeSimulator {
             self.overridden.remove(car);
         }
         self.overridden.extend(commands.car_accelerations.iter().copied());
+        for ins in &commands.insertions {
+            self.cars.push(FakeCar {
+                id: ins.id,
+                s_m: ins.front_s_m - crate::test_support::car_at(0, 0.0).length_m / 2.0,
+                speed_mps: ins.speed_mps,
+            });
+        }
         self.received.push(commands.clone());
         Ok(())
+    }
+
+    fn car(&mut self, id: CarId) -> Result<Option<CarSnapshot>, SimError> {
+        let d = road().target_lane_d_m;
+        Ok(self.cars.iter().find(|c| c.id == id).map(|c| CarSnapshot {
+            id,
+            pose: Pose {
+                x_m: c.s_m,
+                y_m: d,
+                heading_rad: 0.0,
+            },
+            speed_mps: c.speed_mps,
+            accel_mps2: 0.0,
+        }))
     }
 
     fn step(&mut self) -> Result<(), SimError> {
@@ -138,6 +159,7 @@ pub fn setup(ego_s_m: f64, timeout_s: f64) -> EpisodeSetup {
         car_width_m: 1.9,
         road: r,
         leader_speed: None,
+        feed: None,
     }
 }
 

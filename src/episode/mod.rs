@@ -24,6 +24,7 @@ pub use setup::EpisodeSetup;
 use crate::geom::contact::EgoBody;
 use crate::policy::EgoPolicy;
 use crate::simulator::{Annotations, Commands, EgoPlacement, SimError, Simulator, Vehicle, WorldSnapshot};
+use crate::traffic::feed::{CarInsertion, QueueFeed};
 use crate::traffic::rear_car::{TrafficModel, TrafficStep};
 use crate::vehicle::bicycle::{BicycleInput, BicycleState};
 use crate::world::{CarId, CarState, WorldView};
@@ -116,6 +117,8 @@ pub struct Episode<'a, 'd> {
     /// Steps of the current stall, and of the longest.
     stall_steps: (u64, u64),
     timings: StepTimings,
+    /// The queue's cars still to enter the simulation.
+    feed: Option<QueueFeed>,
 }
 
 impl<'a, 'd> Episode<'a, 'd> {
@@ -148,6 +151,7 @@ impl<'a, 'd> Episode<'a, 'd> {
             sim_pairs: BTreeSet::new(),
             stall_steps: (0, 0),
             timings: StepTimings::default(),
+            feed: setup.feed.clone(),
         })
     }
 
@@ -254,14 +258,31 @@ impl<'a, 'd> Episode<'a, 'd> {
             Some(profile) => vec![(QUEUE_LEADER, profile.speed_at(next_s))],
             None => Vec::new(),
         };
+        let insertions = self.entering_cars()?;
+
         self.sim.apply(&Commands {
             ego: placement,
             car_accelerations: decided.accelerations,
             car_releases: decided.releases,
             car_speeds,
+            insertions,
             annotations,
         })?;
         Ok(placement)
+    }
+
+    /// The queue's cars that enter now, behind its tail as the simulator has it.
+    fn entering_cars(&mut self) -> Result<Vec<CarInsertion>, SimError> {
+        let Some(feed) = self.feed.as_mut().filter(|f| f.pending() > 0) else {
+            return Ok(Vec::new());
+        };
+        let Some(tail) = self.sim.car(feed.tail())? else {
+            feed.stop();
+            return Ok(Vec::new());
+        };
+        let (centre_s, _) = self.setup.frame.to_road(tail.pose.x_m, tail.pose.y_m);
+        let front_s = centre_s + self.setup.car_length_m / 2.0;
+        Ok(feed.due(self.ego.x_m, front_s, tail.speed_mps))
     }
 
     /// After the simulator's step: its new world, and the ego from it when the simulator drives.

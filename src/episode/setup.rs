@@ -4,6 +4,7 @@
 use crate::geom::RoadFrame;
 use crate::scenario::Scenario;
 use crate::simulator::{Pose, WorldSnapshot};
+use crate::traffic::feed::QueueFeed;
 use crate::traffic::leader::LeaderSpeed;
 use crate::vehicle::bicycle::{BicycleParams, BicycleState};
 use crate::world::{CarState, EgoState, RoadInfo};
@@ -36,6 +37,8 @@ pub struct EpisodeSetup {
     /// The queue leader's speed over time, when it varies (`None`: it keeps
     /// the traffic speed on its own).
     pub leader_speed: Option<LeaderSpeed>,
+    /// The queue's cars not yet in the simulation (`None`: all are in from t = 0).
+    pub feed: Option<QueueFeed>,
 }
 
 impl EpisodeSetup {
@@ -46,6 +49,7 @@ impl EpisodeSetup {
         let half_target = net.target_lane().width_m / 2.0;
         Self {
             leader_speed: Some(sc.traffic.leader_speed()).filter(LeaderSpeed::varies),
+            feed: None,
             step_s: sc.step_s,
             timeout_s: sc.timeout_s,
             sensing_range_m: sc.sensing_range_m,

@@ -481,6 +481,65 @@ mod tests {
         );
     }
 
+    /// Every component of one cell's reward, computed here by hand.
+    #[test]
+    fn the_reward_of_a_stretch_by_hand() {
+        let p = PlannerParams::default();
+        let m = model();
+        assert_eq!(
+            (
+                p.risk_scale_m,
+                m.bike.max_accel_mps2,
+                m.bike.max_brake_mps2,
+                m.bike.max_steer_rad
+            ),
+            (0.15, 2.0, 6.0, 0.5)
+        );
+        // Free stretch [2.4, 17.6]; the ego's body [14.0, 18.8] hangs 1.2 m past
+        // the leader's rear: 3.6 of its 4.8 m are in the gap. Centre on the marking.
+        let cars = [car(1, 0.0, 5.0), car(0, 20.0, 5.0)];
+        let world = SimWorld::new(&p, ego(16.4, 0.0, 5.0), &cars);
+        let it = Interaction::single(0, 1, AgentIntention::Maintain);
+        let run = Stretch {
+            min_distance_m: 0.06,
+            first_contact: None,
+            accel_effort: 20.0,
+            steer_effort: 2.0,
+            steps: 20,
+            binding: 0,
+        };
+        let [risk, success, comfort] = reward(&p, &m, &world, &it, &run, 1.0);
+        assert!((risk - 0.4).abs() < 1e-12, "0.06 m of a 0.15 m scale: {risk}");
+        assert!(
+            (success - 0.5 * 0.75).abs() < 1e-12,
+            "half-way across, 3/4 aligned: {success}"
+        );
+        // Mean |a| 1 m/s² of the 6 m/s² scale, mean |δ| 0.1 of 0.5 rad, averaged.
+        let want = 1.0 - 0.5 * (1.0 / 6.0 + 0.1 / 0.5);
+        assert!((comfort - want).abs() < 1e-12, "{comfort} vs {want}");
+        // Hanging 1.2 m out behind the follower's front instead: body [1.2, 6.0].
+        let behind = SimWorld::new(&p, ego(3.6, 0.0, 5.0), &cars);
+        let success = reward(&p, &m, &behind, &it, &run, 1.0)[1];
+        assert!(
+            (success - 0.5 * 0.75).abs() < 1e-12,
+            "3/4 aligned at the back: {success}"
+        );
+        // On the ego lane's centre nothing is reached, even when nothing is reachable.
+        let home = SimWorld::new(&p, ego(16.4, -1.85, 5.0), &cars);
+        assert_eq!(reward(&p, &m, &home, &it, &run, 0.0)[1], 0.0);
+    }
+
+    #[test]
+    fn the_horizon_speed_is_the_faster_of_the_ego_and_its_gap() {
+        let p = PlannerParams::default();
+        let cars = [car(1, 0.0, 5.0), car(0, 20.0, 7.0)];
+        let it = Interaction::single(0, 1, AgentIntention::Maintain);
+        let slow = SimWorld::new(&p, ego(10.0, -1.85, 3.0), &cars);
+        assert_eq!(reference_speed_mps(&slow, &it), 6.0);
+        let fast = SimWorld::new(&p, ego(10.0, -1.85, 8.0), &cars);
+        assert_eq!(reference_speed_mps(&fast, &it), 8.0);
+    }
+
     #[test]
     fn what_is_reachable_depends_on_the_distance_driven_not_the_speed() {
         let p = PlannerParams::default();
@@ -555,6 +614,38 @@ mod tests {
             matches!(g.chosen, Controller::Intention(_)),
             "a cautious intention remains"
         );
+    }
+
+    /// The expected reward weighs each cell by its response's probability, and
+    /// an unsafe cell prunes its intention unless its response is less likely
+    /// than `min_intention_probability` (the paper's figure again).
+    #[test]
+    fn expectation_and_pruning_follow_the_response_probabilities() {
+        let p = PlannerParams::default();
+        let m = model();
+        let leader_rear = 40.0;
+        let cars = [car(2, leader_rear - 4.8 - 2.4, 5.0), car(1, leader_rear + 2.4, 5.0)];
+        let world = SimWorld::new(&p, ego(leader_rear - 0.3 - 2.4, -0.6, 5.0), &cars);
+        let commit = p.intentions.iter().position(|i| i.name == "commit").expect("commit");
+        let g = play(&p, &m, &world, 0, 1, [0.3, 0.7], 0.1);
+        for e in &g.evals {
+            let [ma, yi] = [AgentIntention::Maintain, AgentIntention::Yield].map(|r| {
+                e.cells
+                    .iter()
+                    .find(|c| c.response == r)
+                    .map(|c| c.reward)
+                    .expect("cell")
+            });
+            for k in 0..3 {
+                let want = 0.3 * ma[k] + 0.7 * yi[k];
+                assert!((e.expected[k] - want).abs() < 1e-12, "{k}: {} vs {want}", e.expected[k]);
+            }
+        }
+        let min = p.min_intention_probability;
+        let at = play(&p, &m, &world, 0, 1, [min, 1.0 - min], 0.1);
+        assert!(!at.evals[commit].admissible, "a response exactly that likely counts");
+        let below = play(&p, &m, &world, 0, 1, [0.8 * min, 1.0 - 0.8 * min], 0.1);
+        assert!(below.evals[commit].admissible, "a less likely one does not");
     }
 
     fn index_of(e: &IntentionEval) -> usize {

@@ -287,6 +287,22 @@ fn clearance(world: &SimWorld, model: &EgoModel, within_m: f64) -> f64 {
 /// Starting inside the safety margin, getting closer by more than this counts as contact, m.
 const CLOSER_TOLERANCE_M: f64 = 0.01;
 
+/// The box distance below which a run starting `start_m` from the nearest car
+/// makes contact, m: the safety margin, or — from a start already inside it —
+/// getting `CLOSER_TOLERANCE_M` closer than the start, and from a start within
+/// twice that tolerance, getting closer by half the start. It stays above zero
+/// for any start apart from touching, so a creep into a car a few millimetres
+/// away is contact (the distance is never below zero; a threshold of zero
+/// could never fire).
+fn contact_threshold_m(margin_m: f64, start_m: f64) -> f64 {
+    let threshold = if start_m >= 2.0 * CLOSER_TOLERANCE_M {
+        start_m - CLOSER_TOLERANCE_M
+    } else {
+        start_m / 2.0
+    };
+    margin_m.min(threshold).max(0.0)
+}
+
 /// Distance beyond which clearances are not resolved (risk saturates well before), m.
 const FAR_M: f64 = 50.0;
 
@@ -335,8 +351,7 @@ pub fn simulate(
     let contact_below = match world.contact_below_m {
         Some(c) => c,
         None => {
-            let start = clearance(world, model, FAR_M);
-            let c = p.safety_margin_m.min(start - CLOSER_TOLERANCE_M).max(0.0);
+            let c = contact_threshold_m(p.safety_margin_m, clearance(world, model, FAR_M));
             world.contact_below_m = Some(c);
             c
         }
@@ -378,6 +393,49 @@ mod tests {
     use crate::geom::contact::car_box;
     use crate::test_support::{car_at, ego_model};
     use rand::{Rng, SeedableRng};
+
+    #[test]
+    fn a_creep_into_a_car_millimetres_away_is_contact() {
+        // Envelope, network 1, 3.5 m/s, 1.5 m gaps, stop-and-go, seed 40000: the
+        // ego crept at 0.1 m/s into a stopped gap leader 2 cm ahead; from a start
+        // within 1 cm the old threshold was zero, which no distance is below.
+        let p = PlannerParams::default();
+        let model = ego_model();
+        for start_m in [0.004, 0.015, 0.05] {
+            let mut ahead = car_at(1, 100.0 + 2.4 + start_m + 2.4);
+            ahead.speed_mps = 0.0;
+            let behind = car_at(0, 80.0);
+            let ego = BicycleState {
+                x_m: 100.0,
+                y_m: 1.85,
+                speed_mps: 0.1,
+                ..Default::default()
+            };
+            let mut world = SimWorld::new(&p, ego, &[behind, ahead]);
+            let run = RunSpec {
+                controller: Controller::Intention(3),
+                interaction: Interaction::single(0, 1, AgentIntention::Maintain),
+                steps: 10,
+                dt_s: 0.1,
+                tape: None,
+                start_step: 0,
+            };
+            let creep = simulate(&p, &model, &mut world, &run, &mut Vec::new());
+            assert!(creep.first_contact.is_some(), "start {start_m} m: {creep:?}");
+            assert!(world.contact_below_m.unwrap_or(0.0) > 0.0);
+        }
+    }
+
+    #[test]
+    fn the_contact_threshold_is_positive_and_continuous() {
+        assert_eq!(contact_threshold_m(0.1, 0.5), 0.1);
+        assert!((contact_threshold_m(0.1, 0.05) - 0.04).abs() < 1e-12);
+        assert!((contact_threshold_m(0.1, 0.02) - 0.01).abs() < 1e-12);
+        assert!((contact_threshold_m(0.1, 0.006) - 0.003).abs() < 1e-12);
+        assert_eq!(contact_threshold_m(0.1, 0.0), 0.0);
+        let below = contact_threshold_m(0.1, 0.02 - 1e-9);
+        assert!((below - 0.01).abs() < 1e-8, "{below}");
+    }
 
     #[test]
     fn starting_inside_the_margin_only_getting_closer_counts_as_contact() {

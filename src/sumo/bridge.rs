@@ -54,6 +54,9 @@ struct Api {
     get_position: Py<PyAny>,
     get_angle: Py<PyAny>,
     get_speed: Py<PyAny>,
+    add_vehicle: Py<PyAny>,
+    move_to: Py<PyAny>,
+
     context_results: Py<PyAny>,
     var_position: i32,
     var_angle: i32,
@@ -84,6 +87,8 @@ impl Api {
             get_position: get("vehicle.getPosition")?,
             get_angle: get("vehicle.getAngle")?,
             get_speed: get("vehicle.getSpeed")?,
+            add_vehicle: get("vehicle.add")?,
+            move_to: get("vehicle.moveTo")?,
             context_results: get("vehicle.getContextSubscriptionResults")?,
             var_position: constant("VAR_POSITION")?,
             var_angle: constant("VAR_ANGLE")?,
@@ -397,6 +402,27 @@ impl Simulator for LibsumoSimulator {
         Ok(())
     }
 
+    fn car(&mut self, id: CarId) -> Result<Option<CarSnapshot>, SimError> {
+        let api = &self.api;
+        let length = self.opts.car_length_m;
+        let sumo_id = vehicle_id(id);
+        Python::attach(|py| -> PyResult<Option<CarSnapshot>> {
+            // SUMO raises for a vehicle it does not know (not yet in, or gone).
+            let Ok(p) = api.get_position.call1(py, (sumo_id.as_str(),)) else {
+                return Ok(None);
+            };
+            let (x, y): (f64, f64) = p.extract(py)?;
+            let angle: f64 = api.get_angle.call1(py, (sumo_id.as_str(),))?.extract(py)?;
+            Ok(Some(CarSnapshot {
+                id,
+                pose: frame::from_sumo(x, y, angle, length),
+                speed_mps: api.get_speed.call1(py, (sumo_id.as_str(),))?.extract(py)?,
+                accel_mps2: 0.0,
+            }))
+        })
+        .map_err(cmd_err("car state"))
+    }
+
     fn step(&mut self) -> Result<(), SimError> {
         Python::attach(|py| -> PyResult<()> {
             self.api.step.call0(py)?;
@@ -482,6 +508,19 @@ impl LibsumoSimulator {
                     api.set_speed_mode.call1(py, (id.as_str(), SPEED_MODE_DEFAULT))?;
                     api.set_speed.call1(py, (id.as_str(), -1.0))?;
                 }
+            }
+            for ins in &cmd.insertions {
+                // `vehicle.add` alone would meet SUMO's insertion checks (a
+                // dense queue fails them); `moveTo` places the car as it is.
+                let id = vehicle_id(ins.id);
+                let kwargs = PyDict::new(py);
+                kwargs.set_item("typeID", format!("{id}_type"))?;
+                kwargs.set_item("departLane", ins.lane_index.to_string())?;
+                kwargs.set_item("departPos", format!("{:.6}", ins.pos_m))?;
+                kwargs.set_item("departSpeed", format!("{:.6}", ins.speed_mps))?;
+                api.add_vehicle
+                    .call(py, (id.as_str(), format!("chain{}", ins.chain_index)), Some(&kwargs))?;
+                api.move_to.call1(py, (id.as_str(), ins.lane_id.as_str(), ins.pos_m))?;
             }
             for &(car, speed) in &cmd.car_speeds {
                 api.set_speed.call1(py, (vehicle_id(car).as_str(), speed))?;

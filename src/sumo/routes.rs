@@ -1,6 +1,7 @@
 //! The per-episode route file: one IDM vehicle type per target-lane car (its
-//! own headway holds its own gap), the cars at their queue positions with
-//! `insertionChecks="none"`, and the ego on its lane. Pure text building; the
+//! own headway holds its own gap), the cars placed at t = 0 at their queue
+//! positions with `insertionChecks="none"` (the rest enter later,
+//! `traffic::feed`), and the ego on its lane. Pure text building; the
 //! bridge writes it to the episode's temporary folder.
 
 use super::ids::{vehicle_id, EGO_ID};
@@ -24,8 +25,15 @@ pub struct EgoDeparture {
     pub sumo_driven: Option<(&'static str, SumoLcSpec, f64)>,
 }
 
-/// The route file's XML text.
-pub fn route_xml(net: &MergeNetwork, traffic: &TrafficSpec, queue: &[QueuedCar], ego: &EgoDeparture) -> String {
+/// The route file's XML text: a vehicle type for each car of `queue`, a
+/// vehicle for each car of `placed` (the others enter later, `traffic::feed`).
+pub fn route_xml(
+    net: &MergeNetwork,
+    traffic: &TrafficSpec,
+    queue: &[QueuedCar],
+    placed: &[QueuedCar],
+    ego: &EgoDeparture,
+) -> String {
     let mut x = String::new();
     // `write!` into a String cannot fail.
     let _ = writeln!(
@@ -79,7 +87,7 @@ pub fn route_xml(net: &MergeNetwork, traffic: &TrafficSpec, queue: &[QueuedCar],
         "    <vehicle id=\"{EGO_ID}\" type=\"ego_type\" route=\"ego_route\" depart=\"0\" departLane=\"{}\" departPos=\"{:.4}\" departSpeed=\"{:.4}\" insertionChecks=\"none\"/>",
         net.ego_lane.index, ego.front_pos_m, ego.speed_mps
     );
-    for car in queue {
+    for car in placed {
         let at = net.locate(car.front_s_m);
         let _ = writeln!(
             x,

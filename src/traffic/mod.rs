@@ -2,6 +2,7 @@
 //! and each car's IDM headway) and the paper's stochastic threshold model that
 //! overrides the rear car.
 
+pub mod feed;
 pub mod guard;
 pub mod leader;
 pub mod queue;

@@ -4,13 +4,13 @@
 <netconvertConfiguration xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://sumo.dlr.de/xsd/netconvertConfiguration.xsd">
 
     <input>
-        <node-files value="/tmp/envnets/env2/env2.nod.xml"/>
-        <edge-files value="/tmp/envnets/env2/env2.edg.xml"/>
-        <connection-files value="/tmp/envnets/env2/env2.con.xml"/>
+        <node-files value="/tmp/tmp.OCe2VTkSsN/env2/env2.nod.xml"/>
+        <edge-files value="/tmp/tmp.OCe2VTkSsN/env2/env2.edg.xml"/>
+        <connection-files value="/tmp/tmp.OCe2VTkSsN/env2/env2.con.xml"/>
     </input>
 
     <output>
-        <output-file value="/tmp/envnets/env2/env2.net.xml"/>
+        <output-file value="/tmp/tmp.OCe2VTkSsN/env2/env2.net.xml"/>
     </output>
 
     <processing>
@@ -33,10 +33,10 @@
         <lane id="downstream_0" index="0" speed="20.00" length="1200.00" width="3.20" shape="100.00,-4.80 1300.00,-4.80"/>
         <lane id="downstream_1" index="1" speed="20.00" length="1200.00" width="3.20" shape="100.00,-1.60 1300.00,-1.60"/>
     </edge>
-    <edge id="merge" from="zone_start" to="zone_end" priority="-1" shape="0.00,3.20 100.00,3.20">
-        <lane id="merge_0" index="0" speed="20.00" length="106.40" width="3.20" shape="0.00,-4.80 100.00,-4.80"/>
-        <lane id="merge_1" index="1" speed="20.00" length="106.40" width="3.20" shape="0.00,-1.60 100.00,-1.60"/>
-        <lane id="merge_2" index="2" speed="20.00" length="106.40" width="3.20" shape="0.00,1.60 100.00,1.60"/>
+    <edge id="merge" from="zone_start" to="zone_end" priority="-1" length="100.00" shape="0.00,3.20 100.00,3.20">
+        <lane id="merge_0" index="0" speed="20.00" length="100.00" width="3.20" shape="0.00,-4.80 100.00,-4.80"/>
+        <lane id="merge_1" index="1" speed="20.00" length="100.00" width="3.20" shape="0.00,-1.60 100.00,-1.60"/>
+        <lane id="merge_2" index="2" speed="20.00" length="100.00" width="3.20" shape="0.00,1.60 100.00,1.60"/>
     </edge>
     <edge id="upstream" from="entry" to="zone_start" priority="-1">
         <lane id="upstream_0" index="0" speed="20.00" length="1200.00" width="3.20" shape="-1200.00,-4.80 0.00,-4.80"/>
