@@ -53,17 +53,17 @@ pub fn traffic_queue(scenario: &Scenario, seed: u64) -> Vec<QueuedCar> {
     build_queue(t, front, back, &mut seeds::stream(seed, "traffic"))
 }
 
-/// How far behind the ego's centre the queue's cars enter SUMO, m: beyond the
-/// sensing range by 2 car lengths, and beyond the observation radius.
+/// How far behind the ego's centre the queue's cars enter SUMO, m: 4 car
+/// lengths beyond the sensing range, one beyond the default observation radius.
 pub fn entry_behind_ego_m(scenario: &Scenario) -> f64 {
     scenario.sensing_range_m + 4.0 * scenario.traffic.car_length_m
 }
 
-/// The queue of `scenario` under `seed`, split into the cars SUMO holds at
-/// t = 0 and the feed of the rest (`traffic::feed`).
-pub fn placed_queue(scenario: &Scenario, seed: u64) -> (Vec<QueuedCar>, Option<QueueFeed>) {
+/// `scenario`'s queue split into the cars SUMO holds at t = 0 and the feed of
+/// the rest (`traffic::feed`).
+pub fn placed_queue(scenario: &Scenario, queue: Vec<QueuedCar>) -> (Vec<QueuedCar>, Option<QueueFeed>) {
     QueueFeed::split(
-        traffic_queue(scenario, seed),
+        queue,
         EpisodeSetup::from_scenario(scenario).ego_start.x_m,
         entry_behind_ego_m(scenario),
         scenario.traffic.car_length_m,
@@ -74,6 +74,13 @@ pub fn placed_queue(scenario: &Scenario, seed: u64) -> (Vec<QueuedCar>, Option<Q
 /// The route file of `scenario` under `seed`: a vehicle type for every car of
 /// the queue, a vehicle for those placed at t = 0.
 pub fn routes_for(scenario: &Scenario, seed: u64) -> String {
+    let queue = traffic_queue(scenario, seed);
+    let (placed, _) = placed_queue(scenario, queue.clone());
+    route_file(scenario, &queue, &placed)
+}
+
+/// The route file of `scenario` for `queue`, of which `placed` are in at t = 0.
+fn route_file(scenario: &Scenario, queue: &[QueuedCar], placed: &[QueuedCar]) -> String {
     let ego = EgoDeparture {
         front_pos_m: scenario.ego.start_offset_m + scenario.ego.length_m,
         speed_mps: scenario.traffic.speed_mps,
@@ -84,13 +91,7 @@ pub fn routes_for(scenario: &Scenario, seed: u64) -> String {
             .sumo_lane_change_model()
             .map(|m| (m, scenario.sumo_lc, scenario.traffic.speed_mps)),
     };
-    route_xml(
-        &scenario.network,
-        &scenario.traffic,
-        &traffic_queue(scenario, seed),
-        &placed_queue(scenario, seed).0,
-        &ego,
-    )
+    route_xml(&scenario.network, &scenario.traffic, queue, placed, &ego)
 }
 
 /// The scenario's own Rust policy (`None`: SUMO drives the ego).
@@ -137,8 +138,13 @@ pub fn make_traffic(scenario: &Scenario, seed: u64) -> Box<dyn TrafficModel> {
     }
 }
 
-/// Starts SUMO for `scenario` under `seed`.
-pub(crate) fn start_sumo(scenario: &Scenario, seed: u64, opts: &RunOptions) -> Result<LibsumoSimulator, SimError> {
+/// Starts SUMO for `scenario` under `seed` on the route file `routes`.
+pub(crate) fn start_sumo(
+    scenario: &Scenario,
+    seed: u64,
+    opts: &RunOptions,
+    routes: &str,
+) -> Result<LibsumoSimulator, SimError> {
     LibsumoSimulator::start(
         SumoOptions {
             sumocfg: scenario.sumocfg.clone(),
@@ -155,14 +161,20 @@ pub(crate) fn start_sumo(scenario: &Scenario, seed: u64, opts: &RunOptions) -> R
             lateral_resolution_m: (scenario.policy == PolicyKind::SumoSl2015)
                 .then_some(scenario.sumo_lc.lateral_resolution_m),
         },
-        &routes_for(scenario, seed),
+        routes,
     )
 }
 
 /// Asks SUMO whether it takes `scenario`: starts it on the scenario's files and
 /// options (one insertion step), then closes it.
 pub fn probe_sumo(scenario: &Scenario) -> Result<(), SimError> {
-    start_sumo(scenario, scenario.seed, &RunOptions::default())?.close()
+    start_sumo(
+        scenario,
+        scenario.seed,
+        &RunOptions::default(),
+        &routes_for(scenario, scenario.seed),
+    )?
+    .close()
 }
 
 /// Runs one episode of `scenario` with `seed` with its own policy and traffic
@@ -198,9 +210,11 @@ pub fn run_in_sumo(
     observer: &mut dyn StepObserver,
 ) -> Result<EpisodeReport, SimError> {
     let started = Instant::now();
-    let mut sim = start_sumo(scenario, seed, opts)?;
+    let queue = traffic_queue(scenario, seed);
+    let (placed, feed) = placed_queue(scenario, queue.clone());
+    let mut sim = start_sumo(scenario, seed, opts, &route_file(scenario, &queue, &placed))?;
     let setup = EpisodeSetup {
-        feed: placed_queue(scenario, seed).1,
+        feed,
         ..EpisodeSetup::from_scenario(scenario)
     };
     let result = run_episode(&mut sim, driver, traffic, &setup, observer)?;
