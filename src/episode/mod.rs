@@ -259,7 +259,6 @@ impl<'a, 'd> Episode<'a, 'd> {
             None => Vec::new(),
         };
         let insertions = self.entering_cars()?;
-
         self.sim.apply(&Commands {
             ego: placement,
             car_accelerations: decided.accelerations,

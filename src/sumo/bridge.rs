@@ -56,7 +56,6 @@ struct Api {
     get_speed: Py<PyAny>,
     add_vehicle: Py<PyAny>,
     move_to: Py<PyAny>,
-
     context_results: Py<PyAny>,
     var_position: i32,
     var_angle: i32,
