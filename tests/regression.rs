@@ -238,3 +238,30 @@ fn envelope_env1_3_5_mps_1_5_m_wave_depth_3_joint_seed_40000_no_creep_into_a_sto
     assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
     assert!(r.straddle_stall_s <= 3.0, "{r:?}");
 }
+
+/// Envelope, network 2, every car blocks, 8 m/s, 3.6 m gaps, stop-and-go,
+/// depth 3 joint, seed 40001 (the soak's one stall over 3 s): standing at its
+/// probe near its lane's end, the ego committed as the queue restarted, found
+/// nothing admissible and stood across the marking under a fallback that only
+/// braked — a standing car cannot steer home. Before (e53281e): a 4.5 s stall to the timeout.
+#[test]
+fn envelope_env2_block_8_mps_3_6_m_wave_depth_3_joint_seed_40001_backs_out_rolling() {
+    let sc = common::with(&common::bundled("envelope/env2.toml"), |raw| {
+        raw.depth = 3;
+        raw.planner.interaction = densemerge::planner::params::InteractionMode::Joint;
+        raw.traffic.speed_mps = 8.0;
+        raw.traffic.gap_mean_m = 3.6;
+        raw.traffic.gap_noise_m = 0.6;
+        raw.traffic.leader_wave = Some(densemerge::traffic::leader::LeaderWave {
+            period_s: 40.0,
+            min_speed_mps: 0.0,
+        });
+        raw.threshold.reaction_min_m = -1.5;
+        raw.threshold.reaction_max_m = -1.5;
+        raw.threshold.yield_min_m = 3.7;
+        raw.threshold.yield_max_m = 3.7;
+    });
+    let r = episode(&sc, 40001);
+    assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
+    assert!(r.straddle_stall_s <= 3.0, "{r:?}");
+}

@@ -119,6 +119,9 @@ pub struct PlannerParams {
     pub roll_share: f64,
     /// Fallback: braking deceleration while returning to the ego lane centre, m/s².
     pub fallback_decel_mps2: f64,
+    /// Fallback with any of the body over the marking: below this speed it
+    /// rolls at it while steering home (a standing car cannot steer), m/s; 0: it stands.
+    pub fallback_roll_mps: f64,
     /// A box distance below this counts as contact in the forward simulation, m.
     pub safety_margin_m: f64,
     /// Box distance at which the risk reward reaches 1, m.
@@ -183,6 +186,7 @@ impl PlannerParams {
         }
         in_range("roll_share", self.roll_share, 0.0, 1.0)?;
         positive("fallback_decel_mps2", self.fallback_decel_mps2)?;
+        in_range("fallback_roll_mps", self.fallback_roll_mps, 0.0, 5.0)?;
         in_range("safety_margin_m", self.safety_margin_m, 0.0, 5.0)?;
         positive("risk_scale_m", self.risk_scale_m)?;
         for (i, w) in self.weights.iter().enumerate() {
@@ -235,6 +239,7 @@ impl Default for PlannerParams {
             ],
             roll_share: 0.3,
             fallback_decel_mps2: 2.0,
+            fallback_roll_mps: 1.0,
             safety_margin_m: 0.1,
             risk_scale_m: 0.15,
             weights: [1.0, 1.0, 1.0],

@@ -3,7 +3,7 @@
 //! per its intention, every other car level-0 IDM on its leader, stepping at the
 //! control step and recording the smallest box distance and the first contact.
 
-use super::intentions::{command, Controller, EgoModel, GapTrack};
+use super::intentions::{command, rear_ahead_of, Controller, EgoModel, GapTrack};
 use super::params::PlannerParams;
 use super::prediction::{fitted_idm, AgentIntention};
 use crate::geom::contact::{car_box, in_path, reach_d_m, EgoBody};
@@ -145,6 +145,7 @@ pub fn gap_track(world: &SimWorld, it: &Interaction) -> GapTrack {
     GapTrack {
         centre_s_m: (l.rear_s_m() + f.front_s_m()) / 2.0,
         speed_mps: (l.speed_mps + f.speed_mps) / 2.0,
+        ahead_rear_s_m: f64::INFINITY,
     }
 }
 
@@ -365,7 +366,11 @@ pub fn simulate(
         binding: 0,
     };
     for k in 1..=steps {
-        let input = command(p, model, controller, &world.ego, Some(gap_track(world, it)));
+        let mut gap = gap_track(world, it);
+        if controller == Controller::Fallback {
+            gap.ahead_rear_s_m = rear_ahead_of(world.ego.x_m, world.cars.iter().map(|c| &c.car));
+        }
+        let input = command(p, model, controller, &world.ego, Some(gap));
         out.binding |= accelerations(p, world, model, it, (live, start_step + k - 1, dt_s), scratch);
         let applied = model.bike.limit(world.ego.steer_rad, input, dt_s);
         world.ego = model.bike.step(&world.ego, input, dt_s);
