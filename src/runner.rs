@@ -43,10 +43,14 @@ pub struct EpisodeReport {
     pub wall_s: f64,
 }
 
-/// The initial target-lane queue of `scenario` under `seed`.
+/// The initial target-lane queue of `scenario` under `seed` (none when the
+/// traffic is SUMO's own demand).
 pub fn traffic_queue(scenario: &Scenario, seed: u64) -> Vec<QueuedCar> {
     let net = &scenario.network;
     let t = &scenario.traffic;
+    if t.from_routes() {
+        return Vec::new();
+    }
     let margin = scenario.sensing_range_m + 2.0 * t.car_length_m;
     let front = net.ego_lane_end_s_m + margin;
     let back = net.ego_lane_start_s_m - t.leader_speed().travel_m(scenario.timeout_s) - margin;
@@ -62,6 +66,9 @@ pub fn entry_behind_ego_m(scenario: &Scenario) -> f64 {
 /// `scenario`'s queue split into the cars SUMO holds at t = 0 and the feed of
 /// the rest (`traffic::feed`).
 pub fn placed_queue(scenario: &Scenario, queue: Vec<QueuedCar>) -> (Vec<QueuedCar>, Option<QueueFeed>) {
+    if queue.is_empty() {
+        return (queue, None);
+    }
     QueueFeed::split(
         queue,
         EpisodeSetup::from_scenario(scenario).ego_start.x_m,
@@ -82,6 +89,7 @@ pub fn routes_for(scenario: &Scenario, seed: u64) -> String {
 /// The route file of `scenario` for `queue`, of which `placed` are in at t = 0.
 fn route_file(scenario: &Scenario, queue: &[QueuedCar], placed: &[QueuedCar]) -> String {
     let ego = EgoDeparture {
+        depart_s: scenario.traffic.warmup_s,
         front_pos_m: scenario.ego.start_offset_m + scenario.ego.length_m,
         speed_mps: scenario.traffic.speed_mps,
         length_m: scenario.ego.length_m,
@@ -150,12 +158,13 @@ pub(crate) fn start_sumo(
             sumocfg: scenario.sumocfg.clone(),
             step_s: scenario.step_s,
             seed: seeds::sumo_seed(seed),
+            route_files: scenario.route_files.clone(),
+            ego_depart_s: scenario.traffic.warmup_s,
             fcd_output: opts.fcd_output.clone(),
             observe_range_m: opts
                 .observe_range_m
                 .unwrap_or(scenario.sensing_range_m + 3.0 * scenario.traffic.car_length_m),
             ego_length_m: scenario.ego.length_m,
-            car_length_m: scenario.traffic.car_length_m,
             ego_driven_by_sumo: scenario.policy.sumo_lane_change_model().is_some(),
             gui: opts.gui.clone(),
             lateral_resolution_m: (scenario.policy == PolicyKind::SumoSl2015)

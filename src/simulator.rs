@@ -5,6 +5,7 @@
 use crate::policy::PolicyStatus;
 use crate::traffic::feed::CarInsertion;
 use crate::traffic::threshold::Mode;
+use crate::vehicle::idm::IdmParams;
 use crate::world::CarId;
 use std::sync::Arc;
 
@@ -41,6 +42,13 @@ pub struct CarSnapshot {
     pub speed_mps: f64,
     /// Acceleration over the last step, m/s².
     pub accel_mps2: f64,
+    /// Length, m (the simulator's own, from the car's vehicle type).
+    pub length_m: f64,
+    /// Width, m.
+    pub width_m: f64,
+    /// Its car-following model as IDM parameters, as the simulator has them
+    /// (`None`: not known).
+    pub idm: Option<IdmParams>,
 }
 
 /// The simulated world after a step.
@@ -52,7 +60,7 @@ pub struct WorldSnapshot {
     pub ego: Option<Pose>,
     /// The ego's speed as the simulator has it, m/s.
     pub ego_speed_mps: f64,
-    /// Traffic cars within the observation range, by id.
+    /// Traffic cars within the observation range, on any lane, by id.
     pub cars: Vec<CarSnapshot>,
     /// Collisions the simulator itself reported in the last step: (collider, victim).
     pub reported_collisions: Vec<(Vehicle, Vehicle)>,
@@ -114,6 +122,8 @@ pub enum SimErrorKind {
 #[derive(Debug, Clone)]
 pub struct SimError {
     kind: SimErrorKind,
+    /// For `Rejected`: the scenario key whose file SUMO refused.
+    key: &'static str,
     what: String,
     source: Option<Arc<dyn std::error::Error + Send + Sync>>,
 }
@@ -123,15 +133,18 @@ impl SimError {
     pub fn setup(what: impl Into<String>) -> Self {
         Self {
             kind: SimErrorKind::Setup,
+            key: "",
             what: what.into(),
             source: None,
         }
     }
 
-    /// The simulator refused the scenario's input while `what`, because of `source`.
+    /// The simulator refused the scenario's input while `what`, because of
+    /// `source`; the scenario key to blame is `network.sumocfg` unless [`SimError::blaming`] says otherwise.
     pub fn rejected(what: impl Into<String>, source: impl std::error::Error + Send + Sync + 'static) -> Self {
         Self {
             kind: SimErrorKind::Rejected,
+            key: "network.sumocfg",
             what: what.into(),
             source: Some(Arc::new(source)),
         }
@@ -141,6 +154,7 @@ impl SimError {
     pub fn command(what: impl Into<String>, source: Option<Box<dyn std::error::Error + Send + Sync>>) -> Self {
         Self {
             kind: SimErrorKind::Command,
+            key: "",
             what: what.into(),
             source: source.map(Arc::from),
         }
@@ -149,6 +163,17 @@ impl SimError {
     /// Its kind.
     pub fn kind(&self) -> SimErrorKind {
         self.kind
+    }
+
+    /// The same error, blaming scenario key `key` (e.g. `traffic.route_files`).
+    pub fn blaming(mut self, key: &'static str) -> Self {
+        self.key = key;
+        self
+    }
+
+    /// For a refusal, the scenario key whose file the simulator refused.
+    pub fn key(&self) -> Option<&'static str> {
+        (self.kind == SimErrorKind::Rejected).then_some(self.key)
     }
 
     /// True when the user's input or installation is the cause (exit code 2).

@@ -13,7 +13,11 @@ use std::process::ExitCode;
 /// beside it continues, lane widths, the merge-zone length and that the network is
 /// long enough to hold traffic for the whole episode; then asks SUMO itself
 /// whether it takes the scenario's configuration, network and options (SUMO is
-/// started and closed, no episode runs). Exits 0 when valid, 2 with a one-line
+/// started and closed, no episode runs). With traffic from route files
+/// (`traffic.source = "routes"`), SUMO reads every route at the start and runs
+/// the warm-up until the ego departs: unknown edges, vehicle types or routes,
+/// and demand of which nothing can be inserted are refused, naming
+/// `traffic.route_files` and SUMO's reason. Exits 0 when valid, 2 with a one-line
 /// reason when not.
 #[derive(Debug, Args)]
 pub struct CheckArgs {
@@ -25,14 +29,27 @@ pub(super) fn run(args: CheckArgs) -> anyhow::Result<ExitCode> {
     let sc = scenario::load(&args.scenario).map_err(bad_input)?;
     probe_sumo(&sc).map_err(sim_error_in(sc.file()))?;
     let net = &sc.network();
+    let traffic = if sc.traffic().from_routes() {
+        let files: Vec<String> = sc.route_files().iter().map(|f| f.display().to_string()).collect();
+        format!(
+            "traffic from SUMO's route files {} after a {} s warm-up, ego at {} m/s",
+            files.join(", "),
+            sc.traffic().warmup_s,
+            sc.traffic().speed_mps
+        )
+    } else {
+        format!(
+            "gap {} ± {} m at {} m/s",
+            sc.traffic().gap_mean_m,
+            sc.traffic().gap_noise_m,
+            sc.traffic().speed_mps
+        )
+    };
     println!(
-        "{}: ok — scenario '{}', policy {}, gap {} ± {} m at {} m/s; network {}: ego lane '{}' ends after a {:.1} m merge zone, target lane '{}' continues ({} lanes in its chain, {:.0} m upstream, {:.0} m downstream)",
+        "{}: ok — scenario '{}', policy {}, {traffic}; network {}: ego lane '{}' ends after a {:.1} m merge zone, target lane '{}' continues ({} lanes in its chain, {:.0} m upstream, {:.0} m downstream)",
         sc.file().display(),
         sc.name(),
         sc.policy(),
-        sc.traffic().gap_mean_m,
-        sc.traffic().gap_noise_m,
-        sc.traffic().speed_mps,
         net.net_file.display(),
         net.ego_lane.id,
         net.merge_zone_m(),

@@ -41,8 +41,9 @@ pub fn sim_error_in(scenario: &std::path::Path) -> impl Fn(densemerge::simulator
         use densemerge::simulator::SimErrorKind;
         match e.kind() {
             SimErrorKind::Rejected => anyhow::Error::new(BadInput(format!(
-                "{}: key 'network.sumocfg': {}",
+                "{}: key '{}': {}",
                 scenario.display(),
+                e.key().unwrap_or("network.sumocfg"),
                 e.chain()
             ))),
             SimErrorKind::Setup => anyhow::Error::new(BadInput(e.chain())),

@@ -12,12 +12,34 @@ use crate::vehicle::bicycle::{BicycleParams, BicycleState};
 use crate::world::CarId;
 use std::collections::BTreeMap;
 
-/// A car of the scripted world: centre `s`, m, and speed, m/s, on the target lane's centre.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// A car of the scripted world: centre `s`, m, and speed, m/s, on the target
+/// lane's centre (or `lane_shift_m` beside it), 4.8 m × 1.9 m.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct FakeCar {
     pub id: CarId,
     pub s_m: f64,
     pub speed_mps: f64,
+    /// Lateral shift from the target lane's centre, m (another lane: ± a lane width).
+    pub lane_shift_m: f64,
+}
+
+impl FakeCar {
+    fn snapshot(&self, accel_mps2: f64) -> CarSnapshot {
+        let model = crate::test_support::car_at(0, 0.0);
+        CarSnapshot {
+            id: self.id,
+            pose: Pose {
+                x_m: self.s_m,
+                y_m: road().target_lane_d_m + self.lane_shift_m,
+                heading_rad: 0.0,
+            },
+            speed_mps: self.speed_mps,
+            accel_mps2,
+            length_m: model.length_m,
+            width_m: model.width_m,
+            idm: None,
+        }
+    }
 }
 
 /// The scripted simulator.
@@ -51,7 +73,6 @@ impl FakeSimulator {
 
 impl Simulator for FakeSimulator {
     fn observe(&mut self) -> Result<WorldSnapshot, SimError> {
-        let d = road().target_lane_d_m;
         let after = self.steps;
         Ok(WorldSnapshot {
             time_s: self.steps as f64 * self.step_s,
@@ -60,16 +81,7 @@ impl Simulator for FakeSimulator {
             cars: self
                 .cars
                 .iter()
-                .map(|c| CarSnapshot {
-                    id: c.id,
-                    pose: Pose {
-                        x_m: c.s_m,
-                        y_m: d,
-                        heading_rad: 0.0,
-                    },
-                    speed_mps: c.speed_mps,
-                    accel_mps2: self.overridden.get(&c.id).copied().unwrap_or(0.0),
-                })
+                .map(|c| c.snapshot(self.overridden.get(&c.id).copied().unwrap_or(0.0)))
                 .collect(),
             reported_collisions: self
                 .collisions_after
@@ -96,6 +108,7 @@ impl Simulator for FakeSimulator {
                 id: ins.id,
                 s_m: ins.front_s_m - crate::test_support::car_at(0, 0.0).length_m / 2.0,
                 speed_mps: ins.speed_mps,
+                ..FakeCar::default()
             });
         }
         self.received.push(commands.clone());
@@ -103,17 +116,7 @@ impl Simulator for FakeSimulator {
     }
 
     fn car(&mut self, id: CarId) -> Result<Option<CarSnapshot>, SimError> {
-        let d = road().target_lane_d_m;
-        Ok(self.cars.iter().find(|c| c.id == id).map(|c| CarSnapshot {
-            id,
-            pose: Pose {
-                x_m: c.s_m,
-                y_m: d,
-                heading_rad: 0.0,
-            },
-            speed_mps: c.speed_mps,
-            accel_mps2: 0.0,
-        }))
+        Ok(self.cars.iter().find(|c| c.id == id).map(|c| c.snapshot(0.0)))
     }
 
     fn step(&mut self) -> Result<(), SimError> {
@@ -156,7 +159,6 @@ pub fn setup(ego_s_m: f64, timeout_s: f64) -> EpisodeSetup {
             steer_rad: 0.0,
         },
         car_length_m: 4.8,
-        car_width_m: 1.9,
         road: r,
         leader_speed: None,
         feed: None,

@@ -119,6 +119,8 @@ pub struct Episode<'a, 'd> {
     timings: StepTimings,
     /// The queue's cars still to enter the simulation.
     feed: Option<QueueFeed>,
+    /// Cars whose own IDM the traffic model has been told.
+    met: BTreeSet<CarId>,
 }
 
 impl<'a, 'd> Episode<'a, 'd> {
@@ -136,7 +138,7 @@ impl<'a, 'd> Episode<'a, 'd> {
             EgoDriver::Rust(_) => setup.ego_start,
             EgoDriver::Simulator => setup.ego_from_snapshot(&snapshot).ok_or_else(lost_ego)?,
         };
-        Ok(Self {
+        let mut episode = Self {
             sim,
             driver,
             traffic,
@@ -152,7 +154,10 @@ impl<'a, 'd> Episode<'a, 'd> {
             stall_steps: (0, 0),
             timings: StepTimings::default(),
             feed: setup.feed.clone(),
-        })
+            met: BTreeSet::new(),
+        };
+        episode.meet_new_cars();
+        Ok(episode)
     }
 
     /// Ticks until the episode ends.
@@ -197,7 +202,7 @@ impl<'a, 'd> Episode<'a, 'd> {
     fn sense(&self) -> Vec<CarState> {
         self.cars
             .iter()
-            .filter(|c| (c.s_m - self.ego.x_m).abs() <= self.setup.sensing_range_m)
+            .filter(|c| (c.s_m - self.ego.x_m).abs() <= self.setup.sensing_range_m && self.setup.on_target_lane(c))
             .copied()
             .collect()
     }
@@ -284,9 +289,20 @@ impl<'a, 'd> Episode<'a, 'd> {
         Ok(feed.due(self.ego.x_m, front_s, tail.speed_mps))
     }
 
+    /// Tells the traffic model the own IDM of every car seen for the first time.
+    fn meet_new_cars(&mut self) {
+        for c in &self.snapshot.cars {
+            if let Some(idm) = c.idm.filter(|_| !self.met.contains(&c.id)) {
+                self.met.insert(c.id);
+                self.traffic.meet(c.id, idm);
+            }
+        }
+    }
+
     /// After the simulator's step: its new world, and the ego from it when the simulator drives.
     fn observe_after_step(&mut self, rust_driven: bool) -> Result<(), SimError> {
         self.snapshot = self.sim.observe()?;
+        self.meet_new_cars();
         if !rust_driven {
             self.ego = self.setup.ego_from_snapshot(&self.snapshot).ok_or_else(lost_ego)?;
         }
@@ -402,6 +418,38 @@ mod tests {
     }
 
     #[test]
+    fn cars_off_the_target_lane_are_not_the_policys_but_are_still_hit() {
+        let s = setup(20.0, 30.0);
+        let lane = 2.0 * s.road.target_lane_d_m;
+        // One target-lane car, one on the lane beyond it, and one standing on the
+        // ego's own lane 30 m ahead, into which the ego (holding its lane) drives.
+        let car = |id, s_m, speed_mps, lane_shift_m| FakeCar {
+            id: CarId(id),
+            s_m,
+            speed_mps,
+            lane_shift_m,
+        };
+        let mut sim = FakeSimulator::new(
+            &s,
+            vec![
+                car(1, 30.0, 5.0, 0.0),
+                car(2, 25.0, 5.0, lane),
+                car(3, 50.0, 0.0, -lane),
+            ],
+        );
+        let mut hold = Scripted(|_: &WorldView| BicycleInput::default());
+        let mut seen = Vec::new();
+        let r = run(
+            &s,
+            &mut sim,
+            &mut hold,
+            &mut FnDecisionObserver(|d: &DecisionRecord| seen.extend(d.visible.iter().map(|c| c.id))),
+        );
+        assert!(!seen.is_empty() && seen.iter().all(|&c| c == CarId(1)), "{seen:?}");
+        assert_eq!(r.outcome, Outcome::Collision, "{r:?}");
+    }
+
+    #[test]
     fn swerving_into_a_car_alongside_is_a_collision_with_that_car() {
         let s = setup(20.0, 30.0);
         let mut sim = FakeSimulator::new(
@@ -410,6 +458,7 @@ mod tests {
                 id: CarId(4),
                 s_m: 20.0,
                 speed_mps: 5.0,
+                ..FakeCar::default()
             }],
         );
         let r = run(&s, &mut sim, &mut swerve(), &mut ());
@@ -490,6 +539,7 @@ mod tests {
             id: CarId(7),
             s_m: 60.0,
             speed_mps: 5.0,
+            ..FakeCar::default()
         };
         let mut sim = FakeSimulator::new(&s, vec![car]);
         let (a, b) = ego_hit_by(CarId(7));
@@ -523,11 +573,13 @@ mod tests {
                     id: CarId(1),
                     s_m: 40.0,
                     speed_mps: 5.0,
+                    ..FakeCar::default()
                 },
                 FakeCar {
                     id: CarId(2),
                     s_m: 120.0,
                     speed_mps: 5.0,
+                    ..FakeCar::default()
                 },
             ],
         );

@@ -28,10 +28,9 @@ pub struct EpisodeSetup {
     pub ego_width_m: f64,
     /// Ego state at t = 0 (road frame as a Cartesian frame: x = s, y = d).
     pub ego_start: BicycleState,
-    /// Traffic car length, m.
+    /// The parametric queue's car length, m (where its cars enter; every car's
+    /// own size comes from the simulator).
     pub car_length_m: f64,
-    /// Traffic car width, m.
-    pub car_width_m: f64,
     /// Road facts given to the policy.
     pub road: RoadInfo,
     /// The queue leader's speed over time, when it varies (`None`: it keeps
@@ -65,7 +64,6 @@ impl EpisodeSetup {
                 steer_rad: 0.0,
             },
             car_length_m: sc.traffic.car_length_m,
-            car_width_m: sc.traffic.car_width_m,
             road: RoadInfo {
                 ego_lane_d_m: -half_ego_lane,
                 target_lane_d_m: half_target,
@@ -109,6 +107,13 @@ impl EpisodeSetup {
         }
     }
 
+    /// Whether a car's centre is on the target lane (between the marking and the
+    /// target lane's far side): the cars the ego merges among. Cars on other
+    /// lanes are still checked for contact.
+    pub fn on_target_lane(&self, car: &CarState) -> bool {
+        car.d_m > 0.0 && car.d_m < 2.0 * self.road.target_lane_d_m
+    }
+
     /// Every reported car in the road frame, sorted by `s`.
     pub fn cars_in_road_frame(&self, snap: &WorldSnapshot) -> Vec<CarState> {
         let mut cars: Vec<CarState> = snap
@@ -122,8 +127,8 @@ impl EpisodeSetup {
                     d_m: d,
                     speed_mps: c.speed_mps,
                     accel_mps2: c.accel_mps2,
-                    length_m: self.car_length_m,
-                    width_m: self.car_width_m,
+                    length_m: c.length_m,
+                    width_m: c.width_m,
                 }
             })
             .collect();

@@ -36,6 +36,7 @@ pub struct Scenario {
     pub(crate) sensing_range_m: f64,
     pub(crate) merge_zone_m: f64,
     pub(crate) sumocfg: PathBuf,
+    pub(crate) route_files: Vec<PathBuf>,
     pub(crate) network: MergeNetwork,
     pub(crate) traffic: TrafficSpec,
     pub(crate) ego: EgoSpec,
@@ -93,6 +94,10 @@ impl Scenario {
     /// The SUMO configuration, resolved.
     pub fn sumocfg(&self) -> &Path {
         &self.sumocfg
+    }
+    /// With `traffic.source = "routes"`: the SUMO route files, resolved.
+    pub fn route_files(&self) -> &[PathBuf] {
+        &self.route_files
     }
     /// The checked network.
     pub fn network(&self) -> &MergeNetwork {
@@ -156,6 +161,10 @@ impl Scenario {
         let mut bytes = keys;
         bytes.extend_from_slice(&self.network.text_fnv.to_le_bytes());
         bytes.extend_from_slice(&self.sumocfg_fnv.to_le_bytes());
+        for f in &self.route_files {
+            let text = crate::files::read_text(f).unwrap_or_default();
+            bytes.extend_from_slice(&crate::files::fnv1a64(text.as_bytes()).to_le_bytes());
+        }
         bytes.extend_from_slice(env!("CARGO_PKG_VERSION").as_bytes());
         format!("{:016x}", crate::files::fnv1a64(&bytes))
     }

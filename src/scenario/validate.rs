@@ -44,6 +44,7 @@ fn on_network(
 ) -> Result<Scenario, ScenarioError> {
     check_network_fit(&raw, network).map_err(|e| invalid(file, e))?;
     let sumocfg = file.parent().unwrap_or(Path::new(".")).join(&raw.network.sumocfg);
+    let route_files = route_files(file, &raw.traffic.route_files).map_err(|e| invalid(file, e))?;
     let name = raw.name.clone().unwrap_or_else(|| {
         file.file_stem()
             .map(|s| s.to_string_lossy().into_owned())
@@ -60,6 +61,7 @@ fn on_network(
         sensing_range_m: raw.sensing_range_m,
         merge_zone_m: raw.merge_zone_m,
         sumocfg,
+        route_files,
         network: network.clone(),
         traffic: raw.traffic.clone(),
         ego: raw.ego,
@@ -70,6 +72,28 @@ fn on_network(
         raw,
         sumocfg_fnv,
     })
+}
+
+/// `traffic.route_files` resolved against the scenario's folder; each must be a file.
+fn route_files(file: &Path, names: &[String]) -> Result<Vec<std::path::PathBuf>, ParamError> {
+    let dir = file.parent().unwrap_or(Path::new("."));
+    names
+        .iter()
+        .map(|name| {
+            let path = dir.join(name);
+            if path.is_file() {
+                Ok(path)
+            } else {
+                Err(ParamError::new(
+                    "traffic.route_files",
+                    format!(
+                        "expected SUMO route files (relative to the scenario), got '{name}': no file at {}",
+                        path.display()
+                    ),
+                ))
+            }
+        })
+        .collect()
 }
 
 fn invalid(file: &Path, e: ParamError) -> ScenarioError {
@@ -140,7 +164,8 @@ fn check_ego_against_traffic(raw: &RawScenario) -> Result<(), ParamError> {
 }
 
 /// The zone length matches, and the network is long enough upstream and
-/// downstream for the queue to travel for the whole timeout.
+/// downstream for the queue to travel for the whole timeout (the queue's
+/// concern only: route-file demand enters where SUMO's routes start).
 fn check_network_fit(raw: &RawScenario, network: &MergeNetwork) -> Result<(), ParamError> {
     let net_file = network.net_file.display();
     if (network.merge_zone_m() - raw.merge_zone_m).abs() > 0.5 {
@@ -154,6 +179,10 @@ fn check_network_fit(raw: &RawScenario, network: &MergeNetwork) -> Result<(), Pa
         ));
     }
     let t = &raw.traffic;
+    if t.from_routes() {
+        // SUMO's own demand enters where its routes start; nothing to hold.
+        return Ok(());
+    }
     let travel = t.leader_speed().travel_m(raw.timeout_s);
     let margin = raw.sensing_range_m + 2.0 * t.car_length_m;
     let need_up = travel + margin - network.ego_lane_start_s_m;

@@ -5,9 +5,10 @@
 
 use super::frame;
 use super::gui::{GuiOptions, GuiView};
-use super::ids::{car_of, vehicle_id, vehicle_of, EGO_ID};
+use super::ids::{car_of, reset_foreign_names, vehicle_id, vehicle_of, EGO_ID};
 use super::python::check_installation;
 use crate::simulator::{CarSnapshot, Commands, SimError, Simulator, WorldSnapshot};
+use crate::vehicle::idm::IdmParams;
 use crate::world::CarId;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -26,14 +27,16 @@ pub struct SumoOptions {
     pub step_s: f64,
     /// SUMO's `--seed`.
     pub seed: u32,
+    /// The user's route files, after the episode's own (traffic from SUMO's demand).
+    pub route_files: Vec<PathBuf>,
+    /// When the ego departs, s (the demand's warm-up before it).
+    pub ego_depart_s: f64,
     /// Where SUMO writes its FCD output, if anywhere.
     pub fcd_output: Option<PathBuf>,
     /// Radius around the ego within which cars are reported, m.
     pub observe_range_m: f64,
     /// Ego length, m (front bumper ↔ centre).
     pub ego_length_m: f64,
-    /// Traffic car length, m.
-    pub car_length_m: f64,
     /// SUMO drives the ego itself (its speed and lane-change modes stay SUMO's).
     pub ego_driven_by_sumo: bool,
     /// `--lateral-resolution` (the sublane model), m; `None`: off.
@@ -54,6 +57,15 @@ struct Api {
     get_position: Py<PyAny>,
     get_angle: Py<PyAny>,
     get_speed: Py<PyAny>,
+    get_length: Py<PyAny>,
+    get_width: Py<PyAny>,
+    get_max_speed: Py<PyAny>,
+    get_speed_factor: Py<PyAny>,
+    get_allowed_speed: Py<PyAny>,
+    get_tau: Py<PyAny>,
+    get_min_gap: Py<PyAny>,
+    get_accel: Py<PyAny>,
+    get_decel: Py<PyAny>,
     add_vehicle: Py<PyAny>,
     move_to: Py<PyAny>,
     context_results: Py<PyAny>,
@@ -86,6 +98,15 @@ impl Api {
             get_position: get("vehicle.getPosition")?,
             get_angle: get("vehicle.getAngle")?,
             get_speed: get("vehicle.getSpeed")?,
+            get_length: get("vehicle.getLength")?,
+            get_width: get("vehicle.getWidth")?,
+            get_max_speed: get("vehicle.getMaxSpeed")?,
+            get_speed_factor: get("vehicle.getSpeedFactor")?,
+            get_allowed_speed: get("vehicle.getAllowedSpeed")?,
+            get_tau: get("vehicle.getTau")?,
+            get_min_gap: get("vehicle.getMinGap")?,
+            get_accel: get("vehicle.getAccel")?,
+            get_decel: get("vehicle.getDecel")?,
             add_vehicle: get("vehicle.add")?,
             move_to: get("vehicle.moveTo")?,
             context_results: get("vehicle.getContextSubscriptionResults")?,
@@ -186,6 +207,37 @@ fn start_sumo(py: Python<'_>, ls: &Bound<'_, PyModule>, args: Vec<String>, opts:
     Ok(())
 }
 
+/// A refusal with the user's route files blames them (`traffic.route_files`)
+/// when SUMO takes the same start without them.
+fn blame_route_files(
+    py: Python<'_>,
+    ls: &Bound<'_, PyModule>,
+    refused: SimError,
+    opts: &SumoOptions,
+    route_file: &std::path::Path,
+    settings_file: &std::path::Path,
+) -> SimError {
+    if opts.route_files.is_empty() || refused.key().is_none() {
+        return refused;
+    }
+    let without = SumoOptions {
+        route_files: Vec::new(),
+        gui: None,
+        fcd_output: None,
+        ..opts.clone()
+    };
+    let Ok(args) = sumo_args(&without, route_file, settings_file) else {
+        return refused;
+    };
+    match start_sumo(py, ls, args, &without) {
+        Ok(()) => {
+            let _ = ls.getattr("close").and_then(|c| c.call0());
+            refused.blaming("traffic.route_files")
+        }
+        Err(_) => refused,
+    }
+}
+
 /// How often traci retries connecting to sumo-gui (waits 1 + 2 + … s).
 const GUI_CONNECT_RETRIES: u32 = 4;
 
@@ -205,7 +257,11 @@ fn sumo_args(
         "-c".into(),
         opts.sumocfg.to_string_lossy().into_owned(),
         "--route-files".into(),
-        route_file.to_string_lossy().into_owned(),
+        std::iter::once(route_file)
+            .chain(opts.route_files.iter().map(PathBuf::as_path))
+            .map(|f| f.to_string_lossy().into_owned())
+            .collect::<Vec<_>>()
+            .join(","),
         "--step-length".into(),
         format!("{}", opts.step_s),
         "--seed".into(),
@@ -227,6 +283,11 @@ fn sumo_args(
             args.push("--quit-on-end".into());
         }
     }
+    if !opts.route_files.is_empty() {
+        // Every route read at the start, so that a bad one is refused there
+        // and not when its vehicle is due.
+        args.extend(["--route-steps".to_string(), "0".into()]);
+    }
     if let Some(res) = opts.lateral_resolution_m {
         args.push("--lateral-resolution".into());
         args.push(format!("{res}"));
@@ -238,11 +299,52 @@ fn sumo_args(
     Ok(args)
 }
 
+/// Steps SUMO until the ego is in (its departure step, after any warm-up).
+/// A warm-up of the user's demand in which SUMO inserted none of the vehicles
+/// it loaded is an error: the demand cannot enter the network.
+fn step_until_ego_departs(ls: &Bound<'_, PyModule>, api: &Api, opts: &SumoOptions) -> PyResult<()> {
+    let py = ls.py();
+    let id_list = ls.getattr("vehicle")?.getattr("getIDList")?;
+    let simulation = ls.getattr("simulation")?;
+    let (loaded_now, departed_now) = (
+        simulation.getattr("getLoadedNumber")?,
+        simulation.getattr("getDepartedNumber")?,
+    );
+    let (mut loaded, mut departed) = (0i64, 0i64);
+    let steps = (opts.ego_depart_s / opts.step_s).ceil() as u64 + 1;
+    for _ in 0..steps {
+        api.step.call0(py)?;
+        if opts.ego_depart_s <= 0.0 {
+            return Ok(());
+        }
+        loaded += loaded_now.call0()?.extract::<i64>()?;
+        departed += departed_now.call0()?.extract::<i64>()?;
+        let ids: Vec<String> = id_list.call0()?.extract()?;
+        if ids.iter().any(|id| id == EGO_ID) {
+            // The ego itself is one of the loaded and departed.
+            if loaded > 1 && departed <= 1 && opts.ego_depart_s >= MIN_WARMUP_TO_JUDGE_S {
+                return Err(pyo3::exceptions::PyValueError::new_err(format!(
+                    "SUMO inserted none of the {} vehicles the route files loaded in the {} s warm-up (is their depart lane, position or speed possible?)",
+                    loaded - 1,
+                    opts.ego_depart_s
+                )));
+            }
+            return Ok(());
+        }
+    }
+    Err(pyo3::exceptions::PyRuntimeError::new_err(format!(
+        "SUMO did not insert the ego at its departure ({} s); is its place on the ego lane free?",
+        opts.ego_depart_s
+    )))
+}
+
+/// The shortest warm-up after which a demand with no inserted vehicle is refused, s.
+const MIN_WARMUP_TO_JUDGE_S: f64 = 10.0;
+
 /// The insertion step, the ego's modes (Rust drives it unless SUMO does), the
 /// context subscription around the ego; returns SUMO's version.
 fn prepare_episode(ls: &Bound<'_, PyModule>, api: &Api, opts: &SumoOptions) -> PyResult<String> {
-    let py = ls.py();
-    api.step.call0(py)?;
+    step_until_ego_departs(ls, api, opts)?;
     let vehicle = ls.getattr("vehicle")?;
     if !opts.ego_driven_by_sumo {
         vehicle.getattr("setSpeedMode")?.call1((EGO_ID, 0))?;
@@ -273,6 +375,8 @@ pub struct LibsumoSimulator {
     closed: bool,
     /// Cars currently under Rust's acceleration control.
     overridden: BTreeSet<CarId>,
+    /// Each car's type as SUMO has it, asked once.
+    sizes: BTreeMap<CarId, CarType>,
     /// The viewer, in sumo-gui.
     view: Option<GuiView>,
     /// Where the last observation had each car and the ego (world centres, m), for the viewer.
@@ -280,6 +384,45 @@ pub struct LibsumoSimulator {
     ego_position: Option<(f64, f64)>,
     _route_dir: tempfile::TempDir,
     _lock: MutexGuard<'static, ()>,
+}
+
+/// A car's size, m, and car-following parameters as SUMO has them.
+#[derive(Debug, Clone, Copy)]
+struct CarType {
+    length_m: f64,
+    width_m: f64,
+    idm: IdmParams,
+}
+
+/// Car `car`'s type as its SUMO vehicle `sumo_id` has it, asked once: its
+/// size, and IDM with SUMO's desired speed (its speed factor times the
+/// lane's limit, at most its maximum), `tau`, `minGap`, `accel` and `decel`.
+fn type_of(
+    py: Python<'_>,
+    api: &Api,
+    types: &mut BTreeMap<CarId, CarType>,
+    car: CarId,
+    sumo_id: &str,
+) -> PyResult<CarType> {
+    if let Some(&t) = types.get(&car) {
+        return Ok(t);
+    }
+    let ask = |f: &Py<PyAny>| -> PyResult<f64> { f.call1(py, (sumo_id,))?.extract(py) };
+    let desired = ask(&api.get_max_speed)?.min(ask(&api.get_speed_factor)? * ask(&api.get_allowed_speed)?);
+    let t = CarType {
+        length_m: ask(&api.get_length)?,
+        width_m: ask(&api.get_width)?,
+        idm: IdmParams {
+            desired_speed_mps: desired,
+            time_headway_s: ask(&api.get_tau)?,
+            min_gap_m: ask(&api.get_min_gap)?,
+            max_accel_mps2: ask(&api.get_accel)?,
+            comfort_decel_mps2: ask(&api.get_decel)?,
+            ..IdmParams::default()
+        },
+    };
+    types.insert(car, t);
+    Ok(t)
 }
 
 fn cmd_err(what: &str) -> impl Fn(PyErr) -> SimError + '_ {
@@ -295,6 +438,7 @@ impl LibsumoSimulator {
             check_display()?;
         }
         let lock = LIBSUMO.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+        reset_foreign_names();
         let route_dir = tempfile::Builder::new()
             .prefix("densemerge-")
             .tempdir()
@@ -311,11 +455,19 @@ impl LibsumoSimulator {
         let (api, version, view) = Python::attach(|py| -> Result<(Api, String, Option<GuiView>), SimError> {
             let module = if opts.gui.is_some() { "traci" } else { "libsumo" };
             let ls = py.import(module).map_err(cmd_err("import libsumo / traci"))?;
-            start_sumo(py, &ls, args, &opts)?;
+            if let Err(e) = start_sumo(py, &ls, args, &opts) {
+                return Err(blame_route_files(py, &ls, e, &opts, &route_file, &settings_file));
+            }
             let api = Api::load(&ls).map_err(cmd_err("libsumo API"))?;
             let version = prepare_episode(&ls, &api, &opts).map_err(|e| {
                 let _ = api.close.call0(py);
-                SimError::command("episode setup", Some(Box::new(e)))
+                if opts.route_files.is_empty() {
+                    SimError::command("episode setup", Some(Box::new(e)))
+                } else {
+                    // Before the ego is in, what fails is the user's demand.
+                    SimError::rejected("SUMO refused the route files' vehicles before the ego departed", e)
+                        .blaming("traffic.route_files")
+                }
             })?;
             let view = match &opts.gui {
                 Some(g) => Some(GuiView::start(&ls, g.clone()).map_err(|e| {
@@ -332,6 +484,7 @@ impl LibsumoSimulator {
             version,
             closed: false,
             overridden: BTreeSet::new(),
+            sizes: BTreeMap::new(),
             view,
             positions: BTreeMap::new(),
             ego_position: None,
@@ -403,7 +556,7 @@ impl Simulator for LibsumoSimulator {
 
     fn car(&mut self, id: CarId) -> Result<Option<CarSnapshot>, SimError> {
         let api = &self.api;
-        let length = self.opts.car_length_m;
+        let sizes = &mut self.sizes;
         let sumo_id = vehicle_id(id);
         Python::attach(|py| -> PyResult<Option<CarSnapshot>> {
             // SUMO raises for a vehicle it does not know (not yet in, or gone).
@@ -412,11 +565,15 @@ impl Simulator for LibsumoSimulator {
             };
             let (x, y): (f64, f64) = p.extract(py)?;
             let angle: f64 = api.get_angle.call1(py, (sumo_id.as_str(),))?.extract(py)?;
+            let t = type_of(py, api, sizes, id, &sumo_id)?;
             Ok(Some(CarSnapshot {
                 id,
-                pose: frame::from_sumo(x, y, angle, length),
+                pose: frame::from_sumo(x, y, angle, t.length_m),
                 speed_mps: api.get_speed.call1(py, (sumo_id.as_str(),))?.extract(py)?,
                 accel_mps2: 0.0,
+                length_m: t.length_m,
+                width_m: t.width_m,
+                idm: Some(t.idm),
             }))
         })
         .map_err(cmd_err("car state"))
@@ -437,6 +594,7 @@ impl Simulator for LibsumoSimulator {
 impl LibsumoSimulator {
     fn observe_sumo(&mut self) -> Result<WorldSnapshot, SimError> {
         let api = &self.api;
+        let sizes = &mut self.sizes;
         Python::attach(|py| -> PyResult<WorldSnapshot> {
             let time_s: f64 = api.get_time.call0(py)?.extract(py)?;
             let (ego, ego_speed_mps) = match api.get_position.call1(py, (EGO_ID,)) {
@@ -451,11 +609,17 @@ impl LibsumoSimulator {
             let results = api.context_results.call1(py, (EGO_ID,))?;
             let results = results.bind(py).cast::<PyDict>()?;
             let mut cars = Vec::with_capacity(results.len());
+            // In id order, so that foreign vehicles are numbered the same way every run.
+            let mut entries: Vec<(String, Bound<PyAny>)> = Vec::with_capacity(results.len());
             for (id, vars) in results.iter() {
-                let id: String = id.extract()?;
+                entries.push((id.extract()?, vars));
+            }
+            entries.sort_by(|a, b| a.0.cmp(&b.0));
+            for (id, vars) in entries {
                 let Some(car) = car_of(&id) else {
                     continue;
                 };
+                let t = type_of(py, api, sizes, car, &id)?;
                 let vars = vars.cast::<PyDict>()?;
                 let var = |k: i32| -> PyResult<Bound<PyAny>> {
                     vars.get_item(k)?
@@ -465,9 +629,12 @@ impl LibsumoSimulator {
                 let angle: f64 = var(api.var_angle)?.extract()?;
                 cars.push(CarSnapshot {
                     id: car,
-                    pose: frame::from_sumo(x, y, angle, self.opts.car_length_m),
+                    pose: frame::from_sumo(x, y, angle, t.length_m),
                     speed_mps: var(api.var_speed)?.extract()?,
                     accel_mps2: var(api.var_accel)?.extract()?,
+                    length_m: t.length_m,
+                    width_m: t.width_m,
+                    idm: Some(t.idm),
                 });
             }
             cars.sort_by_key(|c| c.id);

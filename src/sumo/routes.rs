@@ -13,6 +13,8 @@ use std::fmt::Write;
 /// Where and how fast the ego departs.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EgoDeparture {
+    /// Departure time, s (after the demand's warm-up).
+    pub depart_s: f64,
     /// Front bumper distance from the ego lane's start, m.
     pub front_pos_m: f64,
     /// Speed, m/s.
@@ -84,8 +86,8 @@ pub fn route_xml(
     }
     let _ = writeln!(
         x,
-        "    <vehicle id=\"{EGO_ID}\" type=\"ego_type\" route=\"ego_route\" depart=\"0\" departLane=\"{}\" departPos=\"{:.4}\" departSpeed=\"{:.4}\" insertionChecks=\"none\"/>",
-        net.ego_lane.index, ego.front_pos_m, ego.speed_mps
+        "    <vehicle id=\"{EGO_ID}\" type=\"ego_type\" route=\"ego_route\" depart=\"{:.3}\" departLane=\"{}\" departPos=\"{:.4}\" departSpeed=\"{:.4}\" insertionChecks=\"none\"/>",
+        ego.depart_s, net.ego_lane.index, ego.front_pos_m, ego.speed_mps
     );
     for car in placed {
         let at = net.locate(car.front_s_m);

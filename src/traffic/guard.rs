@@ -142,6 +142,11 @@ impl<M: TrafficModel> Guarded<M> {
 }
 
 impl<M: TrafficModel> TrafficModel for Guarded<M> {
+    fn meet(&mut self, car: CarId, idm: IdmParams) {
+        self.own_idm.entry(car).or_insert(idm);
+        self.inner.meet(car, idm);
+    }
+
     fn control(
         &mut self,
         ego: &EgoState,
@@ -161,6 +166,25 @@ impl<M: TrafficModel> TrafficModel for Guarded<M> {
 mod tests {
     use super::*;
     use crate::test_support::car_at as car;
+
+    #[test]
+    fn a_car_met_in_the_simulator_is_guarded_with_its_own_idm_unless_it_has_one() {
+        let queue_idm = IdmParams {
+            desired_speed_mps: 7.0,
+            ..IdmParams::default()
+        };
+        let mut g = Guarded::new((), ThresholdParams::default(), BTreeMap::from([(CarId(1), queue_idm)]));
+        let truck = IdmParams {
+            desired_speed_mps: 5.5,
+            time_headway_s: 0.8,
+            ..IdmParams::default()
+        };
+        g.meet(CarId(1), truck);
+        g.meet(CarId(9), truck);
+        assert_eq!(g.own(CarId(1)), queue_idm, "the queue's own IDM stays");
+        assert_eq!(g.own(CarId(9)), truck, "a route file's car drives its SUMO type");
+        assert_eq!(g.own(CarId(5)), IdmParams::default(), "an unknown car: the default");
+    }
 
     fn straddling(s_m: f64) -> EgoState {
         EgoState {

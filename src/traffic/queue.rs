@@ -11,12 +11,33 @@ use crate::world::CarId;
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
-/// `[traffic]`: the target-lane queue and its SUMO IDM parameters.
+/// Where the background traffic comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TrafficSource {
+    /// The parametric target-lane queue (`gap_mean_m`, `speed_mps`, …).
+    #[default]
+    Queue,
+    /// The user's SUMO route and flow files (`route_files`), loaded by SUMO
+    /// itself: their vehicle types, routes, lanes and lane changes.
+    Routes,
+}
+
+/// `[traffic]`: the target-lane queue and its SUMO IDM parameters, or the
+/// user's own SUMO demand.
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct TrafficSpec {
     /// What drives the rear car: the paper's threshold model, or SUMO's IDM alone.
     pub model: TrafficModelKind,
+    /// Where the traffic comes from: `"queue"` (default) or `"routes"`.
+    pub source: TrafficSource,
+    /// With `source = "routes"`: SUMO route/flow files (`.rou.xml`), paths
+    /// relative to the scenario file, loaded as SUMO's `--route-files`.
+    pub route_files: Vec<String>,
+    /// With `source = "routes"`: how long SUMO runs the demand before the ego
+    /// departs (the road fills up), s. Merge times count from the ego's departure.
+    pub warmup_s: f64,
     /// Mean bumper-to-bumper gap, m.
     pub gap_mean_m: f64,
     /// Half-width of the uniform noise on each gap, m.
@@ -48,6 +69,9 @@ impl Default for TrafficSpec {
     fn default() -> Self {
         Self {
             model: TrafficModelKind::Threshold,
+            source: TrafficSource::Queue,
+            route_files: Vec::new(),
+            warmup_s: 0.0,
             gap_mean_m: 4.8,
             gap_noise_m: 0.8,
             speed_mps: 5.0,
@@ -67,6 +91,7 @@ impl Default for TrafficSpec {
 impl TrafficSpec {
     /// Checks every key of `[traffic]` (keys relative to the table).
     pub fn validate(&self) -> Result<(), ParamError> {
+        self.validate_source()?;
         in_range_above("gap_mean_m", self.gap_mean_m, 0.0, 1000.0)?;
         in_range("gap_noise_m", self.gap_noise_m, 0.0, f64::MAX)?;
         if self.gap_noise_m >= self.gap_mean_m {
@@ -113,6 +138,60 @@ impl TrafficSpec {
 }
 
 impl TrafficSpec {
+    /// The demand keys agree with `source`.
+    fn validate_source(&self) -> Result<(), ParamError> {
+        in_range("warmup_s", self.warmup_s, 0.0, 3600.0)?;
+        match self.source {
+            TrafficSource::Queue => {
+                if !self.route_files.is_empty() {
+                    return Err(ParamError::new(
+                        "route_files",
+                        "expected no route files with source = \"queue\" (set traffic.source = \"routes\" to drive SUMO's own demand)",
+                    ));
+                }
+                if self.warmup_s > 0.0 {
+                    return Err(ParamError::new(
+                        "warmup_s",
+                        "expected no warm-up with source = \"queue\" (the queue is in place at t = 0)",
+                    ));
+                }
+            }
+            TrafficSource::Routes => {
+                if self.route_files.is_empty() {
+                    return Err(ParamError::new(
+                        "route_files",
+                        "expected at least one SUMO route file with source = \"routes\", e.g. route_files = [\"demand.rou.xml\"]",
+                    ));
+                }
+                if let Some(f) = self.route_files.iter().find(|f| f.trim().is_empty() || f.contains(',')) {
+                    return Err(ParamError::new(
+                        "route_files",
+                        format!(
+                            "expected file paths without commas (SUMO separates its route files by commas), got '{f}'"
+                        ),
+                    ));
+                }
+                if !self.leader_profile.is_empty() || self.leader_wave.is_some() {
+                    let key = if self.leader_wave.is_some() {
+                        "leader_wave"
+                    } else {
+                        "leader_profile"
+                    };
+                    return Err(ParamError::new(
+                        key,
+                        "expected no queue-leader profile with source = \"routes\" (the route files' vehicles drive as SUMO has them)",
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Whether the traffic is the user's SUMO demand rather than the queue.
+    pub fn from_routes(&self) -> bool {
+        self.source == TrafficSource::Routes
+    }
+
     /// The queue leader's speed over time.
     pub fn leader_speed(&self) -> LeaderSpeed {
         LeaderSpeed::new(self.speed_mps, &self.leader_profile, self.leader_wave)

@@ -50,6 +50,10 @@ pub trait TrafficModel {
         cars: &[CarState],
         dt_s: f64,
     ) -> TrafficStep;
+
+    /// Learns a car's own IDM as the simulator has it (a car of the user's
+    /// demand, met for the first time); a car whose IDM is known keeps it.
+    fn meet(&mut self, _car: CarId, _idm: IdmParams) {}
 }
 
 /// SUMO's IDM alone: no overrides.
@@ -193,6 +197,10 @@ impl ThresholdTraffic {
 }
 
 impl TrafficModel for ThresholdTraffic {
+    fn meet(&mut self, car: CarId, idm: IdmParams) {
+        self.own_idm.entry(car).or_insert(idm);
+    }
+
     fn control(
         &mut self,
         ego: &EgoState,

@@ -1,0 +1,190 @@
+//! Traffic from the user's own SUMO route files (`traffic.source = "routes"`),
+//! in the real SUMO: vehicles keep their SUMO ids and sizes, only target-lane
+//! cars are the planner's and the threshold model's, episodes are
+//! deterministic, and bad demand files are refused by `check` naming the key.
+
+mod common;
+
+use densemerge::episode::{DecisionRecord, Outcome, StepObserver, StepRecord};
+use densemerge::runner::{run_scenario, RunOptions};
+use densemerge::world::CarState;
+use std::collections::BTreeMap;
+use std::path::Path;
+use std::process::Command;
+
+/// Both the cars each step and the cars each decision saw.
+struct Seen<'a> {
+    all: &'a mut Vec<CarState>,
+    visible: &'a mut Vec<CarState>,
+}
+
+impl StepObserver for Seen<'_> {
+    fn on_decision(&mut self, r: &DecisionRecord) {
+        self.visible.extend_from_slice(r.visible);
+    }
+    fn on_step(&mut self, r: &StepRecord) {
+        self.all.extend_from_slice(r.cars);
+    }
+}
+
+#[test]
+fn the_bundled_demand_drives_cars_and_trucks_on_both_lanes_and_the_planner_merges() {
+    let sc = common::bundled("routes.toml");
+    let (mut all, mut visible) = (Vec::new(), Vec::new());
+    let mut seen = Seen {
+        all: &mut all,
+        visible: &mut visible,
+    };
+    let report = run_scenario(&sc, 3, &RunOptions::default(), Box::new(()), &mut seen).expect("episode runs");
+    let r = &report.result;
+    assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
+    assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
+    let target_d = sc.network().target_lane().width_m / 2.0;
+    // Cars on the far main lane are seen (and checked for contact)...
+    assert!(all.iter().any(|c| c.d_m > 2.0 * target_d), "no car on the far lane");
+    // ...but the planner and the threshold model get only the target lane's.
+    assert!(!visible.is_empty());
+    assert!(
+        visible.iter().all(|c| c.d_m > 0.0 && c.d_m < 2.0 * target_d),
+        "a car off the target lane was visible"
+    );
+    // Each car's size is its SUMO vehicle type's: 4.8 m cars and 12 m trucks.
+    let mut sizes: BTreeMap<u32, (f64, f64)> = BTreeMap::new();
+    for c in &all {
+        sizes.insert(c.id.0, (c.length_m, c.width_m));
+    }
+    assert!(sizes.values().any(|&s| s == (4.8, 1.9)), "{sizes:?}");
+    assert!(sizes.values().any(|&s| s == (12.0, 2.5)), "no truck: {sizes:?}");
+}
+
+#[test]
+fn a_route_file_episode_is_deterministic_and_names_the_sumo_vehicles() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let scenario = common::root().join("scenarios/routes.toml");
+    let run = |name: &str| {
+        let out = dir.path().join(format!("{name}.csv"));
+        let trace = dir.path().join(format!("{name}.trace.csv"));
+        let st = Command::new(env!("CARGO_BIN_EXE_densemerge"))
+            .args(["run", "--seed", "5"])
+            .arg(&scenario)
+            .arg("--out")
+            .arg(&out)
+            .arg("--trace")
+            .arg(&trace)
+            .status()
+            .expect("binary runs");
+        assert!(st.success());
+        let row = std::fs::read_to_string(&out).expect("row");
+        // The wall-clock columns are last; everything before them must match.
+        let kept: Vec<String> = row
+            .lines()
+            .map(|l| l.split(',').take(25).collect::<Vec<_>>().join(","))
+            .collect();
+        (kept, std::fs::read_to_string(&trace).expect("trace"))
+    };
+    let (a, trace_a) = run("a");
+    let (b, trace_b) = run("b");
+    assert_eq!(a, b, "same seed, same row");
+    assert_eq!(trace_a, trace_b, "same seed, same trace");
+    let cars: Vec<&str> = trace_a.lines().skip(1).filter_map(|l| l.split(',').nth(1)).collect();
+    assert!(
+        cars.iter().all(|c| c.starts_with("car_") || c.starts_with("truck_")),
+        "{:?}",
+        &cars[..5]
+    );
+}
+
+fn check(scenario: &Path) -> (Option<i32>, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_densemerge"))
+        .arg("check")
+        .arg(scenario)
+        .output()
+        .expect("binary runs");
+    (out.status.code(), String::from_utf8_lossy(&out.stderr).into_owned())
+}
+
+/// A scenario on the two-lane network whose `[traffic]` table is `traffic`.
+fn routes_scenario(dir: &Path, traffic: &str) -> std::path::PathBuf {
+    let net = common::root().join("sumo_nets/twolane/twolane.sumocfg");
+    common::write(
+        dir,
+        "demand.toml",
+        &format!(
+            "merge_zone_m = 200\n[network]\nsumocfg = {:?}\nego_lane = \"merge_0\"\ntarget_lane = \"merge_1\"\n[traffic]\n{traffic}\n",
+            net.to_string_lossy()
+        ),
+    )
+}
+
+fn flows(vehicle: &str) -> String {
+    format!(
+        "<routes>\n    <vType id=\"car\" length=\"4.8\" width=\"1.9\" carFollowModel=\"IDM\"/>\n    <route id=\"main\" edges=\"upstream merge downstream\"/>\n    {vehicle}\n</routes>\n"
+    )
+}
+
+#[test]
+fn check_refuses_bad_demand_naming_traffic_route_files_and_sumos_reason() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let good = "<flow id=\"f\" type=\"car\" route=\"main\" begin=\"0\" end=\"100\" vehsPerHour=\"900\"/>";
+    let cases: &[(&str, &str, &[&str])] = &[
+        (
+            "unknown edge",
+            "<vehicle id=\"v\" depart=\"5\"><route edges=\"upstream nowhere\"/></vehicle>",
+            &["nowhere"],
+        ),
+        (
+            "unknown vType",
+            "<flow id=\"f\" type=\"bus\" route=\"main\" begin=\"0\" end=\"100\" vehsPerHour=\"900\"/>",
+            &["bus"],
+        ),
+        (
+            "unknown route",
+            "<flow id=\"f\" type=\"car\" route=\"elsewhere\" begin=\"0\" end=\"100\" vehsPerHour=\"900\"/>",
+            &["elsewhere"],
+        ),
+        ("not XML", "<flow id=", &[]),
+    ];
+    for (what, vehicle, needles) in cases {
+        common::write(dir.path(), "demand.rou.xml", &flows(vehicle));
+        let sc = routes_scenario(dir.path(), "source = \"routes\"\nroute_files = [\"demand.rou.xml\"]");
+        let (code, err) = check(&sc);
+        assert_eq!(code, Some(2), "{what}: {err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{what}: one line: {err}");
+        assert!(
+            err.contains("demand.toml") && err.contains("traffic.route_files"),
+            "{what}: {err}"
+        );
+        for n in *needles {
+            assert!(err.contains(n), "{what}: {n:?} not in {err}");
+        }
+    }
+    // The same files with good demand pass.
+    common::write(dir.path(), "demand.rou.xml", &flows(good));
+    let sc = routes_scenario(dir.path(), "source = \"routes\"\nroute_files = [\"demand.rou.xml\"]");
+    let (code, err) = check(&sc);
+    assert_eq!(code, Some(0), "{err}");
+}
+
+#[test]
+fn demand_keys_that_do_not_fit_the_source_are_refused() {
+    let dir = tempfile::tempdir().expect("tmp");
+    common::write(dir.path(), "demand.rou.xml", &flows(""));
+    let cases: &[(&str, &str)] = &[
+        ("source = \"routes\"", "traffic.route_files"),
+        ("source = \"routes\"\nroute_files = [\"missing.rou.xml\"]", "traffic.route_files"),
+        ("route_files = [\"demand.rou.xml\"]", "traffic.route_files"),
+        (
+            "source = \"routes\"\nroute_files = [\"demand.rou.xml\"]\nleader_wave = { period_s = 40.0, min_speed_mps = 0.0 }",
+            "traffic.leader_wave",
+        ),
+        ("warmup_s = 30.0", "traffic.warmup_s"),
+        ("source = \"flows\"", "traffic.source"),
+    ];
+    for (traffic, key) in cases {
+        let sc = routes_scenario(dir.path(), traffic);
+        let (code, err) = check(&sc);
+        assert_eq!(code, Some(2), "{traffic}: {err}");
+        assert!(err.contains(key), "{traffic}: {key} not in {err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{traffic}: {err}");
+    }
+}
