@@ -56,6 +56,55 @@ fn three_generated_geometries_run_an_episode_with_the_planner() {
     assert!((sc.network().merge_zone_m() - 200.0).abs() < 0.5);
 }
 
+/// `net --demand` writes a route file of flows on every main lane and a
+/// scenario whose traffic comes from it; the planner merges there.
+#[test]
+fn a_generated_demand_drives_every_main_lane_and_the_planner_merges_into_it() {
+    let dir = tempfile::tempdir().expect("dir");
+    let file = generate(
+        dir.path(),
+        "ramp3",
+        &[
+            "--lanes",
+            "3",
+            "--ramp-angle",
+            "15",
+            "--approach",
+            "400",
+            "--exit",
+            "400",
+            "--demand",
+            "2000",
+        ],
+    );
+    let rou = std::fs::read_to_string(dir.path().join("ramp3/ramp3.rou.xml")).expect("route file");
+    for lane in 0..3 {
+        assert!(rou.contains(&format!("departLane=\"{lane}\"")), "lane {lane}: {rou}");
+    }
+    assert!(
+        rou.contains("vehsPerHour=\"1800.0\"") && rou.contains("vehsPerHour=\"200.0\""),
+        "{rou}"
+    );
+    let sc = scenario::load(&file).unwrap_or_else(|e| panic!("{e}"));
+    assert!(sc.traffic().from_routes());
+    let mut lanes_seen = std::collections::BTreeSet::new();
+    let w = sc.network().target_lane().width_m;
+    let mut obs = densemerge::episode::FnObserver(|r: &densemerge::episode::StepRecord| {
+        for c in r.cars {
+            lanes_seen.insert((c.d_m / w).floor() as i64);
+        }
+    });
+    let r = run_scenario(&sc, 2, &RunOptions::default(), Box::new(()), &mut obs)
+        .expect("runs")
+        .result;
+    assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
+    assert_eq!((r.collisions_own, r.collisions_sim), (0, 0));
+    assert!(
+        lanes_seen.is_superset(&[0, 1, 2].into()),
+        "cars on every main lane: {lanes_seen:?}"
+    );
+}
+
 fn check_error(scenario: &Path) -> String {
     let o = densemerge(&["check", scenario.to_str().expect("utf8")]);
     assert_eq!(o.status.code(), Some(2));
@@ -103,6 +152,16 @@ fn net_refuses_impossible_parameters() {
         let o = densemerge(&["net", "--out", out.to_str().expect("utf8"), flag, value]);
         assert_eq!(o.status.code(), Some(2), "{flag}");
         assert!(String::from_utf8_lossy(&o.stderr).contains(flag));
+    }
+    for (flag, value) in [("--demand", "0"), ("--truck-share", "1.5"), ("--demand-speed", "40")] {
+        let mut args = vec!["net", "--out", out.to_str().expect("utf8"), flag, value];
+        if flag != "--demand" {
+            args.extend(["--demand", "1800"]);
+        }
+        let o = densemerge(&args);
+        assert_eq!(o.status.code(), Some(2), "{flag}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(flag.trim_start_matches('-')), "{flag}: {err}");
     }
     assert!(!out.exists());
 }

@@ -188,3 +188,15 @@ fn demand_keys_that_do_not_fit_the_source_are_refused() {
         assert_eq!(err.trim_end().lines().count(), 1, "{traffic}: {err}");
     }
 }
+
+#[test]
+fn the_bundled_on_ramp_merges_among_three_lanes_of_flows() {
+    let sc = common::bundled("onramp.toml");
+    for seed in [1, 2] {
+        let r = run_scenario(&sc, seed, &RunOptions::default(), Box::new(()), &mut ())
+            .expect("episode runs")
+            .result;
+        assert_eq!(r.outcome, Outcome::Merged, "seed {seed}: {r:?}");
+        assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "seed {seed}");
+    }
+}

@@ -3,7 +3,7 @@
 use super::{bad_input, outputs, sim_error};
 use anyhow::Context;
 use clap::{Args, ValueEnum};
-use densemerge::netgen::{self, EndingSide, MergeNetParams};
+use densemerge::netgen::{self, DemandParams, EndingSide, MergeNetParams};
 use densemerge::report::atomic::{AtomicFile, OutputSet};
 use densemerge::scenario;
 use densemerge::sumo::netconvert::{net_xml, PlainXml};
@@ -34,7 +34,9 @@ impl From<Side> for EndingSide {
 ///
 /// Writes to DIR: NAME.nod.xml, NAME.edg.xml, NAME.con.xml (plain XML), NAME.net.xml
 /// (netconvert's), NAME.sumocfg and NAME.toml, a scenario with the planner whose
-/// lanes, zone length and lateral intention targets fit the network. The main road
+/// lanes, zone length and lateral intention targets fit the network; with
+/// --demand also NAME.rou.xml, flows on every main lane that the scenario's
+/// traffic comes from. The main road
 /// has LANES lanes; a lane on the ENDING side runs beside it for the merge zone and
 /// ends; the main lane next to it is the target lane and carries the traffic.
 #[derive(Debug, Args)]
@@ -72,6 +74,17 @@ pub struct NetArgs {
     /// Length of that ramp, m.
     #[arg(long, default_value_t = 150.0)]
     ramp_length: f64,
+    /// Also write NAME.rou.xml, a SUMO demand of this many vehicles per hour on
+    /// every main lane (cars and trucks, IDM, LC2013 lane changes), and make the
+    /// scenario's traffic come from it (traffic.source = "routes").
+    #[arg(long, value_name = "VEH_PER_H_PER_LANE")]
+    demand: Option<f64>,
+    /// With --demand: share of 12 m trucks, 0–1.
+    #[arg(long, default_value_t = 0.1, requires = "demand")]
+    truck_share: f64,
+    /// With --demand: the cars' desired speed, m/s (trucks 0.9 of it).
+    #[arg(long, default_value_t = 6.0, requires = "demand")]
+    demand_speed: f64,
 }
 
 /// `--name`: a plain file name, so that every file stays inside `--out`.
@@ -102,6 +115,14 @@ pub(super) fn run(args: NetArgs) -> anyhow::Result<ExitCode> {
         ramp_length_m: args.ramp_length,
     };
     netgen::check(&p).map_err(bad_input)?;
+    let demand = args.demand.map(|veh_per_h_per_lane| DemandParams {
+        veh_per_h_per_lane,
+        truck_share: args.truck_share,
+        desired_speed_mps: args.demand_speed,
+    });
+    if let Some(d) = &demand {
+        netgen::check_demand(&p, d).map_err(bad_input)?;
+    }
     let dir = std::path::absolute(&args.out).map_err(|e| bad_input(format!("{}: --out: {e}", args.out.display())))?;
     let name = match &args.name {
         Some(n) => n.clone(),
@@ -113,7 +134,7 @@ pub(super) fn run(args: NetArgs) -> anyhow::Result<ExitCode> {
     check_name(&name)?;
     outputs::check_folder("--out", &dir)?;
     sumo_program("netconvert").map_err(sim_error)?;
-    let texts = build_in_staging(&p, &name, &dir)?;
+    let texts = build_in_staging(&p, demand.as_ref(), &name, &dir)?;
     std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let mut files = OutputSet::new();
     for (ext, text) in &texts {
@@ -141,7 +162,12 @@ pub(super) fn run(args: NetArgs) -> anyhow::Result<ExitCode> {
 /// Every file of the network `name`, built and checked in a staging folder
 /// beside `dir` (nothing is written into `dir`): `(extension, text)`, with
 /// the staging folder's path replaced by `dir` in netconvert's header.
-fn build_in_staging(p: &MergeNetParams, name: &str, dir: &Path) -> anyhow::Result<Vec<(&'static str, String)>> {
+fn build_in_staging(
+    p: &MergeNetParams,
+    demand: Option<&DemandParams>,
+    name: &str,
+    dir: &Path,
+) -> anyhow::Result<Vec<(&'static str, String)>> {
     let parent = dir.parent().filter(|d| d.is_dir()).unwrap_or(Path::new("."));
     let staging = tempfile::Builder::new()
         .prefix(".densemerge-net.")
@@ -160,21 +186,33 @@ fn build_in_staging(p: &MergeNetParams, name: &str, dir: &Path) -> anyhow::Resul
     let net = net_xml(&plain, &dir.join(format!("{name}.net.xml"))).map_err(sim_error)?;
     let net = net.replace(&staging.path().display().to_string(), &dir.display().to_string());
     let cfg = netgen::sumocfg(&format!("{name}.net.xml"));
-    let toml = netgen::scenario_toml(p, name, &format!("{name}.sumocfg"));
+    let rou_file = format!("{name}.rou.xml");
+    let toml = netgen::scenario_toml_with(
+        p,
+        name,
+        &format!("{name}.sumocfg"),
+        demand.map(|d| (rou_file.as_str(), d)),
+    );
+    let rou = demand.map(|d| netgen::demand_xml(p, d));
     for (ext, text) in [("net.xml", &net), ("sumocfg", &cfg), ("toml", &toml)] {
         std::fs::write(file(ext), text).with_context(|| format!("cannot write {}", file(ext).display()))?;
+    }
+    if let Some(rou) = &rou {
+        std::fs::write(file("rou.xml"), rou).with_context(|| format!("cannot write {}", file("rou.xml").display()))?;
     }
     scenario::load(&file("toml")).map_err(|e| {
         bad_input(format!(
             "the network these parameters make does not hold the generated scenario ({e}); lengthen --approach or --exit"
         ))
     })?;
-    Ok(vec![
+    let mut texts = vec![
         ("nod.xml", nod),
         ("edg.xml", edg),
         ("con.xml", con),
         ("net.xml", net),
         ("sumocfg", cfg),
         ("toml", toml),
-    ])
+    ];
+    texts.extend(rou.map(|r| ("rou.xml", r)));
+    Ok(texts)
 }
