@@ -127,9 +127,9 @@ pub fn make_policy_logging(scenario: &Scenario, sink: Box<dyn DecisionSink>) -> 
 pub fn threshold_traffic(scenario: &Scenario, seed: u64) -> ThresholdTraffic {
     let source = ThresholdSource::PerCar {
         seed,
-        params: scenario.threshold,
+        params: scenario.threshold.clone(),
     };
-    ThresholdTraffic::new(scenario.threshold, source, &traffic_queue(scenario, seed))
+    ThresholdTraffic::new(scenario.threshold.clone(), source, &traffic_queue(scenario, seed))
 }
 
 /// The scenario's own traffic model, under the co-simulation safety guard
@@ -139,10 +139,10 @@ pub fn make_traffic(scenario: &Scenario, seed: u64) -> Box<dyn TrafficModel> {
     match scenario.traffic.model {
         TrafficModelKind::Threshold => Box::new(Guarded::new(
             threshold_traffic(scenario, seed),
-            scenario.threshold,
+            scenario.threshold.clone(),
             own_idm,
         )),
-        TrafficModelKind::Idm => Box::new(Guarded::new((), scenario.threshold, own_idm)),
+        TrafficModelKind::Idm => Box::new(Guarded::new((), scenario.threshold.clone(), own_idm)),
     }
 }
 

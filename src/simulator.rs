@@ -5,7 +5,7 @@
 use crate::policy::PolicyStatus;
 use crate::traffic::feed::CarInsertion;
 use crate::traffic::threshold::Mode;
-use crate::vehicle::idm::IdmParams;
+use crate::traffic::CarKind;
 use crate::world::CarId;
 use std::sync::Arc;
 
@@ -46,9 +46,8 @@ pub struct CarSnapshot {
     pub length_m: f64,
     /// Width, m.
     pub width_m: f64,
-    /// Its car-following model as IDM parameters, as the simulator has them
-    /// (`None`: not known).
-    pub idm: Option<IdmParams>,
+    /// What the simulator says the car is (`None`: not known).
+    pub kind: Option<Arc<CarKind>>,
 }
 
 /// The simulated world after a step.

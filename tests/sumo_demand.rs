@@ -200,3 +200,64 @@ fn the_bundled_on_ramp_merges_among_three_lanes_of_flows() {
         assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "seed {seed}");
     }
 }
+
+/// `[threshold.vtypes.truck]`: trucks draw their thresholds from ranges of
+/// their own. Here every truck reacts and yields at once, every other car
+/// never reacts; the rear cars' thresholds show which is which.
+#[test]
+fn vehicle_types_draw_thresholds_from_their_own_ranges() {
+    let sc = common::with(&common::bundled("routes.toml"), |raw| {
+        raw.timeout_s = 60.0;
+        raw.threshold.reaction_min_m = 3.7;
+        raw.threshold.reaction_max_m = 3.7;
+        raw.threshold.vtypes.insert(
+            "truck".into(),
+            densemerge::traffic::threshold::ThresholdRanges {
+                reaction_min_m: -3.7,
+                reaction_max_m: -3.7,
+                yield_min_m: -3.7,
+                yield_max_m: -3.7,
+            },
+        );
+    });
+    struct Rears<'a> {
+        vtypes: &'a mut BTreeMap<u32, String>,
+        rears: &'a mut Vec<(u32, f64)>,
+    }
+    impl StepObserver for Rears<'_> {
+        fn on_decision(&mut self, r: &DecisionRecord) {
+            if let Some(d) = &r.traffic.rear {
+                self.rears.push((d.car.0, d.thresholds.reaction_m));
+            }
+        }
+        fn on_step(&mut self, r: &StepRecord) {
+            for c in &r.snapshot.cars {
+                if let Some(t) = c.kind.as_ref().and_then(|k| k.vtype.clone()) {
+                    self.vtypes.insert(c.id.0, t);
+                }
+            }
+        }
+    }
+    let (mut vtypes, mut rears) = (BTreeMap::new(), Vec::new());
+    let mut kinds = std::collections::BTreeSet::new();
+    for seed in 1..=6 {
+        // Ids of route-file vehicles are numbered per run.
+        rears.clear();
+        vtypes.clear();
+        let mut obs = Rears {
+            vtypes: &mut vtypes,
+            rears: &mut rears,
+        };
+        run_scenario(&sc, seed, &RunOptions::default(), Box::new(()), &mut obs).expect("runs");
+        for &(car, reaction) in &rears {
+            let t = vtypes.get(&car).expect("a rear car's type is known").as_str();
+            kinds.insert(t.to_string());
+            let want = if t == "truck" { -3.7 } else { 3.7 };
+            assert_eq!(reaction, want, "seed {seed}: {t} car {car}");
+        }
+    }
+    assert!(
+        kinds.contains("truck") && kinds.contains("car"),
+        "both kinds were rear cars: {kinds:?}"
+    );
+}

@@ -71,7 +71,11 @@ fn scripted_with_shift(
             steer_rad: steer_towards_offset(&bike, &gains, e.d_m, e.heading_rad, e.speed_mps, offset(v.time_s)),
         }
     });
-    let mut traffic = ThresholdTraffic::new(*sc.threshold(), ThresholdSource::Fixed(th), &traffic_queue(&sc, seed));
+    let mut traffic = ThresholdTraffic::new(
+        sc.threshold().clone(),
+        ThresholdSource::Fixed(th),
+        &traffic_queue(&sc, seed),
+    );
     let mut seen = Vec::new();
     let mut obs = FnDecisionObserver(|r: &DecisionRecord| {
         let cars = r
@@ -289,15 +293,15 @@ fn same_seed_same_thresholds_and_identical_trace() {
     let sc = common::bundled("gap-9.6.toml");
     let a = ThresholdSource::PerCar {
         seed: 2,
-        params: *sc.threshold(),
+        params: sc.threshold().clone(),
     };
-    assert_eq!(a.of(CarId(5)), a.of(CarId(5)));
+    assert_eq!(a.of(CarId(5), None), a.of(CarId(5), None));
     assert_ne!(
-        a.of(CarId(5)),
+        a.of(CarId(5), None),
         ThresholdSource::PerCar {
             seed: 3,
-            params: *sc.threshold()
+            params: sc.threshold().clone()
         }
-        .of(CarId(5))
+        .of(CarId(5), None)
     );
 }

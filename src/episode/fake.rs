@@ -37,7 +37,7 @@ impl FakeCar {
             accel_mps2,
             length_m: model.length_m,
             width_m: model.width_m,
-            idm: None,
+            kind: None,
         }
     }
 }

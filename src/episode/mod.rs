@@ -289,12 +289,12 @@ impl<'a, 'd> Episode<'a, 'd> {
         Ok(feed.due(self.ego.x_m, front_s, tail.speed_mps))
     }
 
-    /// Tells the traffic model the own IDM of every car seen for the first time.
+    /// Tells the traffic model what every car seen for the first time is.
     fn meet_new_cars(&mut self) {
         for c in &self.snapshot.cars {
-            if let Some(idm) = c.idm.filter(|_| !self.met.contains(&c.id)) {
+            if let Some(kind) = c.kind.as_ref().filter(|_| !self.met.contains(&c.id)) {
                 self.met.insert(c.id);
-                self.traffic.meet(c.id, idm);
+                self.traffic.meet(c.id, kind);
             }
         }
     }

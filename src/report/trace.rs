@@ -4,10 +4,12 @@
 //! row is the world at `time_s` and the decision taken on it for the next step.
 
 use super::atomic::AtomicFile;
-use crate::episode::{DecisionRecord, StepObserver};
+use crate::episode::{DecisionRecord, StepObserver, StepRecord};
 use crate::sumo::ids::vehicle_id;
 use crate::traffic::rear_car::ThresholdSource;
+use crate::world::CarId;
 use serde::Serialize;
+use std::collections::BTreeMap;
 use std::path::Path;
 
 /// One row of the trace.
@@ -46,6 +48,8 @@ pub struct TraceRow {
 pub struct TraceWriter {
     writer: csv::Writer<AtomicFile>,
     thresholds: Option<ThresholdSource>,
+    /// Each car's SUMO vehicle type, once a step has shown it.
+    vtypes: BTreeMap<CarId, String>,
     error: Option<csv::Error>,
 }
 
@@ -59,6 +63,7 @@ impl TraceWriter {
         Ok(Self {
             writer: csv::Writer::from_writer(AtomicFile::create(path)?),
             thresholds,
+            vtypes: BTreeMap::new(),
             error: None,
         })
     }
@@ -73,15 +78,29 @@ impl TraceWriter {
 }
 
 impl StepObserver for TraceWriter {
+    fn on_step(&mut self, r: &StepRecord) {
+        for c in &r.snapshot.cars {
+            if let Some(t) = c.kind.as_ref().and_then(|k| k.vtype.as_ref()) {
+                self.vtypes.entry(c.id).or_insert_with(|| t.clone());
+            }
+        }
+    }
+
     fn on_decision(&mut self, r: &DecisionRecord) {
         if self.error.is_some() {
             return;
         }
         for (i, car) in r.visible.iter().enumerate() {
             let rear = r.traffic.rear.filter(|d| d.car == car.id);
-            let th = rear
-                .map(|d| d.thresholds)
-                .or_else(|| self.thresholds.as_ref().map(|s| s.of(car.id)));
+            // A car's thresholds depend on its type when types have ranges of
+            // their own: until a step has shown its type, they are left out.
+            let vtype = self.vtypes.get(&car.id).map(String::as_str);
+            let th = rear.map(|d| d.thresholds).or_else(|| {
+                self.thresholds
+                    .as_ref()
+                    .filter(|s| vtype.is_some() || !s.has_vtype_ranges())
+                    .map(|s| s.of(car.id, vtype))
+            });
             let row = TraceRow {
                 time_s: f(r.time_s, 1),
                 car: vehicle_id(car.id),

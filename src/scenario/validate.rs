@@ -66,7 +66,7 @@ fn on_network(
         traffic: raw.traffic.clone(),
         ego: raw.ego,
         gap_acceptance: raw.gap_acceptance,
-        threshold: raw.threshold,
+        threshold: raw.threshold.clone(),
         planner: raw.planner.clone(),
         sumo_lc: raw.sumo_lc,
         raw,

@@ -8,12 +8,14 @@ use super::gui::{GuiOptions, GuiView};
 use super::ids::{car_of, reset_foreign_names, vehicle_id, vehicle_of, EGO_ID};
 use super::python::check_installation;
 use crate::simulator::{CarSnapshot, Commands, SimError, Simulator, WorldSnapshot};
+use crate::traffic::CarKind;
 use crate::vehicle::idm::IdmParams;
 use crate::world::CarId;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::PathBuf;
+use std::sync::Arc;
 use std::sync::{Mutex, MutexGuard};
 
 static LIBSUMO: Mutex<()> = Mutex::new(());
@@ -66,6 +68,7 @@ struct Api {
     get_min_gap: Py<PyAny>,
     get_accel: Py<PyAny>,
     get_decel: Py<PyAny>,
+    get_type_id: Py<PyAny>,
     add_vehicle: Py<PyAny>,
     move_to: Py<PyAny>,
     context_results: Py<PyAny>,
@@ -107,6 +110,7 @@ impl Api {
             get_min_gap: get("vehicle.getMinGap")?,
             get_accel: get("vehicle.getAccel")?,
             get_decel: get("vehicle.getDecel")?,
+            get_type_id: get("vehicle.getTypeID")?,
             add_vehicle: get("vehicle.add")?,
             move_to: get("vehicle.moveTo")?,
             context_results: get("vehicle.getContextSubscriptionResults")?,
@@ -387,15 +391,15 @@ pub struct LibsumoSimulator {
 }
 
 /// A car's size, m, and car-following parameters as SUMO has them.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 struct CarType {
     length_m: f64,
     width_m: f64,
-    idm: IdmParams,
+    kind: Arc<CarKind>,
 }
 
 /// Car `car`'s type as its SUMO vehicle `sumo_id` has it, asked once: its
-/// size, and IDM with SUMO's desired speed (its speed factor times the
+/// size, its type id, and IDM with SUMO's desired speed (its speed factor times the
 /// lane's limit, at most its maximum), `tau`, `minGap`, `accel` and `decel`.
 fn type_of(
     py: Python<'_>,
@@ -404,24 +408,27 @@ fn type_of(
     car: CarId,
     sumo_id: &str,
 ) -> PyResult<CarType> {
-    if let Some(&t) = types.get(&car) {
-        return Ok(t);
+    if let Some(t) = types.get(&car) {
+        return Ok(t.clone());
     }
     let ask = |f: &Py<PyAny>| -> PyResult<f64> { f.call1(py, (sumo_id,))?.extract(py) };
     let desired = ask(&api.get_max_speed)?.min(ask(&api.get_speed_factor)? * ask(&api.get_allowed_speed)?);
     let t = CarType {
         length_m: ask(&api.get_length)?,
         width_m: ask(&api.get_width)?,
-        idm: IdmParams {
-            desired_speed_mps: desired,
-            time_headway_s: ask(&api.get_tau)?,
-            min_gap_m: ask(&api.get_min_gap)?,
-            max_accel_mps2: ask(&api.get_accel)?,
-            comfort_decel_mps2: ask(&api.get_decel)?,
-            ..IdmParams::default()
-        },
+        kind: Arc::new(CarKind {
+            idm: IdmParams {
+                desired_speed_mps: desired,
+                time_headway_s: ask(&api.get_tau)?,
+                min_gap_m: ask(&api.get_min_gap)?,
+                max_accel_mps2: ask(&api.get_accel)?,
+                comfort_decel_mps2: ask(&api.get_decel)?,
+                ..IdmParams::default()
+            },
+            vtype: Some(api.get_type_id.call1(py, (sumo_id,))?.extract(py)?),
+        }),
     };
-    types.insert(car, t);
+    types.insert(car, t.clone());
     Ok(t)
 }
 
@@ -573,7 +580,7 @@ impl Simulator for LibsumoSimulator {
                 accel_mps2: 0.0,
                 length_m: t.length_m,
                 width_m: t.width_m,
-                idm: Some(t.idm),
+                kind: Some(t.kind.clone()),
             }))
         })
         .map_err(cmd_err("car state"))
@@ -634,7 +641,7 @@ impl LibsumoSimulator {
                     accel_mps2: var(api.var_accel)?.extract()?,
                     length_m: t.length_m,
                     width_m: t.width_m,
-                    idm: Some(t.idm),
+                    kind: Some(t.kind.clone()),
                 });
             }
             cars.sort_by_key(|c| c.id);

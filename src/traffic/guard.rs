@@ -10,6 +10,7 @@
 
 use super::rear_car::{ego_reach_towards_target_m, settle_or_release, settling_accel_mps2, TrafficModel, TrafficStep};
 use super::threshold::ThresholdParams;
+use super::CarKind;
 use crate::geom::contact::in_path;
 use crate::vehicle::idm::{self, EgoAhead, IdmParams, Leader};
 use crate::world::{CarId, CarState, EgoState};
@@ -142,9 +143,9 @@ impl<M: TrafficModel> Guarded<M> {
 }
 
 impl<M: TrafficModel> TrafficModel for Guarded<M> {
-    fn meet(&mut self, car: CarId, idm: IdmParams) {
-        self.own_idm.entry(car).or_insert(idm);
-        self.inner.meet(car, idm);
+    fn meet(&mut self, car: CarId, kind: &CarKind) {
+        self.own_idm.entry(car).or_insert(kind.idm);
+        self.inner.meet(car, kind);
     }
 
     fn control(
@@ -179,8 +180,12 @@ mod tests {
             time_headway_s: 0.8,
             ..IdmParams::default()
         };
-        g.meet(CarId(1), truck);
-        g.meet(CarId(9), truck);
+        let kind = CarKind {
+            idm: truck,
+            vtype: Some("truck".into()),
+        };
+        g.meet(CarId(1), &kind);
+        g.meet(CarId(9), &kind);
         assert_eq!(g.own(CarId(1)), queue_idm, "the queue's own IDM stays");
         assert_eq!(g.own(CarId(9)), truck, "a route file's car drives its SUMO type");
         assert_eq!(g.own(CarId(5)), IdmParams::default(), "an unknown car: the default");

@@ -9,7 +9,18 @@ pub mod queue;
 pub mod rear_car;
 pub mod threshold;
 
+use crate::vehicle::idm::IdmParams;
 use serde::{Deserialize, Serialize};
+
+/// What the simulator says a car is: its vehicle type and car-following model
+/// (for cars of the user's demand, learnt when they are first seen).
+#[derive(Debug, Clone, PartialEq)]
+pub struct CarKind {
+    /// Its car-following model as IDM parameters.
+    pub idm: IdmParams,
+    /// Its SUMO vehicle type id (`None`: not known).
+    pub vtype: Option<String>,
+}
 
 /// Which model drives the rear car.
 #[derive(

@@ -23,6 +23,16 @@ pub enum TrafficSource {
     Routes,
 }
 
+impl TrafficSource {
+    fn is_queue(&self) -> bool {
+        *self == TrafficSource::Queue
+    }
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
+}
+
 /// `[traffic]`: the target-lane queue and its SUMO IDM parameters, or the
 /// user's own SUMO demand.
 #[derive(Debug, Clone, Deserialize, Serialize)]
@@ -31,12 +41,17 @@ pub struct TrafficSpec {
     /// What drives the rear car: the paper's threshold model, or SUMO's IDM alone.
     pub model: TrafficModelKind,
     /// Where the traffic comes from: `"queue"` (default) or `"routes"`.
+    /// (The demand keys are left out of the configuration's fingerprint at
+    /// their defaults, so that a queue scenario keeps its fingerprint.)
+    #[serde(skip_serializing_if = "TrafficSource::is_queue")]
     pub source: TrafficSource,
     /// With `source = "routes"`: SUMO route/flow files (`.rou.xml`), paths
     /// relative to the scenario file, loaded as SUMO's `--route-files`.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
     pub route_files: Vec<String>,
     /// With `source = "routes"`: how long SUMO runs the demand before the ego
     /// departs (the road fills up), s. Merge times count from the ego's departure.
+    #[serde(skip_serializing_if = "is_zero")]
     pub warmup_s: f64,
     /// Mean bumper-to-bumper gap, m.
     pub gap_mean_m: f64,

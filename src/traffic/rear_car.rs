@@ -5,6 +5,7 @@
 
 use super::queue::QueuedCar;
 use super::threshold::{self, Mode, RearSituation, ThresholdParams, Thresholds};
+use super::CarKind;
 use crate::geom::contact::reach_d_m;
 use crate::seeds;
 use crate::vehicle::idm::{EgoAhead, IdmParams, Leader};
@@ -51,9 +52,10 @@ pub trait TrafficModel {
         dt_s: f64,
     ) -> TrafficStep;
 
-    /// Learns a car's own IDM as the simulator has it (a car of the user's
-    /// demand, met for the first time); a car whose IDM is known keeps it.
-    fn meet(&mut self, _car: CarId, _idm: IdmParams) {}
+    /// Learns what a car is as the simulator has it (a car of the user's
+    /// demand, met for the first time): its vehicle type, and its own IDM
+    /// unless one is known already.
+    fn meet(&mut self, _car: CarId, _kind: &CarKind) {}
 }
 
 /// SUMO's IDM alone: no overrides.
@@ -78,11 +80,18 @@ pub enum ThresholdSource {
 }
 
 impl ThresholdSource {
-    /// The thresholds of car `car` (a pure function of the source and the car).
-    pub fn of(&self, car: CarId) -> Thresholds {
+    /// Whether some vehicle types draw from ranges of their own.
+    pub fn has_vtype_ranges(&self) -> bool {
+        matches!(self, ThresholdSource::PerCar { params, .. } if !params.vtypes.is_empty())
+    }
+
+    /// The thresholds of car `car` of SUMO vehicle type `vtype` (a pure
+    /// function of the source, the car and its type: the type's own ranges if
+    /// `[threshold.vtypes]` has them).
+    pub fn of(&self, car: CarId, vtype: Option<&str>) -> Thresholds {
         match self {
             ThresholdSource::PerCar { seed, params } => {
-                Thresholds::sample(params, &mut seeds::car_stream(*seed, car.0))
+                Thresholds::sample(&params.ranges_of(vtype), &mut seeds::car_stream(*seed, car.0))
             }
             ThresholdSource::Fixed(t) => *t,
         }
@@ -151,6 +160,8 @@ pub struct ThresholdTraffic {
     params: ThresholdParams,
     source: ThresholdSource,
     own_idm: BTreeMap<CarId, IdmParams>,
+    /// Each met car's SUMO vehicle type.
+    vtypes: BTreeMap<CarId, String>,
     thresholds: BTreeMap<CarId, Thresholds>,
     controlled: Option<CarId>,
     handing_back: BTreeSet<CarId>,
@@ -163,6 +174,7 @@ impl ThresholdTraffic {
             params,
             source,
             own_idm: queue.iter().map(|c| (c.id, c.idm)).collect(),
+            vtypes: BTreeMap::new(),
             thresholds: BTreeMap::new(),
             controlled: None,
             handing_back: BTreeSet::new(),
@@ -176,7 +188,8 @@ impl ThresholdTraffic {
 
     fn thresholds_of(&mut self, car: CarId) -> Thresholds {
         let source = &self.source;
-        *self.thresholds.entry(car).or_insert_with(|| source.of(car))
+        let vtype = self.vtypes.get(&car).map(String::as_str);
+        *self.thresholds.entry(car).or_insert_with(|| source.of(car, vtype))
     }
 }
 
@@ -197,8 +210,11 @@ impl ThresholdTraffic {
 }
 
 impl TrafficModel for ThresholdTraffic {
-    fn meet(&mut self, car: CarId, idm: IdmParams) {
-        self.own_idm.entry(car).or_insert(idm);
+    fn meet(&mut self, car: CarId, kind: &CarKind) {
+        self.own_idm.entry(car).or_insert(kind.idm);
+        if let Some(t) = &kind.vtype {
+            self.vtypes.insert(car, t.clone());
+        }
     }
 
     fn control(

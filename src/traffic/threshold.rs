@@ -11,9 +11,49 @@ use crate::checks::{in_range, positive, ParamError};
 use crate::vehicle::idm::{self, IdmParams, Leader};
 use rand::Rng;
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// The threshold ranges of one vehicle type (`[threshold.vtypes.NAME]`), m.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ThresholdRanges {
+    /// Lower end of the reaction threshold's uniform range, m.
+    pub reaction_min_m: f64,
+    /// Upper end of the reaction threshold's uniform range, m.
+    pub reaction_max_m: f64,
+    /// Lower end of the yield threshold's uniform range, m.
+    pub yield_min_m: f64,
+    /// Upper end of the yield threshold's uniform range, m.
+    pub yield_max_m: f64,
+}
+
+impl ThresholdRanges {
+    /// Both ranges within ±3.7 m (a lane), each min ≤ max.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        for (lo_key, lo, hi_key, hi) in [
+            (
+                "reaction_min_m",
+                self.reaction_min_m,
+                "reaction_max_m",
+                self.reaction_max_m,
+            ),
+            ("yield_min_m", self.yield_min_m, "yield_max_m", self.yield_max_m),
+        ] {
+            in_range(lo_key, lo, -3.7, 3.7)?;
+            in_range(hi_key, hi, -3.7, 3.7)?;
+            if lo > hi {
+                return Err(ParamError::new(
+                    lo_key,
+                    format!("expected at most {hi_key} = {hi}, got {lo}"),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
 
 /// Parameters of the threshold model (scenario table `[threshold]`).
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ThresholdParams {
     /// Lower end of the reaction threshold's uniform range, m.
@@ -38,28 +78,19 @@ pub struct ThresholdParams {
     /// control until its IDM acceleration is within ± this, m/s², and only then
     /// goes back to SUMO (so that SUMO's model picks it up without a jump).
     pub handback_accel_mps2: f64,
+    /// Other threshold ranges for cars of these SUMO vehicle types (by type
+    /// id, e.g. `[threshold.vtypes.truck]`); every other car draws from the ranges above.
+    /// Left out of the configuration's fingerprint when empty.
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    pub vtypes: BTreeMap<String, ThresholdRanges>,
 }
 
 impl ThresholdParams {
     /// Checks every key of `[threshold]`.
     pub fn validate(&self) -> Result<(), ParamError> {
-        for (lo_key, lo, hi_key, hi) in [
-            (
-                "reaction_min_m",
-                self.reaction_min_m,
-                "reaction_max_m",
-                self.reaction_max_m,
-            ),
-            ("yield_min_m", self.yield_min_m, "yield_max_m", self.yield_max_m),
-        ] {
-            in_range(lo_key, lo, -3.7, 3.7)?;
-            in_range(hi_key, hi, -3.7, 3.7)?;
-            if lo > hi {
-                return Err(ParamError::new(
-                    lo_key,
-                    format!("expected at most {hi_key} = {hi}, got {lo}"),
-                ));
-            }
+        self.ranges().validate()?;
+        for (name, ranges) in &self.vtypes {
+            ranges.validate().map_err(|e| e.within(&format!("vtypes.{name}")))?;
         }
         in_range("block_min_gap_m", self.block_min_gap_m, 0.0, 10.0)?;
         positive("block_time_headway_s", self.block_time_headway_s)?;
@@ -83,7 +114,28 @@ impl Default for ThresholdParams {
             yield_min_gap_m: 1.0,
             max_decel_mps2: 4.5,
             handback_accel_mps2: 0.3,
+            vtypes: BTreeMap::new(),
         }
+    }
+}
+
+impl ThresholdParams {
+    /// The default ranges (every car whose type has none of its own).
+    pub fn ranges(&self) -> ThresholdRanges {
+        ThresholdRanges {
+            reaction_min_m: self.reaction_min_m,
+            reaction_max_m: self.reaction_max_m,
+            yield_min_m: self.yield_min_m,
+            yield_max_m: self.yield_max_m,
+        }
+    }
+
+    /// The ranges of a car of SUMO vehicle type `vtype` (`None`: not known).
+    pub fn ranges_of(&self, vtype: Option<&str>) -> ThresholdRanges {
+        vtype
+            .and_then(|t| self.vtypes.get(t))
+            .copied()
+            .unwrap_or_else(|| self.ranges())
     }
 }
 
@@ -98,7 +150,7 @@ pub struct Thresholds {
 
 impl Thresholds {
     /// Draws ρ then η from `rng` (the car's own stream).
-    pub fn sample<R: Rng>(p: &ThresholdParams, rng: &mut R) -> Self {
+    pub fn sample<R: Rng>(p: &ThresholdRanges, rng: &mut R) -> Self {
         let uniform = |rng: &mut R, lo: f64, hi: f64| {
             if hi > lo {
                 rng.random_range(lo..hi)
@@ -212,47 +264,94 @@ mod tests {
         assert_eq!(
             key(ThresholdParams {
                 reaction_min_m: 0.5,
-                ..d
+                ..d.clone()
             }),
             Some("reaction_min_m".into()),
             "min above max"
         );
         assert_eq!(
-            key(ThresholdParams { yield_min_m: -3.7, ..d }),
+            key(ThresholdParams {
+                yield_min_m: -3.7,
+                ..d.clone()
+            }),
             None,
             "the lower bound is −3.7 m"
         );
         assert_eq!(
-            key(ThresholdParams { yield_min_m: -3.8, ..d }),
+            key(ThresholdParams {
+                yield_min_m: -3.8,
+                ..d.clone()
+            }),
             Some("yield_min_m".into())
         );
         assert_eq!(
             key(ThresholdParams {
                 reaction_max_m: 3.8,
-                ..d
+                ..d.clone()
             }),
             Some("reaction_max_m".into())
         );
         let equal = ThresholdParams {
             reaction_min_m: 0.2,
             reaction_max_m: 0.2,
-            ..d
+            ..d.clone()
         };
         assert_eq!(key(equal), None, "an empty range is a fixed threshold");
         assert_eq!(
             key(ThresholdParams {
                 max_decel_mps2: 0.0,
-                ..d
+                ..d.clone()
             }),
             Some("max_decel_mps2".into())
         );
         assert_eq!(
             key(ThresholdParams {
                 handback_accel_mps2: -0.1,
-                ..d
+                ..d.clone()
             }),
             Some("handback_accel_mps2".into())
         );
+        let truck = |reaction_min_m| ThresholdParams {
+            vtypes: BTreeMap::from([(
+                "truck".to_string(),
+                ThresholdRanges {
+                    reaction_min_m,
+                    ..d.ranges()
+                },
+            )]),
+            ..d.clone()
+        };
+        assert_eq!(key(truck(-1.0)), None);
+        assert_eq!(
+            key(truck(1.0)),
+            Some("vtypes.truck.reaction_min_m".into()),
+            "min above max"
+        );
+    }
+
+    #[test]
+    fn a_vehicle_type_with_ranges_of_its_own_draws_from_them() {
+        let p = ThresholdParams {
+            vtypes: BTreeMap::from([(
+                "truck".to_string(),
+                ThresholdRanges {
+                    reaction_min_m: 3.0,
+                    reaction_max_m: 3.0,
+                    yield_min_m: 3.5,
+                    yield_max_m: 3.5,
+                },
+            )]),
+            ..ThresholdParams::default()
+        };
+        let truck = Thresholds::sample(&p.ranges_of(Some("truck")), &mut seeds::stream(1, "x"));
+        assert_eq!((truck.reaction_m, truck.yield_m), (3.0, 3.5));
+        for other in [None, Some("car")] {
+            let t = Thresholds::sample(&p.ranges_of(other), &mut seeds::stream(1, "x"));
+            assert!(
+                (-1.5..0.4).contains(&t.reaction_m) && (-2.2..1.1).contains(&t.yield_m),
+                "{t:?}"
+            );
+        }
     }
 
     #[test]
@@ -317,7 +416,10 @@ mod tests {
             reaction_max_m: 0.2,
             ..ThresholdParams::default()
         };
-        assert_eq!(Thresholds::sample(&p, &mut seeds::stream(1, "x")).reaction_m, 0.2);
+        assert_eq!(
+            Thresholds::sample(&p.ranges(), &mut seeds::stream(1, "x")).reaction_m,
+            0.2
+        );
         let t = th(-0.5, 0.3);
         assert_eq!(mode(&t, -0.5), Mode::Block, "at ρ the car reacts");
         assert_eq!(mode(&t, -0.5 - 1e-9), Mode::Ignore);
@@ -363,7 +465,7 @@ mod tests {
     fn sample_cars(n: u32, seed: u64) -> Vec<Thresholds> {
         let p = ThresholdParams::default();
         (0..n)
-            .map(|i| Thresholds::sample(&p, &mut seeds::car_stream(seed, i)))
+            .map(|i| Thresholds::sample(&p.ranges(), &mut seeds::car_stream(seed, i)))
             .collect()
     }
 
