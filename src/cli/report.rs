@@ -7,7 +7,7 @@ use anyhow::Context;
 use clap::Args;
 use densemerge::report::atomic::{AtomicFile, OutputSet};
 use densemerge::report::groups::{self, GroupKey};
-use densemerge::report::plots;
+use densemerge::report::merge_plots;
 use densemerge::report::row::EpisodeRow;
 use densemerge::report::summary::{cells, dedup};
 use densemerge::report::table::markdown;
@@ -21,7 +21,8 @@ use std::process::ExitCode;
 /// Per cell (scenario and its `[[vary]]` case × policy × depth): mean merge time, success rate,
 /// collisions, timeouts; the paired change between depths with a
 /// 95 % CI across seed sets; a Markdown table laid out like the paper's Table I;
-/// SVG and PNG plots of the merge-time distributions.
+/// SVG and PNG plots: merge-time box plots (Tukey whiskers, at the data) over
+/// each cell's share of merged episodes, and the empirical CDF of merge times.
 ///
 /// Several CSVs (for example the shards of one batch) are read as one; a row
 /// that appears twice (same scenario, case, policy, depth, seed) counts once.
@@ -36,7 +37,8 @@ pub struct ReportArgs {
     /// Result CSVs written by `batch` or `run`.
     #[arg(required = true)]
     results: Vec<PathBuf>,
-    /// Folder for report.md, cells.csv and merge_times.{svg,png} (default: next
+    /// Folder for report.md, cells.csv, merge_times.{svg,png} and
+    /// merge_time_cdf.{svg,png} (default: next
     /// to the first CSV, named after it with "-report").
     #[arg(long, value_name = "DIR")]
     out_dir: Option<PathBuf>,
@@ -140,11 +142,12 @@ pub(super) fn run(args: ReportArgs) -> anyhow::Result<ExitCode> {
         })?;
     }
     files.add(w.into_inner().map_err(|e| e.into_error())?);
-    files.extend(plots::merge_times(&out_dir.join("merge_times"), &cells)?);
+    files.extend(merge_plots::merge_times(&out_dir.join("merge_times"), &cells)?);
+    files.extend(merge_plots::merge_time_cdf(&out_dir.join("merge_time_cdf"), &cells)?);
     files.commit()?;
     print!("{md}");
     eprintln!(
-        "report: {} rows in {} cells → {}/report.md, cells.csv, merge_times.svg, merge_times.png",
+        "report: {} rows in {} cells → {}/report.md, cells.csv, merge_times.{{svg,png}}, merge_time_cdf.{{svg,png}}",
         rows.len(),
         cells.len(),
         out_dir.display()

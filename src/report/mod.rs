@@ -1,10 +1,13 @@
 //! Outputs: the per-episode CSV row, traces, decision records, batch
-//! summaries with confidence intervals, Markdown tables, plots, and writing
-//! files atomically.
+//! summaries with confidence intervals, Markdown tables, plots (merge times
+//! per cell; an episode's time-space diagram), and writing files atomically.
 
 pub mod atomic;
+pub mod box_stats;
+pub mod cell_labels;
 pub mod decisions;
 pub mod groups;
+pub mod merge_plots;
 pub mod plots;
 pub mod row;
 pub mod summary;

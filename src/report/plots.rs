@@ -1,84 +1,13 @@
-//! Plots (SVG and PNG, the same drawing on both backends): merge-time
-//! distributions per cell as box plots, and an episode's time-space diagram.
+//! An episode's time-space diagram (SVG and PNG, the same drawing on both
+//! backends); the merge-time plots of a report are `merge_plots`.
 
 use super::atomic::AtomicFile;
-use super::summary::Cell;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
 
 fn err<E: std::fmt::Display>(e: E) -> anyhow::Error {
     anyhow::anyhow!("plot: {e}")
-}
-
-fn cell_label(c: &Cell, single_policy: bool) -> String {
-    if single_policy || c.policy.policy.is_planner() {
-        format!("{}m d{}", c.gap_mean_m, c.depth)
-    } else {
-        format!("{}m {}", c.gap_mean_m, c.policy)
-    }
-}
-
-fn draw_merge_times<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, cells: &[Cell]) -> anyhow::Result<()> {
-    root.fill(&WHITE).map_err(err)?;
-    let single = cells
-        .iter()
-        .map(|c| &c.policy)
-        .collect::<std::collections::BTreeSet<_>>()
-        .len()
-        == 1;
-    let labels: Vec<String> = cells.iter().map(|c| cell_label(c, single)).collect();
-    let y_max = cells
-        .iter()
-        .flat_map(|c| c.merge_times_s.iter().copied())
-        .fold(1.0f64, f64::max)
-        * 1.05;
-    let n = cells.len().max(1);
-    let mut chart = ChartBuilder::on(root)
-        .caption("Merge time per cell (merged episodes)", ("sans-serif", 22))
-        .margin(12)
-        .x_label_area_size(60)
-        .y_label_area_size(55)
-        .build_cartesian_2d((0..n).into_segmented(), 0f32..y_max as f32)
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .disable_x_mesh()
-        .y_desc("merge time (s)")
-        .x_labels(n)
-        .x_label_formatter(&|v| match v {
-            SegmentValue::CenterOf(i) | SegmentValue::Exact(i) => labels.get(*i).cloned().unwrap_or_default(),
-            SegmentValue::Last => String::new(),
-        })
-        .draw()
-        .map_err(err)?;
-    let palette = [BLUE, RED, GREEN, MAGENTA, CYAN, BLACK];
-    for (i, c) in cells.iter().enumerate() {
-        if c.merge_times_s.is_empty() {
-            continue;
-        }
-        let colour = palette[(c.depth as usize + if single { 0 } else { c.policy.to_string().len() }) % palette.len()];
-        let q = Quartiles::new(&c.merge_times_s);
-        chart
-            .draw_series(std::iter::once(
-                Boxplot::new_vertical(SegmentValue::CenterOf(i), &q)
-                    .width(24)
-                    .style(colour),
-            ))
-            .map_err(err)?;
-    }
-    root.present().map_err(err)?;
-    Ok(())
-}
-
-/// Draws `stem.svg` and `stem.png` with the merge-time box plots of `cells`,
-/// into files not yet committed.
-pub fn merge_times(stem: &Path, cells: &[Cell]) -> anyhow::Result<[AtomicFile; 2]> {
-    let (w, h) = ((120 * cells.len().min(1000) as u32).clamp(640, 1800), 480);
-    let (svg, png) = (stem_file(stem, "svg")?, stem_file(stem, "png")?);
-    draw_merge_times(&SVGBackend::new(svg.temp_path(), (w, h)).into_drawing_area(), cells)?;
-    draw_merge_times(&BitMapBackend::new(png.temp_path(), (w, h)).into_drawing_area(), cells)?;
-    Ok([svg, png])
 }
 
 fn stem_file(stem: &Path, ext: &str) -> anyhow::Result<AtomicFile> {
