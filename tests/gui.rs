@@ -8,9 +8,15 @@ use std::process::Command;
 
 fn row_without_wall(path: &std::path::Path) -> String {
     let text = std::fs::read_to_string(path).expect("csv");
-    let line = text.lines().nth(1).expect("row").to_string();
-    // The wall_* columns are the last four.
-    line.rsplitn(5, ',').last().expect("columns").to_string()
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    let row: Vec<&str> = lines.next().expect("row").split(',').collect();
+    // Everything but the wall_* columns.
+    (0..header.len())
+        .filter(|&i| !header[i].starts_with("wall_"))
+        .map(|i| row[i])
+        .collect::<Vec<_>>()
+        .join(",")
 }
 
 #[test]

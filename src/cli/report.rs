@@ -9,9 +9,8 @@ use densemerge::report::atomic::{AtomicFile, OutputSet};
 use densemerge::report::groups::{self, GroupKey};
 use densemerge::report::merge_plots;
 use densemerge::report::row::EpisodeRow;
-use densemerge::report::summary::{cells, dedup};
+use densemerge::report::summary::{cells, dedup, spread, Cell};
 use densemerge::report::table::markdown;
-use serde::Serialize;
 use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -44,21 +43,54 @@ pub struct ReportArgs {
     out_dir: Option<PathBuf>,
 }
 
-#[derive(Serialize)]
-struct CellRow {
-    scenario: String,
-    gap_mean_m: f64,
-    policy: String,
-    depth: u32,
-    episodes: usize,
-    merged: usize,
-    success_rate: String,
-    timeouts: usize,
-    collisions: usize,
-    errors: usize,
-    mean_merge_s: String,
-    sd_merge_s: String,
-    mean_min_distance_m: String,
+/// cells.csv's header: the outcome columns, then mean, p5 and p95 of each metric.
+fn cells_header(cells: &[Cell]) -> Vec<String> {
+    let mut h: Vec<String> = [
+        "scenario",
+        "gap_mean_m",
+        "policy",
+        "depth",
+        "episodes",
+        "merged",
+        "success_rate",
+        "timeouts",
+        "collisions",
+        "errors",
+        "mean_merge_s",
+        "sd_merge_s",
+        "mean_min_distance_m",
+    ]
+    .map(String::from)
+    .into();
+    if let Some(c) = cells.first() {
+        for (name, _) in &c.metrics {
+            h.extend(["mean", "p5", "p95"].map(|s| format!("{name}_{s}")));
+        }
+    }
+    h
+}
+
+fn cell_record(c: &Cell) -> Vec<String> {
+    let mut r = vec![
+        c.scenario.clone(),
+        c.gap_mean_m.to_string(),
+        c.policy.to_string(),
+        c.depth.to_string(),
+        c.episodes.to_string(),
+        c.merged.to_string(),
+        format!("{:.4}", c.success_rate()),
+        c.timeouts.to_string(),
+        c.collisions.to_string(),
+        c.errors.to_string(),
+        opt(c.mean_merge_s, 3),
+        opt(c.sd_merge_s, 3),
+        opt(c.mean_min_distance_m, 3),
+    ];
+    for (_, values) in &c.metrics {
+        let s = spread(values);
+        r.extend([s.map(|s| s.0), s.map(|s| s.1), s.map(|s| s.2)].map(|v| opt(v, 3)));
+    }
+    r
 }
 
 fn opt(v: Option<f64>, decimals: usize) -> String {
@@ -124,22 +156,9 @@ pub(super) fn run(args: ReportArgs) -> anyhow::Result<ExitCode> {
     f.write_all(md.as_bytes())?;
     files.add(f);
     let mut w = csv::Writer::from_writer(AtomicFile::create(&out_dir.join("cells.csv"))?);
+    w.write_record(cells_header(&cells))?;
     for c in &cells {
-        w.serialize(CellRow {
-            scenario: c.scenario.clone(),
-            gap_mean_m: c.gap_mean_m,
-            policy: c.policy.to_string(),
-            depth: c.depth,
-            episodes: c.episodes,
-            merged: c.merged,
-            success_rate: format!("{:.4}", c.success_rate()),
-            timeouts: c.timeouts,
-            collisions: c.collisions,
-            errors: c.errors,
-            mean_merge_s: opt(c.mean_merge_s, 3),
-            sd_merge_s: opt(c.sd_merge_s, 3),
-            mean_min_distance_m: opt(c.mean_min_distance_m, 3),
-        })?;
+        w.write_record(cell_record(c))?;
     }
     files.add(w.into_inner().map_err(|e| e.into_error())?);
     files.extend(merge_plots::merge_times(&out_dir.join("merge_times"), &cells)?);

@@ -162,6 +162,7 @@ pub fn setup(ego_s_m: f64, timeout_s: f64) -> EpisodeSetup {
         road: r,
         leader_speed: None,
         feed: None,
+        reference_speed_mps: Some(r.traffic_speed_mps),
     }
 }
 

@@ -12,11 +12,13 @@
 #[cfg(test)]
 mod fake;
 mod judge;
+mod metrics;
 mod observer;
 mod outcome;
 mod setup;
 
 pub use judge::{ending, judge, Verdict};
+pub use metrics::{EpisodeMetrics, MetricStep, MetricsAccumulator};
 pub use observer::{DecisionRecord, FnDecisionObserver, FnObserver, StepObserver, StepRecord};
 pub use outcome::Outcome;
 pub use setup::EpisodeSetup;
@@ -26,6 +28,7 @@ use crate::policy::EgoPolicy;
 use crate::simulator::{Annotations, Commands, EgoPlacement, SimError, Simulator, Vehicle, WorldSnapshot};
 use crate::traffic::feed::{CarInsertion, QueueFeed};
 use crate::traffic::rear_car::{TrafficModel, TrafficStep};
+use crate::traffic::threshold::Mode;
 use crate::vehicle::bicycle::{BicycleInput, BicycleState};
 use crate::world::{CarId, CarState, WorldView};
 use std::collections::BTreeSet;
@@ -40,6 +43,18 @@ pub struct StepTimings {
     pub observe_us: Vec<f64>,
     /// Rust control: frame conversion, policy, integration, commands, checks.
     pub control_us: Vec<f64>,
+    /// The policy's own time on the steps where it replanned.
+    pub replan_us: Vec<f64>,
+}
+
+/// The `p`-quantile (0–1) of `v` by linear interpolation (`None` when empty).
+pub fn percentile(v: &[f64], p: f64) -> Option<f64> {
+    if v.is_empty() {
+        return None;
+    }
+    let mut s = v.to_vec();
+    s.sort_by(f64::total_cmp);
+    Some(crate::report::box_stats::quantile(&s, p))
 }
 
 /// Median of `v` (0 when empty).
@@ -75,6 +90,8 @@ pub struct EpisodeResult {
     /// Longest stall, s: the ego standing still (below [`STALL_SPEED_MPS`])
     /// across the marking while its policy falls back with nothing admissible.
     pub straddle_stall_s: f64,
+    /// What the merge cost the traffic and how critical it was.
+    pub metrics: EpisodeMetrics,
     /// Where the time went.
     pub timings: StepTimings,
 }
@@ -121,6 +138,9 @@ pub struct Episode<'a, 'd> {
     feed: Option<QueueFeed>,
     /// Cars whose own IDM the traffic model has been told.
     met: BTreeSet<CarId>,
+    /// The rear car and its mode as last decided.
+    rear: Option<(CarId, Mode)>,
+    metrics: MetricsAccumulator,
 }
 
 impl<'a, 'd> Episode<'a, 'd> {
@@ -155,6 +175,8 @@ impl<'a, 'd> Episode<'a, 'd> {
             timings: StepTimings::default(),
             feed: setup.feed.clone(),
             met: BTreeSet::new(),
+            rear: None,
+            metrics: MetricsAccumulator::new(),
         };
         episode.meet_new_cars();
         Ok(episode)
@@ -193,6 +215,7 @@ impl<'a, 'd> Episode<'a, 'd> {
                 collisions_sim: self.sim_pairs.len() as u32,
                 sim_steps: self.steps,
                 straddle_stall_s: self.stall_steps.1 as f64 * self.setup.step_s,
+                metrics: std::mem::take(&mut self.metrics).finish(),
                 timings: std::mem::take(&mut self.timings),
             }),
         )
@@ -220,12 +243,20 @@ impl<'a, 'd> Episode<'a, 'd> {
             road: setup.road,
         };
         let input = match &mut self.driver {
-            EgoDriver::Rust(policy) => Some(policy.act(&view)),
+            EgoDriver::Rust(policy) => {
+                let started = Instant::now();
+                let input = policy.act(&view);
+                if policy.replanned() {
+                    self.timings.replan_us.push(started.elapsed().as_secs_f64() * 1e6);
+                }
+                Some(input)
+            }
             EgoDriver::Simulator => None,
         };
         let decided = self
             .traffic
             .control(&view.ego, setup.ego_length_m, setup.ego_width_m, visible, setup.step_s);
+        self.rear = decided.rear.map(|r| (r.car, r.mode));
         self.observer.on_decision(&DecisionRecord {
             time_s: view.time_s,
             ego: view.ego,
@@ -318,6 +349,16 @@ impl<'a, 'd> Episode<'a, 'd> {
         let body = EgoBody::new(e.x_m, e.y_m, e.heading_rad, setup.ego_length_m, setup.ego_width_m);
         let verdict = judge(&body, &self.cars, setup.road.ego_lane_end_s_m);
         self.count_stall(&body);
+        let in_range = self.sense();
+        self.metrics.step(&MetricStep {
+            dt_s: setup.step_s,
+            ego: &self.ego,
+            body: &body,
+            ego_length_m: setup.ego_length_m,
+            cars: &in_range,
+            rear: self.rear,
+            reference_speed_mps: setup.reference_speed_mps,
+        });
         self.min_distance_m = self.min_distance_m.min(verdict.min_distance_m);
         for (a, b) in &self.snapshot.reported_collisions {
             if *a == Vehicle::Ego || *b == Vehicle::Ego {

@@ -38,6 +38,9 @@ pub struct EpisodeSetup {
     pub leader_speed: Option<LeaderSpeed>,
     /// The queue's cars not yet in the simulation (`None`: all are in from t = 0).
     pub feed: Option<QueueFeed>,
+    /// The traffic's own speed without the ego, m/s, where it is known (a
+    /// queue whose leader keeps its speed): the reference of the traffic delay.
+    pub reference_speed_mps: Option<f64>,
 }
 
 impl EpisodeSetup {
@@ -49,6 +52,8 @@ impl EpisodeSetup {
         Self {
             leader_speed: Some(sc.traffic.leader_speed()).filter(LeaderSpeed::varies),
             feed: None,
+            reference_speed_mps: (!sc.traffic.from_routes() && !sc.traffic.leader_speed().varies())
+                .then_some(sc.traffic.speed_mps),
             step_s: sc.step_s,
             timeout_s: sc.timeout_s,
             sensing_range_m: sc.sensing_range_m,

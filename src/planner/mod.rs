@@ -362,6 +362,12 @@ impl EgoPolicy for GameTreePlanner {
         })
     }
 
+    fn replanned(&self) -> bool {
+        // `act` counts its step after deciding: the last one replanned when it
+        // was a multiple of the replan period.
+        self.steps > 0 && (self.steps - 1) % self.replan_every == 0
+    }
+
     fn act(&mut self, view: &WorldView) -> BicycleInput {
         if self.steps % self.replan_every == 0 {
             let replan = self.replan(view);

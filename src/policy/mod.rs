@@ -25,6 +25,11 @@ pub trait EgoPolicy {
         None
     }
 
+    /// Whether the last [`EgoPolicy::act`] replanned (its time is the replan time).
+    fn replanned(&self) -> bool {
+        false
+    }
+
     /// Whether it is falling back for want of anything admissible (a standstill
     /// across the marking then counts as a stall). A policy that cannot say
     /// counts every such standstill.

@@ -83,6 +83,7 @@ mod tests {
             sd_merge_s: None,
             mean_min_distance_m: None,
             merge_times_s: vec![],
+            metrics: vec![],
         }
     }
 

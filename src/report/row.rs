@@ -2,7 +2,7 @@
 //! columns are named `wall_*` and are the only ones that differ between two
 //! runs of the same scenario and seed.
 
-use crate::episode::{median, Outcome};
+use crate::episode::{median, percentile, Outcome};
 use crate::planner::params::InteractionMode;
 use crate::runner::EpisodeReport;
 use crate::scenario::Scenario;
@@ -61,6 +61,34 @@ pub struct EpisodeRow {
     /// policy falls back with nothing admissible (written to 0.1 s).
     #[serde(with = "decimals_1", default)]
     pub straddle_stall_s: Option<f64>,
+    /// Minimum time-to-collision between the ego and the nearest target-lane car
+    /// ahead or behind once the ego's body reaches over the marking, s (closing
+    /// only; empty if never closing). Written to 1 ms like the metrics below.
+    #[serde(with = "decimals_3", default)]
+    pub min_ttc_s: Option<f64>,
+    /// Minimum time headway over the same cars and steps (gap / follower's speed), s.
+    #[serde(with = "decimals_3", default)]
+    pub min_headway_s: Option<f64>,
+    /// Strongest deceleration of the rear car while the ego merges, m/s².
+    #[serde(with = "decimals_3", default)]
+    pub rear_max_decel_mps2: Option<f64>,
+    /// Strongest deceleration of any target-lane car within the sensing range while the ego merges, m/s².
+    #[serde(with = "decimals_3", default)]
+    pub traffic_max_decel_mps2: Option<f64>,
+    /// Seconds the target-lane cars within the sensing range lost against the
+    /// traffic's speed without the ego, summed, s (empty where that speed is not
+    /// known: a varying queue leader, SUMO's own demand).
+    #[serde(with = "decimals_3", default)]
+    pub traffic_delay_s: Option<f64>,
+    /// Distinct cars that yielded to the ego (the threshold model's Yield).
+    #[serde(default)]
+    pub cars_yielded: u32,
+    /// The ego's largest |jerk|, m/s³.
+    #[serde(with = "decimals_3", default)]
+    pub ego_max_jerk_mps3: Option<f64>,
+    /// The ego's largest |lateral acceleration| (speed × yaw rate), m/s².
+    #[serde(with = "decimals_3", default)]
+    pub ego_max_lat_accel_mps2: Option<f64>,
     /// SUMO version.
     pub sumo_version: String,
     /// densemerge version.
@@ -83,6 +111,12 @@ pub struct EpisodeRow {
     /// Median wall time of Rust control per step, µs.
     #[serde(with = "decimals_1")]
     pub wall_control_us: Option<f64>,
+    /// The planner's replan time, median and 99th percentile over the episode's replans, µs.
+    #[serde(with = "decimals_1", default)]
+    pub wall_replan_p50_us: Option<f64>,
+    /// See `wall_replan_p50_us`.
+    #[serde(with = "decimals_1", default)]
+    pub wall_replan_p99_us: Option<f64>,
 }
 
 impl EpisodeRow {
@@ -133,11 +167,21 @@ impl EpisodeRow {
             collisions_sumo: r.collisions_sim,
             sim_steps: r.sim_steps,
             straddle_stall_s: Some(r.straddle_stall_s),
+            min_ttc_s: r.metrics.min_ttc_s,
+            min_headway_s: r.metrics.min_headway_s,
+            rear_max_decel_mps2: r.metrics.rear_max_decel_mps2,
+            traffic_max_decel_mps2: r.metrics.traffic_max_decel_mps2,
+            traffic_delay_s: r.metrics.traffic_delay_s,
+            cars_yielded: r.metrics.cars_yielded,
+            ego_max_jerk_mps3: r.metrics.ego_max_jerk_mps3,
+            ego_max_lat_accel_mps2: r.metrics.ego_max_lat_accel_mps2,
             sumo_version: report.sumo_version.clone(),
             wall_episode_s: Some(report.wall_s),
             wall_sumo_step_us: Some(median(&r.timings.sim_step_us)),
             wall_observe_us: Some(median(&r.timings.observe_us)),
             wall_control_us: Some(median(&r.timings.control_us)),
+            wall_replan_p50_us: percentile(&r.timings.replan_us, 0.5),
+            wall_replan_p99_us: percentile(&r.timings.replan_us, 0.99),
             ..Self::describing(scenario, report.seed)
         }
     }
@@ -163,9 +207,35 @@ impl EpisodeRow {
             ("wall_sumo_step_us", self.wall_sumo_step_us),
             ("wall_observe_us", self.wall_observe_us),
             ("wall_control_us", self.wall_control_us),
+            ("wall_replan_p50_us", self.wall_replan_p50_us),
+            ("wall_replan_p99_us", self.wall_replan_p99_us),
+            ("min_ttc_s", self.min_ttc_s),
+            ("min_headway_s", self.min_headway_s),
+            ("rear_max_decel_mps2", self.rear_max_decel_mps2),
+            ("traffic_max_decel_mps2", self.traffic_max_decel_mps2),
+            ("traffic_delay_s", self.traffic_delay_s),
+            ("ego_max_jerk_mps3", self.ego_max_jerk_mps3),
+            ("ego_max_lat_accel_mps2", self.ego_max_lat_accel_mps2),
         ]
         .into_iter()
         .find_map(|(column, v)| v.filter(|v| !v.is_finite()).map(|v| (column, v)))
+    }
+
+    /// The per-episode metrics, by column name (the report summarises each).
+    pub fn metrics(&self) -> [(&'static str, Option<f64>); 8] {
+        [
+            ("min_ttc_s", self.min_ttc_s),
+            ("min_headway_s", self.min_headway_s),
+            ("rear_max_decel_mps2", self.rear_max_decel_mps2),
+            ("traffic_max_decel_mps2", self.traffic_max_decel_mps2),
+            ("traffic_delay_s", self.traffic_delay_s),
+            (
+                "cars_yielded",
+                (self.outcome != Outcome::Error).then_some(f64::from(self.cars_yielded)),
+            ),
+            ("ego_max_jerk_mps3", self.ego_max_jerk_mps3),
+            ("ego_max_lat_accel_mps2", self.ego_max_lat_accel_mps2),
+        ]
     }
 
     /// Blanks the wall-clock columns (batch output is byte-identical across runs).
@@ -174,6 +244,8 @@ impl EpisodeRow {
         self.wall_sumo_step_us = None;
         self.wall_observe_us = None;
         self.wall_control_us = None;
+        self.wall_replan_p50_us = None;
+        self.wall_replan_p99_us = None;
         self
     }
 

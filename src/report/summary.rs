@@ -36,6 +36,21 @@ pub struct Cell {
     pub mean_min_distance_m: Option<f64>,
     /// Merge times, s.
     pub merge_times_s: Vec<f64>,
+    /// Each per-episode metric ([`EpisodeRow::metrics`]): its name and the
+    /// episodes' values where measured.
+    pub metrics: Vec<(&'static str, Vec<f64>)>,
+}
+
+/// Mean, 5th and 95th percentile of `v` (`None` when empty).
+pub fn spread(v: &[f64]) -> Option<(f64, f64, f64)> {
+    let m = mean(v)?;
+    let mut s = v.to_vec();
+    s.sort_by(f64::total_cmp);
+    Some((
+        m,
+        super::box_stats::quantile(&s, 0.05),
+        super::box_stats::quantile(&s, 0.95),
+    ))
 }
 
 impl Cell {
@@ -85,6 +100,12 @@ pub fn cells(rows: &[EpisodeRow]) -> Vec<Cell> {
                 .collect();
             let dists: Vec<f64> = rs.iter().filter_map(|r| r.min_distance_m).collect();
             let count = |o: Outcome| rs.iter().filter(|r| r.outcome == o).count();
+            let metrics = EpisodeRow::default()
+                .metrics()
+                .iter()
+                .enumerate()
+                .map(|(k, (name, _))| (*name, rs.iter().filter_map(|r| r.metrics()[k].1).collect()))
+                .collect();
             Cell {
                 gap_mean_m: rs[0].gap_mean_m,
                 scenario,
@@ -99,6 +120,7 @@ pub fn cells(rows: &[EpisodeRow]) -> Vec<Cell> {
                 sd_merge_s: sd(&times),
                 mean_min_distance_m: mean(&dists),
                 merge_times_s: times,
+                metrics,
             }
         })
         .collect();

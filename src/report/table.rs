@@ -2,7 +2,7 @@
 //! Table I (depth × gap), the paired changes with their CIs, and the outcomes.
 
 use super::row::EpisodeRow;
-use super::summary::{paired_change, Cell};
+use super::summary::{paired_change, spread, Cell};
 use crate::scenario::PolicyVariant;
 use std::collections::BTreeSet;
 use std::fmt::Write;
@@ -70,7 +70,36 @@ pub fn markdown(rows: &[EpisodeRow], cells: &[Cell]) -> String {
     mean_times(&mut out, cells, &cols, &keys, single_policy, &label);
     paired_changes(&mut out, rows, &cols, &keys, &label);
     outcomes(&mut out, cells);
+    criticality(&mut out, cells);
     out
+}
+
+/// Every cell's per-episode metrics: mean [p5, p95].
+fn criticality(out: &mut String, cells: &[Cell]) {
+    let Some(first) = cells.first() else {
+        return;
+    };
+    let _ = writeln!(
+        out,
+        "\n### Criticality and traffic impact per episode: mean [p5, p95] (columns as in the CSV; README)\n"
+    );
+    let _ = write!(out, "| Scenario | Policy | Depth |");
+    for (name, _) in &first.metrics {
+        let _ = write!(out, " {name} |");
+    }
+    let _ = write!(out, "\n|---|---|---|");
+    for _ in &first.metrics {
+        out.push_str("---|");
+    }
+    out.push('\n');
+    for c in cells {
+        let _ = write!(out, "| {} | {} | {} |", c.scenario, c.policy, c.depth);
+        for (_, values) in &c.metrics {
+            let text = spread(values).map_or("–".to_string(), |(m, lo, hi)| format!("{m:.2} [{lo:.2}, {hi:.2}]"));
+            let _ = write!(out, " {text} |");
+        }
+        out.push('\n');
+    }
 }
 
 type Key = (PolicyVariant, u32);
@@ -151,13 +180,14 @@ fn outcomes(out: &mut String, cells: &[Cell]) {
     let _ = writeln!(out, "\n### Outcomes\n");
     let _ = writeln!(
         out,
-        "| Policy | Depth | Gap | Episodes | Success | Timeouts | Collisions | Errors | Merge time (s) | Min distance (m) |"
+        "| Scenario | Policy | Depth | Gap | Episodes | Success | Timeouts | Collisions | Errors | Merge time (s) | Min distance (m) |"
     );
-    let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|---|---|");
     for c in cells {
         let _ = writeln!(
             out,
-            "| {} | {} | {} | {} | {:.0} % | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {:.0} % | {} | {} | {} | {} | {} |",
+            c.scenario,
             c.policy,
             c.depth,
             gap_label(c.gap_mean_m),

@@ -1,0 +1,282 @@
+//! What a merge costs and how critical it was, accumulated step by step from
+//! the judged world (pure arithmetic on road-frame states):
+//! - from the step the ego's body first reaches over the marking ("while it
+//!   merges"): the minimum time-to-collision and time headway between the ego
+//!   and the nearest target-lane car ahead of and behind it whose path the
+//!   ego's body is in (`contact::in_path`), the strongest
+//!   deceleration of the rear car and of any target-lane car within the
+//!   sensing range;
+//! - over the whole episode: the seconds the target-lane cars within the
+//!   sensing range lost against the traffic's speed without the ego (known for
+//!   a queue whose leader keeps a constant speed), the cars that yielded, the
+//!   ego's largest jerk and lateral acceleration.
+
+use crate::geom::contact::{self, EgoBody};
+use crate::traffic::threshold::Mode;
+use crate::vehicle::bicycle::BicycleState;
+use crate::world::{CarId, CarState};
+use std::collections::BTreeSet;
+
+/// The episode's metrics (see the module header); `None` where nothing was measured.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct EpisodeMetrics {
+    /// Minimum time-to-collision with the car ahead or behind while merging, s (closing only).
+    pub min_ttc_s: Option<f64>,
+    /// Minimum time headway to the car ahead or of the car behind while merging, s.
+    pub min_headway_s: Option<f64>,
+    /// Strongest deceleration of the rear car while the ego merges, m/s² (positive).
+    pub rear_max_decel_mps2: Option<f64>,
+    /// Strongest deceleration of any target-lane car within range while the ego merges, m/s².
+    pub traffic_max_decel_mps2: Option<f64>,
+    /// Seconds lost by target-lane cars within the sensing range against the
+    /// traffic's own speed, s (`None` when that speed is not known).
+    pub traffic_delay_s: Option<f64>,
+    /// Distinct cars that yielded to the ego (threshold model's Yield).
+    pub cars_yielded: u32,
+    /// Largest |d(acceleration)/dt| of the ego, m/s³.
+    pub ego_max_jerk_mps3: Option<f64>,
+    /// Largest |lateral acceleration| of the ego (speed × yaw rate), m/s².
+    pub ego_max_lat_accel_mps2: Option<f64>,
+}
+
+/// One judged step, as the metrics need it.
+#[derive(Debug, Clone, Copy)]
+pub struct MetricStep<'a> {
+    /// Step length, s.
+    pub dt_s: f64,
+    /// The ego after the step.
+    pub ego: &'a BicycleState,
+    /// Its body.
+    pub body: &'a EgoBody,
+    /// Ego length, m.
+    pub ego_length_m: f64,
+    /// Target-lane cars within the sensing range, sorted by `s`.
+    pub cars: &'a [CarState],
+    /// The rear car and its mode this step, if any.
+    pub rear: Option<(CarId, Mode)>,
+    /// The traffic's own speed now, m/s (`None`: not known).
+    pub reference_speed_mps: Option<f64>,
+}
+
+/// Accumulates [`EpisodeMetrics`] over the steps.
+#[derive(Debug, Clone, Default)]
+pub struct MetricsAccumulator {
+    m: EpisodeMetrics,
+    merging: bool,
+    yielded: BTreeSet<CarId>,
+    delay_s: f64,
+    delay_known: bool,
+    last: Option<(f64, f64, f64)>,
+}
+
+fn keep_min(slot: &mut Option<f64>, v: f64) {
+    if v.is_finite() {
+        *slot = Some(slot.map_or(v, |s| s.min(v)));
+    }
+}
+
+fn keep_max(slot: &mut Option<f64>, v: f64) {
+    if v.is_finite() {
+        *slot = Some(slot.map_or(v, |s| s.max(v)));
+    }
+}
+
+impl MetricsAccumulator {
+    /// A fresh accumulator.
+    pub fn new() -> Self {
+        Self {
+            delay_known: true,
+            ..Self::default()
+        }
+    }
+
+    /// Takes one judged step.
+    pub fn step(&mut self, s: &MetricStep) {
+        self.ego_dynamics(s);
+        if let Some((car, Mode::Yield)) = s.rear {
+            self.yielded.insert(car);
+        }
+        match s.reference_speed_mps {
+            Some(v_ref) if v_ref > 0.0 => {
+                for c in s.cars {
+                    self.delay_s += s.dt_s * (1.0 - c.speed_mps / v_ref).max(0.0);
+                }
+            }
+            _ => self.delay_known = false,
+        }
+        self.merging |= s.body.corners().iter().any(|&(_, d)| d > 0.0);
+        if self.merging {
+            self.criticality(s);
+        }
+    }
+
+    fn ego_dynamics(&mut self, s: &MetricStep) {
+        let e = s.ego;
+        if let Some((speed, heading, accel)) = self.last {
+            let a = (e.speed_mps - speed) / s.dt_s;
+            keep_max(&mut self.m.ego_max_jerk_mps3, ((a - accel) / s.dt_s).abs());
+            let yaw_rate = (e.heading_rad - heading) / s.dt_s;
+            keep_max(&mut self.m.ego_max_lat_accel_mps2, (e.speed_mps * yaw_rate).abs());
+            self.last = Some((e.speed_mps, e.heading_rad, a));
+        } else {
+            self.last = Some((e.speed_mps, e.heading_rad, 0.0));
+        }
+    }
+
+    fn criticality(&mut self, s: &MetricStep) {
+        let e = s.ego;
+        let (front, rear) = (e.x_m + s.ego_length_m / 2.0, e.x_m - s.ego_length_m / 2.0);
+        // Only cars whose path the ego's body is in: a car 1 m beside the
+        // ego's corner is no conflict, however small the gap along the road.
+        let reach = s
+            .body
+            .corners()
+            .iter()
+            .map(|&(_, d)| d)
+            .fold(f64::NEG_INFINITY, f64::max);
+        let in_path = |c: &&CarState| contact::in_path(reach, c.d_m, c.width_m);
+        let ahead = s
+            .cars
+            .iter()
+            .filter(in_path)
+            .filter(|c| c.rear_s_m() >= front)
+            .min_by(|a, b| a.s_m.total_cmp(&b.s_m));
+        let behind = s
+            .cars
+            .iter()
+            .filter(in_path)
+            .filter(|c| c.front_s_m() <= rear)
+            .max_by(|a, b| a.s_m.total_cmp(&b.s_m));
+        if let Some(a) = ahead {
+            let gap = a.rear_s_m() - front;
+            if e.speed_mps > 0.0 {
+                keep_min(&mut self.m.min_headway_s, gap / e.speed_mps);
+            }
+            if e.speed_mps > a.speed_mps {
+                keep_min(&mut self.m.min_ttc_s, gap / (e.speed_mps - a.speed_mps));
+            }
+        }
+        if let Some(b) = behind {
+            let gap = rear - b.front_s_m();
+            if b.speed_mps > 0.0 {
+                keep_min(&mut self.m.min_headway_s, gap / b.speed_mps);
+            }
+            if b.speed_mps > e.speed_mps {
+                keep_min(&mut self.m.min_ttc_s, gap / (b.speed_mps - e.speed_mps));
+            }
+        }
+        for c in s.cars {
+            keep_max(&mut self.m.traffic_max_decel_mps2, (-c.accel_mps2).max(0.0));
+            if s.rear.is_some_and(|(r, _)| r == c.id) {
+                keep_max(&mut self.m.rear_max_decel_mps2, (-c.accel_mps2).max(0.0));
+            }
+        }
+    }
+
+    /// The metrics of the steps taken.
+    pub fn finish(mut self) -> EpisodeMetrics {
+        self.m.cars_yielded = self.yielded.len() as u32;
+        self.m.traffic_delay_s = self.delay_known.then_some(self.delay_s);
+        self.m
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::test_support::car_at;
+
+    fn ego(x_m: f64, d_m: f64, speed_mps: f64, heading_rad: f64) -> BicycleState {
+        BicycleState {
+            x_m,
+            y_m: d_m,
+            heading_rad,
+            speed_mps,
+            steer_rad: 0.0,
+        }
+    }
+
+    fn car(id: u32, s_m: f64, speed_mps: f64, accel_mps2: f64) -> CarState {
+        CarState {
+            speed_mps,
+            accel_mps2,
+            ..car_at(id, s_m)
+        }
+    }
+
+    fn feed(acc: &mut MetricsAccumulator, e: &BicycleState, cars: &[CarState], rear: Option<(CarId, Mode)>) {
+        let body = EgoBody::new(e.x_m, e.y_m, e.heading_rad, 4.8, 1.9);
+        acc.step(&MetricStep {
+            dt_s: 0.1,
+            ego: e,
+            body: &body,
+            ego_length_m: 4.8,
+            cars,
+            rear,
+            reference_speed_mps: Some(5.0),
+        });
+    }
+
+    #[test]
+    fn criticality_counts_only_once_the_body_reaches_over_and_is_computed_by_hand() {
+        let mut acc = MetricsAccumulator::new();
+        // In its lane (body reaches to −1.85 + 0.95 = −0.9): nothing counts yet,
+        // though the car ahead is close and the car behind brakes hard.
+        let cars = [car(1, 0.0, 6.0, -4.0), car(2, 12.0, 4.0, 0.0)];
+        feed(
+            &mut acc,
+            &ego(6.0, -1.85, 5.0, 0.0),
+            &cars,
+            Some((CarId(1), Mode::Block)),
+        );
+        // Over the marking and in the cars' path (centre +0.2: reach 1.15, the
+        // cars' near side at 0.9). Ego 5 m/s at s = 6, front
+        // 8.4, rear 3.6. Ahead: rear at 12 − 2.4 = 9.6, gap 1.2 m, closing at
+        // 5 − 4 = 1 m/s → TTC 1.2 s, headway 1.2 / 5 = 0.24 s. Behind: front at
+        // 2.4, gap 1.2 m, its speed 6 → headway 0.2 s, closing 1 m/s → TTC 1.2 s.
+        let cars = [car(1, 0.0, 6.0, -2.5), car(2, 12.0, 4.0, -1.0)];
+        feed(&mut acc, &ego(6.0, 0.2, 5.0, 0.0), &cars, Some((CarId(1), Mode::Yield)));
+        let m = acc.finish();
+        assert!((m.min_ttc_s.unwrap() - 1.2).abs() < 1e-12, "{m:?}");
+        assert!((m.min_headway_s.unwrap() - 0.2).abs() < 1e-12, "{m:?}");
+        assert_eq!(
+            m.rear_max_decel_mps2,
+            Some(2.5),
+            "the 4 m/s² before the crossing does not count"
+        );
+        assert_eq!(m.traffic_max_decel_mps2, Some(2.5));
+        assert_eq!(m.cars_yielded, 1);
+    }
+
+    #[test]
+    fn delay_jerk_and_lateral_acceleration_by_hand() {
+        let mut acc = MetricsAccumulator::new();
+        // Two steps of two cars at 4 and 5 m/s against 5 m/s: 0.1 × 0.2 each step.
+        let cars = [car(1, -20.0, 4.0, 0.0), car(2, 20.0, 5.0, 0.0)];
+        feed(&mut acc, &ego(0.0, -1.85, 5.0, 0.0), &cars, None);
+        // +0.1 m/s in 0.1 s: a = 1 m/s², jerk 10 m/s³; heading +0.01 rad in 0.1 s
+        // at 5.1 m/s: lateral 0.51 m/s².
+        feed(&mut acc, &ego(0.5, -1.85, 5.1, 0.01), &cars, None);
+        let m = acc.finish();
+        assert!((m.traffic_delay_s.unwrap() - 0.04).abs() < 1e-12, "{m:?}");
+        assert!((m.ego_max_jerk_mps3.unwrap() - 10.0).abs() < 1e-9, "{m:?}");
+        assert!((m.ego_max_lat_accel_mps2.unwrap() - 0.51).abs() < 1e-9, "{m:?}");
+        assert_eq!(
+            (m.min_ttc_s, m.cars_yielded),
+            (None, 0),
+            "never over the marking, nobody yielded"
+        );
+        let mut unknown = MetricsAccumulator::new();
+        let body = EgoBody::new(0.0, -1.85, 0.0, 4.8, 1.9);
+        unknown.step(&MetricStep {
+            dt_s: 0.1,
+            ego: &ego(0.0, -1.85, 5.0, 0.0),
+            body: &body,
+            ego_length_m: 4.8,
+            cars: &cars,
+            rear: None,
+            reference_speed_mps: None,
+        });
+        assert_eq!(unknown.finish().traffic_delay_s, None);
+    }
+}
