@@ -22,8 +22,12 @@ use std::time::Instant;
 /// Per-run options that are not part of the scenario.
 #[derive(Debug, Clone, Default)]
 pub struct RunOptions {
-    /// Where SUMO writes FCD output.
+    /// Where SUMO writes FCD output (its format by the extension: `.xml`, `.csv`, `.parquet`).
     pub fcd_output: Option<PathBuf>,
+    /// Where SUMO writes its trip information (unfinished trips included).
+    pub tripinfo_output: Option<PathBuf>,
+    /// Where SUMO writes the collisions it detects.
+    pub collision_output: Option<PathBuf>,
     /// Radius of the observation around the ego, m (default: sensing range + 3 car lengths).
     pub observe_range_m: Option<f64>,
     /// Watch the episode in sumo-gui (through traci) instead of headless libsumo, shown so.
@@ -161,6 +165,8 @@ pub(crate) fn start_sumo(
             route_files: scenario.route_files.clone(),
             ego_depart_s: scenario.traffic.warmup_s,
             fcd_output: opts.fcd_output.clone(),
+            tripinfo_output: opts.tripinfo_output.clone(),
+            collision_output: opts.collision_output.clone(),
             observe_range_m: opts
                 .observe_range_m
                 .unwrap_or(scenario.sensing_range_m + 3.0 * scenario.traffic.car_length_m),

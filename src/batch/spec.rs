@@ -95,12 +95,39 @@ pub struct Job {
     /// Fingerprint of the job's configuration (`Scenario::fingerprint` of the
     /// scenario with the job's policy and depth).
     pub config: String,
+    /// Where the worker writes this episode's SUMO FCD output (`batch
+    /// --fcd-dir`); not part of the job's identity.
+    #[serde(default)]
+    pub fcd_output: Option<PathBuf>,
 }
 
 /// What identifies a finished row: scenario, case, policy, depth, seed, configuration fingerprint.
 pub type JobKey = (String, String, PolicyVariant, u32, u64, String);
 
 impl Job {
+    /// A file name for this episode's outputs: scenario, case, policy, depth
+    /// and seed, with anything but letters, digits, '.', '-' and '=' made '_'.
+    pub fn file_stem(&self) -> String {
+        let case = if self.case.is_empty() {
+            String::new()
+        } else {
+            format!("-{}", self.case)
+        };
+        let raw = format!(
+            "{}{case}-{}-d{}-seed{}",
+            self.scenario_name, self.policy, self.depth, self.seed
+        );
+        raw.chars()
+            .map(|c| {
+                if c.is_ascii_alphanumeric() || ".-=".contains(c) {
+                    c
+                } else {
+                    '_'
+                }
+            })
+            .collect()
+    }
+
     /// Its key.
     pub fn key(&self) -> JobKey {
         (
@@ -301,6 +328,7 @@ fn add_jobs(raw: &RawSpec, path: &Path, sc: &Scenario, case: &Case, jobs: &mut V
                         seed_set: set,
                         seed: raw.base_seed + u64::from(set) * u64::from(raw.episodes_per_set) + u64::from(k),
                         config: config.clone(),
+                        fcd_output: None,
                     });
                 }
             }

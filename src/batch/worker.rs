@@ -9,6 +9,7 @@
 
 use super::spec::Job;
 use crate::episode::Outcome;
+use crate::report::atomic::AtomicFile;
 use crate::report::row::EpisodeRow;
 use crate::runner::{run_scenario, RunOptions};
 use crate::scenario::{self, Scenario, ScenarioError};
@@ -61,8 +62,22 @@ fn run_job(sc: &Scenario, job: &Job, timings: bool) -> EpisodeRow {
             Some("error") => return Err(format!("injected simulator error for seed {}", job.seed)),
             _ => {}
         }
-        run_scenario(sc, job.seed, &RunOptions::default(), Box::new(()), &mut ())
-            .map_err(|e| format!("{}: {}", sc.file().display(), e.chain()))
+        let fcd = job
+            .fcd_output
+            .as_deref()
+            .map(AtomicFile::create)
+            .transpose()
+            .map_err(|e| format!("cannot create the FCD file: {e}"))?;
+        let opts = RunOptions {
+            fcd_output: fcd.as_ref().map(|f| f.temp_path().to_path_buf()),
+            ..RunOptions::default()
+        };
+        let report = run_scenario(sc, job.seed, &opts, Box::new(()), &mut ())
+            .map_err(|e| format!("{}: {}", sc.file().display(), e.chain()))?;
+        if let Some(f) = fcd {
+            f.commit().map_err(|e| format!("cannot write the FCD file: {e}"))?;
+        }
+        Ok(report)
     }));
     let mut row = match attempt {
         Ok(Ok(report)) => {

@@ -26,6 +26,7 @@ use std::time::Instant;
 /// and the journal removed. An episode that fails — SUMO error, panic, a worker
 /// that dies — becomes a row with outcome "error" and its message. A batch that
 /// was killed continues with --resume without redoing or losing a finished row.
+/// With --fcd-dir, SUMO's FCD output of chosen episodes is kept, one file each.
 #[derive(Debug, Args)]
 pub struct BatchArgs {
     /// Batch spec (TOML), e.g. scenarios/ablation.toml.
@@ -45,12 +46,60 @@ pub struct BatchArgs {
     /// Keep the wall_* timing columns (then two runs differ in those columns).
     #[arg(long)]
     timings: bool,
+    /// Write SUMO's FCD output of each episode (of --fcd-seeds, if given) into
+    /// DIR, one file per episode named by scenario, case, policy, depth and seed.
+    #[arg(long, value_name = "DIR")]
+    fcd_dir: Option<PathBuf>,
+    /// With --fcd-dir: only the episodes of these seeds (comma-separated).
+    #[arg(long, value_name = "SEEDS", value_delimiter = ',', requires = "fcd_dir")]
+    fcd_seeds: Vec<u64>,
+    /// With --fcd-dir: the files' format, as SUMO writes it (xml, csv or parquet).
+    #[arg(long, value_enum, default_value_t = FcdFormat::Xml, requires = "fcd_dir")]
+    fcd_format: FcdFormat,
+}
+
+/// `--fcd-format`: the extension SUMO picks its FCD format by.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum FcdFormat {
+    /// SUMO's XML.
+    Xml,
+    /// SUMO's tabular CSV (';'-separated).
+    Csv,
+    /// Apache Parquet.
+    Parquet,
+}
+
+impl FcdFormat {
+    fn extension(self) -> &'static str {
+        match self {
+            FcdFormat::Xml => "xml",
+            FcdFormat::Csv => "csv",
+            FcdFormat::Parquet => "parquet",
+        }
+    }
+}
+
+/// Gives the chosen jobs their FCD file in `dir` (made if missing).
+fn with_fcd_files(args: &BatchArgs, jobs: &mut [Job]) -> anyhow::Result<()> {
+    let Some(dir) = &args.fcd_dir else {
+        return Ok(());
+    };
+    outputs::check_folder("--fcd-dir", dir)?;
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let dir = std::path::absolute(dir)?;
+    for j in jobs.iter_mut() {
+        if args.fcd_seeds.is_empty() || args.fcd_seeds.contains(&j.seed) {
+            j.fcd_output = Some(dir.join(format!("{}.fcd.{}", j.file_stem(), args.fcd_format.extension())));
+        }
+    }
+    Ok(())
 }
 
 pub(super) fn run(args: BatchArgs) -> anyhow::Result<ExitCode> {
     let spec = spec::load(&args.spec).map_err(bad_input)?;
     let shard = args.shard.unwrap_or(Shard { k: 1, n: 1 });
-    let jobs: Vec<_> = spec.jobs.iter().filter(|j| shard.takes(j.index)).cloned().collect();
+    let mut jobs: Vec<_> = spec.jobs.iter().filter(|j| shard.takes(j.index)).cloned().collect();
+    with_fcd_files(&args, &mut jobs)?;
     let workers = worker_count(args.jobs)?;
     let out = output_path(&args, &spec.name, shard)?;
     let journal_file = journal_path(&out);

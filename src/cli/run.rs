@@ -31,9 +31,18 @@ pub struct RunArgs {
     /// CSV file for the episode's row (header + one row); printed to stdout if omitted.
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
-    /// SUMO FCD output (SUMO's own trajectory XML, readable by SUMO's tools).
+    /// SUMO's FCD output (every vehicle's position and speed each step): XML
+    /// for a `.xml` file, SUMO's tabular CSV for `.csv`, Parquet for `.parquet`
+    /// (SUMO picks the format by the extension; sumolib, pandas and SUMO's tools read them).
     #[arg(long, value_name = "FILE")]
     fcd: Option<PathBuf>,
+    /// SUMO's trip information (`--tripinfo-output`, unfinished trips
+    /// included); format by the extension as for --fcd.
+    #[arg(long, value_name = "FILE")]
+    tripinfo: Option<PathBuf>,
+    /// SUMO's own collision report (`--collision-output`); format by the extension as for --fcd.
+    #[arg(long, value_name = "FILE")]
+    collision_output: Option<PathBuf>,
     /// Per-step CSV of the traffic model: time, car, role (rear/other), mode,
     /// thresholds ρ and η, ego offset, position, gap, speed, acceleration.
     #[arg(long, value_name = "FILE")]
@@ -108,6 +117,8 @@ pub(super) fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     let outputs: Vec<(&str, &Path)> = [
         ("--out", &args.out),
         ("--fcd", &args.fcd),
+        ("--tripinfo", &args.tripinfo),
+        ("--collision-output", &args.collision_output),
         ("--trace", &args.trace),
         ("--decisions", &args.decisions),
     ]
@@ -118,14 +129,20 @@ pub(super) fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         outputs::check_file(flag, p)?;
     }
     outputs::check_distinct(&outputs)?;
-    let fcd = args
-        .fcd
-        .as_deref()
-        .map(AtomicFile::create)
-        .transpose()
-        .context("cannot create the FCD file")?;
+    let sumo_file = |path: &Option<PathBuf>, what: &str| -> anyhow::Result<Option<AtomicFile>> {
+        path.as_deref()
+            .map(AtomicFile::create)
+            .transpose()
+            .with_context(|| format!("cannot create the {what} file"))
+    };
+    let fcd = sumo_file(&args.fcd, "FCD")?;
+    let tripinfo = sumo_file(&args.tripinfo, "tripinfo")?;
+    let collisions = sumo_file(&args.collision_output, "collision output")?;
+    let temp = |f: &Option<AtomicFile>| f.as_ref().map(|f| f.temp_path().to_path_buf());
     let opts = RunOptions {
-        fcd_output: fcd.as_ref().map(|f| f.temp_path().to_path_buf()),
+        fcd_output: temp(&fcd),
+        tripinfo_output: temp(&tripinfo),
+        collision_output: temp(&collisions),
         observe_range_m: None,
         gui: gui_options(&args)?,
     };
@@ -155,7 +172,7 @@ pub(super) fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     }
     let row = EpisodeRow::new(&sc, &report);
     let bytes = to_csv(std::slice::from_ref(&row)).context("cannot format the CSV row")?;
-    if let Some(f) = fcd {
+    for f in [fcd, tripinfo, collisions].into_iter().flatten() {
         files.add(f);
     }
     if let Some(path) = &args.out {

@@ -491,6 +491,35 @@ mod tests {
     }
 
     #[test]
+    fn a_scripted_episode_reports_its_metrics() {
+        // 1 s (10 steps) holding the lane at 5 m/s beside a target-lane car at
+        // 4 m/s, the traffic's own speed being 5 m/s: it loses 10 · 0.1 · (1 − 4/5)
+        // = 0.2 s; the ego never reaches over the marking (no TTC, headway or
+        // decelerations), nobody yields, and it drives straight at constant speed.
+        let s = setup(20.0, 1.0);
+        let mut sim = FakeSimulator::new(
+            &s,
+            vec![FakeCar {
+                id: CarId(1),
+                s_m: 30.0,
+                speed_mps: 4.0,
+                ..FakeCar::default()
+            }],
+        );
+        let mut hold = Scripted(|_: &WorldView| BicycleInput::default());
+        let m = run(&s, &mut sim, &mut hold, &mut ()).metrics;
+        assert!((m.traffic_delay_s.expect("known") - 0.2).abs() < 1e-9, "{m:?}");
+        assert_eq!(
+            (m.min_ttc_s, m.min_headway_s, m.rear_max_decel_mps2),
+            (None, None, None)
+        );
+        assert_eq!(
+            (m.cars_yielded, m.ego_max_jerk_mps3, m.ego_max_lat_accel_mps2),
+            (0, Some(0.0), Some(0.0))
+        );
+    }
+
+    #[test]
     fn swerving_into_a_car_alongside_is_a_collision_with_that_car() {
         let s = setup(20.0, 30.0);
         let mut sim = FakeSimulator::new(

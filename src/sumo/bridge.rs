@@ -33,8 +33,12 @@ pub struct SumoOptions {
     pub route_files: Vec<PathBuf>,
     /// When the ego departs, s (the demand's warm-up before it).
     pub ego_depart_s: f64,
-    /// Where SUMO writes its FCD output, if anywhere.
+    /// Where SUMO writes its FCD output, if anywhere (format by extension).
     pub fcd_output: Option<PathBuf>,
+    /// Where SUMO writes its trip information, if anywhere.
+    pub tripinfo_output: Option<PathBuf>,
+    /// Where SUMO writes the collisions it detects, if anywhere.
+    pub collision_output: Option<PathBuf>,
     /// Radius around the ego within which cars are reported, m.
     pub observe_range_m: f64,
     /// Ego length, m (front bumper ↔ centre).
@@ -228,6 +232,8 @@ fn blame_route_files(
         route_files: Vec::new(),
         gui: None,
         fcd_output: None,
+        tripinfo_output: None,
+        collision_output: None,
         ..opts.clone()
     };
     let Ok(args) = sumo_args(&without, route_file, settings_file) else {
@@ -299,6 +305,17 @@ fn sumo_args(
     if let Some(fcd) = &opts.fcd_output {
         args.push("--fcd-output".into());
         args.push(fcd.to_string_lossy().into_owned());
+    }
+    if let Some(trips) = &opts.tripinfo_output {
+        // The episode ends before the traffic arrives: unfinished trips too.
+        args.extend(["--tripinfo-output".to_string(), trips.to_string_lossy().into_owned()]);
+        args.extend(["--tripinfo-output.write-unfinished".to_string(), "true".into()]);
+    }
+    if let Some(collisions) = &opts.collision_output {
+        args.extend([
+            "--collision-output".to_string(),
+            collisions.to_string_lossy().into_owned(),
+        ]);
     }
     Ok(args)
 }
