@@ -265,3 +265,30 @@ fn envelope_env2_block_8_mps_3_6_m_wave_depth_3_joint_seed_40001_backs_out_rolli
     assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
     assert!(r.straddle_stall_s <= 3.0, "{r:?}");
 }
+
+/// SUMO's own demand, 900 veh/h over two lanes (`traffic.source = "routes"`,
+/// seed 1): with no car within sight on the target lane the planner had no gap
+/// at all, held its lane for 120 s and timed out. The open road beyond the
+/// visible cars is a gap of its own (`planner::open_road`).
+#[test]
+fn sparse_demand_seed_1_an_empty_target_lane_is_a_gap_to_merge_into() {
+    let dir = tempfile::tempdir().expect("tmp");
+    common::write(
+        dir.path(),
+        "sparse.rou.xml",
+        "<routes>\n    <vType id=\"car\" length=\"4.8\" width=\"1.9\" carFollowModel=\"IDM\"/>\n    <route id=\"main\" edges=\"upstream merge downstream\"/>\n    <flow id=\"f\" type=\"car\" route=\"main\" begin=\"0\" end=\"100\" vehsPerHour=\"900\" departLane=\"random\" departSpeed=\"random\"/>\n</routes>\n",
+    );
+    let net = common::root().join("sumo_nets/twolane/twolane.sumocfg");
+    let file = common::write(
+        dir.path(),
+        "sparse.toml",
+        &format!(
+            "merge_zone_m = 200\npolicy = \"game-tree\"\n[network]\nsumocfg = {:?}\nego_lane = \"merge_0\"\ntarget_lane = \"merge_1\"\n[traffic]\nsource = \"routes\"\nroute_files = [\"sparse.rou.xml\"]\nwarmup_s = 60\n",
+            net.to_string_lossy()
+        ),
+    );
+    let sc = densemerge::scenario::load(&file).unwrap_or_else(|e| panic!("{e}"));
+    let r = episode(&sc, 1);
+    assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
+    assert!(r.merge_time_s.expect("merged") < 10.0, "{r:?}");
+}

@@ -12,6 +12,7 @@ pub mod game;
 pub mod gaps;
 pub mod intentions;
 pub mod joint;
+pub mod open_road;
 pub mod params;
 pub mod prediction;
 pub mod rollout;
@@ -369,6 +370,8 @@ impl EgoPolicy for GameTreePlanner {
     }
 
     fn act(&mut self, view: &WorldView) -> BicycleInput {
+        let cars = open_road::with_open_road(&self.params, view);
+        let view = &WorldView { cars: &cars, ..*view };
         if self.steps % self.replan_every == 0 {
             let replan = self.replan(view);
             self.sink.record(&self.params, &replan);

@@ -122,6 +122,10 @@ pub struct PlannerParams {
     /// Fallback with any of the body over the marking: below this speed it
     /// rolls at it while steering home (a standing car cannot steer), m/s; 0: it stands.
     pub fallback_roll_mps: f64,
+    /// The open road: where the planner assumes a car may be beyond what it
+    /// sees, m ahead of and behind the ego (the sensing range); an open stretch
+    /// between there and the nearest visible car is a gap of its own (`open_road`).
+    pub open_road_m: f64,
     /// A box distance below this counts as contact in the forward simulation, m.
     pub safety_margin_m: f64,
     /// Box distance at which the risk reward reaches 1, m.
@@ -187,6 +191,7 @@ impl PlannerParams {
         in_range("roll_share", self.roll_share, 0.0, 1.0)?;
         positive("fallback_decel_mps2", self.fallback_decel_mps2)?;
         in_range("fallback_roll_mps", self.fallback_roll_mps, 0.0, 5.0)?;
+        in_range("open_road_m", self.open_road_m, 5.0, 500.0)?;
         in_range("safety_margin_m", self.safety_margin_m, 0.0, 5.0)?;
         positive("risk_scale_m", self.risk_scale_m)?;
         for (i, w) in self.weights.iter().enumerate() {
@@ -240,6 +245,7 @@ impl Default for PlannerParams {
             roll_share: 0.3,
             fallback_decel_mps2: 2.0,
             fallback_roll_mps: 1.0,
+            open_road_m: 50.0,
             safety_margin_m: 0.1,
             risk_scale_m: 0.15,
             weights: [1.0, 1.0, 1.0],

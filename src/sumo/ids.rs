@@ -41,8 +41,15 @@ pub fn reset_foreign_names() {
     f.names.clear();
 }
 
-/// The SUMO vehicle id of traffic car `car`.
+/// The SUMO vehicle id of traffic car `car` (the planner's stand-ins for the
+/// open road, which SUMO never sees, are named for what they are).
 pub fn vehicle_id(car: CarId) -> String {
+    if car == crate::planner::open_road::OPEN_ROAD_AHEAD {
+        return "open-road-ahead".into();
+    }
+    if car == crate::planner::open_road::OPEN_ROAD_BEHIND {
+        return "open-road-behind".into();
+    }
     if car.0 >= FOREIGN_BASE {
         if let Some(name) = foreign().names.get((car.0 - FOREIGN_BASE) as usize) {
             return name.clone();
