@@ -12,6 +12,7 @@ use crate::simulator::SimError;
 use crate::sumo::gui::GuiOptions;
 use crate::sumo::routes::{route_xml, EgoDeparture};
 use crate::sumo::{LibsumoSimulator, SumoOptions};
+use crate::traffic::cidm::{CidmTraffic, MergeGeometry};
 use crate::traffic::feed::QueueFeed;
 use crate::traffic::guard::Guarded;
 use crate::traffic::queue::{build_queue, QueuedCar};
@@ -147,6 +148,14 @@ pub fn make_traffic(scenario: &Scenario, seed: u64) -> Box<dyn TrafficModel> {
             own_idm,
         )),
         TrafficModelKind::Idm => Box::new(Guarded::new((), scenario.threshold.clone(), own_idm)),
+        TrafficModelKind::CIdm => {
+            let geometry = MergeGeometry {
+                ego_lane_start_s_m: scenario.network.ego_lane_start_s_m,
+                merge_point_s_m: scenario.network.ego_lane_end_s_m,
+            };
+            let cidm = CidmTraffic::new(scenario.cidm, geometry, seed, own_idm.clone());
+            Box::new(Guarded::new(cidm, scenario.threshold.clone(), own_idm))
+        }
     }
 }
 

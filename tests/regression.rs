@@ -292,3 +292,18 @@ fn sparse_demand_seed_1_an_empty_target_lane_is_a_gap_to_merge_into() {
     assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
     assert!(r.merge_time_s.expect("merged") < 10.0, "{r:?}");
 }
+
+/// C-IDM with every car cooperating at 9.6 m, gap acceptance, seed 80000: a
+/// car ahead of the ego counted as yielding to it, followed the ego "projected"
+/// behind it, stopped, and the ego drove into it (7 of 20 episodes). Only a car
+/// behind the ego can take it as its leader.
+#[test]
+fn cidm_9_6_c_1_gap_acceptance_seed_80000_no_car_ahead_stops_for_the_ego() {
+    let sc = common::with(&common::bundled("cidm-9.6.toml"), |raw| {
+        raw.policy = PolicyKind::GapAcceptance;
+        raw.cidm.c = Some(1.0);
+    });
+    let r = episode(&sc, 80000);
+    assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
+    assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
+}

@@ -149,7 +149,7 @@ pub(super) fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     let rows = SharedRows::default();
     let thresholds = match sc.traffic().model {
         TrafficModelKind::Threshold => Some(threshold_traffic(&sc, seed).source().clone()),
-        TrafficModelKind::Idm => None,
+        TrafficModelKind::Idm | TrafficModelKind::CIdm => None,
     };
     let mut trace = args
         .trace

@@ -44,6 +44,7 @@ pub struct Scenario {
     pub(crate) threshold: ThresholdParams,
     pub(crate) planner: PlannerParams,
     pub(crate) sumo_lc: SumoLcSpec,
+    pub(crate) cidm: crate::traffic::cidm::CidmParams,
     /// What it was validated from (for re-validation with overrides).
     pub(crate) raw: RawScenario,
     /// Fingerprint of the SUMO configuration's text.
@@ -126,6 +127,10 @@ impl Scenario {
     /// SUMO's own lane changing, for the `sumo-*` policies.
     pub fn sumo_lc(&self) -> &SumoLcSpec {
         &self.sumo_lc
+    }
+    /// `[cidm]`.
+    pub fn cidm(&self) -> &crate::traffic::cidm::CidmParams {
+        &self.cidm
     }
     /// The scenario as it was written (defaults filled in).
     pub fn raw(&self) -> &RawScenario {

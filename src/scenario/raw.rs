@@ -6,8 +6,13 @@ use crate::checks::{in_range, in_range_above, positive, ParamError};
 use crate::planner::params::PlannerParams;
 use crate::policy::gap_acceptance::GapAcceptanceParams;
 use crate::scenario::PolicyKind;
+use crate::traffic::cidm::CidmParams;
 use crate::traffic::queue::TrafficSpec;
 use crate::traffic::threshold::ThresholdParams;
+
+fn is_default_cidm(p: &CidmParams) -> bool {
+    *p == CidmParams::default()
+}
 use crate::vehicle::bicycle::BicycleParams;
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
@@ -46,6 +51,10 @@ pub struct RawScenario {
     pub planner: PlannerParams,
     /// `[sumo_lc]`: the SUMO-driven ego of the `sumo-*` baselines.
     pub sumo_lc: SumoLcSpec,
+    /// `[cidm]`: the cooperation of C-IDM (`traffic.model = "c-idm"`); left out
+    /// of the fingerprint at its defaults.
+    #[serde(skip_serializing_if = "is_default_cidm")]
+    pub cidm: CidmParams,
 }
 
 impl Default for RawScenario {
@@ -66,6 +75,7 @@ impl Default for RawScenario {
             threshold: ThresholdParams::default(),
             planner: PlannerParams::default(),
             sumo_lc: SumoLcSpec::default(),
+            cidm: CidmParams::default(),
         }
     }
 }

@@ -69,6 +69,7 @@ fn on_network(
         threshold: raw.threshold.clone(),
         planner: raw.planner.clone(),
         sumo_lc: raw.sumo_lc,
+        cidm: raw.cidm,
         raw,
         sumocfg_fnv,
     })
@@ -113,7 +114,8 @@ fn check_sections(raw: &RawScenario) -> Result<(), ParamError> {
     raw.gap_acceptance.validate().map_err(|e| e.within("gap_acceptance"))?;
     raw.threshold.validate().map_err(|e| e.within("threshold"))?;
     raw.planner.validate(raw.step_s).map_err(|e| e.within("planner"))?;
-    raw.sumo_lc.validate().map_err(|e| e.within("sumo_lc"))
+    raw.sumo_lc.validate().map_err(|e| e.within("sumo_lc"))?;
+    raw.cidm.validate().map_err(|e| e.within("cidm"))
 }
 
 /// The longest episode, s (a day).

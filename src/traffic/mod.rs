@@ -2,6 +2,7 @@
 //! and each car's IDM headway) and the paper's stochastic threshold model that
 //! overrides the rear car.
 
+pub mod cidm;
 pub mod feed;
 pub mod guard;
 pub mod leader;
@@ -46,4 +47,8 @@ pub enum TrafficModelKind {
     Threshold,
     /// Every car stays under SUMO's IDM; nobody reacts to a straddling ego.
     Idm,
+    /// The cooperative IDM of Bouton et al. (`[cidm]`, `traffic::cidm`).
+    #[serde(rename = "c-idm")]
+    #[strum(serialize = "c-idm")]
+    CIdm,
 }

@@ -1,0 +1,47 @@
+//! C-IDM (`traffic.model = "c-idm"`) in the real SUMO: with every car
+//! cooperating (c = 1), the target-lane cars behind an ego that will reach the
+//! end of its lane before them are driven from Rust and brake for it; with
+//! c = 0 nobody is, and the traffic is SUMO's alone.
+
+mod common;
+
+use densemerge::episode::{DecisionRecord, EgoDriver, FnDecisionObserver, Outcome};
+use densemerge::policy::Scripted;
+use densemerge::runner::{make_traffic, run_in_sumo, RunOptions};
+use densemerge::scenario::TrafficModelKind;
+use densemerge::vehicle::bicycle::BicycleInput;
+use densemerge::world::WorldView;
+
+/// Driven overrides over an episode in which the ego keeps its lane at 7 m/s
+/// beside the 5 m/s queue (it gets to the merge point first), with c fixed.
+fn overrides_with(c: f64) -> usize {
+    let sc = common::with(&common::bundled("gap-4.8.toml"), |raw| {
+        raw.traffic.model = TrafficModelKind::CIdm;
+        raw.cidm.c = Some(c);
+        raw.timeout_s = 20.0;
+    });
+    let mut traffic = make_traffic(&sc, 5);
+    let mut drive = Scripted(|v: &WorldView| BicycleInput {
+        accel_mps2: (7.0 - v.ego.speed_mps).clamp(-2.0, 2.0),
+        steer_rad: 0.0,
+    });
+    let mut driven = 0;
+    let mut obs = FnDecisionObserver(|r: &DecisionRecord| driven += r.traffic.accelerations.len());
+    let report = run_in_sumo(
+        &sc,
+        5,
+        &RunOptions::default(),
+        EgoDriver::Rust(&mut drive),
+        traffic.as_mut(),
+        &mut obs,
+    )
+    .expect("runs");
+    assert_ne!(report.result.outcome, Outcome::Collision, "{:?}", report.result);
+    driven
+}
+
+#[test]
+fn cooperating_cars_brake_for_an_ego_that_gets_to_the_merge_point_first() {
+    assert!(overrides_with(1.0) > 0, "c = 1: cars behind the faster ego cooperate");
+    assert_eq!(overrides_with(0.0), 0, "c = 0: nobody cooperates");
+}
