@@ -14,6 +14,7 @@ pub mod checks;
 pub mod files;
 pub mod geom;
 pub mod seeds;
+pub mod stats;
 pub mod world;
 
 pub mod vehicle;

@@ -47,16 +47,6 @@ pub struct StepTimings {
     pub replan_us: Vec<f64>,
 }
 
-/// The `p`-quantile (0–1) of `v` by linear interpolation (`None` when empty).
-pub fn percentile(v: &[f64], p: f64) -> Option<f64> {
-    if v.is_empty() {
-        return None;
-    }
-    let mut s = v.to_vec();
-    s.sort_by(f64::total_cmp);
-    Some(crate::report::box_stats::quantile(&s, p))
-}
-
 /// Median of `v` (0 when empty).
 pub fn median(v: &[f64]) -> f64 {
     if v.is_empty() {
@@ -126,6 +116,9 @@ pub struct Episode<'a, 'd> {
     /// The simulator's world now, and its cars in the road frame sorted by `s`.
     snapshot: WorldSnapshot,
     cars: Vec<CarState>,
+    /// Of `cars`, the target-lane cars within the sensing range: what the ego
+    /// sees, for the judge's metrics now and the next tick's decisions.
+    visible: Vec<CarState>,
     steps: u64,
     max_steps: u64,
     min_distance_m: f64,
@@ -167,6 +160,7 @@ impl<'a, 'd> Episode<'a, 'd> {
             ego,
             snapshot,
             cars,
+            visible: Vec::new(),
             steps: 0,
             max_steps: (setup.timeout_s / setup.step_s).round() as u64,
             min_distance_m: f64::INFINITY,
@@ -179,6 +173,7 @@ impl<'a, 'd> Episode<'a, 'd> {
             metrics: MetricsAccumulator::new(),
         };
         episode.meet_new_cars();
+        episode.visible = episode.sense();
         Ok(episode)
     }
 
@@ -194,7 +189,7 @@ impl<'a, 'd> Episode<'a, 'd> {
     /// One step: sense → decide → actuate → step → judge. `Some` when the episode has ended.
     pub fn tick(&mut self) -> Result<Option<EpisodeResult>, SimError> {
         let t0 = Instant::now();
-        let visible = self.sense();
+        let visible = std::mem::take(&mut self.visible);
         let (input, decided) = self.decide(&visible);
         let placement = self.actuate(input, decided)?;
         let t1 = Instant::now();
@@ -349,13 +344,13 @@ impl<'a, 'd> Episode<'a, 'd> {
         let body = EgoBody::new(e.x_m, e.y_m, e.heading_rad, setup.ego_length_m, setup.ego_width_m);
         let verdict = judge(&body, &self.cars, setup.road.ego_lane_end_s_m);
         self.count_stall(&body);
-        let in_range = self.sense();
+        self.visible = self.sense();
         self.metrics.step(&MetricStep {
             dt_s: setup.step_s,
             ego: &self.ego,
             body: &body,
             ego_length_m: setup.ego_length_m,
-            cars: &in_range,
+            cars: &self.visible,
             rear: self.rear,
             reference_speed_mps: setup.reference_speed_mps,
         });

@@ -4,6 +4,8 @@
 //! always data: a cell whose fastest merge took 6 s has its lower whisker at 6 s
 //! or above, never at 0.
 
+use crate::stats::quantile;
+
 /// The statistics of one box.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BoxStats {
@@ -19,13 +21,6 @@ pub struct BoxStats {
     pub hi_whisker: f64,
     /// The values beyond the whiskers, ascending.
     pub outliers: Vec<f64>,
-}
-
-/// The `p`-quantile (0–1) of ascending `sorted` by linear interpolation.
-pub fn quantile(sorted: &[f64], p: f64) -> f64 {
-    let h = (sorted.len() - 1) as f64 * p.clamp(0.0, 1.0);
-    let (lo, hi) = (h.floor() as usize, h.ceil() as usize);
-    sorted[lo] + (h - lo as f64) * (sorted[hi] - sorted[lo])
 }
 
 /// The box of `values` (`None` for an empty sample).

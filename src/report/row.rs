@@ -2,11 +2,12 @@
 //! columns are named `wall_*` and are the only ones that differ between two
 //! runs of the same scenario and seed.
 
-use crate::episode::{median, percentile, Outcome};
+use crate::episode::{median, Outcome};
 use crate::planner::params::InteractionMode;
 use crate::runner::EpisodeReport;
 use crate::scenario::Scenario;
 use crate::scenario::{PolicyKind, PolicyVariant};
+use crate::stats::percentile;
 use crate::traffic::TrafficModelKind;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 

@@ -46,11 +46,7 @@ pub fn spread(v: &[f64]) -> Option<(f64, f64, f64)> {
     let m = mean(v)?;
     let mut s = v.to_vec();
     s.sort_by(f64::total_cmp);
-    Some((
-        m,
-        super::box_stats::quantile(&s, 0.05),
-        super::box_stats::quantile(&s, 0.95),
-    ))
+    Some((m, crate::stats::quantile(&s, 0.05), crate::stats::quantile(&s, 0.95)))
 }
 
 impl Cell {
