@@ -3,8 +3,9 @@
 # the git-ignored .venv if missing, then `cargo test` (unit tests, and
 # integration tests that start SUMO through libsumo), then the sumo-gui test
 # under a virtual display (installing Debian's xvfb first when run as root;
-# without xvfb-run it fails, unless DENSEMERGE_SKIP_GUI_TEST=1 says to skip them).
-# Extra arguments go to cargo test. Idempotent.
+# without xvfb-run it fails, unless DENSEMERGE_SKIP_GUI_TEST=1 says to skip them),
+# then the Python package's pytest suite (scripts/ensure-python.sh builds the
+# package into .venv first). Extra arguments go to cargo test. Idempotent.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/scripts/ensure-sumo.sh"
@@ -25,3 +26,6 @@ else
     echo "test.sh: FAILED: the sumo-gui tests need xvfb-run (apt-get install xvfb), or set DENSEMERGE_SKIP_GUI_TEST=1 to skip them knowingly" >&2
     exit 1
 fi
+"$root/scripts/ensure-python.sh"
+echo "test.sh: the Python package's tests (pytest tests/python)"
+DENSEMERGE_BIN="$root/target/debug/densemerge" "$root/.venv/bin/python" -m pytest "$root/tests/python" -q -p no:cacheprovider

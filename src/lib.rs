@@ -5,8 +5,10 @@
 //! episode with [`run_scenario`], turn it into an [`EpisodeRow`]. The modules
 //! are the layers, lowest first; each imports only from those above it in this
 //! list. The pure ones (`geom`, `vehicle`, `traffic`, `policy`, `planner`,
-//! `world`) know nothing of SUMO; `sumo` is the only module that touches
-//! Python; `episode` runs the tick over the [`simulator::Simulator`] trait.
+//! `world`) know nothing of SUMO; `sumo` is the only module that drives SUMO
+//! through Python; `py` (cargo feature `python`) is the extension module that
+//! hands the library to Python, converting values only; `episode` runs the tick
+//! over the [`simulator::Simulator`] trait.
 
 #![warn(missing_docs)]
 
@@ -35,6 +37,9 @@ pub mod scenario;
 
 pub mod simulator;
 
+pub mod bad_input;
+pub mod outputs;
+
 pub mod episode;
 
 pub mod sumo;
@@ -44,6 +49,9 @@ pub mod runner;
 pub mod report;
 
 pub mod batch;
+
+#[cfg(feature = "python")]
+mod py;
 
 #[cfg(test)]
 mod test_support;

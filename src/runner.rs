@@ -159,6 +159,28 @@ pub fn make_traffic(scenario: &Scenario, seed: u64) -> Box<dyn TrafficModel> {
     }
 }
 
+/// SUMO's options for an episode of `scenario` under `seed`.
+pub fn sumo_options(scenario: &Scenario, seed: u64, opts: &RunOptions) -> SumoOptions {
+    SumoOptions {
+        sumocfg: scenario.sumocfg.clone(),
+        step_s: scenario.step_s,
+        seed: seeds::sumo_seed(seed),
+        route_files: scenario.route_files.clone(),
+        ego_depart_s: scenario.traffic.warmup_s,
+        fcd_output: opts.fcd_output.clone(),
+        tripinfo_output: opts.tripinfo_output.clone(),
+        collision_output: opts.collision_output.clone(),
+        observe_range_m: opts
+            .observe_range_m
+            .unwrap_or(scenario.sensing_range_m + 3.0 * scenario.traffic.car_length_m),
+        ego_length_m: scenario.ego.length_m,
+        ego_driven_by_sumo: scenario.policy.sumo_lane_change_model().is_some(),
+        gui: opts.gui.clone(),
+        lateral_resolution_m: (scenario.policy == PolicyKind::SumoSl2015)
+            .then_some(scenario.sumo_lc.lateral_resolution_m),
+    }
+}
+
 /// Starts SUMO for `scenario` under `seed` on the route file `routes`.
 pub(crate) fn start_sumo(
     scenario: &Scenario,
@@ -166,27 +188,19 @@ pub(crate) fn start_sumo(
     opts: &RunOptions,
     routes: &str,
 ) -> Result<LibsumoSimulator, SimError> {
-    LibsumoSimulator::start(
-        SumoOptions {
-            sumocfg: scenario.sumocfg.clone(),
-            step_s: scenario.step_s,
-            seed: seeds::sumo_seed(seed),
-            route_files: scenario.route_files.clone(),
-            ego_depart_s: scenario.traffic.warmup_s,
-            fcd_output: opts.fcd_output.clone(),
-            tripinfo_output: opts.tripinfo_output.clone(),
-            collision_output: opts.collision_output.clone(),
-            observe_range_m: opts
-                .observe_range_m
-                .unwrap_or(scenario.sensing_range_m + 3.0 * scenario.traffic.car_length_m),
-            ego_length_m: scenario.ego.length_m,
-            ego_driven_by_sumo: scenario.policy.sumo_lane_change_model().is_some(),
-            gui: opts.gui.clone(),
-            lateral_resolution_m: (scenario.policy == PolicyKind::SumoSl2015)
-                .then_some(scenario.sumo_lc.lateral_resolution_m),
-        },
-        routes,
-    )
+    LibsumoSimulator::start(sumo_options(scenario, seed, opts), routes)
+}
+
+/// For a SUMO loop of the user's own (TraCI or libsumo): writes the episode's
+/// route file of `scenario` under `seed` into `folder`, every car of the queue
+/// in from t = 0 (no car is fed in later), and returns SUMO's command line
+/// (`traci.start`/`libsumo.start` take it as it is).
+pub fn sumo_command(scenario: &Scenario, seed: u64, folder: &std::path::Path) -> Result<Vec<String>, SimError> {
+    let queue = traffic_queue(scenario, seed);
+    let routes = route_file(scenario, &queue, &queue);
+    let file = folder.join(format!("{}-seed{seed}.rou.xml", scenario.name()));
+    std::fs::write(&file, routes).map_err(|e| SimError::setup(format!("cannot write {}: {e}", file.display())))?;
+    crate::sumo::command_line(&sumo_options(scenario, seed, &RunOptions::default()), &file)
 }
 
 /// Asks SUMO whether it takes `scenario`: starts it on the scenario's files and

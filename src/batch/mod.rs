@@ -5,5 +5,6 @@
 
 pub mod journal;
 pub mod pool;
+pub mod run;
 pub mod spec;
 pub mod worker;

@@ -18,8 +18,9 @@ use std::sync::{mpsc, Arc, Mutex};
 pub struct PoolOptions {
     /// Worker processes.
     pub workers: usize,
-    /// The densemerge executable to start as `worker`.
-    pub exe: PathBuf,
+    /// The worker's command: a program and its arguments, which serves jobs
+    /// as `densemerge worker` does (`--timings` is appended when asked).
+    pub worker: Vec<std::ffi::OsString>,
     /// Keep the `wall_*` columns.
     pub timings: bool,
 }
@@ -32,8 +33,12 @@ struct Worker {
 
 impl Worker {
     fn spawn(opts: &PoolOptions) -> std::io::Result<Self> {
-        let mut cmd = Command::new(&opts.exe);
-        cmd.arg("worker");
+        let (program, args) = opts
+            .worker
+            .split_first()
+            .ok_or_else(|| std::io::Error::other("no worker command"))?;
+        let mut cmd = Command::new(program);
+        cmd.args(args);
         if opts.timings {
             cmd.arg("--timings");
         }
@@ -156,19 +161,7 @@ pub fn run(
                     Err(why) => {
                         let death = worker.take().map_or_else(String::new, Worker::bury);
                         let message = format!("{death} ({why})");
-                        let mut row = match scenarios.get(&(job.scenario.clone(), job.case.clone())) {
-                            Some(sc) => EpisodeRow::failed(sc, job.seed, &message),
-                            None => EpisodeRow {
-                                error: message,
-                                ..EpisodeRow::default()
-                            },
-                        };
-                        row.depth = job.depth;
-                        row.case = job.case.clone();
-                        row.set_variant(job.policy);
-                        row.config = job.config.clone();
-                        row.seed_set = job.seed_set.to_string();
-                        row
+                        job.failed_row(&scenarios, &message)
                     }
                 };
                 if tx.send((job, row)).is_err() {

@@ -128,6 +128,31 @@ impl Job {
             .collect()
     }
 
+    /// The error row of this job, which gave none (`message`: why), from its
+    /// scenario among `scenarios` (by file and case) when it is there.
+    pub fn failed_row(
+        &self,
+        scenarios: &std::collections::BTreeMap<(PathBuf, String), crate::scenario::Scenario>,
+        message: &str,
+    ) -> crate::report::row::EpisodeRow {
+        let mut row = match scenarios.get(&(self.scenario.clone(), self.case.clone())) {
+            Some(sc) => crate::report::row::EpisodeRow::failed(sc, self.seed, message),
+            None => crate::report::row::EpisodeRow {
+                scenario: self.scenario_name.clone(),
+                seed: self.seed,
+                outcome: crate::episode::Outcome::Error,
+                error: message.to_string(),
+                ..crate::report::row::EpisodeRow::default()
+            },
+        };
+        row.depth = self.depth;
+        row.case = self.case.clone();
+        row.set_variant(self.policy);
+        row.config = self.config.clone();
+        row.seed_set = self.seed_set.to_string();
+        row
+    }
+
     /// Its key.
     pub fn key(&self) -> JobKey {
         (

@@ -44,7 +44,7 @@ fn injected_fault(seed: u64) -> Option<String> {
 }
 
 /// The scenario of `job`, with the job's policy and depth.
-fn scenario_of(cache: &mut BTreeMap<(PathBuf, String), Scenario>, job: &Job) -> Result<Scenario, ScenarioError> {
+fn scenario_of(cache: &mut ScenarioCache, job: &Job) -> Result<Scenario, ScenarioError> {
     let key = (job.scenario.clone(), job.case.clone());
     if !cache.contains_key(&key) {
         let sc = scenario::load_with(&job.scenario, &job.overrides)?;
@@ -104,6 +104,33 @@ fn run_job(sc: &Scenario, job: &Job, timings: bool) -> EpisodeRow {
     row
 }
 
+/// Scenarios loaded by a worker, by file and case.
+pub type ScenarioCache = BTreeMap<(PathBuf, String), Scenario>;
+
+/// The row of `job`: its episode run in SUMO, or an error row (a scenario that
+/// does not load, a simulator error, a panic). Without `timings` the `wall_*`
+/// columns are blank, so rows are the same on any machine.
+pub fn answer(cache: &mut ScenarioCache, job: &Job, timings: bool) -> EpisodeRow {
+    match scenario_of(cache, job) {
+        Ok(sc) => run_job(&sc, job, timings),
+        Err(message) => {
+            let mut row = EpisodeRow {
+                scenario: job.scenario_name.clone(),
+                case: job.case.clone(),
+                seed: job.seed,
+                seed_set: job.seed_set.to_string(),
+                depth: job.depth,
+                outcome: Outcome::Error,
+                error: message.to_string(),
+                config: job.config.clone(),
+                ..EpisodeRow::default()
+            };
+            row.set_variant(job.policy);
+            row
+        }
+    }
+}
+
 /// The worker's main loop; returns when stdin closes.
 pub fn serve(timings: bool) -> anyhow::Result<()> {
     if let Some(log) = std::env::var_os(WORKER_LOG_VAR) {
@@ -121,24 +148,7 @@ pub fn serve(timings: bool) -> anyhow::Result<()> {
             continue;
         }
         let job: Job = serde_json::from_str(&line)?;
-        let row = match scenario_of(&mut cache, &job) {
-            Ok(sc) => run_job(&sc, &job, timings),
-            Err(message) => {
-                let mut row = EpisodeRow {
-                    scenario: job.scenario_name.clone(),
-                    case: job.case.clone(),
-                    seed: job.seed,
-                    seed_set: job.seed_set.to_string(),
-                    depth: job.depth,
-                    outcome: Outcome::Error,
-                    error: message.to_string(),
-                    config: job.config.clone(),
-                    ..EpisodeRow::default()
-                };
-                row.set_variant(job.policy);
-                row
-            }
-        };
+        let row = answer(&mut cache, &job, timings);
         let reply = serde_json::to_string(&Reply { index: job.index, row })?;
         writeln!(stdout, "{REPLY_PREFIX}{reply}")?;
         stdout.flush()?;

@@ -1,20 +1,16 @@
 //! `densemerge batch`: a sweep of scenarios × policies × depths × seeds in
 //! parallel worker processes, resumable, shardable, in a deterministic order.
 
-use super::{bad_input, outputs, sim_error_in};
+use super::{bad_input, outputs};
 use anyhow::Context;
 use clap::Args;
-use densemerge::batch::journal::{journal_path, read_rows, Journal};
 use densemerge::batch::pool::{self, PoolOptions};
-use densemerge::batch::spec::{self, row_key, Job, JobKey, Shard};
+use densemerge::batch::run::{BatchOptions, BatchRun};
+use densemerge::batch::spec::{Job, Shard};
 use densemerge::episode::Outcome;
-use densemerge::report::atomic::AtomicFile;
-use densemerge::report::row::{to_csv, EpisodeRow};
-use densemerge::runner::probe_sumo;
 use indicatif::{ProgressBar, ProgressStyle};
-use std::collections::BTreeMap;
-use std::io::{IsTerminal, Write};
-use std::path::{Path, PathBuf};
+use std::io::IsTerminal;
+use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -96,68 +92,48 @@ fn with_fcd_files(args: &BatchArgs, jobs: &mut [Job]) -> anyhow::Result<()> {
 }
 
 pub(super) fn run(args: BatchArgs) -> anyhow::Result<ExitCode> {
-    let spec = spec::load(&args.spec).map_err(bad_input)?;
     let shard = args.shard.unwrap_or(Shard { k: 1, n: 1 });
-    let mut jobs: Vec<_> = spec.jobs.iter().filter(|j| shard.takes(j.index)).cloned().collect();
-    with_fcd_files(&args, &mut jobs)?;
     let workers = worker_count(args.jobs)?;
-    let out = output_path(&args, &spec.name, shard)?;
-    let journal_file = journal_path(&out);
-    outputs::check_file("--out", &journal_file)?;
-    // SUMO must take every scenario file before any worker starts (one case
-    // each: `[[vary]]` cases change keys, not SUMO's files).
-    let mut probed = std::collections::BTreeSet::new();
-    for ((path, _), sc) in &spec.scenarios {
-        if probed.insert(path.clone()) {
-            probe_sumo(sc).map_err(sim_error_in(sc.file()))?;
-        }
-    }
-    let mut done = finished_rows(&args, &jobs, &out, &journal_file)?;
-    let resumed = done.len();
-    let mut journal = Journal::rewrite(&journal_file, &done.values().cloned().collect::<Vec<_>>())
-        .with_context(|| format!("cannot write {}", journal_file.display()))?;
-    let todo: Vec<_> = jobs.iter().filter(|j| !done.contains_key(&j.index)).cloned().collect();
+    let mut batch = BatchRun::open(&BatchOptions {
+        spec: args.spec.clone(),
+        out: args.out.clone(),
+        resume: args.resume,
+        shard,
+    })?;
+    with_fcd_files(&args, &mut batch.jobs)?;
+    let todo = batch.todo()?;
+    let resumed = batch.resumed();
+    let (name, total, out) = (batch.spec.name.clone(), batch.jobs.len(), batch.out.clone());
     eprintln!(
-        "batch {}: {} episodes{} ({} already done, {} to run) on {} worker process(es) → {}",
-        spec.name,
-        jobs.len(),
+        "batch {name}: {total} episodes{} ({resumed} already done, {} to run) on {} worker process(es) → {}",
         if shard.n > 1 {
             format!(" in shard {}/{}", shard.k, shard.n)
         } else {
             String::new()
         },
-        resumed,
         todo.len(),
         workers.min(todo.len().max(1)),
         out.display()
     );
-    let mut progress = Progress::new(&spec.name, jobs.len() as u64, resumed as u64);
+    let mut progress = Progress::new(&name, total as u64, resumed as u64);
+    let exe = std::env::current_exe().context("cannot find the densemerge executable")?;
     let opts = PoolOptions {
         workers,
-        exe: std::env::current_exe().context("cannot find the densemerge executable")?,
+        worker: vec![exe.into_os_string(), "worker".into()],
         timings: args.timings,
     };
-    pool::run(todo, &spec.scenarios, &opts, |job, row| {
-        journal
-            .append(&row)
-            .with_context(|| format!("cannot append to {}", journal_file.display()))?;
+    let scenarios = batch.spec.scenarios.clone();
+    pool::run(todo, &scenarios, &opts, |job, row| {
         progress.finished(row.outcome == Outcome::Error);
-        done.insert(job.index, row);
-        Ok(())
+        batch.record(job, row)
     })?;
     progress.bar.finish_and_clear();
-    let rows: Vec<EpisodeRow> = done.into_values().collect();
-    write_results(&out, &rows)?;
-    journal
-        .remove()
-        .with_context(|| format!("cannot remove {}", journal_file.display()))?;
+    let rows = batch.finish()?;
     let count = |o: Outcome| rows.iter().filter(|r| r.outcome == o).count();
     eprintln!(
-        "batch {}: {} episodes in {:.1} s ({} resumed): merged {}, timeout {}, collision {}, error {} → {}",
-        spec.name,
+        "batch {name}: {} episodes in {:.1} s ({resumed} resumed): merged {}, timeout {}, collision {}, error {} → {}",
         rows.len(),
         progress.started.elapsed().as_secs_f64(),
-        resumed,
         count(Outcome::Merged),
         count(Outcome::Timeout),
         count(Outcome::Collision),
@@ -195,71 +171,6 @@ fn max_workers() -> usize {
         })
         .unwrap_or(4 << 20);
     ((total_kib / 1024 / WORKER_MIB) as usize).max(1)
-}
-
-/// `--out`, or `out/<name>.csv` (`out/<name>.shard-K-of-N.csv` for a shard),
-/// whose folder must exist (the default one is made).
-fn output_path(args: &BatchArgs, name: &str, shard: Shard) -> anyhow::Result<PathBuf> {
-    let out = args.out.clone().unwrap_or_else(|| {
-        let file = if shard.n > 1 {
-            format!("{name}.shard-{}-of-{}.csv", shard.k, shard.n)
-        } else {
-            format!("{name}.csv")
-        };
-        PathBuf::from("out").join(file)
-    });
-    if args.out.is_none() {
-        if let Some(dir) = out.parent().filter(|p| !p.as_os_str().is_empty()) {
-            outputs::check_folder("--out", dir)?;
-            std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-        }
-    }
-    outputs::check_file("--out", &out)?;
-    Ok(out)
-}
-
-/// With `--resume`, the rows of `jobs` already in the output or the journal,
-/// by job index; without it, none (and a journal left behind is refused).
-fn finished_rows(
-    args: &BatchArgs,
-    jobs: &[Job],
-    out: &Path,
-    journal_file: &Path,
-) -> anyhow::Result<BTreeMap<usize, EpisodeRow>> {
-    let mut done = BTreeMap::new();
-    if !args.resume {
-        if journal_file.exists() {
-            return Err(bad_input(format!(
-                "{}: an interrupted batch left its journal here; continue it with --resume, or remove the file",
-                journal_file.display()
-            )));
-        }
-        return Ok(done);
-    }
-    let order: BTreeMap<JobKey, usize> = jobs.iter().map(|j| (j.key(), j.index)).collect();
-    for source in [out, journal_file] {
-        if source.exists() {
-            let rows = read_rows(source).map_err(|e| {
-                bad_input(format!(
-                    "{}: --resume: expected the rows of an earlier run of this batch ({e:#})",
-                    source.display()
-                ))
-            })?;
-            for row in rows {
-                if let Some(&i) = order.get(&row_key(&row)) {
-                    done.insert(i, row);
-                }
-            }
-        }
-    }
-    Ok(done)
-}
-
-/// The final CSV, written atomically.
-fn write_results(out: &Path, rows: &[EpisodeRow]) -> anyhow::Result<()> {
-    let mut file = AtomicFile::create(out).with_context(|| format!("cannot create {}", out.display()))?;
-    file.write_all(&to_csv(rows)?)?;
-    file.commit().with_context(|| format!("cannot write {}", out.display()))
 }
 
 /// Progress: an indicatif bar on a terminal; a plain line every tenth of the

@@ -1,11 +1,10 @@
 //! Command line: one file per subcommand. Errors that are the user's to fix
-//! (a bad scenario, a missing network, SUMO not installed) are [`BadInput`]
+//! (a bad scenario, a missing network, SUMO not installed) are [`densemerge::bad_input::BadInput`]
 //! and exit with code 2.
 
 mod batch;
 mod check;
 mod net;
-mod outputs;
 mod plot_episode;
 mod report;
 mod run;
@@ -13,48 +12,23 @@ mod run;
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
-/// An error in what the user gave: exit code 2.
-#[derive(Debug, thiserror::Error)]
-#[error("{0}")]
-pub struct BadInput(pub String);
-
-/// Wraps any displayable error as [`BadInput`].
-pub fn bad_input(e: impl std::fmt::Display) -> anyhow::Error {
-    anyhow::Error::new(BadInput(e.to_string()))
-}
+pub use densemerge::bad_input::bad_input;
+use densemerge::outputs;
 
 /// A simulator error as a CLI error: bad input (exit 2) when the installation
 /// or the scenario's files are the cause, a failure (exit 1) otherwise.
 pub fn sim_error(e: densemerge::simulator::SimError) -> anyhow::Error {
-    if e.is_bad_input() {
-        anyhow::Error::new(BadInput(e.chain()))
-    } else {
-        anyhow::Error::new(e)
-    }
+    densemerge::bad_input::sim_error(e)
 }
 
-/// A simulator error while running `scenario`: as [`sim_error`], with the
-/// scenario file named; SUMO refusing the scenario's files is blamed on its
-/// `network.sumocfg` key.
+/// A simulator error while running `scenario`, as [`densemerge::bad_input::sim_error_in`].
 pub fn sim_error_in(scenario: &std::path::Path) -> impl Fn(densemerge::simulator::SimError) -> anyhow::Error + '_ {
-    move |e| {
-        use densemerge::simulator::SimErrorKind;
-        match e.kind() {
-            SimErrorKind::Rejected => anyhow::Error::new(BadInput(format!(
-                "{}: key '{}': {}",
-                scenario.display(),
-                e.key().unwrap_or("network.sumocfg"),
-                e.chain()
-            ))),
-            SimErrorKind::Setup => anyhow::Error::new(BadInput(e.chain())),
-            SimErrorKind::Command => anyhow::Error::new(e).context(format!("{}", scenario.display())),
-        }
-    }
+    move |e| densemerge::bad_input::sim_error_in(scenario, e)
 }
 
 /// The exit code for an error returned by [`run`].
 pub fn exit_code_of(e: &anyhow::Error) -> ExitCode {
-    if e.downcast_ref::<BadInput>().is_some() {
+    if densemerge::bad_input::is_bad_input(e) {
         ExitCode::from(2)
     } else {
         ExitCode::from(1)

@@ -1,18 +1,13 @@
 //! `densemerge run`: one headless SUMO episode of a scenario, one CSV row.
 
-use super::{bad_input, outputs, sim_error_in};
+use super::{bad_input, outputs};
 use anyhow::Context;
 use clap::Args;
-use densemerge::report::atomic::{AtomicFile, OutputSet};
-use densemerge::report::decisions::write_decisions;
-use densemerge::report::decisions::SharedRows;
-use densemerge::report::row::{to_csv, EpisodeRow};
-use densemerge::report::trace::TraceWriter;
-use densemerge::runner::{run_scenario, threshold_traffic, RunOptions};
-use densemerge::scenario::{self, PolicyKind, TrafficModelKind};
+use densemerge::report::episode_outputs::{run_episode_with_files, EpisodeFiles};
+use densemerge::scenario;
 use densemerge::sumo::gui::GuiOptions;
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 /// Run one headless SUMO episode of a scenario and write its CSV row.
@@ -107,81 +102,15 @@ fn gui_options(args: &RunArgs) -> anyhow::Result<Option<GuiOptions>> {
 pub(super) fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     let sc = scenario::load(&args.scenario).map_err(bad_input)?;
     let seed = args.seed.unwrap_or(sc.seed());
-    if args.decisions.is_some() && sc.policy() != PolicyKind::GameTree {
-        return Err(bad_input(format!(
-            "{}: --decisions: expected policy = \"game-tree\" (the policy is \"{}\", which makes no decisions to record)",
-            sc.file().display(),
-            sc.policy()
-        )));
-    }
-    let outputs: Vec<(&str, &Path)> = [
-        ("--out", &args.out),
-        ("--fcd", &args.fcd),
-        ("--tripinfo", &args.tripinfo),
-        ("--collision-output", &args.collision_output),
-        ("--trace", &args.trace),
-        ("--decisions", &args.decisions),
-    ]
-    .into_iter()
-    .filter_map(|(flag, p)| p.as_deref().map(|p| (flag, p)))
-    .collect();
-    for (flag, p) in &outputs {
-        outputs::check_file(flag, p)?;
-    }
-    outputs::check_distinct(&outputs)?;
-    let sumo_file = |path: &Option<PathBuf>, what: &str| -> anyhow::Result<Option<AtomicFile>> {
-        path.as_deref()
-            .map(AtomicFile::create)
-            .transpose()
-            .with_context(|| format!("cannot create the {what} file"))
+    let files = EpisodeFiles {
+        out: args.out.clone(),
+        fcd: args.fcd.clone(),
+        tripinfo: args.tripinfo.clone(),
+        collision_output: args.collision_output.clone(),
+        trace: args.trace.clone(),
+        decisions: args.decisions.clone(),
     };
-    let fcd = sumo_file(&args.fcd, "FCD")?;
-    let tripinfo = sumo_file(&args.tripinfo, "tripinfo")?;
-    let collisions = sumo_file(&args.collision_output, "collision output")?;
-    let temp = |f: &Option<AtomicFile>| f.as_ref().map(|f| f.temp_path().to_path_buf());
-    let opts = RunOptions {
-        fcd_output: temp(&fcd),
-        tripinfo_output: temp(&tripinfo),
-        collision_output: temp(&collisions),
-        observe_range_m: None,
-        gui: gui_options(&args)?,
-    };
-    let rows = SharedRows::default();
-    let thresholds = match sc.traffic().model {
-        TrafficModelKind::Threshold => Some(threshold_traffic(&sc, seed).source().clone()),
-        TrafficModelKind::Idm | TrafficModelKind::CIdm => None,
-    };
-    let mut trace = args
-        .trace
-        .as_deref()
-        .map(|p| TraceWriter::create(p, thresholds))
-        .transpose()
-        .context("cannot create the trace file")?;
-    let report = match trace.as_mut() {
-        Some(t) => run_scenario(&sc, seed, &opts, Box::new(rows.clone()), t),
-        None => run_scenario(&sc, seed, &opts, Box::new(rows.clone()), &mut ()),
-    }
-    .map_err(sim_error_in(sc.file()))?;
-    // Every output is written to its temporary file first; all appear together.
-    let mut files = OutputSet::new();
-    if let Some(t) = trace {
-        files.add(t.finish().context("cannot write the trace file")?);
-    }
-    if let Some(path) = &args.decisions {
-        files.add(write_decisions(path, &rows.0.borrow()).context("cannot write the decisions file")?);
-    }
-    let row = EpisodeRow::new(&sc, &report);
-    let bytes = to_csv(std::slice::from_ref(&row)).context("cannot format the CSV row")?;
-    for f in [fcd, tripinfo, collisions].into_iter().flatten() {
-        files.add(f);
-    }
-    if let Some(path) = &args.out {
-        let mut f = AtomicFile::create(path).with_context(|| format!("cannot create {}", path.display()))?;
-        f.write_all(&bytes)
-            .with_context(|| format!("cannot write {}", path.display()))?;
-        files.add(f);
-    }
-    files.commit()?;
+    let (row, bytes) = run_episode_with_files(&sc, seed, &files, gui_options(&args)?)?;
     eprintln!("{}", row.summary());
     if args.out.is_none() {
         std::io::stdout().write_all(&bytes)?;

@@ -127,6 +127,22 @@ pub fn command(
     }
 }
 
+/// The gap of `cars` (sorted by `s`) whose centre is nearest `ego_s_m`, as
+/// the controllers track it (`None`: fewer than two cars).
+pub fn nearest_gap(ego_s_m: f64, cars: &[CarState]) -> Option<GapTrack> {
+    cars.windows(2)
+        .map(|w| GapTrack {
+            centre_s_m: (w[1].rear_s_m() + w[0].front_s_m()) / 2.0,
+            speed_mps: (w[1].speed_mps + w[0].speed_mps) / 2.0,
+            ahead_rear_s_m: rear_ahead_of(ego_s_m, cars),
+        })
+        .min_by(|a, b| {
+            (a.centre_s_m - ego_s_m)
+                .abs()
+                .total_cmp(&(b.centre_s_m - ego_s_m).abs())
+        })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

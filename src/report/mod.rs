@@ -6,6 +6,7 @@ pub mod atomic;
 pub mod box_stats;
 pub mod cell_labels;
 pub mod decisions;
+pub mod episode_outputs;
 pub mod groups;
 pub mod merge_plots;
 pub mod plots;

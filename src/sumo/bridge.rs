@@ -252,6 +252,20 @@ fn blame_route_files(
 const GUI_CONNECT_RETRIES: u32 = 4;
 
 /// SUMO's command line for `opts` with the episode's `route_file`.
+/// SUMO's command line for `opts` with the episode's route file `route_file`
+/// (headless; what `libsumo.start` or `traci.start` take).
+pub fn command_line(opts: &SumoOptions, route_file: &std::path::Path) -> Result<Vec<String>, SimError> {
+    let headless = SumoOptions {
+        gui: None,
+        ..opts.clone()
+    };
+    let mut args = sumo_args(&headless, route_file, route_file)?;
+    if let Ok(program) = super::python::sumo_program("sumo") {
+        args[0] = program.to_string_lossy().into_owned();
+    }
+    Ok(args)
+}
+
 fn sumo_args(
     opts: &SumoOptions,
     route_file: &std::path::Path,

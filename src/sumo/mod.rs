@@ -1,4 +1,4 @@
-//! The only place that touches Python: libsumo embedded through pyo3, the
+//! The only place that drives SUMO through Python: libsumo embedded through pyo3, the
 //! conversions at SUMO's boundary (front bumper and navigation degrees), and
 //! the per-episode route file. `Bound<PyAny>` never leaves this module.
 
@@ -10,5 +10,6 @@ pub mod netconvert;
 mod python;
 pub(crate) mod routes;
 
-pub(crate) use bridge::{LibsumoSimulator, SumoOptions};
+pub(crate) use bridge::LibsumoSimulator;
+pub use bridge::{command_line, SumoOptions};
 pub use python::{check_installation, sumo_program, PINNED_SUMO_VERSION};

@@ -13,11 +13,19 @@ pub const PINNED_SUMO_VERSION: &str = "1.28.0";
 /// Environment variable naming the venv that holds the pinned SUMO.
 pub const VENV_VAR: &str = "DENSEMERGE_VENV";
 
-/// The venv: `$DENSEMERGE_VENV`, else `.venv` in the source tree.
+/// The venv: `$DENSEMERGE_VENV`; else, in the binary, `.venv` in the source
+/// tree, and in the Python extension module the interpreter's own (`sys.prefix`).
 fn venv_dir() -> PathBuf {
-    std::env::var_os(VENV_VAR)
-        .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join(".venv"))
+    if let Some(dir) = std::env::var_os(VENV_VAR) {
+        return PathBuf::from(dir);
+    }
+    if cfg!(feature = "python") && !cfg!(feature = "embed") {
+        let prefix = Python::attach(|py| -> PyResult<String> { py.import("sys")?.getattr("prefix")?.extract() });
+        if let Ok(prefix) = prefix {
+            return PathBuf::from(prefix);
+        }
+    }
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(".venv")
 }
 
 fn site_packages(venv: &Path) -> Option<PathBuf> {

@@ -2,7 +2,7 @@
 //! folder, its folder must exist and take new files; a folder path must not be
 //! a file. Every failure is bad input (exit 2) naming the flag and the path.
 
-use super::bad_input;
+use crate::bad_input::bad_input;
 use std::path::Path;
 
 /// The folder `path` would be written in.

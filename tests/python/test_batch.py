@@ -1,0 +1,85 @@
+"""densemerge.batch and densemerge.ray.batch: byte-identical to densemerge
+batch, resumable, and a killed actor costs only its episode."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import pytest
+
+import densemerge
+import densemerge.ray
+from conftest import cli, mini_spec
+
+
+def rows(path: Path) -> list[str]:
+    return path.read_text().splitlines()[1:]
+
+
+def test_batch_is_byte_identical_to_the_cli(tmp_path: Path) -> None:
+    spec = mini_spec(tmp_path)
+    ours = densemerge.batch(spec, jobs=2, out=tmp_path / "py.csv")
+    done = cli("batch", str(spec), "--jobs", "2", "--out", str(tmp_path / "cli.csv"))
+    assert done.returncode == 0, done.stderr
+    assert ours == tmp_path / "py.csv"
+    assert ours.read_bytes() == (tmp_path / "cli.csv").read_bytes()
+    assert len(rows(ours)) == 2 * 2 * 2 * 2 and not (tmp_path / "py.csv.journal").exists()
+
+
+def test_batch_resumes_from_its_journal(tmp_path: Path) -> None:
+    spec = mini_spec(tmp_path)
+    whole = densemerge.batch(spec, jobs=2, out=tmp_path / "whole.csv")
+    # A batch killed after three rows leaves them in its journal.
+    journal = tmp_path / "part.csv.journal"
+    journal.write_text("\n".join(whole.read_text().splitlines()[:4]) + "\n")
+    with pytest.raises(densemerge.ScenarioError, match="--resume"):
+        densemerge.batch(spec, jobs=2, out=tmp_path / "part.csv")
+    part = densemerge.batch(spec, jobs=2, out=tmp_path / "part.csv", resume=True)
+    assert part.read_bytes() == whole.read_bytes()
+
+
+def test_ray_batch_is_byte_identical_and_a_killed_actor_costs_one_episode(tmp_path: Path) -> None:
+    import ray
+
+    spec = mini_spec(tmp_path)
+    reference = densemerge.batch(spec, jobs=2, out=tmp_path / "local.csv")
+    ray.init(
+        num_cpus=2,
+        include_dashboard=False,
+        log_to_driver=False,
+        runtime_env={"env_vars": {"DENSEMERGE_FAULT": "abort@501"}},
+    )
+    try:
+        faulty = densemerge.ray.batch(spec, out=tmp_path / "faulty.csv")
+    finally:
+        ray.shutdown()
+    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+    try:
+        out = densemerge.ray.batch(spec, out=tmp_path / "ray.csv")
+        # Resume: a journal of the first rows, the rest run on Ray.
+        journal = tmp_path / "again.csv.journal"
+        journal.write_text("\n".join(out.read_text().splitlines()[:6]) + "\n")
+        again = densemerge.ray.batch(spec, out=tmp_path / "again.csv", resume=True)
+    finally:
+        ray.shutdown()
+    assert out.read_bytes() == reference.read_bytes()
+    assert again.read_bytes() == reference.read_bytes()
+    ref_rows, faulty_rows = rows(reference), rows(faulty)
+    assert len(faulty_rows) == len(ref_rows)
+    errors = [r for r in faulty_rows if ",error," in r]
+    # Seed 501 runs once per scenario and depth; the other rows are untouched.
+    assert len(errors) == 4 and all(",501," in r and "ray actor died" in r for r in errors), errors
+    assert [r for r in faulty_rows if ",error," not in r] == [r for r in ref_rows if ",501," not in r]
+
+
+def test_bad_batch_input_raises_scenario_error(tmp_path: Path) -> None:
+    with pytest.raises(densemerge.ScenarioError, match="none.toml"):
+        densemerge.batch(tmp_path / "none.toml", jobs=1, out=tmp_path / "x.csv")
+    spec = mini_spec(tmp_path)
+    with pytest.raises(densemerge.ScenarioError, match="--out"):
+        densemerge.batch(spec, jobs=1, out=tmp_path / "missing" / "x.csv")
+    with pytest.raises(ValueError, match="shard"):
+        densemerge.batch(spec, jobs=1, out=tmp_path / "x.csv", shard=(3, 2))
+    with pytest.raises(ValueError, match="jobs"):
+        densemerge.batch(spec, jobs=0, out=tmp_path / "x.csv")
