@@ -58,7 +58,7 @@ pub fn traffic_queue(scenario: &Scenario, seed: u64) -> Vec<QueuedCar> {
     }
     let margin = scenario.sensing_range_m + 2.0 * t.car_length_m;
     let front = net.ego_lane_end_s_m + margin;
-    let back = net.ego_lane_start_s_m - t.leader_speed().travel_m(scenario.timeout_s) - margin;
+    let back = net.ego_start_bound_s_m() - t.leader_speed().travel_m(scenario.timeout_s) - margin;
     build_queue(t, front, back, &mut seeds::stream(seed, "traffic"))
 }
 
@@ -93,10 +93,18 @@ pub fn routes_for(scenario: &Scenario, seed: u64) -> String {
 
 /// The route file of `scenario` for `queue`, of which `placed` are in at t = 0.
 fn route_file(scenario: &Scenario, queue: &[QueuedCar], placed: &[QueuedCar]) -> String {
+    let e = &scenario.ego;
+    let on_route = !scenario.network.route.is_empty();
     let ego = EgoDeparture {
         depart_s: scenario.traffic.warmup_s,
-        front_pos_m: scenario.ego.start_offset_m + scenario.ego.length_m,
-        speed_mps: scenario.traffic.speed_mps,
+        front_pos_m: match on_route {
+            true => e.depart_pos_m.unwrap_or(e.length_m),
+            false => e.start_offset_m + e.length_m,
+        },
+        speed_mps: match on_route {
+            true => e.depart_speed_mps.unwrap_or(scenario.traffic.speed_mps),
+            false => scenario.traffic.speed_mps,
+        },
         length_m: scenario.ego.length_m,
         width_m: scenario.ego.width_m,
         sumo_driven: scenario

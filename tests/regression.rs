@@ -307,3 +307,20 @@ fn cidm_9_6_c_1_gap_acceptance_seed_80000_no_car_ahead_stops_for_the_ego() {
     assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
     assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
 }
+
+/// The ego on the on-ramp route under SUMO's LC2013 (`scenarios/onramp-route.toml`,
+/// seed 1): it departs at 6 m/s, above its SUMO type's desired speed (the traffic's
+/// 4.8 m/s), and SUMO refused the departure ("Departure speed for vehicle 'ego' is
+/// too high"): every episode an error row. A SUMO-driven ego now departs at most at
+/// its desired speed.
+#[test]
+fn onramp_route_sumo_lc2013_seed_1_departs_at_most_at_its_desired_speed() {
+    let sc = common::with(&common::bundled("onramp-route.toml"), |raw| {
+        raw.policy = PolicyKind::SumoLc2013;
+    });
+    let r = run_scenario(&sc, 1, &RunOptions::default(), Box::new(()), &mut ())
+        .unwrap_or_else(|e| panic!("{e}"))
+        .result;
+    assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
+    assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
+}

@@ -58,6 +58,35 @@ pub(super) fn run(args: CheckArgs) -> anyhow::Result<ExitCode> {
         -net.frame.start_s_m(),
         net.frame.end_s_m() - net.ego_lane_end_s_m,
     );
+    if !net.route.is_empty() {
+        let e = sc.ego();
+        let first = net.approach.first().unwrap_or(&net.ego_lane);
+        let found = if net.merge_found_on_route {
+            "found on the route"
+        } else {
+            "as named by network.ego_lane and network.target_lane"
+        };
+        let approach = if net.approach.is_empty() {
+            "none".to_string()
+        } else {
+            net.approach
+                .iter()
+                .map(|l| l.id.as_str())
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        println!(
+            "{file}: ok — ego route {route}: departs on lane '{first}' with its front at {pos} m, at {speed} m/s; its approach ({approach}) starts {back:.0} m before the zone; the merge {found}: ego lane '{ego}' ends beside '{target}', which continues",
+            file = sc.file().display(),
+            route = net.route.join(" → "),
+            first = first.id,
+            pos = e.depart_pos_m.unwrap_or(e.length_m),
+            speed = e.depart_speed_mps.unwrap_or(sc.traffic().speed_mps),
+            back = net.ego_lane_start_s_m - net.ego_start_bound_s_m(),
+            ego = net.ego_lane.id,
+            target = net.target_lane().id,
+        );
+    }
     println!(
         "{}: ok — SUMO {} takes it",
         sc.file().display(),

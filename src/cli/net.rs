@@ -74,6 +74,11 @@ pub struct NetArgs {
     /// Length of that ramp, m.
     #[arg(long, default_value_t = 150.0)]
     ramp_length: f64,
+    /// The scenario's ego departs on the ramp, 50 m before its end
+    /// (`ego.route = ["ramp", "merge"]`; the merge is found on the route), and is
+    /// driven along it into the zone. Needs --ramp-angle.
+    #[arg(long)]
+    ego_on_ramp: bool,
     /// Also write NAME.rou.xml, a SUMO demand of this many vehicles per hour on
     /// every main lane (cars and trucks, IDM, LC2013 lane changes), and make the
     /// scenario's traffic come from it (traffic.source = "routes").
@@ -113,6 +118,7 @@ pub(super) fn run(args: NetArgs) -> anyhow::Result<ExitCode> {
         lane_width_m: args.lane_width,
         ramp_angle_deg: args.ramp_angle,
         ramp_length_m: args.ramp_length,
+        ego_on_ramp: args.ego_on_ramp,
     };
     netgen::check(&p).map_err(bad_input)?;
     let demand = args.demand.map(|veh_per_h_per_lane| DemandParams {

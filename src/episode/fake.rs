@@ -163,6 +163,8 @@ pub fn setup(ego_s_m: f64, timeout_s: f64) -> EpisodeSetup {
         leader_speed: None,
         feed: None,
         reference_speed_mps: Some(r.traffic_speed_mps),
+        approach: None,
+        zone_start_s_m: 0.0,
     }
 }
 

@@ -238,6 +238,10 @@ impl<'a, 'd> Episode<'a, 'd> {
             road: setup.road,
         };
         let input = match &mut self.driver {
+            EgoDriver::Rust(_) if setup.approaching(&self.ego) => setup.approach.as_ref().map(|path| {
+                let gains = crate::vehicle::tracking::TrackingGains::default();
+                path.input(&setup.bike, &gains, &self.ego, setup.road.traffic_speed_mps)
+            }),
             EgoDriver::Rust(policy) => {
                 let started = Instant::now();
                 let input = policy.act(&view);
@@ -416,6 +420,43 @@ mod tests {
         observer: &mut dyn StepObserver,
     ) -> EpisodeResult {
         run_episode(sim, EgoDriver::Rust(policy), &mut (), setup, observer).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    /// An ego on an on-ramp (`ego.route`) follows it to the zone; its policy
+    /// drives it only from there, on the ego lane, nearly straight.
+    #[test]
+    fn an_ego_on_its_approach_follows_it_and_the_policy_takes_over_at_the_zone() {
+        let mut setup = setup(0.0, 20.0);
+        let lane = setup.road.ego_lane_d_m;
+        let a = 15f64.to_radians();
+        let path = crate::vehicle::path_follow::PathFollower::new(vec![
+            (-60.0 * a.cos(), lane - 60.0 * a.sin()),
+            (0.0, lane),
+            (200.0, lane),
+        ])
+        .expect("path");
+        let start = path.point_at(2.4);
+        setup.ego_start = crate::vehicle::bicycle::BicycleState {
+            x_m: start.x_m,
+            y_m: start.y_m,
+            heading_rad: start.heading_rad,
+            speed_mps: 5.0,
+            steer_rad: 0.0,
+        };
+        setup.approach = Some(path);
+        let mut first: Option<(f64, f64, f64)> = None;
+        let mut policy = Scripted(|v: &WorldView| {
+            first.get_or_insert((v.ego.s_m, v.ego.d_m, v.ego.heading_rad));
+            BicycleInput::default()
+        });
+        let mut sim = FakeSimulator::new(&setup, Vec::new());
+        run(&setup, &mut sim, &mut policy, &mut ());
+        let (s, d, heading) = first.expect("the policy drove");
+        assert!((0.0..2.0 * setup.ego_length_m).contains(&s), "in the zone's start: {s}");
+        assert!(
+            (d - lane).abs() < 0.3 && heading.abs() < 0.05,
+            "settled on the ego lane: d {d}, heading {heading}"
+        );
     }
 
     /// Steers towards the target lane's centre.

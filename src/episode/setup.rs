@@ -7,7 +7,13 @@ use crate::simulator::{Pose, WorldSnapshot};
 use crate::traffic::feed::QueueFeed;
 use crate::traffic::leader::LeaderSpeed;
 use crate::vehicle::bicycle::{BicycleParams, BicycleState};
+use crate::vehicle::path_follow::PathFollower;
 use crate::world::{CarState, EgoState, RoadInfo};
+
+/// How near the ego lane's centre the ego has settled at the end of its approach, m.
+pub const SETTLED_D_M: f64 = 0.3;
+/// How near the road's direction it has settled, rad.
+pub const SETTLED_HEADING_RAD: f64 = 0.05;
 
 /// Everything the loop needs, taken from a scenario.
 #[derive(Debug, Clone)]
@@ -41,12 +47,20 @@ pub struct EpisodeSetup {
     /// The traffic's own speed without the ego, m/s, where it is known (a
     /// queue whose leader keeps its speed): the reference of the traffic delay.
     pub reference_speed_mps: Option<f64>,
+    /// The ego's approach to the merge zone along its route (`ego.route`, e.g.
+    /// an on-ramp), in the road frame, continuing along the ego lane: until the
+    /// ego's centre reaches the zone the ego follows it, and its policy drives
+    /// it from there (`None`: it starts in the zone).
+    pub approach: Option<PathFollower>,
+    /// Where the merge zone starts (the ego lane's start), m along the road.
+    pub zone_start_s_m: f64,
 }
 
 impl EpisodeSetup {
     /// The setup of `scenario`'s episode.
     pub fn from_scenario(sc: &Scenario) -> Self {
         let net = &sc.network;
+        let approach = PathFollower::new(net.approach_path());
         let half_ego_lane = net.ego_lane.width_m / 2.0;
         let half_target = net.target_lane().width_m / 2.0;
         Self {
@@ -61,13 +75,9 @@ impl EpisodeSetup {
             bike: sc.ego.bicycle,
             ego_length_m: sc.ego.length_m,
             ego_width_m: sc.ego.width_m,
-            ego_start: BicycleState {
-                x_m: net.ego_lane_start_s_m + sc.ego.start_offset_m + sc.ego.length_m / 2.0,
-                y_m: -half_ego_lane,
-                heading_rad: 0.0,
-                speed_mps: sc.traffic.speed_mps,
-                steer_rad: 0.0,
-            },
+            ego_start: Self::ego_start_of(sc, approach.as_ref()),
+            approach,
+            zone_start_s_m: net.ego_lane_start_s_m,
             car_length_m: sc.traffic.car_length_m,
             road: RoadInfo {
                 ego_lane_d_m: -half_ego_lane,
@@ -76,6 +86,44 @@ impl EpisodeSetup {
                 traffic_speed_mps: sc.traffic.speed_mps,
             },
         }
+    }
+
+    /// The ego at t = 0: `ego.depart_pos_m` along its approach (front bumper;
+    /// default: its length) at `ego.depart_speed_mps`, else `ego.start_offset_m`
+    /// into the zone in the middle of the ego lane at the traffic's speed.
+    fn ego_start_of(sc: &Scenario, approach: Option<&PathFollower>) -> BicycleState {
+        let e = &sc.ego;
+        match approach {
+            Some(path) => {
+                let at = path.point_at(e.depart_pos_m.unwrap_or(e.length_m) - e.length_m / 2.0);
+                BicycleState {
+                    x_m: at.x_m,
+                    y_m: at.y_m,
+                    heading_rad: at.heading_rad,
+                    speed_mps: e.depart_speed_mps.unwrap_or(sc.traffic.speed_mps),
+                    steer_rad: 0.0,
+                }
+            }
+            None => BicycleState {
+                x_m: sc.network.ego_lane_start_s_m + e.start_offset_m + e.length_m / 2.0,
+                y_m: -sc.network.ego_lane.width_m / 2.0,
+                heading_rad: 0.0,
+                speed_mps: sc.traffic.speed_mps,
+                steer_rad: 0.0,
+            },
+        }
+    }
+
+    /// Whether the ego is still on its approach: before the zone, or in it but
+    /// not yet settled on the ego lane (within [`SETTLED_D_M`] of its centre and
+    /// [`SETTLED_HEADING_RAD`] of its direction), for at most two ego lengths.
+    pub fn approaching(&self, ego: &BicycleState) -> bool {
+        if self.approach.is_none() || ego.x_m >= self.zone_start_s_m + 2.0 * self.ego_length_m {
+            return false;
+        }
+        let settled =
+            (ego.y_m - self.road.ego_lane_d_m).abs() < SETTLED_D_M && ego.heading_rad.abs() < SETTLED_HEADING_RAD;
+        ego.x_m < self.zone_start_s_m || !settled
     }
 
     /// World pose of a road-frame bicycle state.

@@ -87,24 +87,31 @@ pub struct NetworkSpec {
     /// SUMO configuration naming the `.net.xml`, relative to the scenario file.
     pub sumocfg: PathBuf,
     /// Lane id of the ego lane (it must end at the end of the merge zone).
-    pub ego_lane: String,
-    /// Lane id of the target lane beside it (it must continue).
-    pub target_lane: String,
+    /// Without it: found on `ego.route`, else `merge_0`.
+    pub ego_lane: Option<String>,
+    /// Lane id of the target lane beside it (it must continue). Without it:
+    /// found on `ego.route`, else `merge_1`.
+    pub target_lane: Option<String>,
 }
+
+/// The ego lane without `network.ego_lane` or `ego.route`.
+pub const DEFAULT_EGO_LANE: &str = "merge_0";
+/// The target lane without `network.target_lane` or `ego.route`.
+pub const DEFAULT_TARGET_LANE: &str = "merge_1";
 
 impl Default for NetworkSpec {
     fn default() -> Self {
         Self {
             sumocfg: PathBuf::from("../sumo_nets/merge/merge.sumocfg"),
-            ego_lane: "merge_0".into(),
-            target_lane: "merge_1".into(),
+            ego_lane: None,
+            target_lane: None,
         }
     }
 }
 
 /// `[ego]`: body, start and kinematic bicycle limits (the bicycle's keys sit
 /// in the same table).
-#[derive(Debug, Clone, Copy, Deserialize, Serialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct EgoSpec {
     /// Body length, m.
@@ -113,6 +120,17 @@ pub struct EgoSpec {
     pub width_m: f64,
     /// Distance of the ego's rear bumper from the start of the merge zone at t = 0, m.
     pub start_offset_m: f64,
+    /// Edges the ego drives, from where it departs (e.g. an on-ramp) into the
+    /// merge (empty: it starts on the ego lane, `start_offset_m` into the zone).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub route: Vec<String>,
+    /// With `route`: the ego's front bumper on the route's first lane at t = 0,
+    /// m from that lane's start (SUMO's `departPos`; default: the ego's length).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub depart_pos_m: Option<f64>,
+    /// With `route`: the ego's speed at t = 0, m/s (default: `traffic.speed_mps`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub depart_speed_mps: Option<f64>,
     /// Geometry and input limits of the kinematic bicycle.
     #[serde(flatten)]
     pub bicycle: BicycleParams,
@@ -124,6 +142,9 @@ impl Default for EgoSpec {
             length_m: 4.8,
             width_m: 1.9,
             start_offset_m: 0.0,
+            route: Vec::new(),
+            depart_pos_m: None,
+            depart_speed_mps: None,
             bicycle: BicycleParams::default(),
         }
     }

@@ -10,7 +10,7 @@ use crate::network::{net_file_of_config, MergeNetwork};
 use std::path::Path;
 
 /// Ranges, paths relative to `file`, and the network.
-pub fn validate(file: &Path, raw: RawScenario) -> Result<Scenario, ScenarioError> {
+pub fn validate(file: &Path, mut raw: RawScenario) -> Result<Scenario, ScenarioError> {
     check_sections(&raw).map_err(|e| invalid(file, e))?;
     let sumocfg = file.parent().unwrap_or(Path::new(".")).join(&raw.network.sumocfg);
     let net_err = |source| ScenarioError::Network {
@@ -18,9 +18,25 @@ pub fn validate(file: &Path, raw: RawScenario) -> Result<Scenario, ScenarioError
         source,
     };
     let net_file = net_file_of_config(&sumocfg).map_err(net_err)?;
-    let network = MergeNetwork::load(&net_file, &raw.network.ego_lane, &raw.network.target_lane).map_err(net_err)?;
+    let network = load_network(&net_file, &raw).map_err(net_err)?;
+    // The lanes as found: the fingerprint names them.
+    raw.network.ego_lane = Some(network.ego_lane.id.clone());
+    raw.network.target_lane = Some(network.target_lane().id.clone());
     let sumocfg_fnv = crate::files::read_text(&sumocfg).map_or(0, |t| crate::files::fnv1a64(t.as_bytes()));
     on_network(file, raw, &network, sumocfg_fnv)
+}
+
+/// The network of `raw`: its lanes as named, found on the ego's route, or the defaults.
+fn load_network(net_file: &Path, raw: &RawScenario) -> Result<MergeNetwork, crate::network::NetworkError> {
+    use super::raw::{DEFAULT_EGO_LANE, DEFAULT_TARGET_LANE};
+    let n = &raw.network;
+    let named = n.ego_lane.as_deref().zip(n.target_lane.as_deref());
+    if raw.ego.route.is_empty() {
+        let (ego, target) = named.unwrap_or((DEFAULT_EGO_LANE, DEFAULT_TARGET_LANE));
+        MergeNetwork::load(net_file, ego, target)
+    } else {
+        MergeNetwork::load_on_route(net_file, &raw.ego.route, named)
+    }
 }
 
 /// Everything but loading the network: `raw` checked against the already loaded `network`.
@@ -64,7 +80,7 @@ fn on_network(
         route_files,
         network: network.clone(),
         traffic: raw.traffic.clone(),
-        ego: raw.ego,
+        ego: raw.ego.clone(),
         gap_acceptance: raw.gap_acceptance,
         threshold: raw.threshold.clone(),
         planner: raw.planner.clone(),
@@ -162,7 +178,48 @@ fn check_ego_against_traffic(raw: &RawScenario) -> Result<(), ParamError> {
             ),
         ));
     }
-    in_range("ego.start_offset_m", e.start_offset_m, 0.0, raw.merge_zone_m / 2.0)
+    in_range("ego.start_offset_m", e.start_offset_m, 0.0, raw.merge_zone_m / 2.0)?;
+    check_ego_route(raw)
+}
+
+/// `ego.route` and its departure keys go together; the lanes are named both or neither.
+fn check_ego_route(raw: &RawScenario) -> Result<(), ParamError> {
+    let (e, n) = (&raw.ego, &raw.network);
+    if n.ego_lane.is_some() != n.target_lane.is_some() {
+        let missing = if n.ego_lane.is_some() {
+            "network.target_lane"
+        } else {
+            "network.ego_lane"
+        };
+        return Err(ParamError::new(
+            missing,
+            "expected network.ego_lane and network.target_lane together (or neither: the defaults, or found on ego.route)",
+        ));
+    }
+    if e.route.is_empty() {
+        for (key, given) in [
+            ("ego.depart_pos_m", e.depart_pos_m.is_some()),
+            ("ego.depart_speed_mps", e.depart_speed_mps.is_some()),
+        ] {
+            if given {
+                return Err(ParamError::new(
+                    key,
+                    "expected only with ego.route (the edges the ego departs on)",
+                ));
+            }
+        }
+        return Ok(());
+    }
+    if e.start_offset_m != 0.0 {
+        return Err(ParamError::new(
+            "ego.start_offset_m",
+            "expected none with ego.route: the ego departs at ego.depart_pos_m on the route's first edge",
+        ));
+    }
+    if let Some(v) = e.depart_speed_mps {
+        in_range("ego.depart_speed_mps", v, 0.0, e.bicycle.max_speed_mps)?;
+    }
+    Ok(())
 }
 
 /// The zone length matches, and the network is long enough upstream and
@@ -170,6 +227,19 @@ fn check_ego_against_traffic(raw: &RawScenario) -> Result<(), ParamError> {
 /// concern only: route-file demand enters where SUMO's routes start).
 fn check_network_fit(raw: &RawScenario, network: &MergeNetwork) -> Result<(), ParamError> {
     let net_file = network.net_file.display();
+    if !raw.ego.route.is_empty() {
+        let first = network.approach.first().unwrap_or(&network.ego_lane);
+        let pos = raw.ego.depart_pos_m.unwrap_or(raw.ego.length_m);
+        if !(raw.ego.length_m..=first.length_m).contains(&pos) {
+            return Err(ParamError::new(
+                "ego.depart_pos_m",
+                format!(
+                    "expected the ego's front bumper on the route's first lane '{}': {} to {:.1} m (its length), got {pos}",
+                    first.id, raw.ego.length_m, first.length_m
+                ),
+            ));
+        }
+    }
     if (network.merge_zone_m() - raw.merge_zone_m).abs() > 0.5 {
         return Err(ParamError::new(
             "merge_zone_m",
@@ -187,7 +257,7 @@ fn check_network_fit(raw: &RawScenario, network: &MergeNetwork) -> Result<(), Pa
     }
     let travel = t.leader_speed().travel_m(raw.timeout_s);
     let margin = raw.sensing_range_m + 2.0 * t.car_length_m;
-    let need_up = travel + margin - network.ego_lane_start_s_m;
+    let need_up = travel + margin - network.ego_start_bound_s_m();
     let have_up = -network.frame.start_s_m();
     let need_down = travel + margin;
     let have_down = network.frame.end_s_m() - network.ego_lane_end_s_m;

@@ -3,4 +3,5 @@
 
 pub mod bicycle;
 pub mod idm;
+pub mod path_follow;
 pub mod tracking;

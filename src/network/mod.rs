@@ -1,7 +1,11 @@
 //! Reads a SUMO configuration and its `.net.xml` (plain XML, no SUMO needed) and
 //! checks that it is a merge: the ego lane ends, the target lane is adjacent on
 //! the same edge and continues. Yields the lane chain the traffic drives on and
-//! the road frame built from its geometry.
+//! the road frame built from its geometry. With the ego on a route
+//! (`route.rs`), the merge is found on it and the lanes before it are the ego's
+//! approach.
+
+mod route;
 
 use crate::geom::RoadFrame;
 use std::collections::BTreeMap;
@@ -47,6 +51,12 @@ pub struct MergeNetwork {
     pub ego_lane_end_s_m: f64,
     /// Fingerprint of the `.net.xml` text (FNV-1a).
     pub text_fnv: u64,
+    /// The ego's route (`ego.route`; empty: the ego starts on its lane).
+    pub route: Vec<String>,
+    /// The route's lanes before the ego lane, upstream first (e.g. an on-ramp).
+    pub approach: Vec<Lane>,
+    /// The ego and target lanes were found on the route (not named).
+    pub merge_found_on_route: bool,
 }
 
 /// Where a point of the chain lies in SUMO terms.
@@ -275,8 +285,33 @@ impl MergeNetwork {
         let net = read_net(net_file)?;
         let ego = net.lane(net_file, ego_lane, "ego")?;
         let target = net.lane(net_file, target_lane, "target")?;
-        check_merge(net_file, &net, &ego, &target)?;
-        let (chain, target_index) = target_chain(net_file, &net, &target)?;
+        Self::build(net_file, &net, ego, target)
+    }
+
+    /// Loads `net_file` for an ego driving `route` (edge ids): the merge is
+    /// `lanes` (ego, target) if given, else found on the route; the route's
+    /// lanes before the ego lane are its approach.
+    pub fn load_on_route(net_file: &Path, route: &[String], lanes: Option<(&str, &str)>) -> Result<Self, NetworkError> {
+        let net = read_net(net_file)?;
+        route::check_route(net_file, &net, route)?;
+        let (ego, target) = match lanes {
+            Some((ego, target)) => (net.lane(net_file, ego, "ego")?, net.lane(net_file, target, "target")?),
+            None => route::find_merge(net_file, &net, route)?,
+        };
+        let approach = route::approach(net_file, &net, route, &ego)?;
+        if let Some(l) = approach.iter().find(|l| l.shape.len() < 2) {
+            return Err(err(net_file, format!("lane '{}' has no shape", l.id)));
+        }
+        let mut merge = Self::build(net_file, &net, ego, target)?;
+        merge.route = route.to_vec();
+        merge.approach = approach;
+        merge.merge_found_on_route = lanes.is_none();
+        Ok(merge)
+    }
+
+    fn build(net_file: &Path, net: &NetFile, ego: Lane, target: Lane) -> Result<Self, NetworkError> {
+        check_merge(net_file, net, &ego, &target)?;
+        let (chain, target_index) = target_chain(net_file, net, &target)?;
         for l in chain.iter().chain([&ego]) {
             if l.shape.len() < 2 {
                 return Err(err(net_file, format!("lane '{}' has no shape", l.id)));
@@ -298,7 +333,32 @@ impl MergeNetwork {
             ego_lane_start_s_m,
             ego_lane_end_s_m,
             text_fnv: net.text_fnv,
+            route: Vec::new(),
+            approach: Vec::new(),
+            merge_found_on_route: false,
         })
+    }
+
+    /// The furthest upstream the ego can start, m along the road: its
+    /// approach's start, or the ego lane's.
+    pub fn ego_start_bound_s_m(&self) -> f64 {
+        self.approach_path()
+            .iter()
+            .map(|p| p.0)
+            .fold(self.ego_lane_start_s_m, f64::min)
+    }
+
+    /// The ego's approach as a road-frame polyline `(s, d)`, m: the approach
+    /// lanes' centre lines, then the ego lane's to its end (empty without `ego.route`).
+    pub fn approach_path(&self) -> Vec<(f64, f64)> {
+        if self.route.is_empty() {
+            return Vec::new();
+        }
+        self.approach
+            .iter()
+            .chain([&self.ego_lane])
+            .flat_map(|l| l.shape.iter().map(|&(x, y)| self.frame.to_road(x, y)))
+            .collect()
     }
 
     /// Length of the merge zone (the ego lane), m.
@@ -393,6 +453,62 @@ mod tests {
             (plain.locate(50.0).pos_m - 50.0).abs() < 1e-9,
             "regenerated env2 is unstretched"
         );
+    }
+
+    fn onramp_net() -> PathBuf {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("sumo_nets/onramp/onramp.net.xml")
+    }
+
+    fn route(edges: &[&str]) -> Vec<String> {
+        edges.iter().map(|e| e.to_string()).collect()
+    }
+
+    #[test]
+    fn the_merge_is_found_on_the_route_and_the_ramp_is_its_approach() {
+        let n = MergeNetwork::load_on_route(&onramp_net(), &route(&["ramp", "merge"]), None).expect("a merge");
+        assert!(n.merge_found_on_route);
+        assert_eq!(
+            (n.ego_lane.id.as_str(), n.target_lane().id.as_str()),
+            ("merge_0", "merge_1")
+        );
+        assert_eq!(n.approach.iter().map(|l| l.id.as_str()).collect::<Vec<_>>(), ["ramp_0"]);
+        let path = n.approach_path();
+        let (first, last) = (path[0], path[path.len() - 1]);
+        assert!(
+            first.0 < n.ego_lane_start_s_m - 100.0,
+            "the ramp starts upstream: {first:?}"
+        );
+        assert!(
+            first.1 < n.frame.to_road(0.0, 0.0).1.min(-5.0),
+            "and off to the side: {first:?}"
+        );
+        assert!(
+            (last.0 - n.ego_lane_end_s_m).abs() < 1e-6,
+            "the path runs to the lane's end"
+        );
+        assert!(n.ego_start_bound_s_m() <= first.0);
+        // Named lanes are taken as named; a route that starts on the ego lane has no approach.
+        let named = MergeNetwork::load_on_route(&onramp_net(), &route(&["merge"]), Some(("merge_0", "merge_1")))
+            .expect("merge");
+        assert!(!named.merge_found_on_route && named.approach.is_empty());
+        assert_eq!(named.approach_path().len(), named.ego_lane.shape.len());
+    }
+
+    #[test]
+    fn routes_that_do_not_reach_a_merge_are_refused() {
+        let refused = |edges: &[&str], needle: &str| {
+            let e = MergeNetwork::load_on_route(&onramp_net(), &route(edges), None).expect_err("refused");
+            assert!(
+                e.to_string().contains(needle) && e.to_string().contains("ego.route"),
+                "{e}"
+            );
+        };
+        refused(&["ramp", "nowhere"], "'nowhere' is not in the network");
+        refused(&["ramp", "downstream"], "does not lead to edge 'downstream'");
+        refused(&["ramp"], "ends beside a lane that continues");
+        let e = MergeNetwork::load_on_route(&onramp_net(), &route(&["downstream"]), Some(("merge_0", "merge_1")))
+            .expect_err("the route misses the ego lane");
+        assert!(e.to_string().contains("reach the ego lane"), "{e}");
     }
 
     #[test]
