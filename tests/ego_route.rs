@@ -130,15 +130,27 @@ fn bad_routes_are_refused_naming_the_key() {
         assert_ne!(text, fixed, "{to}");
         refused_by_check(&common::write(dir.path(), "bad-route.toml", &text), needles);
     }
-    // The departure keys belong to a route, and the lanes are named together.
+    // The departure keys belong to a route, and with one the lanes are named together.
     let queue = common::root().join("scenarios/gap-4.8.toml");
     let plain = std::fs::read_to_string(&queue).expect("scenario");
-    for (from, to, needle) in [
-        ("[ego]", "[ego]\ndepart_speed_mps = 3.0", "ego.depart_speed_mps"),
-        ("target_lane = \"merge_1\"", "", "network.target_lane"),
+    for (edits, needle) in [
+        (
+            &[("[ego]", "[ego]\ndepart_speed_mps = 3.0")][..],
+            "ego.depart_speed_mps",
+        ),
+        (
+            &[
+                ("target_lane = \"merge_1\"", ""),
+                ("[ego]", "[ego]\nroute = [\"merge\"]"),
+            ][..],
+            "network.target_lane",
+        ),
     ] {
-        assert!(plain.contains(from), "{from}");
-        let text = plain.replacen(from, to, 1);
+        let mut text = plain.clone();
+        for (from, to) in edits {
+            assert!(text.contains(from), "{from}");
+            text = text.replacen(from, to, 1);
+        }
         let text = text.replace(
             "sumocfg = \"../sumo_nets/merge/merge.sumocfg\"",
             &format!(

@@ -32,7 +32,8 @@ fn load_network(net_file: &Path, raw: &RawScenario) -> Result<MergeNetwork, crat
     let n = &raw.network;
     let named = n.ego_lane.as_deref().zip(n.target_lane.as_deref());
     if raw.ego.route.is_empty() {
-        let (ego, target) = named.unwrap_or((DEFAULT_EGO_LANE, DEFAULT_TARGET_LANE));
+        let ego = n.ego_lane.as_deref().unwrap_or(DEFAULT_EGO_LANE);
+        let target = n.target_lane.as_deref().unwrap_or(DEFAULT_TARGET_LANE);
         MergeNetwork::load(net_file, ego, target)
     } else {
         MergeNetwork::load_on_route(net_file, &raw.ego.route, named)
@@ -182,10 +183,11 @@ fn check_ego_against_traffic(raw: &RawScenario) -> Result<(), ParamError> {
     check_ego_route(raw)
 }
 
-/// `ego.route` and its departure keys go together; the lanes are named both or neither.
+/// `ego.route` and its departure keys go together; with a route the lanes are
+/// named both or neither (without one, a lane not named takes its default).
 fn check_ego_route(raw: &RawScenario) -> Result<(), ParamError> {
     let (e, n) = (&raw.ego, &raw.network);
-    if n.ego_lane.is_some() != n.target_lane.is_some() {
+    if !e.route.is_empty() && n.ego_lane.is_some() != n.target_lane.is_some() {
         let missing = if n.ego_lane.is_some() {
             "network.target_lane"
         } else {
@@ -193,7 +195,7 @@ fn check_ego_route(raw: &RawScenario) -> Result<(), ParamError> {
         };
         return Err(ParamError::new(
             missing,
-            "expected network.ego_lane and network.target_lane together (or neither: the defaults, or found on ego.route)",
+            "expected network.ego_lane and network.target_lane together with ego.route (or neither: found on the route)",
         ));
     }
     if e.route.is_empty() {
