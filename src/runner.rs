@@ -158,7 +158,9 @@ pub fn make_traffic(scenario: &Scenario, seed: u64) -> Box<dyn TrafficModel> {
         TrafficModelKind::Idm => Box::new(Guarded::new((), scenario.threshold.clone(), own_idm)),
         TrafficModelKind::CIdm => {
             let geometry = MergeGeometry {
-                ego_lane_start_s_m: scenario.network.ego_lane_start_s_m,
+                // The merging car's own lane starts where it departs: on a
+                // route, at its approach's start (an on-ramp).
+                ego_lane_start_s_m: scenario.network.ego_start_bound_s_m(),
                 merge_point_s_m: scenario.network.ego_lane_end_s_m,
             };
             let cidm = CidmTraffic::new(scenario.cidm, geometry, seed, own_idm.clone());

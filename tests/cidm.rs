@@ -45,3 +45,32 @@ fn cooperating_cars_brake_for_an_ego_that_gets_to_the_merge_point_first() {
     assert!(overrides_with(1.0) > 0, "c = 1: cars behind the faster ego cooperate");
     assert_eq!(overrides_with(0.0), 0, "c = 0: nobody cooperates");
 }
+
+/// The point merge (`scenarios/cidm-point.toml`): the ego departs on the 30°
+/// ramp and the planner merges into the C-IDM traffic, with every car
+/// cooperating and with nobody cooperating, without contact; cooperation makes
+/// it merge at least as often.
+#[test]
+fn the_planner_merges_from_the_ramp_of_the_point_merge_without_contact() {
+    let base = common::bundled("cidm-point.toml");
+    assert!(!base.network().approach.is_empty(), "the ego starts on the ramp");
+    let merged_with = |c: f64| {
+        let sc = common::with(&base, |raw| raw.cidm.c = Some(c));
+        let mut merged = 0;
+        for seed in 1..=6 {
+            let r = densemerge::run_scenario(&sc, seed, &RunOptions::default(), Box::new(()), &mut ())
+                .expect("runs")
+                .result;
+            assert_eq!(
+                (r.collisions_own, r.collisions_sim),
+                (0, 0),
+                "c = {c}, seed {seed}: {r:?}"
+            );
+            merged += usize::from(r.outcome == Outcome::Merged);
+        }
+        merged
+    };
+    let (cooperative, selfish) = (merged_with(1.0), merged_with(0.0));
+    assert!(cooperative >= 5, "c = 1: {cooperative} of 6 merged");
+    assert!(cooperative >= selfish, "c = 1 {cooperative}, c = 0 {selfish}");
+}
