@@ -189,10 +189,11 @@ fn demand_keys_that_do_not_fit_the_source_are_refused() {
     }
 }
 
+/// The bundled on-ramp, 20 seeds: the planner merges every time, with no contact.
 #[test]
 fn the_bundled_on_ramp_merges_among_three_lanes_of_flows() {
     let sc = common::bundled("onramp.toml");
-    for seed in [1, 2] {
+    for seed in 1..=20 {
         let r = run_scenario(&sc, seed, &RunOptions::default(), Box::new(()), &mut ())
             .expect("episode runs")
             .result;
@@ -203,7 +204,8 @@ fn the_bundled_on_ramp_merges_among_three_lanes_of_flows() {
 
 /// `[threshold.vtypes.truck]`: trucks draw their thresholds from ranges of
 /// their own. Here every truck reacts and yields at once, every other car
-/// never reacts; the rear cars' thresholds show which is which.
+/// never reacts; the rear cars' thresholds show which is which, and a truck
+/// as the rear car is modelled with its own 12 m length.
 #[test]
 fn vehicle_types_draw_thresholds_from_their_own_ranges() {
     let sc = common::with(&common::bundled("routes.toml"), |raw| {
@@ -222,12 +224,17 @@ fn vehicle_types_draw_thresholds_from_their_own_ranges() {
     });
     struct Rears<'a> {
         vtypes: &'a mut BTreeMap<u32, String>,
-        rears: &'a mut Vec<(u32, f64)>,
+        rears: &'a mut Vec<(u32, f64, f64)>,
     }
     impl StepObserver for Rears<'_> {
         fn on_decision(&mut self, r: &DecisionRecord) {
             if let Some(d) = &r.traffic.rear {
-                self.rears.push((d.car.0, d.thresholds.reaction_m));
+                let length = r
+                    .visible
+                    .iter()
+                    .find(|c| c.id == d.car)
+                    .map_or(f64::NAN, |c| c.length_m);
+                self.rears.push((d.car.0, d.thresholds.reaction_m, length));
             }
         }
         fn on_step(&mut self, r: &StepRecord) {
@@ -249,15 +256,110 @@ fn vehicle_types_draw_thresholds_from_their_own_ranges() {
             rears: &mut rears,
         };
         run_scenario(&sc, seed, &RunOptions::default(), Box::new(()), &mut obs).expect("runs");
-        for &(car, reaction) in &rears {
+        for &(car, reaction, length) in &rears {
             let t = vtypes.get(&car).expect("a rear car's type is known").as_str();
             kinds.insert(t.to_string());
-            let want = if t == "truck" { -3.7 } else { 3.7 };
+            let (want, long) = if t == "truck" { (-3.7, 12.0) } else { (3.7, 4.8) };
             assert_eq!(reaction, want, "seed {seed}: {t} car {car}");
+            assert_eq!(
+                length, long,
+                "seed {seed}: {t} car {car} as the rear car is its own length"
+            );
         }
     }
     assert!(
         kinds.contains("truck") && kinds.contains("car"),
         "both kinds were rear cars: {kinds:?}"
+    );
+}
+
+/// A scripted cut-in (issue #14): a car on the left main lane that must leave
+/// by the target lane (`arrivalLane`) changes into it in the zone, ahead of
+/// the ego, while the ego merges. Before, it is no car of the planner's (another
+/// lane); once its centre is on the target lane it is in the planner's view at
+/// the next step; the ego merges with no contact.
+#[test]
+fn a_car_cutting_in_ahead_is_seen_from_the_next_step_and_survived() {
+    let dir = tempfile::tempdir().expect("dir");
+    let mut vehicles = String::new();
+    // A queue on the target lane, 7 m apart, around the ego's start.
+    for (i, pos) in (0..12)
+        .map(|i| (i, 996.0 - 7.0 * i as f64 + 35.0))
+        .filter(|(_, p)| *p <= 1000.0)
+    {
+        vehicles.push_str(&format!(
+            "<vehicle id=\"q{i}\" type=\"car\" route=\"main\" depart=\"0\" departLane=\"0\" departPos=\"{pos:.1}\" departSpeed=\"5\"/>\n    "
+        ));
+    }
+    vehicles.push_str(
+        "<vType id=\"slow\" length=\"4.8\" width=\"1.9\" carFollowModel=\"IDM\" maxSpeed=\"5\" lcStrategic=\"100\" lcLookaheadLeft=\"100\"/>\n    <route id=\"out\" edges=\"merge downstream\"/>\n    <vehicle id=\"cutter\" type=\"slow\" route=\"out\" depart=\"1.5\" departLane=\"2\" departPos=\"22\" departSpeed=\"5\" arrivalLane=\"0\"/>",
+    );
+    let routes = common::write(dir.path(), "cutin.rou.xml", &flows(&vehicles));
+    let net = common::root().join("sumo_nets/twolane/twolane.sumocfg");
+    let sc_file = common::write(
+        dir.path(),
+        "cutin.toml",
+        &format!(
+            "policy = \"game-tree\"\nmerge_zone_m = 200\n[network]\nsumocfg = {:?}\n[traffic]\nsource = \"routes\"\nroute_files = [{:?}]\nwarmup_s = 0.5\nspeed_mps = 5.0\nmodel = \"idm\"\n",
+            net.to_string_lossy(),
+            routes.to_string_lossy()
+        ),
+    );
+    let sc = densemerge::load_scenario(&sc_file).unwrap_or_else(|e| panic!("{e}"));
+    struct CutIn {
+        /// Per decision: whether the cutter was on the target lane (its centre) and in the view.
+        seen: Vec<(bool, bool)>,
+        on_target_now: bool,
+        /// The cutter's `s` less the ego's when it first had its centre on the target lane, m.
+        ahead_m: Option<f64>,
+    }
+    impl StepObserver for CutIn {
+        fn on_decision(&mut self, r: &DecisionRecord) {
+            let visible = r
+                .visible
+                .iter()
+                .any(|c| densemerge::sumo::ids::vehicle_id(c.id) == "cutter");
+            self.seen.push((self.on_target_now, visible));
+        }
+        fn on_step(&mut self, r: &StepRecord) {
+            let cutter = r
+                .cars
+                .iter()
+                .find(|c| densemerge::sumo::ids::vehicle_id(c.id) == "cutter");
+            self.on_target_now = cutter.is_some_and(|c| c.d_m > 0.0 && c.d_m < 3.7);
+            if self.on_target_now && self.ahead_m.is_none() {
+                self.ahead_m = cutter.map(|c| c.s_m - r.ego.s_m);
+            }
+        }
+    }
+    let mut obs = CutIn {
+        seen: Vec::new(),
+        on_target_now: false,
+        ahead_m: None,
+    };
+    let report = run_scenario(&sc, 1, &RunOptions::default(), Box::new(()), &mut obs).expect("runs");
+    let r = &report.result;
+    assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
+    assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
+    let first_on = obs
+        .seen
+        .iter()
+        .position(|&(on, _)| on)
+        .expect("the cutter changed into the target lane");
+    assert!(first_on > 0, "it starts on the left lane");
+    assert!(
+        obs.seen[..first_on].iter().all(|&(_, v)| !v),
+        "not the planner's before it cuts in"
+    );
+    assert!(
+        obs.seen[first_on].1,
+        "in the planner's view from the step its centre is on the target lane"
+    );
+    let ahead = obs.ahead_m.expect("cut in");
+    assert!((0.0..30.0).contains(&ahead), "it cut in ahead of the ego: {ahead} m");
+    let merged_at = r.merge_time_s.expect("merged");
+    assert!(
+        merged_at > first_on as f64 * sc.step_s(),
+        "the ego merged after the cut-in"
     );
 }

@@ -220,9 +220,12 @@ impl PyCommand {
     }
 
     fn __repr__(&self) -> String {
+        let intention = self.intention.as_ref().map_or("None".to_string(), |i| format!("'{i}'"));
+        let target = self.target.map_or("None".to_string(), |(f, l)| format!("({f}, {l})"));
+        let replanned = if self.replanned { "True" } else { "False" };
         format!(
-            "Command(accel_mps2={:.3}, steer_rad={:.4}, intention={:?}, target={:?}, replanned={})",
-            self.accel_mps2, self.steer_rad, self.intention, self.target, self.replanned
+            "Command(accel_mps2={:.3}, steer_rad={:.4}, intention={intention}, target={target}, replanned={replanned})",
+            self.accel_mps2, self.steer_rad
         )
     }
 }
