@@ -2,7 +2,9 @@
 //! is sense → decide → actuate → step → judge. Rust integrates the ego
 //! (kinematic bicycle) and places it into the simulator; the traffic model
 //! overrides target-lane cars; contact is judged on Rust's own oriented boxes
-//! (authoritative), beside the collisions the simulator reports.
+//! (authoritative), beside the collisions the simulator reports. An ego on a
+//! route first follows its approach (`EpisodeSetup::approach`, e.g. an
+//! on-ramp) into the zone; its policy drives it from there.
 //!
 //! Tick order per step `k` (state at `t_k` → `t_{k+1}`): sense what the ego
 //! sees at `t_k` → the policy and the traffic model decide → the ego is
