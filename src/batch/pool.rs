@@ -131,6 +131,36 @@ pub enum WorkerError {
     Poisoned,
 }
 
+/// `--jobs` (`jobs`), or the number of cores; at least 1, and no more worker processes
+/// than the machine's memory holds.
+pub fn worker_count(jobs: Option<usize>) -> Result<usize, String> {
+    let most = max_workers();
+    match jobs {
+        None => Ok(std::thread::available_parallelism().map_or(1, |n| n.get()).min(most)),
+        Some(n) if (1..=most).contains(&n) => Ok(n),
+        Some(n) => Err(format!(
+            "--jobs: expected 1 to {most} worker processes ({WORKER_MIB} MiB each in this machine's memory), got {n}"
+        )),
+    }
+}
+
+/// Memory one worker process (embedded Python and a SUMO) may take, MiB.
+pub const WORKER_MIB: u64 = 256;
+
+/// How many workers this machine's memory holds (`MemTotal` / [`WORKER_MIB`]), at least 1.
+pub fn max_workers() -> usize {
+    let total_kib = std::fs::read_to_string("/proc/meminfo")
+        .ok()
+        .and_then(|m| {
+            m.lines()
+                .find(|l| l.starts_with("MemTotal:"))
+                .and_then(|l| l.split_whitespace().nth(1))
+                .and_then(|v| v.parse::<u64>().ok())
+        })
+        .unwrap_or(4 << 20);
+    ((total_kib / 1024 / WORKER_MIB) as usize).max(1)
+}
+
 /// Runs `jobs` on the pool, calling `on_row` (on this thread) with every
 /// finished job and its row, in completion order.
 pub fn run(

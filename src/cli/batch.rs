@@ -93,7 +93,7 @@ fn with_fcd_files(args: &BatchArgs, jobs: &mut [Job]) -> anyhow::Result<()> {
 
 pub(super) fn run(args: BatchArgs) -> anyhow::Result<ExitCode> {
     let shard = args.shard.unwrap_or(Shard { k: 1, n: 1 });
-    let workers = worker_count(args.jobs)?;
+    let workers = pool::worker_count(args.jobs).map_err(bad_input)?;
     let mut batch = BatchRun::open(&BatchOptions {
         spec: args.spec.clone(),
         out: args.out.clone(),
@@ -141,36 +141,6 @@ pub(super) fn run(args: BatchArgs) -> anyhow::Result<ExitCode> {
         out.display()
     );
     Ok(ExitCode::SUCCESS)
-}
-
-/// `--jobs`, or the number of cores; at least 1, and no more worker processes
-/// than the machine's memory holds.
-fn worker_count(jobs: Option<usize>) -> anyhow::Result<usize> {
-    let most = max_workers();
-    match jobs {
-        None => Ok(std::thread::available_parallelism().map_or(1, |n| n.get()).min(most)),
-        Some(n) if (1..=most).contains(&n) => Ok(n),
-        Some(n) => Err(bad_input(format!(
-            "--jobs: expected 1 to {most} worker processes ({WORKER_MIB} MiB each in this machine's memory), got {n}"
-        ))),
-    }
-}
-
-/// Memory one worker process (embedded Python and a SUMO) may take, MiB.
-const WORKER_MIB: u64 = 256;
-
-/// How many workers this machine's memory holds (`MemTotal` / [`WORKER_MIB`]), at least 1.
-fn max_workers() -> usize {
-    let total_kib = std::fs::read_to_string("/proc/meminfo")
-        .ok()
-        .and_then(|m| {
-            m.lines()
-                .find(|l| l.starts_with("MemTotal:"))
-                .and_then(|l| l.split_whitespace().nth(1))
-                .and_then(|v| v.parse::<u64>().ok())
-        })
-        .unwrap_or(4 << 20);
-    ((total_kib / 1024 / WORKER_MIB) as usize).max(1)
 }
 
 /// Progress: an indicatif bar on a terminal; a plain line every tenth of the

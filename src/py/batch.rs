@@ -42,10 +42,7 @@ pub fn batch(
 ) -> PyResult<PathBuf> {
     super::episode::sumo_is_free("batch")?;
     let shard = shard_of(shard)?;
-    let workers = jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    if workers == 0 {
-        return Err(PyValueError::new_err("jobs: expected at least 1 worker process, got 0"));
-    }
+    let workers = pool::worker_count(jobs).map_err(|e| PyValueError::new_err(e.replacen("--jobs", "jobs", 1)))?;
     let python: String = py.import("sys")?.getattr("executable")?.extract()?;
     let opts = BatchOptions {
         spec,

@@ -83,3 +83,5 @@ def test_bad_batch_input_raises_scenario_error(tmp_path: Path) -> None:
         densemerge.batch(spec, jobs=1, out=tmp_path / "x.csv", shard=(3, 2))
     with pytest.raises(ValueError, match="jobs"):
         densemerge.batch(spec, jobs=0, out=tmp_path / "x.csv")
+    with pytest.raises(ValueError, match="MiB each"):
+        densemerge.batch(spec, jobs=10**6, out=tmp_path / "x.csv")
