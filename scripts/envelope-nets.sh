@@ -5,13 +5,8 @@
 # right, 300 m, 3.5 m; each with 1200 m of road before and after the zone (the
 # 8 m/s queue travels 960 m in the 120 s timeout) and a 20 m/s speed limit.
 # The scenarios in scenarios/envelope/ are written by hand on top of them.
-set -euo pipefail
-root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-"$root/scripts/ensure-sumo.sh"
-bin="$root/target/release/densemerge"
-cargo build --release --quiet --manifest-path "$root/Cargo.toml"
-tmp="$(mktemp -d)"
-trap 'rm -rf "$tmp"' EXIT
+# shellcheck source=scripts/net-prelude.sh
+source "$(dirname "${BASH_SOURCE[0]}")/net-prelude.sh"
 make() { # name lanes side zone width
     DENSEMERGE_VENV="$root/.venv" "$bin" net --out "$tmp/$1" --name "$1" --lanes "$2" --ending "$3" \
         --merge-zone "$4" --lane-width "$5" --approach 1200 --exit 1200 --speed-limit 20

@@ -4,13 +4,8 @@
 # a 250 m acceleration lane on the right that ends, and onramp.rou.xml:
 # congested demand of 2,000 veh/h on every main lane, 10 % trucks of 12 m,
 # cars' desired speed 6 m/s. scenarios/onramp.toml runs it.
-set -euo pipefail
-root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-"$root/scripts/ensure-sumo.sh"
-bin="$root/target/release/densemerge"
-cargo build --release --quiet --manifest-path "$root/Cargo.toml"
-tmp="$(mktemp -d)"
-trap 'rm -rf "$tmp"' EXIT
+# shellcheck source=scripts/net-prelude.sh
+source "$(dirname "${BASH_SOURCE[0]}")/net-prelude.sh"
 DENSEMERGE_VENV="$root/.venv" "$bin" net --out "$tmp/onramp" --name onramp --lanes 3 --ending right \
     --merge-zone 250 --lane-width 3.5 --speed-limit 20 --ramp-angle 15 --ramp-length 150 --approach 400 --exit 400 \
     --demand 2000 --truck-share 0.1 --demand-speed 6

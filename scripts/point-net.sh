@@ -4,13 +4,8 @@
 # ends — the nearest this project's lateral merge comes to the published C-IDM
 # world's point merge (Bouton et al., ITSC 2019). scenarios/cidm-point.toml and
 # scenarios/cross-model.toml run it, the ego departing on the ramp.
-set -euo pipefail
-root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-"$root/scripts/ensure-sumo.sh"
-bin="$root/target/release/densemerge"
-cargo build --release --quiet --manifest-path "$root/Cargo.toml"
-tmp="$(mktemp -d)"
-trap 'rm -rf "$tmp"' EXIT
+# shellcheck source=scripts/net-prelude.sh
+source "$(dirname "${BASH_SOURCE[0]}")/net-prelude.sh"
 DENSEMERGE_VENV="$root/.venv" "$bin" net --out "$tmp/point" --name point --lanes 1 --ending right \
     --merge-zone 60 --ramp-angle 30 --ramp-length 120 --approach 1000 --exit 1000 --ego-on-ramp
 mkdir -p "$root/sumo_nets/point"

@@ -8,15 +8,20 @@ import sys
 from conftest import ROOT, SCENARIOS
 
 
-def test_the_gym_example_prints_the_random_and_planner_table() -> None:
+def run_example(script: str, *args: str) -> list[str]:
+    """The lines ``examples/python/<script>`` prints (it must exit 0)."""
     done = subprocess.run(
-        [sys.executable, str(ROOT / "examples/python/gym_policies.py"), str(SCENARIOS / "gap-9.6.toml"), "--seeds", "3"],
+        [sys.executable, str(ROOT / "examples" / "python" / script), *args],
         capture_output=True,
         text=True,
         timeout=600,
     )
     assert done.returncode == 0, done.stderr
-    lines = done.stdout.splitlines()
+    return done.stdout.splitlines()
+
+
+def test_the_gym_example_prints_the_random_and_planner_table() -> None:
+    lines = run_example("gym_policies.py", str(SCENARIOS / "gap-9.6.toml"), "--seeds", "3")
     assert lines[0].split()[:4] == ["policy", "merged", "collision", "timeout"]
     table = {line.split()[0]: line.split()[1:] for line in lines[1:]}
     assert set(table) == {"random", "planner"}
@@ -25,12 +30,5 @@ def test_the_gym_example_prints_the_random_and_planner_table() -> None:
 
 
 def test_the_traci_example_prints_both_merges() -> None:
-    done = subprocess.run(
-        [sys.executable, str(ROOT / "examples/python/traci_loop.py"), str(SCENARIOS / "gap-9.6.toml"), "--seed", "2"],
-        capture_output=True,
-        text=True,
-        timeout=600,
-    )
-    assert done.returncode == 0, done.stderr
-    own, run = done.stdout.splitlines()[-2:]
-    assert own.split()[2:4] == run.split()[1:3] and own.split()[2] == "merged", done.stdout
+    own, run = run_example("traci_loop.py", str(SCENARIOS / "gap-9.6.toml"), "--seed", "2")[-2:]
+    assert own.split()[2:4] == run.split()[1:3] and own.split()[2] == "merged", (own, run)
