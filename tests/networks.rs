@@ -165,3 +165,36 @@ fn net_refuses_impossible_parameters() {
     }
     assert!(!out.exists());
 }
+
+/// Soaking the ego on generated ramps: a 45° ramp into three lanes gave a
+/// 199.2 m zone for `--merge-zone 200` (netconvert's junction), and `net`
+/// refused its own scenario ("lengthen --approach or --exit"). The scenario now
+/// states the zone as built; the ego departs on the ramp and the planner merges.
+#[test]
+fn net_lanes_3_ramp_angle_45_states_the_zone_as_built_and_merges_from_the_ramp() {
+    let dir = tempfile::tempdir().expect("dir");
+    let file = generate(
+        dir.path(),
+        "steep",
+        &[
+            "--lanes",
+            "3",
+            "--ramp-angle",
+            "45",
+            "--merge-zone",
+            "200",
+            "--ramp-length",
+            "80",
+            "--ego-on-ramp",
+        ],
+    );
+    let text = std::fs::read_to_string(&file).expect("scenario");
+    assert!(text.contains("merge_zone_m = 199.2"), "{text}");
+    let sc = scenario::load(&file).unwrap_or_else(|e| panic!("{e}"));
+    assert!(!sc.network().approach.is_empty(), "the ego departs on the ramp");
+    let r = run_scenario(&sc, 2, &RunOptions::default(), Box::new(()), &mut ())
+        .expect("runs")
+        .result;
+    assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
+    assert_eq!((r.collisions_own, r.collisions_sim), (0, 0));
+}

@@ -165,6 +165,20 @@ pub(super) fn run(args: NetArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// `p` with the merge zone netconvert built (to 0.1 m) where it is more than
+/// the scenario check's 0.5 m from the one asked for: a steep ramp's junction
+/// shortens the zone.
+fn zone_as_built(p: &MergeNetParams, net_file: &Path) -> MergeNetParams {
+    let (ego, target) = netgen::lanes(p);
+    match densemerge::network::MergeNetwork::load(net_file, &ego, &target) {
+        Ok(n) if (n.merge_zone_m() - p.merge_zone_m).abs() > 0.4 => MergeNetParams {
+            merge_zone_m: (n.merge_zone_m() * 10.0).round() / 10.0,
+            ..*p
+        },
+        _ => *p,
+    }
+}
+
 /// Every file of the network `name`, built and checked in a staging folder
 /// beside `dir` (nothing is written into `dir`): `(extension, text)`, with
 /// the staging folder's path replaced by `dir` in netconvert's header.
@@ -193,8 +207,10 @@ fn build_in_staging(
     let net = net.replace(&staging.path().display().to_string(), &dir.display().to_string());
     let cfg = netgen::sumocfg(&format!("{name}.net.xml"));
     let rou_file = format!("{name}.rou.xml");
+    std::fs::write(file("net.xml"), &net).with_context(|| format!("cannot write {}", file("net.xml").display()))?;
+    let zoned = zone_as_built(p, &file("net.xml"));
     let toml = netgen::scenario_toml_with(
-        p,
+        &zoned,
         name,
         &format!("{name}.sumocfg"),
         demand.map(|d| (rou_file.as_str(), d)),
