@@ -14,8 +14,9 @@ The same Rust library as the ``densemerge`` command, as a Python package:
 - ``densemerge.gym.MergeEnv`` is a Gymnasium environment
   (``densemerge/Merge-v0``), ``densemerge.ray.batch`` runs a batch on Ray.
 
-Only one SUMO simulation runs per process (libsumo is a singleton): an
-episode waits for the one before it to end.
+Only one SUMO simulation runs per process (libsumo is a singleton): a run
+waits for the one before it, and while a ``MergeEnv`` episode is open,
+``run``, ``batch`` and a second episode raise ``SimulationError``.
 """
 
 from ._densemerge import (
