@@ -30,6 +30,14 @@ fn overrides_of(file: &std::path::Path, overrides: Option<&Bound<'_, PyDict>>) -
     let mut out = Vec::new();
     for (key, value) in dict.iter() {
         let key: String = key.extract()?;
+        if let Ok(x) = value.cast::<pyo3::types::PyFloat>().map(|f| f.value()) {
+            if !x.is_finite() {
+                return Err(ScenarioError::new_err(format!(
+                    "{}: override '{key}': expected a finite number, got {x}",
+                    file.display()
+                )));
+            }
+        }
         let text: String = json
             .call_method1("dumps", (&value,))
             .and_then(|t| t.extract())

@@ -76,6 +76,10 @@ def test_a_missing_file_and_a_bad_override_raise_scenario_error(tmp_path: Path) 
         densemerge.Scenario.load(tmp_path / "none.toml")
     with pytest.raises(densemerge.ScenarioError, match="gap_mean_m"):
         densemerge.Scenario.load(SCENARIOS / "gap-4.8.toml", overrides={"traffic.gap_mean_m": -3.0})
+    with pytest.raises(densemerge.ScenarioError, match="expected a finite number"):
+        densemerge.Scenario.load(SCENARIOS / "gap-4.8.toml", overrides={"traffic.gap_mean_m": float("nan")})
+    with pytest.raises(densemerge.ScenarioError, match="'depth'"):
+        densemerge.Scenario.load(SCENARIOS / "gap-4.8.toml", overrides={"depth": "deep"})
 
 
 def test_run_returns_the_cli_row_as_a_dict(tmp_path: Path, scenario_path: Path) -> None:
