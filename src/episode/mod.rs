@@ -220,11 +220,7 @@ impl<'a, 'd> Episode<'a, 'd> {
 
     /// Sense: the target-lane cars within the ego's sensing range.
     fn sense(&self) -> Vec<CarState> {
-        self.cars
-            .iter()
-            .filter(|c| (c.s_m - self.ego.x_m).abs() <= self.setup.sensing_range_m && self.setup.on_target_lane(c))
-            .copied()
-            .collect()
+        self.setup.sensed(self.ego.x_m, &self.cars)
     }
 
     /// Decide: the policy's inputs (none when the simulator drives the ego) and

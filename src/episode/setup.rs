@@ -160,6 +160,26 @@ impl EpisodeSetup {
         }
     }
 
+    /// The ego state of a road-frame ego (the inverse of [`EpisodeSetup::ego_state`]).
+    pub fn bicycle_state(ego: &EgoState) -> BicycleState {
+        BicycleState {
+            x_m: ego.s_m,
+            y_m: ego.d_m,
+            heading_rad: ego.heading_rad,
+            speed_mps: ego.speed_mps,
+            steer_rad: ego.steer_rad,
+        }
+    }
+
+    /// What the ego at `ego_s_m` sees of `cars` (sorted by `s`; the order is
+    /// kept): the target-lane cars within the sensing range.
+    pub fn sensed(&self, ego_s_m: f64, cars: &[CarState]) -> Vec<CarState> {
+        cars.iter()
+            .filter(|c| (c.s_m - ego_s_m).abs() <= self.sensing_range_m && self.on_target_lane(c))
+            .copied()
+            .collect()
+    }
+
     /// Whether a car's centre is on the target lane (between the marking and the
     /// target lane's far side): the cars the ego merges among. Cars on other
     /// lanes are still checked for contact.

@@ -4,7 +4,6 @@
 //! a thread of its own; at each step its policy hands the view to Python and
 //! waits for the command.
 
-use super::planner::visible;
 use super::scenario::PyScenario;
 use super::values::{PyCar, PyEgo};
 use super::{from_json, panic_err, to_py_err, SimulationError};
@@ -17,7 +16,7 @@ use crate::report::episode_outputs::{run_episode_with_files, EpisodeFiles};
 use crate::report::row::{header_line, EpisodeRow};
 use crate::runner::{make_traffic, run_in_sumo, RunOptions};
 use crate::scenario::Scenario;
-use crate::vehicle::bicycle::{BicycleInput, BicycleState};
+use crate::vehicle::bicycle::BicycleInput;
 use crate::world::{CarState, EgoState, WorldView};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
@@ -350,13 +349,13 @@ impl PyEpisode {
                 )))
             }
         };
-        let seen = visible(&self.setup, self.ego.s_m, self.cars.iter().copied());
+        // The cars are the episode's own view: already the sensed ones, sorted.
         let view = WorldView {
             time_s: self.time_s,
             ego: self.ego,
             ego_length_m: self.setup.ego_length_m,
             ego_width_m: self.setup.ego_width_m,
-            cars: &seen,
+            cars: &self.cars,
             road: self.setup.road,
         };
         let cars = with_open_road(params, &view);
@@ -366,15 +365,8 @@ impl PyEpisode {
             width_m: self.setup.ego_width_m,
             road: self.setup.road,
         };
-        let e = &self.ego;
-        let state = BicycleState {
-            x_m: e.s_m,
-            y_m: e.d_m,
-            heading_rad: e.heading_rad,
-            speed_mps: e.speed_mps,
-            steer_rad: e.steer_rad,
-        };
-        let input = command(params, &model, controller, &state, nearest_gap(e.s_m, &cars));
+        let state = EpisodeSetup::bicycle_state(&self.ego);
+        let input = command(params, &model, controller, &state, nearest_gap(self.ego.s_m, &cars));
         Ok((input.accel_mps2, input.steer_rad))
     }
 

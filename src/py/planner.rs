@@ -22,17 +22,6 @@ pub struct PyPlanner {
     setup: EpisodeSetup,
 }
 
-/// Of `cars`, what densemerge's own loop shows the policy: the cars on the
-/// target lane within the sensing range of the ego at `ego_s_m`, sorted by `s`.
-pub(crate) fn visible(setup: &EpisodeSetup, ego_s_m: f64, cars: impl IntoIterator<Item = CarState>) -> Vec<CarState> {
-    let mut seen: Vec<CarState> = cars
-        .into_iter()
-        .filter(|c| (c.s_m - ego_s_m).abs() <= setup.sensing_range_m && setup.on_target_lane(c))
-        .collect();
-    seen.sort_by(|a, b| a.s_m.total_cmp(&b.s_m).then(a.id.cmp(&b.id)));
-    seen
-}
-
 #[pymethods]
 impl PyPlanner {
     /// The policy of `scenario` (`game-tree` or `gap-acceptance`; SUMO's own
@@ -65,7 +54,9 @@ impl PyPlanner {
                 "time_s: expected a finite number, got {time_s}"
             )));
         }
-        let seen = visible(&self.setup, ego.s_m, cars.into_iter().map(CarState::from));
+        let mut cars: Vec<CarState> = cars.into_iter().map(CarState::from).collect();
+        cars.sort_by(|a, b| a.s_m.total_cmp(&b.s_m).then(a.id.cmp(&b.id)));
+        let seen = self.setup.sensed(ego.s_m, &cars);
         let view = WorldView {
             time_s,
             ego: ego.into(),
@@ -78,13 +69,7 @@ impl PyPlanner {
         let input = self.policy.act(&view);
         let decisions = to_py_value(py, &self.rows.0.borrow()[before..].to_vec())?;
         self.rows.0.borrow_mut().clear();
-        let state = crate::vehicle::bicycle::BicycleState {
-            x_m: ego.s_m,
-            y_m: ego.d_m,
-            heading_rad: ego.heading_rad,
-            speed_mps: ego.speed_mps,
-            steer_rad: ego.steer_rad,
-        };
+        let state = EpisodeSetup::bicycle_state(&ego.into());
         let next = self.setup.bike.step(&state, input, self.setup.step_s);
         let status = self.policy.status();
         Ok(PyCommand {
