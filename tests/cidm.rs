@@ -74,3 +74,64 @@ fn the_planner_merges_from_the_ramp_of_the_point_merge_without_contact() {
     assert!(cooperative >= 5, "c = 1: {cooperative} of 6 merged");
     assert!(cooperative >= selfish, "c = 1 {cooperative}, c = 0 {selfish}");
 }
+
+/// Records the vehicle types of the cars the traffic model meets, and passes
+/// everything on.
+struct TypesMet<'m> {
+    inner: &'m mut dyn densemerge::traffic::rear_car::TrafficModel,
+    desired_speeds_mps: std::collections::BTreeSet<u64>,
+}
+
+impl densemerge::traffic::rear_car::TrafficModel for TypesMet<'_> {
+    fn control(
+        &mut self,
+        ego: &densemerge::world::EgoState,
+        ego_length_m: f64,
+        ego_width_m: f64,
+        cars: &[densemerge::world::CarState],
+        dt_s: f64,
+    ) -> densemerge::traffic::rear_car::TrafficStep {
+        self.inner.control(ego, ego_length_m, ego_width_m, cars, dt_s)
+    }
+
+    fn meet(&mut self, car: densemerge::world::CarId, kind: &densemerge::traffic::CarKind) {
+        self.desired_speeds_mps
+            .insert((kind.idm.desired_speed_mps * 1000.0).round() as u64);
+        self.inner.meet(car, kind);
+    }
+}
+
+/// The published world's traffic (`scenarios/cidm-published.toml`): SUMO draws
+/// each main-lane car's desired speed from 4, 5 and 6 m/s, with the published
+/// IDM constants, and the planner merges into it with p = 0.5 without contact.
+#[test]
+fn the_published_traffic_draws_desired_speeds_per_car_and_the_planner_merges_into_it() {
+    let sc = common::bundled("cidm-published.toml");
+    let mut speeds = std::collections::BTreeSet::new();
+    for seed in 1..=4 {
+        let mut traffic = make_traffic(&sc, seed);
+        let mut met = TypesMet {
+            inner: traffic.as_mut(),
+            desired_speeds_mps: Default::default(),
+        };
+        let mut policy = densemerge::runner::make_policy(&sc).expect("a Rust policy");
+        let report = run_in_sumo(
+            &sc,
+            seed,
+            &RunOptions::default(),
+            EgoDriver::Rust(policy.as_mut()),
+            &mut met,
+            &mut (),
+        )
+        .expect("runs");
+        let r = report.result;
+        assert_eq!(r.outcome, Outcome::Merged, "seed {seed}: {r:?}");
+        assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "seed {seed}: {r:?}");
+        speeds.extend(met.desired_speeds_mps);
+    }
+    assert_eq!(
+        speeds.into_iter().collect::<Vec<_>>(),
+        vec![4000, 5000, 6000],
+        "desired speeds met (mm/s)"
+    );
+}

@@ -324,3 +324,24 @@ fn onramp_route_sumo_lc2013_seed_1_departs_at_most_at_its_desired_speed() {
     assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
     assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
 }
+
+/// The point merge with the published C-IDM traffic, every car cooperating
+/// (`scenarios/cidm-published.toml`, c = 1), seed 95028: a cooperating car
+/// stopped just behind the ego, which stood inside the long gap ahead of that
+/// car. The gap tree measured each gap from its centre, 25 m ahead of the ego,
+/// and preferred a closed gap behind; the ego waited for it to the timeout. A
+/// gap longer than the ego is now measured from the nearest place the ego fits
+/// in it.
+#[test]
+fn cidm_published_c_1_seed_95028_merges_into_the_long_gap_it_stands_in() {
+    let sc = common::with(&common::bundled("cidm-published.toml"), |raw| {
+        raw.cidm.c = Some(1.0);
+    });
+    let r = episode(&sc, 95028);
+    assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
+    assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
+    // The behaviour before the fix: every gap aimed at its centre.
+    let before = common::with(&sc, |raw| raw.planner.slot_margin_m = 1000.0);
+    let old = episode(&before, 95028);
+    assert_eq!(old.outcome, Outcome::Timeout, "{old:?}");
+}

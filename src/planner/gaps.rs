@@ -1,7 +1,9 @@
 //! Gaps between visible target-lane cars and the probability of merging into
 //! each (PLANNER.md §4.1–4.2):
 //! `p_i = min(1, P(m|y) · P(m|d) · P(m|g) / P(m))` with
-//! `P(m|d) = exp(−(d_i − d0)² / σ²)`, `d_i = |Δ_i| + (penalty if Δ_i > 0)`,
+//! `P(m|d) = exp(−(d_i − d0)² / σ²)`, `d_i = |Δ_i| + (penalty if Δ_i > 0)`
+//! (`Δ_i` to the gap's centre, or in a long gap beside the ego to the nearest
+//! place it fits: [`Gap::aim_s_m`]),
 //! `P(m|g) = 1 / (1 + exp(−k (g_i − L_ego)))`, `P(m|y)` the follower's belief.
 
 use super::params::PlannerParams;
@@ -34,6 +36,22 @@ pub fn gaps(cars: &[CarState]) -> Vec<Gap> {
             centre_s_m: (w[1].rear_s_m() + w[0].front_s_m()) / 2.0,
         })
         .collect()
+}
+
+impl Gap {
+    /// Where the gap tree measures this gap from an ego `ego_length_m` long
+    /// whose centre is at `from_s_m`: in a gap beside the ego (overlapping its
+    /// body) the nearest place where it fits with `margin_m` to each car;
+    /// otherwise, or if it does not fit so, the gap's centre, m.
+    pub fn aim_s_m(&self, from_s_m: f64, ego_length_m: f64, margin_m: f64) -> f64 {
+        let slack = ((self.length_m - ego_length_m) / 2.0 - margin_m).max(0.0);
+        let beside = (from_s_m - self.centre_s_m).abs() < (self.length_m + ego_length_m) / 2.0;
+        if beside {
+            from_s_m.clamp(self.centre_s_m - slack, self.centre_s_m + slack)
+        } else {
+            self.centre_s_m
+        }
+    }
 }
 
 /// `P(m|d)` of a gap centred at `centre_s_m` seen from `reference_s_m`.
@@ -74,6 +92,32 @@ mod tests {
         assert!((pi - 0.278_986).abs() < 1e-5);
         // Capped at one.
         assert_eq!(p_merge(&p, 1.0, 1.0, 0.9), 1.0);
+    }
+
+    #[test]
+    fn a_long_gap_beside_the_ego_is_aimed_at_where_it_fits_and_others_at_their_centre() {
+        let car = crate::test_support::car_at;
+        // A 30 m gap (front 2.4 … rear 32.4): with 3 m margins a 4.8 m ego's
+        // centre fits from 7.8 to 27.0 m.
+        let long = gaps(&[car(1, 0.0), car(2, 34.8)])[0];
+        assert!(
+            (long.aim_s_m(10.0, 4.8, 3.0) - 10.0).abs() < 1e-12,
+            "inside: where it is"
+        );
+        assert!(
+            (long.aim_s_m(3.0, 4.8, 3.0) - 7.8).abs() < 1e-12,
+            "beside its near end: there"
+        );
+        assert!(
+            (long.aim_s_m(31.0, 4.8, 3.0) - 27.0).abs() < 1e-12,
+            "beside its far end: there"
+        );
+        // Not beside it (no overlap with the ego's body): its centre, as the paper.
+        assert!((long.aim_s_m(-20.0, 4.8, 3.0) - long.centre_s_m).abs() < 1e-12);
+        assert!((long.aim_s_m(60.0, 4.8, 3.0) - long.centre_s_m).abs() < 1e-12);
+        // A 9.6 m gap leaves no room for 3 m margins: its centre.
+        let short = gaps(&[car(1, 0.0), car(2, 14.4)])[0];
+        assert!((short.aim_s_m(3.0, 4.8, 3.0) - short.centre_s_m).abs() < 1e-12);
     }
 
     #[test]

@@ -146,7 +146,11 @@ impl GameTreePlanner {
         let ego = bicycle_state(view);
         let gap_list = gaps::gaps(view.cars);
         let gap_list = &gap_list[..gap_list.len().min(tree::MAX_GAPS)];
-        let offsets: Vec<f64> = gap_list.iter().map(|g| g.centre_s_m - ego.x_m).collect();
+        let (length, margin) = (view.ego_length_m, self.params.slot_margin_m);
+        let offsets: Vec<f64> = gap_list
+            .iter()
+            .map(|g| g.aim_s_m(ego.x_m, length, margin) - ego.x_m)
+            .collect();
         let Some(mut result) = tree::search(&self.tree_input(view, gap_list), &self.params, self.depth, &offsets)
         else {
             self.plan = Plan {
@@ -198,7 +202,7 @@ impl GameTreePlanner {
     /// from the ego (row 0) and from every gap (rows 1..).
     fn tree_input(&self, view: &WorldView, gap_list: &[gaps::Gap]) -> TreeInput {
         let p = &self.params;
-        let ego_s = view.ego.s_m;
+        let (ego_s, length, margin) = (view.ego.s_m, view.ego_length_m, p.slot_margin_m);
         let base = gap_list
             .iter()
             .map(|g| self.beliefs.get(p, g.follower) * gaps::p_gap(p, g.length_m, view.ego_length_m) / p.merge_prior)
@@ -207,14 +211,14 @@ impl GameTreePlanner {
         dist.push(
             gap_list
                 .iter()
-                .map(|g| gaps::p_distance(p, g.centre_s_m, ego_s))
+                .map(|g| gaps::p_distance(p, g.aim_s_m(ego_s, length, margin), ego_s))
                 .collect(),
         );
         for r in gap_list {
             dist.push(
                 gap_list
                     .iter()
-                    .map(|g| gaps::p_distance(p, g.centre_s_m, r.centre_s_m))
+                    .map(|g| gaps::p_distance(p, g.aim_s_m(r.centre_s_m, length, margin), r.centre_s_m))
                     .collect(),
             );
         }
@@ -441,6 +445,42 @@ mod tests {
         planner.plan = plan;
         planner.monitor(&view(&wide, 0.1));
         assert_eq!(planner.plan.controller, Controller::Intention(commit));
+    }
+
+    /// The published C-IDM world, c = 1, seed 95028: a cooperating car stood
+    /// just behind the ego, which was inside the long gap ahead of that car; the
+    /// tree measured that gap from its centre far ahead and chose a closed gap
+    /// behind. Measured from where the ego fits in it, the long gap is the target.
+    #[test]
+    fn a_long_gap_the_ego_is_in_is_measured_from_where_it_fits_not_its_centre() {
+        let standing = |index, s| CarState {
+            speed_mps: 0.0,
+            ..car(index, s, 0.0)
+        };
+        // Behind the ego (at 50 m): two closed 2 m gaps, then a car standing 1.7 m
+        // behind its rear; ahead, the next car 50 m on, at the edge of sight.
+        let cars = [
+            standing(9, 30.0),
+            standing(8, 36.8),
+            standing(7, 43.5),
+            car(6, 100.0, 0.0),
+        ];
+        let target = |p: PlannerParams| {
+            let mut planner = GameTreePlanner::new(p, 2, BicycleParams::default(), 0.1, Box::new(()));
+            let r = planner.replan(&view(&cars, 0.0));
+            let (gaps, tree) = r.tree.expect("gaps");
+            (gaps[tree.target].follower, gaps[tree.target].leader)
+        };
+        assert_eq!(target(PlannerParams::default()), (CarId(7), CarId(6)));
+        let centres = PlannerParams {
+            slot_margin_m: 1000.0,
+            ..PlannerParams::default()
+        };
+        assert_ne!(
+            target(centres),
+            (CarId(7), CarId(6)),
+            "from the centres, the gap behind"
+        );
     }
 
     #[test]

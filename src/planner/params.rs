@@ -117,6 +117,11 @@ pub struct PlannerParams {
     /// share of the gap's speed (it rolls and can steer, rather than standing
     /// while the gap catches up); 0: it may stop.
     pub roll_share: f64,
+    /// The gap tree measures a gap beside the ego that is longer than it from
+    /// the nearest place where the ego fits in it with this much room to each
+    /// of its cars, not from its centre (a gap it does not fit so, or not
+    /// beside it: from its centre), m.
+    pub slot_margin_m: f64,
     /// Fallback: braking deceleration while returning to the ego lane centre, m/s².
     pub fallback_decel_mps2: f64,
     /// Fallback with any of the body over the marking: below this speed it
@@ -189,6 +194,7 @@ impl PlannerParams {
             e.validate().map_err(|err| err.within(&format!("intentions[{i}]")))?;
         }
         in_range("roll_share", self.roll_share, 0.0, 1.0)?;
+        in_range("slot_margin_m", self.slot_margin_m, 0.0, 1000.0)?;
         positive("fallback_decel_mps2", self.fallback_decel_mps2)?;
         in_range("fallback_roll_mps", self.fallback_roll_mps, 0.0, 5.0)?;
         in_range("open_road_m", self.open_road_m, 5.0, 500.0)?;
@@ -243,6 +249,7 @@ impl Default for PlannerParams {
                 IntentionSpec::new("commit", 1.85, 0.5, 1.2),
             ],
             roll_share: 0.3,
+            slot_margin_m: 3.0,
             fallback_decel_mps2: 2.0,
             fallback_roll_mps: 1.0,
             open_road_m: 50.0,
