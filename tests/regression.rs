@@ -330,7 +330,7 @@ fn onramp_route_sumo_lc2013_seed_1_departs_at_most_at_its_desired_speed() {
 /// stopped just behind the ego, which stood inside the long gap ahead of that
 /// car. The gap tree measured each gap from its centre, 25 m ahead of the ego,
 /// and preferred a closed gap behind; the ego waited for it to the timeout. A
-/// gap longer than the ego is now measured from the nearest place the ego fits
+/// long gap beside the ego is now measured from the nearest place the ego fits
 /// in it.
 #[test]
 fn cidm_published_c_1_seed_95028_merges_into_the_long_gap_it_stands_in() {
