@@ -19,7 +19,9 @@ if ! command -v xvfb-run >/dev/null 2>&1 && [ "$(id -u)" = 0 ] && command -v apt
 fi
 if command -v xvfb-run >/dev/null 2>&1; then
     echo "test.sh: the sumo-gui tests under xvfb-run"
-    xvfb-run -a cargo test --test gui -- --ignored
+    # One at a time: two sumo-gui windows on one virtual display can overlap, and
+    # a screenshot of a covered window shows the other one.
+    xvfb-run -a cargo test --test gui -- --ignored --test-threads=1
 elif [ "${DENSEMERGE_SKIP_GUI_TEST:-}" = 1 ]; then
     echo "test.sh: NOT RUN (DENSEMERGE_SKIP_GUI_TEST=1): the sumo-gui tests"
 else
