@@ -345,3 +345,70 @@ fn cidm_published_c_1_seed_95028_merges_into_the_long_gap_it_stands_in() {
     let old = episode(&before, 95028);
     assert_eq!(old.outcome, Outcome::Timeout, "{old:?}");
 }
+
+/// An envelope case: `env` at `speed_mps`, gaps of `gap_m` ± `noise_m`, stop-and-go,
+/// paper thresholds, at `depth` (single interaction).
+fn envelope_wave(env: &str, speed_mps: f64, gap_m: f64, noise_m: f64, depth: u32) -> densemerge::scenario::Scenario {
+    common::with(&common::bundled(&format!("envelope/{env}.toml")), |raw| {
+        raw.depth = depth;
+        raw.traffic.speed_mps = speed_mps;
+        raw.traffic.gap_mean_m = gap_m;
+        raw.traffic.gap_noise_m = noise_m;
+        raw.traffic.leader_wave = Some(densemerge::traffic::leader::LeaderWave {
+            period_s: 40.0,
+            min_speed_mps: 0.0,
+        });
+    })
+}
+
+/// Envelope, network 2, paper thresholds, 2 m/s, 1.5 m gaps, stop-and-go, depth 2,
+/// seed 40002 (a soak timeout): waiting at its probe for a gap behind, the ego kept
+/// rolling at 30 % of the gap's speed though it needed no more steering, so the
+/// queue passed it slowly and the car that yields came by too late. The roll now
+/// fades out within `roll_until_m` of the intention's offset. Before
+/// (`roll_until_m = 0`, the old behaviour): a timeout.
+#[test]
+fn envelope_env2_paper_2_mps_1_5_m_wave_depth_2_seed_40002_waits_standing_at_its_probe() {
+    let sc = envelope_wave("env2", 2.0, 1.5, 0.25, 2);
+    let now = episode(&sc, 40002);
+    assert_eq!(now.outcome, Outcome::Merged, "{now:?}");
+    let t_now = now.merge_time_s.expect("merge time");
+    let before = common::with(&sc, |raw| raw.planner.roll_until_m = 0.0);
+    let old = episode(&before, 40002);
+    let t_old = old.merge_time_s.unwrap_or(f64::INFINITY);
+    eprintln!("seed 40002: merged at {t_now} s, rolling all the way at {t_old} s");
+    assert!(
+        t_now + 20.0 < t_old,
+        "merged at {t_now} s, rolling all the way at {t_old} s"
+    );
+}
+
+/// Envelope, network 2, paper thresholds, 5 m/s, 1.5 m gaps, stop-and-go, depth 3,
+/// seed 40002 (the soak's collision once the ego could stand at its offset): mostly
+/// over the marking inside its gap, the ego rolled at about 1 cm/s into the
+/// standing gap leader 9 cm ahead; every replan found the contact beyond the
+/// time-to-reaction. The roll now stops 1 m behind a car ahead whose path the ego
+/// is in, and a standing car closer than its minimum gap is predicted to hold it.
+#[test]
+fn envelope_env2_paper_5_mps_1_5_m_wave_depth_3_seed_40002_no_roll_into_a_standing_leader() {
+    let r = episode(&envelope_wave("env2", 5.0, 1.5, 0.25, 3), 40002);
+    assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
+    assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
+}
+
+/// Envelope, network 1, paper thresholds, 2 m/s, 1.5 m gaps, stop-and-go, depth 3,
+/// seed 40002, with the roll fading within 0.1 m (a soak collision while that
+/// setting was tried): its nose 7 cm past a standing car's rear and 2 mm from its
+/// side, the ego set off as the wave restarted; the planner predicted that car,
+/// 0.75 m behind its own leader, to pull away at once (its fitted minimum gap was
+/// half its gap), SUMO's car waited. Now such a car holds its gap until its leader
+/// leaves, and the ego does not roll into a car ahead in its path.
+#[test]
+fn envelope_env1_paper_2_mps_1_5_m_wave_depth_3_seed_40002_a_compressed_car_is_not_predicted_to_pull_away() {
+    let sc = common::with(&envelope_wave("env1", 2.0, 1.5, 0.25, 3), |raw| {
+        raw.planner.roll_until_m = 0.1
+    });
+    let r = episode(&sc, 40002);
+    assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
+    assert!(r.straddle_stall_s <= 3.0, "{r:?}");
+}

@@ -6,6 +6,7 @@
 //! the predicted one.
 
 use super::params::{IntentionSpec, PlannerParams};
+use crate::geom::contact::{in_path, reach_d_m};
 use crate::vehicle::bicycle::{BicycleInput, BicycleParams, BicycleState};
 use crate::vehicle::tracking::{accel_to_stop_at, steer_towards_offset, TrackingGains};
 use crate::world::{CarState, RoadInfo};
@@ -30,7 +31,8 @@ pub struct GapTrack {
     /// Speed of the gap (mean of its two cars), m/s.
     pub speed_mps: f64,
     /// Rear of the nearest target-lane car ahead of the ego's centre, m (∞: none
-    /// seen, or not looked for: only the fallback needs it).
+    /// seen, or not looked for: only the fallback and an intention's roll with
+    /// the body over the marking need it).
     pub ahead_rear_s_m: f64,
 }
 
@@ -98,7 +100,25 @@ pub fn command(
                     // A gap behind is waited for rolling, not standing: the
                     // ego keeps `roll_share` of the gap's speed (and so can
                     // still steer) while the gap catches up.
-                    track.max(spec.speed_gain_per_s * (p.roll_share * g.speed_mps - ego.speed_mps))
+                    // Once at its offset it needs no steering and may stand.
+                    let error = (spec.lateral_d_m - ego.y_m).abs();
+                    let steering_share = if p.roll_until_m > 0.0 {
+                        (error / p.roll_until_m).min(1.0)
+                    } else {
+                        1.0
+                    };
+                    let roll = p.roll_share * steering_share * g.speed_mps;
+                    let mut floor = spec.speed_gain_per_s * (roll - ego.speed_mps);
+                    // Never rolling into the car ahead: with the body in its
+                    // path, the roll stops `FALLBACK_GAP_M` behind it.
+                    let reach = reach_d_m(ego.y_m, ego.heading_rad, model.length_m, model.width_m);
+                    if in_path(reach, model.road.target_lane_d_m, model.width_m) {
+                        let stop = g.ahead_rear_s_m - FALLBACK_GAP_M - model.length_m / 2.0;
+                        if let Some(brake) = accel_to_stop_at(ego.x_m, ego.speed_mps, stop, 0.5) {
+                            floor = floor.min(brake);
+                        }
+                    }
+                    track.max(floor)
                 }
                 None => spec.speed_gain_per_s * (model.road.traffic_speed_mps - ego.speed_mps),
             };
@@ -199,6 +219,57 @@ mod tests {
             0.0,
             "fallback_roll_mps = 0 stands"
         );
+    }
+
+    /// The probe's acceleration for an ego at `d_m` and `speed_mps`, centre at
+    /// s = 50, waiting for a gap 10 m behind that moves at 2 m/s.
+    fn probe_accel_at(d_m: f64, speed_mps: f64, ahead_rear_s_m: f64) -> f64 {
+        let p = PlannerParams::default();
+        let probe = p.intentions.iter().position(|i| i.name == "probe").expect("probe");
+        let ego = BicycleState {
+            x_m: 50.0,
+            y_m: d_m,
+            speed_mps,
+            ..Default::default()
+        };
+        let gap = GapTrack {
+            centre_s_m: 40.0,
+            speed_mps: 2.0,
+            ahead_rear_s_m,
+        };
+        command(&p, &ego_model(), Controller::Intention(probe), &ego, Some(gap)).accel_mps2
+    }
+
+    #[test]
+    fn waiting_for_a_gap_behind_the_ego_rolls_to_steer_and_stands_once_at_its_offset() {
+        let p = PlannerParams::default();
+        let probe_d = p
+            .intentions
+            .iter()
+            .find(|i| i.name == "probe")
+            .expect("probe")
+            .lateral_d_m;
+        // Far from its offset it keeps `roll_share` of the gap's speed.
+        let rolling = probe_accel_at(-1.85, 0.0, f64::INFINITY);
+        assert!((rolling - p.roll_share * 2.0).abs() < 1e-12, "{rolling}");
+        // At its offset it needs no steering: it stands and lets the traffic pass.
+        assert!(probe_accel_at(probe_d, 0.0, f64::INFINITY) <= 0.0);
+        // Half-way in the fade: half the roll.
+        let half = probe_accel_at(probe_d - p.roll_until_m / 2.0, 0.0, f64::INFINITY);
+        assert!((half - p.roll_share * 2.0 / 2.0).abs() < 1e-9, "{half}");
+    }
+
+    /// Envelope network 2, paper thresholds, 5 m/s, 1.5 m gaps, stop-and-go,
+    /// depth 3, seed 40002: over the marking in its gap, the ego rolled at 1 cm/s
+    /// into the standing gap leader 9 cm ahead.
+    #[test]
+    fn the_roll_never_drives_into_the_car_ahead_whose_path_the_ego_is_in() {
+        // Front at 52.4, the car ahead's rear at 52.5: in its path, it brakes.
+        assert!(probe_accel_at(1.0, 0.01, 52.5) < 0.0);
+        // With the car ahead 20 m away it still rolls.
+        assert!(probe_accel_at(1.0, 0.0, 72.4) > 0.0);
+        // Beside the car ahead's lane (its own lane), the car ahead is not in its path.
+        assert!(probe_accel_at(-1.85, 0.0, 52.5) > 0.0);
     }
 
     #[test]

@@ -117,6 +117,10 @@ pub struct PlannerParams {
     /// share of the gap's speed (it rolls and can steer, rather than standing
     /// while the gap catches up); 0: it may stop.
     pub roll_share: f64,
+    /// The roll is for steering: it fades out as the ego's lateral error to
+    /// the intention's offset falls below this, so that an ego already at its
+    /// offset waits standing and lets the traffic pass, m; 0: it always rolls.
+    pub roll_until_m: f64,
     /// The gap tree measures a gap beside the ego that is longer than it from
     /// the nearest place where the ego fits in it with this much room to each
     /// of its cars, not from its centre (a gap it does not fit so, or not
@@ -194,6 +198,7 @@ impl PlannerParams {
             e.validate().map_err(|err| err.within(&format!("intentions[{i}]")))?;
         }
         in_range("roll_share", self.roll_share, 0.0, 1.0)?;
+        in_range("roll_until_m", self.roll_until_m, 0.0, 10.0)?;
         in_range("slot_margin_m", self.slot_margin_m, 0.0, 1000.0)?;
         positive("fallback_decel_mps2", self.fallback_decel_mps2)?;
         in_range("fallback_roll_mps", self.fallback_roll_mps, 0.0, 5.0)?;
@@ -249,6 +254,7 @@ impl Default for PlannerParams {
                 IntentionSpec::new("commit", 1.85, 0.5, 1.2),
             ],
             roll_share: 0.3,
+            roll_until_m: 0.2,
             slot_margin_m: 3.0,
             fallback_decel_mps2: 2.0,
             fallback_roll_mps: 1.0,

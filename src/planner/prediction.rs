@@ -41,7 +41,10 @@ pub fn intention_probabilities(p: &PlannerParams, accel_mps2: f64, belief: f64) 
 /// The prediction IDM of a car at `speed_mps` whose gap to its leader is
 /// `gap_m` (`None`: no leader seen): the nominal parameters with the headway
 /// that makes the current gap an equilibrium, or — for a car without a leader —
-/// a desired speed equal to its current speed.
+/// a desired speed equal to its current speed. A car closer to its leader than
+/// the nominal minimum gap (a queue compressed in a wave, a blocking car that
+/// closed up) is at its own standstill equilibrium: its minimum gap is fitted
+/// so that it holds that gap and starts only once its leader pulls away.
 pub fn fitted_idm(p: &PlannerParams, speed_mps: f64, gap_m: Option<f64>) -> IdmParams {
     let nominal = p.prediction_idm;
     match gap_m {
@@ -54,9 +57,14 @@ pub fn fitted_idm(p: &PlannerParams, speed_mps: f64, gap_m: Option<f64>) -> IdmP
             let headway = equilibrium_headway_s(&base, speed_mps, gap)
                 .unwrap_or(0.05)
                 .clamp(0.05, 3.0);
+            let min_gap_m = if gap < base.min_gap_m {
+                (gap - speed_mps * headway).max(0.0)
+            } else {
+                base.min_gap_m.min(gap * 0.5)
+            };
             IdmParams {
                 time_headway_s: headway,
-                min_gap_m: base.min_gap_m.min(gap * 0.5),
+                min_gap_m,
                 ..base
             }
         }
@@ -106,5 +114,23 @@ mod tests {
         }
         let free = fitted_idm(&p, 5.0, None);
         assert!(acceleration_mps2(&free, 5.0, None).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_standing_car_closer_than_its_minimum_gap_holds_it_until_its_leader_leaves() {
+        let p = PlannerParams::default();
+        let gap = 0.75;
+        assert!(gap < p.prediction_idm.min_gap_m);
+        let idm = fitted_idm(&p, 0.0, Some(gap));
+        let standing = |g: f64, v: f64| acceleration_mps2(&idm, 0.0, Some(Leader { gap_m: g, speed_mps: v }));
+        assert!(
+            standing(gap, 0.0).abs() < 1e-9,
+            "it holds its gap: {}",
+            standing(gap, 0.0)
+        );
+        assert!(
+            standing(gap + 0.5, 1.0) > 0.1,
+            "it starts once its leader has pulled away"
+        );
     }
 }

@@ -367,7 +367,9 @@ pub fn simulate(
     };
     for k in 1..=steps {
         let mut gap = gap_track(world, it);
-        if controller == Controller::Fallback {
+        // The fallback, and an intention's roll with the body over the marking,
+        // stop behind the car ahead.
+        if controller == Controller::Fallback || world.ego.y_m + model.width_m / 2.0 > 0.0 {
             gap.ahead_rear_s_m = rear_ahead_of(world.ego.x_m, world.cars.iter().map(|c| &c.car));
         }
         let input = command(p, model, controller, &world.ego, Some(gap));
@@ -404,19 +406,21 @@ mod tests {
         // Envelope, network 1, 3.5 m/s, 1.5 m gaps, stop-and-go, seed 40000: the
         // ego crept at 0.1 m/s into a stopped gap leader 2 cm ahead; from a start
         // within 1 cm the old threshold was zero, which no distance is below.
+        // (The ego's own roll now stops short of a car ahead in its path; here
+        // it tracks a gap beyond that car, which drives it on.)
         let p = PlannerParams::default();
         let model = ego_model();
         for start_m in [0.004, 0.015, 0.05] {
             let mut ahead = car_at(1, 100.0 + 2.4 + start_m + 2.4);
             ahead.speed_mps = 0.0;
-            let behind = car_at(0, 80.0);
+            let beyond = car_at(2, 130.0);
             let ego = BicycleState {
                 x_m: 100.0,
                 y_m: 1.85,
                 speed_mps: 0.1,
                 ..Default::default()
             };
-            let mut world = SimWorld::new(&p, ego, &[behind, ahead]);
+            let mut world = SimWorld::new(&p, ego, &[ahead, beyond]);
             let run = RunSpec {
                 controller: Controller::Intention(3),
                 interaction: Interaction::single(0, 1, AgentIntention::Maintain),
