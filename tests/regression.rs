@@ -412,3 +412,19 @@ fn envelope_env1_paper_2_mps_1_5_m_wave_depth_3_seed_40002_a_compressed_car_is_n
     assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
     assert!(r.straddle_stall_s <= 3.0, "{r:?}");
 }
+
+/// Envelope, network 2 (100 m zone), paper thresholds, 8 m/s, 1.5 m gaps,
+/// stop-and-go, depth 1 joint, seed 40002 (a soak timeout): committing 10 m before
+/// its lane's end, the ego's lateral move (6 m look-ahead) was not done when it
+/// reached the end; it stopped there with its body 0.18 m short of the marking,
+/// and a standing car cannot steer: it stood to the timeout. A move into the
+/// target lane now looks ahead at most a third of the room left.
+#[test]
+fn envelope_env2_paper_8_mps_1_5_m_wave_depth_1_joint_seed_40002_does_not_stand_at_its_lane_end() {
+    let sc = common::with(&envelope_wave("env2", 8.0, 1.5, 0.25, 1), |raw| {
+        raw.planner.interaction = densemerge::planner::params::InteractionMode::Joint
+    });
+    let r = episode(&sc, 40002);
+    assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
+    assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
+}

@@ -8,11 +8,18 @@
 use super::params::{IntentionSpec, PlannerParams};
 use crate::geom::contact::{in_path, reach_d_m};
 use crate::vehicle::bicycle::{BicycleInput, BicycleParams, BicycleState};
-use crate::vehicle::tracking::{accel_to_stop_at, steer_towards_offset, TrackingGains};
+use crate::vehicle::tracking::{accel_to_stop_at, steer_towards_offset_within, TrackingGains};
 use crate::world::{CarState, RoadInfo};
 
 /// How far before the end of the ego lane an ego still partly in it must stop, m.
 pub const WALL_MARGIN_M: f64 = 0.5;
+
+/// Near its lane's end a move into the target lane looks ahead at most the room
+/// left divided by this (the lateral error decays about e-fold per look-ahead).
+const END_LOOKAHEADS: f64 = 3.0;
+
+/// The shortest such look-ahead, m.
+const MIN_END_LOOKAHEAD_M: f64 = 2.0;
 
 /// Which controller drives the ego.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -140,10 +147,26 @@ pub fn command(
             accel = accel.min(brake);
         }
     }
+    // Into the target lane with the body still in the ego lane, the move is
+    // made within the room left before the lane's end.
+    let max_lookahead = if target_d > 0.0 && ego.y_m - model.width_m / 2.0 < 0.0 {
+        let room = model.road.ego_lane_end_s_m - (ego.x_m + model.length_m / 2.0);
+        (room / END_LOOKAHEADS).max(MIN_END_LOOKAHEAD_M)
+    } else {
+        f64::INFINITY
+    };
     let gains = TrackingGains::default();
     BicycleInput {
         accel_mps2: accel,
-        steer_rad: steer_towards_offset(&model.bike, &gains, ego.y_m, ego.heading_rad, ego.speed_mps, target_d),
+        steer_rad: steer_towards_offset_within(
+            &model.bike,
+            &gains,
+            ego.y_m,
+            ego.heading_rad,
+            ego.speed_mps,
+            target_d,
+            max_lookahead,
+        ),
     }
 }
 
@@ -270,6 +293,42 @@ mod tests {
         assert!(probe_accel_at(1.0, 0.0, 72.4) > 0.0);
         // Beside the car ahead's lane (its own lane), the car ahead is not in its path.
         assert!(probe_accel_at(-1.85, 0.0, 52.5) > 0.0);
+    }
+
+    /// Envelope network 2, paper thresholds, 8 m/s, 1.5 m gaps, stop-and-go,
+    /// depth 1 joint, seed 40002: committing 10 m before its lane's end, the ego
+    /// stopped against the end with its body 0.18 m short of the marking, where a
+    /// standing car cannot steer, and stood there to the timeout.
+    #[test]
+    fn near_its_lane_end_a_move_into_the_target_lane_steers_harder() {
+        let p = PlannerParams::default();
+        let model = ego_model();
+        let commit = p.intentions.iter().position(|i| i.name == "commit").expect("commit");
+        let steer_at = |s_m: f64| {
+            let ego = BicycleState {
+                x_m: s_m,
+                y_m: -0.7,
+                speed_mps: 2.0,
+                ..Default::default()
+            };
+            command(&p, &model, Controller::Intention(commit), &ego, None).steer_rad
+        };
+        let far = steer_at(100.0);
+        let near = steer_at(200.0 - 2.4 - 9.0);
+        assert!(far > 0.0 && near > 1.5 * far, "far {far}, near {near}");
+        // A waiting intention (into no lane) keeps its look-ahead.
+        let probe = p.intentions.iter().position(|i| i.name == "probe").expect("probe");
+        let ego = BicycleState {
+            x_m: 200.0 - 2.4 - 9.0,
+            y_m: -0.7,
+            speed_mps: 2.0,
+            ..Default::default()
+        };
+        let far_ego = BicycleState { x_m: 100.0, ..ego };
+        assert_eq!(
+            command(&p, &model, Controller::Intention(probe), &ego, None).steer_rad,
+            command(&p, &model, Controller::Intention(probe), &far_ego, None).steer_rad
+        );
     }
 
     #[test]

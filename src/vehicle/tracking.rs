@@ -42,7 +42,24 @@ pub fn steer_towards_offset(
     speed_mps: f64,
     target_d_m: f64,
 ) -> f64 {
-    let lookahead = gains.lookahead_min_m.max(speed_mps * gains.lookahead_time_s);
+    steer_towards_offset_within(bike, gains, d_m, heading_rad, speed_mps, target_d_m, f64::INFINITY)
+}
+
+/// [`steer_towards_offset`] with the look-ahead at most `max_lookahead_m`, m:
+/// a lateral move that must be done within a short distance steers harder.
+pub fn steer_towards_offset_within(
+    bike: &BicycleParams,
+    gains: &TrackingGains,
+    d_m: f64,
+    heading_rad: f64,
+    speed_mps: f64,
+    target_d_m: f64,
+    max_lookahead_m: f64,
+) -> f64 {
+    let lookahead = gains
+        .lookahead_min_m
+        .max(speed_mps * gains.lookahead_time_s)
+        .min(max_lookahead_m);
     let alpha = (target_d_m - d_m).atan2(lookahead) - heading_rad;
     let wheelbase = bike.lf_m + bike.lr_m;
     (2.0 * wheelbase * alpha.sin() / lookahead).atan()
