@@ -8,7 +8,7 @@
 use super::params::{IntentionSpec, PlannerParams};
 use crate::geom::contact::{in_path, reach_d_m};
 use crate::vehicle::bicycle::{BicycleInput, BicycleParams, BicycleState};
-use crate::vehicle::tracking::{accel_to_stop_at, steer_towards_offset_within, TrackingGains};
+use crate::vehicle::tracking::{accel_to_stop_at, steer_towards_offset, TrackingGains};
 use crate::world::{CarState, RoadInfo};
 
 /// How far before the end of the ego lane an ego still partly in it must stop, m.
@@ -155,18 +155,13 @@ pub fn command(
     } else {
         f64::INFINITY
     };
-    let gains = TrackingGains::default();
+    let gains = TrackingGains {
+        lookahead_max_m: max_lookahead,
+        ..TrackingGains::default()
+    };
     BicycleInput {
         accel_mps2: accel,
-        steer_rad: steer_towards_offset_within(
-            &model.bike,
-            &gains,
-            ego.y_m,
-            ego.heading_rad,
-            ego.speed_mps,
-            target_d,
-            max_lookahead,
-        ),
+        steer_rad: steer_towards_offset(&model.bike, &gains, ego.y_m, ego.heading_rad, ego.speed_mps, target_d),
     }
 }
 

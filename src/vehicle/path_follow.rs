@@ -99,7 +99,7 @@ impl PathFollower {
         state: &BicycleState,
         target_speed_mps: f64,
     ) -> BicycleInput {
-        let lookahead = gains.lookahead_min_m.max(state.speed_mps * gains.lookahead_time_s);
+        let lookahead = gains.lookahead_m(state.speed_mps);
         let aim = self.point_at(self.project(state.x_m, state.y_m) + lookahead);
         let alpha = (aim.y_m - state.y_m).atan2(aim.x_m - state.x_m) - state.heading_rad;
         let distance = (aim.x_m - state.x_m).hypot(aim.y_m - state.y_m).max(1e-6);

@@ -14,6 +14,9 @@ pub struct TrackingGains {
     pub lookahead_min_m: f64,
     /// Look-ahead per unit speed, s.
     pub lookahead_time_s: f64,
+    /// Longest look-ahead, m (∞: none): a lateral move that must be done
+    /// within a short distance steers harder.
+    pub lookahead_max_m: f64,
     /// Speed error gain, 1/s.
     pub speed_gain_per_s: f64,
     /// Position error gain for point tracking, 1/s².
@@ -25,6 +28,7 @@ impl Default for TrackingGains {
         Self {
             lookahead_min_m: 6.0,
             lookahead_time_s: 1.5,
+            lookahead_max_m: f64::INFINITY,
             speed_gain_per_s: 1.0,
             position_gain_per_s2: 0.25,
         }
@@ -42,27 +46,19 @@ pub fn steer_towards_offset(
     speed_mps: f64,
     target_d_m: f64,
 ) -> f64 {
-    steer_towards_offset_within(bike, gains, d_m, heading_rad, speed_mps, target_d_m, f64::INFINITY)
-}
-
-/// [`steer_towards_offset`] with the look-ahead at most `max_lookahead_m`, m:
-/// a lateral move that must be done within a short distance steers harder.
-pub fn steer_towards_offset_within(
-    bike: &BicycleParams,
-    gains: &TrackingGains,
-    d_m: f64,
-    heading_rad: f64,
-    speed_mps: f64,
-    target_d_m: f64,
-    max_lookahead_m: f64,
-) -> f64 {
-    let lookahead = gains
-        .lookahead_min_m
-        .max(speed_mps * gains.lookahead_time_s)
-        .min(max_lookahead_m);
+    let lookahead = gains.lookahead_m(speed_mps);
     let alpha = (target_d_m - d_m).atan2(lookahead) - heading_rad;
     let wheelbase = bike.lf_m + bike.lr_m;
     (2.0 * wheelbase * alpha.sin() / lookahead).atan()
+}
+
+impl TrackingGains {
+    /// The pure-pursuit look-ahead at `speed_mps`, m.
+    pub fn lookahead_m(&self, speed_mps: f64) -> f64 {
+        self.lookahead_min_m
+            .max(speed_mps * self.lookahead_time_s)
+            .min(self.lookahead_max_m)
+    }
 }
 
 /// Acceleration, m/s², that tracks `target_mps`.
