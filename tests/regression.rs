@@ -256,10 +256,7 @@ fn envelope_env2_block_8_mps_3_6_m_wave_depth_3_joint_seed_40001_backs_out_rolli
             period_s: 40.0,
             min_speed_mps: 0.0,
         });
-        raw.threshold.reaction_min_m = -1.5;
-        raw.threshold.reaction_max_m = -1.5;
-        raw.threshold.yield_min_m = 3.7;
-        raw.threshold.yield_max_m = 3.7;
+        every_car_blocks(raw);
     });
     let r = episode(&sc, 40001);
     assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
@@ -346,6 +343,35 @@ fn cidm_published_c_1_seed_95028_merges_into_the_long_gap_it_stands_in() {
     assert_eq!(old.outcome, Outcome::Timeout, "{old:?}");
 }
 
+/// The envelope's "every car blocks" regime: every car reacts at −1.5 m and
+/// never yields.
+fn every_car_blocks(raw: &mut densemerge::scenario::RawScenario) {
+    raw.threshold.reaction_min_m = -1.5;
+    raw.threshold.reaction_max_m = -1.5;
+    raw.threshold.yield_min_m = 3.7;
+    raw.threshold.yield_max_m = 3.7;
+}
+
+/// The envelope's "nobody reacts" regime: every car keeps its IDM on its leader.
+fn nobody_reacts(raw: &mut densemerge::scenario::RawScenario) {
+    raw.threshold.reaction_min_m = 3.7;
+    raw.threshold.reaction_max_m = 3.7;
+}
+
+/// `sc` with joint interaction.
+fn joint(sc: &densemerge::scenario::Scenario) -> densemerge::scenario::Scenario {
+    common::with(sc, |raw| {
+        raw.planner.interaction = densemerge::planner::params::InteractionMode::Joint
+    })
+}
+
+/// Runs `sc` at `seed` and asserts it merged without a collision of either kind.
+fn merges_cleanly(sc: &densemerge::scenario::Scenario, seed: u64) {
+    let r = episode(sc, seed);
+    assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
+    assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
+}
+
 /// An envelope case: `env` at `speed_mps`, gaps of `gap_m` ± `noise_m`, stop-and-go,
 /// paper thresholds, at `depth` (single interaction).
 fn envelope_wave(env: &str, speed_mps: f64, gap_m: f64, noise_m: f64, depth: u32) -> densemerge::scenario::Scenario {
@@ -421,10 +447,71 @@ fn envelope_env1_paper_2_mps_1_5_m_wave_depth_3_seed_40002_a_compressed_car_is_n
 /// target lane now looks ahead at most a third of the room left.
 #[test]
 fn envelope_env2_paper_8_mps_1_5_m_wave_depth_1_joint_seed_40002_does_not_stand_at_its_lane_end() {
-    let sc = common::with(&envelope_wave("env2", 8.0, 1.5, 0.25, 1), |raw| {
-        raw.planner.interaction = densemerge::planner::params::InteractionMode::Joint
+    merges_cleanly(&joint(&envelope_wave("env2", 8.0, 1.5, 0.25, 1)), 40002);
+}
+
+/// Envelope, network 1, paper thresholds, 8 m/s, 3.6 m gaps, stop-and-go, depth 3
+/// joint, seed 40002 (a soak timeout): a commit begun at the waiting line was
+/// given up 1.1 m past it at d = −1.49. Past the line every waiting intention
+/// braked to a standstill, so none could steer to its offset; the ego stood
+/// there 60 s, where almost no car's thresholds reach, to the timeout. Past its
+/// line a waiting intention now creeps to its offset within half the reserve.
+#[test]
+fn envelope_env1_paper_8_mps_3_6_m_wave_depth_3_joint_seed_40002_creeps_to_its_offset_past_the_waiting_line() {
+    merges_cleanly(&joint(&envelope_wave("env1", 8.0, 3.6, 0.6, 3)), 40002);
+}
+
+/// Envelope, network 3, nobody reacts, 5 m/s, 2.4 m gaps, stop-and-go, depth 1,
+/// seed 60000 (an unseen-seed soak's collision, at every depth and mode): nearly
+/// merged at 10.7 m/s as the wave braked the car ahead at 4 m/s², the ego found
+/// nothing admissible; its fallback braked at 2 m/s² only and ran into that car.
+/// The fallback now brakes at least as hard as keeping behind the car ahead
+/// whose path it is in needs.
+#[test]
+fn envelope_env3_nobody_reacts_5_mps_2_4_m_wave_depth_1_seed_60000_the_fallback_brakes_for_the_car_ahead() {
+    let sc = common::with(&envelope_wave("env3", 5.0, 2.4, 0.4, 1), |raw| {
+        nobody_reacts(raw);
     });
-    let r = episode(&sc, 40002);
+    let r = episode(&sc, 60000);
     assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
-    assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
+    assert_ne!(r.outcome, Outcome::Collision, "{r:?}");
+}
+
+/// Envelope, network 1, every car blocks, 3.5 m/s, 9.6 m gaps, depth 1, seed
+/// 60002 (an unseen-seed soak's SUMO collision, at every depth and mode): the
+/// ego started with its rear at the front of the car behind and steered across
+/// at 17° while that car, blocking, accelerated. The guard took it once the
+/// ego's box was in its path, when SUMO, which sees the ego as the stretch
+/// [front − length, front] of the target lane once its front point is over,
+/// already had the two overlapping by 5 cm. The guard now takes a car half a
+/// second before the ego's box would reach its path at its lateral speed.
+#[test]
+fn envelope_env1_every_car_blocks_3_5_mps_9_6_m_depth_1_seed_60002_the_guard_anticipates_the_ego() {
+    let sc = common::with(&common::bundled("envelope/env1.toml"), |raw| {
+        raw.depth = 1;
+        raw.traffic.speed_mps = 3.5;
+        raw.traffic.gap_mean_m = 9.6;
+        raw.traffic.gap_noise_m = 1.6;
+        every_car_blocks(raw);
+    });
+    let r = episode(&sc, 60002);
+    assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
+}
+
+/// Envelope, network 1, nobody reacts, 2 m/s, 1.5 m gaps, stop-and-go, depth 3,
+/// seed 40002 (a collision in a trial run of braking for the car ahead): braking
+/// only to shed its speed excess over the car ahead, the ego, falling back,
+/// braked as hard as that car (3.3 m/s² for the wave) and no harder; the excess
+/// never went and it touched that car. It now also stops behind where a braking
+/// car ahead would stop.
+#[test]
+fn envelope_env1_nobody_reacts_2_mps_1_5_m_wave_depth_3_seed_40002_keeps_behind_a_braking_car_ahead() {
+    let sc = common::with(&envelope_wave("env1", 2.0, 1.5, 0.25, 3), |raw| {
+        nobody_reacts(raw);
+    });
+    for sc in [sc.clone(), joint(&sc)] {
+        let r = episode(&sc, 40002);
+        assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
+        assert_ne!(r.outcome, Outcome::Collision, "{r:?}");
+    }
 }

@@ -2,8 +2,9 @@
 //! §4.5): track the target gap's centre longitudinally with the intention's
 //! aggressiveness while steering to its lateral target; the fallback brakes and
 //! returns to the ego lane centre (rolling slowly while any of the body is over
-//! the marking: a standing car cannot steer). The same function drives the real ego and
-//! the predicted one.
+//! the marking: a standing car cannot steer). With the body in the path of the
+//! target-lane car ahead, every controller keeps behind that car. The same
+//! function drives the real ego and the predicted one.
 
 use super::params::{IntentionSpec, PlannerParams};
 use crate::geom::contact::{in_path, reach_d_m};
@@ -20,6 +21,11 @@ const END_LOOKAHEADS: f64 = 3.0;
 
 /// The shortest such look-ahead, m.
 const MIN_END_LOOKAHEAD_M: f64 = 2.0;
+
+/// How far past its waiting line the ego must be for a waiting intention to
+/// creep on instead of standing at the line, m (stopping there is exact to a
+/// few centimetres).
+const OVERSHOOT_M: f64 = 0.1;
 
 /// Which controller drives the ego.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -41,14 +47,47 @@ pub struct GapTrack {
     /// seen, or not looked for: only the fallback and an intention's roll with
     /// the body over the marking need it).
     pub ahead_rear_s_m: f64,
+    /// Speed of that car, m/s (0 when there is none).
+    pub ahead_speed_mps: f64,
+    /// Acceleration of that car, m/s² (as last observed: a prediction keeps
+    /// the replan's; 0 when there is none).
+    pub ahead_accel_mps2: f64,
 }
 
-/// The rear of the nearest car of `cars` ahead of `s_m` (∞ if none), m.
-pub fn rear_ahead_of<'c>(s_m: f64, cars: impl IntoIterator<Item = &'c CarState>) -> f64 {
-    cars.into_iter()
-        .filter(|c| c.s_m > s_m)
-        .map(CarState::rear_s_m)
-        .fold(f64::INFINITY, f64::min)
+impl GapTrack {
+    /// The gap between `follower` and `leader`, with no car ahead looked for.
+    pub fn between(follower: &CarState, leader: &CarState) -> Self {
+        Self {
+            centre_s_m: (leader.rear_s_m() + follower.front_s_m()) / 2.0,
+            speed_mps: (leader.speed_mps + follower.speed_mps) / 2.0,
+            ahead_rear_s_m: f64::INFINITY,
+            ahead_speed_mps: 0.0,
+            ahead_accel_mps2: 0.0,
+        }
+    }
+
+    /// This track with the nearest car of `cars` ahead of `s_m` as its car
+    /// ahead (none: its rear at ∞).
+    pub fn with_car_ahead_of<'c>(self, s_m: f64, cars: impl IntoIterator<Item = &'c CarState>) -> Self {
+        let ahead = cars
+            .into_iter()
+            .filter(|c| c.s_m > s_m)
+            .min_by(|a, b| a.rear_s_m().total_cmp(&b.rear_s_m()));
+        match ahead {
+            Some(c) => Self {
+                ahead_rear_s_m: c.rear_s_m(),
+                ahead_speed_mps: c.speed_mps,
+                ahead_accel_mps2: c.accel_mps2,
+                ..self
+            },
+            None => Self {
+                ahead_rear_s_m: f64::INFINITY,
+                ahead_speed_mps: 0.0,
+                ahead_accel_mps2: 0.0,
+                ..self
+            },
+        }
+    }
 }
 
 /// How far behind the car ahead a backing-out fallback stops, m.
@@ -70,10 +109,18 @@ pub struct EgoModel {
 /// The fallback's acceleration: brake — but with any of its body over the
 /// marking, below `fallback_roll_mps` it rolls at that speed instead (a
 /// standing car cannot steer home), stopping `FALLBACK_GAP_M` behind the car
-/// ahead. Without a target gap in sight it only brakes.
-fn fallback_accel(p: &PlannerParams, model: &EgoModel, ego: &BicycleState, gap: Option<GapTrack>) -> f64 {
+/// ahead. Without a target gap in sight it only brakes. With its body in the
+/// path of the car ahead (`in_its_path`) it brakes at least as hard as keeping
+/// behind that car needs ([`brake_for_car_ahead`]).
+fn fallback_accel(
+    p: &PlannerParams,
+    model: &EgoModel,
+    ego: &BicycleState,
+    gap: Option<GapTrack>,
+    in_its_path: bool,
+) -> f64 {
     let over = ego.y_m + model.width_m / 2.0 > 0.0;
-    match gap {
+    let accel = match gap {
         Some(g) if over && ego.speed_mps < p.fallback_roll_mps => {
             let roll = ROLL_GAIN_PER_S * (p.fallback_roll_mps - ego.speed_mps);
             let stop = g.ahead_rear_s_m - FALLBACK_GAP_M - model.length_m / 2.0;
@@ -81,8 +128,49 @@ fn fallback_accel(p: &PlannerParams, model: &EgoModel, ego: &BicycleState, gap: 
         }
         _ if ego.speed_mps > 0.0 => -p.fallback_decel_mps2,
         _ => 0.0,
+    };
+    match gap {
+        Some(g) if in_its_path => accel.min(brake_for_car_ahead(model, ego, &g)),
+        _ => accel,
     }
 }
+
+/// The braking (m/s², < 0) that keeps the ego's front `FALLBACK_GAP_M` behind
+/// the rear of the car ahead in `g`: it sheds the ego's speed excess over that
+/// car within the room to that point and, while that car brakes, stops behind
+/// where that car would stop at its present deceleration (at least
+/// [`MIN_CLOSING_ROOM_M`] of room is assumed, so a small excess close behind it
+/// is shed gently); ∞ (no bound) when neither applies or there is no car ahead.
+fn brake_for_car_ahead(model: &EgoModel, ego: &BicycleState, g: &GapTrack) -> f64 {
+    if !g.ahead_rear_s_m.is_finite() {
+        return f64::INFINITY;
+    }
+    let room = g.ahead_rear_s_m - FALLBACK_GAP_M - (ego.x_m + model.length_m / 2.0);
+    let excess = ego.speed_mps - g.ahead_speed_mps;
+    let closing = if excess > 0.0 {
+        excess * excess / (2.0 * room.max(MIN_CLOSING_ROOM_M))
+    } else {
+        0.0
+    };
+    let stopping = if g.ahead_accel_mps2 < -BRAKING_MPS2 && ego.speed_mps > 0.0 {
+        let its_stop = g.ahead_speed_mps * g.ahead_speed_mps / (2.0 * -g.ahead_accel_mps2);
+        ego.speed_mps * ego.speed_mps / (2.0 * (room + its_stop).max(MIN_CLOSING_ROOM_M))
+    } else {
+        0.0
+    };
+    let needed = closing.max(stopping);
+    if needed > 0.0 {
+        -needed
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// A car ahead decelerating harder than this is braking, m/s².
+const BRAKING_MPS2: f64 = 0.1;
+
+/// The least room [`brake_for_car_ahead`] assumes, m.
+const MIN_CLOSING_ROOM_M: f64 = 0.1;
 
 /// Gain of the backing-out fallback's roll on its speed error, 1/s.
 const ROLL_GAIN_PER_S: f64 = 0.5;
@@ -96,30 +184,51 @@ pub fn command(
     ego: &BicycleState,
     gap: Option<GapTrack>,
 ) -> BicycleInput {
+    let in_ego_lane = ego.y_m - model.width_m / 2.0 < 0.0;
+    // The body in the path of the target-lane car ahead.
+    let in_its_path = in_path(
+        reach_d_m(ego.y_m, ego.heading_rad, model.length_m, model.width_m),
+        model.road.target_lane_d_m,
+        model.width_m,
+    );
+    let waiting_line = model.road.ego_lane_end_s_m - p.stop_margin_m - model.length_m / 2.0;
+    // A waiting intention past its line (a move into the target lane given up
+    // there).
+    let overshot = match controller {
+        Controller::Intention(i) => {
+            p.intentions[i].lateral_d_m <= 0.0 && in_ego_lane && ego.x_m > waiting_line + OVERSHOOT_M
+        }
+        Controller::Fallback => false,
+    };
     let (target_d, mut accel) = match controller {
-        Controller::Fallback => (model.road.ego_lane_d_m, fallback_accel(p, model, ego, gap)),
+        Controller::Fallback => (model.road.ego_lane_d_m, fallback_accel(p, model, ego, gap, in_its_path)),
         Controller::Intention(i) => {
             let spec: &IntentionSpec = &p.intentions[i];
+            // Once at its offset it needs no steering and may stand.
+            let error = (spec.lateral_d_m - ego.y_m).abs();
+            let steering_share = if p.roll_until_m > 0.0 {
+                (error / p.roll_until_m).min(1.0)
+            } else {
+                1.0
+            };
             let accel = match gap {
                 Some(g) => {
-                    let track = spec.position_gain_per_s2 * (g.centre_s_m - ego.x_m)
-                        + spec.speed_gain_per_s * (g.speed_mps - ego.speed_mps);
                     // A gap behind is waited for rolling, not standing: the
                     // ego keeps `roll_share` of the gap's speed (and so can
-                    // still steer) while the gap catches up.
-                    // Once at its offset it needs no steering and may stand.
-                    let error = (spec.lateral_d_m - ego.y_m).abs();
-                    let steering_share = if p.roll_until_m > 0.0 {
-                        (error / p.roll_until_m).min(1.0)
+                    // still steer) while the gap catches up. Past its waiting
+                    // line the ego creeps at `fallback_roll_mps` instead, to
+                    // steer to its offset and stand there, whatever the gap.
+                    let (track, roll) = if overshot {
+                        (f64::NEG_INFINITY, p.fallback_roll_mps * steering_share)
                     } else {
-                        1.0
+                        let track = spec.position_gain_per_s2 * (g.centre_s_m - ego.x_m)
+                            + spec.speed_gain_per_s * (g.speed_mps - ego.speed_mps);
+                        (track, p.roll_share * steering_share * g.speed_mps)
                     };
-                    let roll = p.roll_share * steering_share * g.speed_mps;
                     let mut floor = spec.speed_gain_per_s * (roll - ego.speed_mps);
                     // Never rolling into the car ahead: with the body in its
                     // path, the roll stops `FALLBACK_GAP_M` behind it.
-                    let reach = reach_d_m(ego.y_m, ego.heading_rad, model.length_m, model.width_m);
-                    if in_path(reach, model.road.target_lane_d_m, model.width_m) {
+                    if in_its_path {
                         let stop = g.ahead_rear_s_m - FALLBACK_GAP_M - model.length_m / 2.0;
                         if let Some(brake) = accel_to_stop_at(ego.x_m, ego.speed_mps, stop, 0.5) {
                             floor = floor.min(brake);
@@ -129,16 +238,23 @@ pub fn command(
                 }
                 None => spec.speed_gain_per_s * (model.road.traffic_speed_mps - ego.speed_mps),
             };
+            // Nor catching up with it.
+            let accel = match gap {
+                Some(g) if in_its_path => accel.min(brake_for_car_ahead(model, ego, &g)),
+                _ => accel,
+            };
             (spec.lateral_d_m, accel)
         }
     };
     // The end of the ego lane is a wall while any of the body is in that lane.
     // Waiting intentions stop `stop_margin_m` before it (room to merge from
-    // there); an intention into the target lane and the fallback may use the room
-    // up to the wall itself.
-    if ego.y_m - model.width_m / 2.0 < 0.0 {
+    // there; half of it once past that line); an intention into the target
+    // lane and the fallback may use the room up to the wall itself.
+    if in_ego_lane {
         let margin = if matches!(controller, Controller::Fallback) || target_d > 0.0 {
             WALL_MARGIN_M
+        } else if overshot {
+            (p.stop_margin_m / 2.0).max(WALL_MARGIN_M)
         } else {
             p.stop_margin_m
         };
@@ -147,9 +263,10 @@ pub fn command(
             accel = accel.min(brake);
         }
     }
-    // Into the target lane with the body still in the ego lane, the move is
-    // made within the room left before the lane's end.
-    let max_lookahead = if target_d > 0.0 && ego.y_m - model.width_m / 2.0 < 0.0 {
+    // A move into the target lane with the body still in the ego lane, or a
+    // waiting intention past its line, steers within the room left before the
+    // lane's end.
+    let max_lookahead = if in_ego_lane && (target_d > 0.0 || overshot) {
         let room = model.road.ego_lane_end_s_m - (ego.x_m + model.length_m / 2.0);
         (room / END_LOOKAHEADS).max(MIN_END_LOOKAHEAD_M)
     } else {
@@ -169,11 +286,7 @@ pub fn command(
 /// the controllers track it (`None`: fewer than two cars).
 pub fn nearest_gap(ego_s_m: f64, cars: &[CarState]) -> Option<GapTrack> {
     cars.windows(2)
-        .map(|w| GapTrack {
-            centre_s_m: (w[1].rear_s_m() + w[0].front_s_m()) / 2.0,
-            speed_mps: (w[1].speed_mps + w[0].speed_mps) / 2.0,
-            ahead_rear_s_m: rear_ahead_of(ego_s_m, cars),
-        })
+        .map(|w| GapTrack::between(&w[0], &w[1]).with_car_ahead_of(ego_s_m, cars))
         .min_by(|a, b| {
             (a.centre_s_m - ego_s_m)
                 .abs()
@@ -201,6 +314,8 @@ mod tests {
             centre_s_m: 40.0,
             speed_mps: 5.0,
             ahead_rear_s_m: rear_s_m,
+            ahead_speed_mps: 0.0,
+            ahead_accel_mps2: 0.0,
         })
     }
 
@@ -239,6 +354,99 @@ mod tests {
         );
     }
 
+    /// Envelope network 3, nobody reacts, 5 m/s, 2.4 m gaps, stop-and-go, seed
+    /// 60000: nearly merged at 10.7 m/s as the wave braked the car ahead, the
+    /// ego fell back braking at 2 m/s² and ran into that car.
+    #[test]
+    fn the_fallback_brakes_as_hard_as_keeping_behind_the_car_ahead_in_its_path_needs() {
+        let p = PlannerParams::default();
+        // Front at 52.4; the car ahead's rear 3 m ahead at 2 m/s: 6 m/s to
+        // shed within 2 m needs 9 m/s².
+        let ahead = GapTrack {
+            centre_s_m: 40.0,
+            speed_mps: 5.0,
+            ahead_rear_s_m: 55.4,
+            ahead_speed_mps: 2.0,
+            ahead_accel_mps2: 0.0,
+        };
+        assert!((fallback_at(&p, 0.9, 8.0, Some(ahead)) + 9.0).abs() < 1e-9);
+        assert_eq!(
+            fallback_at(&p, -1.85, 8.0, Some(ahead)),
+            -p.fallback_decel_mps2,
+            "not in its path"
+        );
+        let faster = Some(GapTrack {
+            ahead_speed_mps: 9.0,
+            ..ahead
+        });
+        assert_eq!(
+            fallback_at(&p, 0.9, 8.0, faster),
+            -p.fallback_decel_mps2,
+            "it pulls away"
+        );
+        let far = Some(GapTrack {
+            ahead_rear_s_m: 200.0,
+            ..ahead
+        });
+        assert_eq!(fallback_at(&p, 0.9, 8.0, far), -p.fallback_decel_mps2, "far ahead");
+    }
+
+    /// Envelope network 3, paper thresholds, 2 m/s, 1.5 m gaps, stop-and-go,
+    /// seed 60000: committing behind a gap leader that braked at 3.6 m/s² for
+    /// the wave, the commit (which tracks the gap's centre) was predicted to run
+    /// into it; nothing but backing out stayed admissible, and the ego gave up a
+    /// 12 m gap whose follower was yielding.
+    #[test]
+    fn every_intention_brakes_to_keep_behind_the_car_ahead_in_its_path() {
+        let p = PlannerParams::default();
+        let model = ego_model();
+        let commit = p.intentions.iter().position(|i| i.name == "commit").expect("commit");
+        let gap = Some(GapTrack {
+            centre_s_m: 52.0,
+            speed_mps: 8.0,
+            ahead_rear_s_m: 55.4,
+            ahead_speed_mps: 2.0,
+            ahead_accel_mps2: 0.0,
+        });
+        let at = |d_m: f64| {
+            let ego = BicycleState {
+                x_m: 50.0,
+                y_m: d_m,
+                speed_mps: 8.0,
+                ..Default::default()
+            };
+            command(&p, &model, Controller::Intention(commit), &ego, gap).accel_mps2
+        };
+        assert!((at(1.0) + 9.0).abs() < 1e-9, "in its path: {}", at(1.0));
+        assert!(
+            at(-1.85) > -1.0,
+            "beside its lane it only tracks the gap: {}",
+            at(-1.85)
+        );
+        // Envelope network 1, nobody reacts, 2 m/s, 1.5 m gaps, stop-and-go,
+        // depth 3, seed 40002: shedding only the speed excess, the fallback
+        // braked no harder than the car ahead, which was braking at 3.3 m/s²
+        // for the wave, and the excess never went; it touched that car.
+        // At its speed 1 m behind a car braking at 3 m/s², the ego brakes as hard.
+        let braking = Some(GapTrack {
+            centre_s_m: 52.0,
+            speed_mps: 6.0,
+            ahead_rear_s_m: 53.4,
+            ahead_speed_mps: 6.0,
+            ahead_accel_mps2: -3.0,
+        });
+        let ego = BicycleState {
+            x_m: 50.0,
+            y_m: 1.0,
+            speed_mps: 6.0,
+            ..Default::default()
+        };
+        let a = command(&p, &model, Controller::Intention(commit), &ego, braking).accel_mps2;
+        assert!((a + 3.0).abs() < 1e-9, "{a}");
+        let fallback = command(&p, &model, Controller::Fallback, &ego, braking).accel_mps2;
+        assert!((fallback + 3.0).abs() < 1e-9, "{fallback}");
+    }
+
     /// The probe's acceleration for an ego at `d_m` and `speed_mps`, centre at
     /// s = 50, waiting for a gap 10 m behind that moves at 2 m/s.
     fn probe_accel_at(d_m: f64, speed_mps: f64, ahead_rear_s_m: f64) -> f64 {
@@ -254,6 +462,8 @@ mod tests {
             centre_s_m: 40.0,
             speed_mps: 2.0,
             ahead_rear_s_m,
+            ahead_speed_mps: 0.0,
+            ahead_accel_mps2: 0.0,
         };
         command(&p, &ego_model(), Controller::Intention(probe), &ego, Some(gap)).accel_mps2
     }
@@ -311,10 +521,10 @@ mod tests {
         let far = steer_at(100.0);
         let near = steer_at(200.0 - 2.4 - 9.0);
         assert!(far > 0.0 && near > 1.5 * far, "far {far}, near {near}");
-        // A waiting intention (into no lane) keeps its look-ahead.
+        // A waiting intention (into no lane) before its line keeps its look-ahead.
         let probe = p.intentions.iter().position(|i| i.name == "probe").expect("probe");
         let ego = BicycleState {
-            x_m: 200.0 - 2.4 - 9.0,
+            x_m: 200.0 - 2.4 - p.stop_margin_m - 0.5,
             y_m: -0.7,
             speed_mps: 2.0,
             ..Default::default()
@@ -326,10 +536,66 @@ mod tests {
         );
     }
 
+    /// Envelope network 1, paper thresholds, 8 m/s, 3.6 m gaps, stop-and-go,
+    /// depth 3 joint, seed 40002: a commit begun at the waiting line was given
+    /// up 1.1 m past it, at d = −1.49; past the line every waiting intention
+    /// braked to a standstill, so none could steer to its offset, and the ego
+    /// stood there, out of reach of almost every car's thresholds, to the timeout.
+    #[test]
+    fn past_its_waiting_line_a_waiting_intention_creeps_to_its_offset_within_half_the_reserve() {
+        let p = PlannerParams::default();
+        let model = ego_model();
+        let probe = p.intentions.iter().position(|i| i.name == "probe").expect("probe");
+        let probe_d = p.intentions[probe].lateral_d_m;
+        let line = 200.0 - p.stop_margin_m - 2.4;
+        // The gap is 10 m behind and stands: before its line the ego stands too.
+        let standing_gap = |x_m: f64| GapTrack {
+            centre_s_m: x_m - 10.0,
+            speed_mps: 0.0,
+            ahead_rear_s_m: f64::INFINITY,
+            ahead_speed_mps: 0.0,
+            ahead_accel_mps2: 0.0,
+        };
+        let at = |x_m: f64, d_m: f64| {
+            let ego = BicycleState {
+                x_m,
+                y_m: d_m,
+                ..Default::default()
+            };
+            command(&p, &model, Controller::Intention(probe), &ego, Some(standing_gap(x_m)))
+        };
+        assert!(
+            at(line - 1.0, -1.5).accel_mps2 <= 0.0,
+            "before the line it waits standing"
+        );
+        let past = at(line + 1.1, -1.5);
+        assert!(past.accel_mps2 > 0.0, "past it, it creeps: {}", past.accel_mps2);
+        let far = at(100.0, -1.5).steer_rad;
+        assert!(
+            past.steer_rad > 1.2 * far,
+            "and steers within the room left: {} vs {far}",
+            past.steer_rad
+        );
+        assert!(at(line + 1.1, probe_d).accel_mps2 <= 0.0, "at its offset it stands");
+        let half = 200.0 - p.stop_margin_m / 2.0 - 2.4;
+        assert!(at(half, -1.5).accel_mps2 < 0.0, "and never beyond half the reserve");
+        // The fallback and a move into the target lane are not waiting.
+        let creeping = BicycleState {
+            x_m: line + 1.1,
+            y_m: -1.5,
+            speed_mps: 0.5,
+            ..Default::default()
+        };
+        assert!(command(&p, &model, Controller::Fallback, &creeping, Some(standing_gap(line))).accel_mps2 < 0.0);
+    }
+
     #[test]
     fn the_car_ahead_is_the_nearest_in_front_of_the_ego_centre() {
         let cars = [car_at(0, 30.0), car_at(1, 49.0), car_at(2, 60.0), car_at(3, 80.0)];
-        assert_eq!(rear_ahead_of(50.0, &cars), 60.0 - 2.4);
-        assert_eq!(rear_ahead_of(90.0, &cars), f64::INFINITY);
+        let gap = GapTrack::between(&cars[0], &cars[1]);
+        let ahead = gap.with_car_ahead_of(50.0, &cars);
+        assert_eq!((ahead.ahead_rear_s_m, ahead.ahead_speed_mps), (60.0 - 2.4, 5.0));
+        assert_eq!(gap.with_car_ahead_of(90.0, &cars).ahead_rear_s_m, f64::INFINITY);
+        assert_eq!(ahead.centre_s_m, gap.centre_s_m, "the gap itself is kept");
     }
 }

@@ -24,7 +24,7 @@ use crate::world::{CarId, CarState, WorldView};
 use belief::{observe, AgentSnapshot, Beliefs};
 use decisions::DecisionSink;
 use game::GameResult;
-use intentions::{command, rear_ahead_of, Controller, EgoModel, GapTrack};
+use intentions::{command, Controller, EgoModel, GapTrack};
 use params::{InteractionMode, PlannerParams};
 use prediction::intention_probabilities;
 use rollout::{Interaction, SimWorld};
@@ -252,13 +252,8 @@ impl GameTreePlanner {
         let (f, l) = self.plan.gap?;
         let fi = view.cars.iter().position(|c| c.id == f)?;
         let li = view.cars.iter().position(|c| c.id == l)?;
-        let (fc, lc) = (view.cars[fi], view.cars[li]);
         Some((
-            GapTrack {
-                centre_s_m: (lc.rear_s_m() + fc.front_s_m()) / 2.0,
-                speed_mps: (lc.speed_mps + fc.speed_mps) / 2.0,
-                ahead_rear_s_m: rear_ahead_of(view.ego.s_m, view.cars),
-            },
+            GapTrack::between(&view.cars[fi], &view.cars[li]).with_car_ahead_of(view.ego.s_m, view.cars),
             fi,
         ))
     }

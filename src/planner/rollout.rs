@@ -3,7 +3,7 @@
 //! per its intention, every other car level-0 IDM on its leader, stepping at the
 //! control step and recording the smallest box distance and the first contact.
 
-use super::intentions::{command, rear_ahead_of, Controller, EgoModel, GapTrack};
+use super::intentions::{command, Controller, EgoModel, GapTrack};
 use super::params::PlannerParams;
 use super::prediction::{fitted_idm, AgentIntention};
 use crate::geom::contact::{car_box, in_path, reach_d_m, EgoBody};
@@ -140,13 +140,7 @@ impl Stretch {
 
 /// The target gap's track in `world`.
 pub fn gap_track(world: &SimWorld, it: &Interaction) -> GapTrack {
-    let f = &world.cars[it.follower].car;
-    let l = &world.cars[it.leader].car;
-    GapTrack {
-        centre_s_m: (l.rear_s_m() + f.front_s_m()) / 2.0,
-        speed_mps: (l.speed_mps + f.speed_mps) / 2.0,
-        ahead_rear_s_m: f64::INFINITY,
-    }
+    GapTrack::between(&world.cars[it.follower].car, &world.cars[it.leader].car)
 }
 
 /// Accelerations of the `live` rearmost cars (all when `live` is the car count)
@@ -366,12 +360,14 @@ pub fn simulate(
         binding: 0,
     };
     for k in 1..=steps {
-        let mut gap = gap_track(world, it);
-        // The fallback, and an intention's roll with the body over the marking,
-        // stop behind the car ahead.
-        if controller == Controller::Fallback || world.ego.y_m + model.width_m / 2.0 > 0.0 {
-            gap.ahead_rear_s_m = rear_ahead_of(world.ego.x_m, world.cars.iter().map(|c| &c.car));
-        }
+        // The fallback, and an intention with the body over the marking (or
+        // yawed towards it), keep behind the car ahead.
+        let reach = reach_d_m(world.ego.y_m, world.ego.heading_rad, model.length_m, model.width_m);
+        let gap = if controller == Controller::Fallback || reach > 0.0 {
+            gap_track(world, it).with_car_ahead_of(world.ego.x_m, world.cars.iter().map(|c| &c.car))
+        } else {
+            gap_track(world, it)
+        };
         let input = command(p, model, controller, &world.ego, Some(gap));
         out.binding |= accelerations(p, world, model, it, (live, start_step + k - 1, dt_s), scratch);
         let applied = model.bike.limit(world.ego.steer_rad, input, dt_s);
@@ -406,8 +402,9 @@ mod tests {
         // Envelope, network 1, 3.5 m/s, 1.5 m gaps, stop-and-go, seed 40000: the
         // ego crept at 0.1 m/s into a stopped gap leader 2 cm ahead; from a start
         // within 1 cm the old threshold was zero, which no distance is below.
-        // (The ego's own roll now stops short of a car ahead in its path; here
-        // it tracks a gap beyond that car, which drives it on.)
+        // (The ego's own roll now stops short of a car ahead in its path, and
+        // every controller brakes to keep behind it; here it tracks a gap
+        // beyond that car at 0.5 m/s, more than it can shed in 5 cm.)
         let p = PlannerParams::default();
         let model = ego_model();
         for start_m in [0.004, 0.015, 0.05] {
@@ -417,7 +414,7 @@ mod tests {
             let ego = BicycleState {
                 x_m: 100.0,
                 y_m: 1.85,
-                speed_mps: 0.1,
+                speed_mps: 0.5,
                 ..Default::default()
             };
             let mut world = SimWorld::new(&p, ego, &[ahead, beyond]);

@@ -20,17 +20,30 @@ use std::collections::{BTreeMap, BTreeSet};
 /// deceleration of a passenger car).
 pub const GUARD_MAX_DECEL_MPS2: f64 = 9.0;
 
+/// The guard takes a car this long before the ego's box would reach into its
+/// path at the ego's present lateral speed, s: a car close behind needs the
+/// time to brake before the ego is in its way.
+pub const GUARD_ANTICIPATION_S: f64 = 0.5;
+
 /// Index in `cars` (sorted by `s`) of the nearest car behind the ego's centre
-/// whose path the ego's box reaches into, or comes within [`IN_PATH_MARGIN_M`] of.
-pub fn threatened_car(ego: &EgoState, length_m: f64, width_m: f64, cars: &[CarState]) -> Option<usize> {
+/// whose path the ego's box reaches into, or comes within [`IN_PATH_MARGIN_M`]
+/// of (`true`), or will within [`GUARD_ANTICIPATION_S`] at its present lateral
+/// speed (`false`).
+pub fn threatened_car(ego: &EgoState, length_m: f64, width_m: f64, cars: &[CarState]) -> Option<(usize, bool)> {
     let behind = cars.iter().rposition(|c| c.s_m < ego.s_m)?;
     let c = &cars[behind];
-    in_path(ego_reach_towards_target_m(ego, length_m, width_m), c.d_m, c.width_m).then_some(behind)
+    let reach = ego_reach_towards_target_m(ego, length_m, width_m);
+    if in_path(reach, c.d_m, c.width_m) {
+        return Some((behind, true));
+    }
+    let lateral_mps = (ego.speed_mps * ego.heading_rad.sin()).max(0.0);
+    in_path(reach + lateral_mps * GUARD_ANTICIPATION_S, c.d_m, c.width_m).then_some((behind, false))
 }
 
 /// Acceleration, m/s², of the car at `i` kept behind the ego: the smaller of
-/// its own IDM on its leader and IDM behind the ego's rear bumper, never below
-/// a stop within the step.
+/// its own IDM on its leader and IDM behind the ego's rear bumper, braking at
+/// most `max_decel_mps2` (positive), never below a stop within the step.
+#[allow(clippy::too_many_arguments)]
 pub fn guard_accel_mps2(
     p: &ThresholdParams,
     own: &IdmParams,
@@ -38,6 +51,7 @@ pub fn guard_accel_mps2(
     ego_length_m: f64,
     cars: &[CarState],
     i: usize,
+    max_decel_mps2: f64,
     dt_s: f64,
 ) -> f64 {
     let c = &cars[i];
@@ -56,8 +70,8 @@ pub fn guard_accel_mps2(
         Some(ego_ahead),
     ));
     let stop = -c.speed_mps / dt_s;
-    a.clamp(-GUARD_MAX_DECEL_MPS2, own.max_accel_mps2.max(0.0))
-        .max(stop.max(-GUARD_MAX_DECEL_MPS2))
+    a.clamp(-max_decel_mps2, own.max_accel_mps2.max(0.0))
+        .max(stop.max(-max_decel_mps2))
 }
 
 /// A traffic model with the safety guard applied after it.
@@ -102,9 +116,17 @@ impl<M: TrafficModel> Guarded<M> {
         dt_s: f64,
         step: &mut TrafficStep,
     ) {
-        let now = threatened_car(ego, length_m, width_m, cars).map(|i| {
+        let now = threatened_car(ego, length_m, width_m, cars).map(|(i, in_its_path)| {
             let c = cars[i].id;
-            let a = guard_accel_mps2(&self.params, &self.own(c), ego, length_m, cars, i, dt_s);
+            // Before the ego is in its path the car brakes for it no harder
+            // than the traffic model lets a car brake; in its path, up to
+            // SUMO's emergency deceleration.
+            let max_decel = if in_its_path {
+                GUARD_MAX_DECEL_MPS2
+            } else {
+                self.params.max_decel_mps2.min(GUARD_MAX_DECEL_MPS2)
+            };
+            let a = guard_accel_mps2(&self.params, &self.own(c), ego, length_m, cars, i, max_decel, dt_s);
             match step.accelerations.iter_mut().find(|(id, _)| *id == c) {
                 Some(cmd) => cmd.1 = cmd.1.min(a),
                 None => step.accelerations.push((c, a)),
@@ -204,7 +226,7 @@ mod tests {
     #[test]
     fn the_threatened_car_is_the_nearest_behind_with_the_ego_in_its_path() {
         let cars = [car(3, 10.0), car(2, 20.0), car(1, 40.0)];
-        assert_eq!(threatened_car(&straddling(30.0), 4.8, 1.9, &cars), Some(1));
+        assert_eq!(threatened_car(&straddling(30.0), 4.8, 1.9, &cars), Some((1, true)));
         assert_eq!(threatened_car(&straddling(5.0), 4.8, 1.9, &cars), None, "nobody behind");
         let in_lane = EgoState {
             d_m: -1.85,
@@ -217,9 +239,42 @@ mod tests {
             heading_rad: 0.0,
             ..straddling(30.0)
         };
-        assert_eq!(threatened_car(&at(-0.09), 4.8, 1.9, &cars), Some(1));
+        assert_eq!(threatened_car(&at(-0.09), 4.8, 1.9, &cars), Some((1, true)));
         assert_eq!(threatened_car(&at(-0.11), 4.8, 1.9, &cars), None);
         assert_eq!(threatened_car(&at(-0.2), 4.8, 1.9, &cars), None, "probe keeps 0.15 m");
+    }
+
+    /// Envelope network 1, every car blocks, 3.5 m/s, 9.6 m gaps, seed 60002:
+    /// steering across at 17°, the ego's box reached the blocking car's path
+    /// when that car's front was already past the ego's rear as SUMO sees it.
+    #[test]
+    fn a_car_is_guarded_before_an_ego_moving_across_reaches_its_path() {
+        let cars = [car(3, 10.0), car(2, 20.0), car(1, 40.0)];
+        // The near side's margin at 0.85 m.
+        let moving = |speed_mps: f64, heading_rad: f64| EgoState {
+            s_m: 30.0,
+            d_m: -0.3,
+            heading_rad,
+            speed_mps,
+            ..Default::default()
+        };
+        // At 0.05 rad the reach is 0.77 m; at 5 m/s across, 0.125 m more in 0.5 s.
+        assert_eq!(threatened_car(&moving(0.0, 0.05), 4.8, 1.9, &cars), None, "standing");
+        assert_eq!(
+            threatened_car(&moving(5.0, 0.05), 4.8, 1.9, &cars),
+            Some((1, false)),
+            "moving across"
+        );
+        assert_eq!(
+            threatened_car(&moving(5.0, -0.05), 4.8, 1.9, &cars),
+            None,
+            "moving away"
+        );
+        assert_eq!(
+            threatened_car(&moving(1.0, 0.05), 4.8, 1.9, &cars),
+            None,
+            "slowly across"
+        );
     }
 
     #[test]
@@ -247,6 +302,32 @@ mod tests {
         let s = g.control(&clear, 4.8, 1.9, &[c, car(2, 20.0 + 4.8 + eq)], 0.1);
         assert_eq!(s.releases, vec![CarId(1)]);
         assert!(s.accelerations.is_empty());
+    }
+
+    /// Envelope network 1, every car yields, 5 m/s, 9.6 m gaps, seed 40002:
+    /// taken half a second early, a yielding car 3 m behind an ego moving across
+    /// braked at 9 m/s² for it, where the model's own yield brakes at most 4.5.
+    #[test]
+    fn a_car_taken_before_the_ego_is_in_its_path_brakes_no_harder_than_the_model_lets_it() {
+        let p = ThresholdParams::default();
+        let mut c = car(1, 24.0);
+        c.speed_mps = 8.0;
+        let ego_at = |d_m: f64| EgoState {
+            s_m: 30.0,
+            d_m,
+            heading_rad: 0.05,
+            speed_mps: 5.0,
+            ..Default::default()
+        };
+        let accel = |ego: &EgoState| {
+            let mut g = Guarded::new((), p.clone(), BTreeMap::new());
+            let s = g.control(ego, 4.8, 1.9, &[c], 0.1);
+            s.accelerations.iter().find(|(id, _)| *id == CarId(1)).map(|a| a.1)
+        };
+        assert_eq!(threatened_car(&ego_at(-0.3), 4.8, 1.9, &[c]), Some((0, false)));
+        assert_eq!(accel(&ego_at(-0.3)), Some(-p.max_decel_mps2), "anticipated");
+        assert_eq!(threatened_car(&ego_at(-0.1), 4.8, 1.9, &[c]), Some((0, true)));
+        assert_eq!(accel(&ego_at(-0.1)), Some(-GUARD_MAX_DECEL_MPS2), "in its path");
     }
 
     #[test]
