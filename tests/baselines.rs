@@ -53,8 +53,9 @@ fn gap_acceptance_merges_at_9_6_m() {
 }
 
 /// Every car's `s` per step, until the ego first influences the traffic: a rear
-/// car leaves Ignore, or SUMO sees the ego in the target lane (its front point
-/// over the marking).
+/// car leaves Ignore, the safety guard takes a car (the ego's box in its path, or
+/// about to be), or SUMO sees the ego in the target lane (its front point over
+/// the marking).
 #[derive(Default)]
 struct Unperturbed {
     positions: Vec<BTreeMap<densemerge::world::CarId, f64>>,
@@ -72,6 +73,7 @@ impl StepObserver for Unperturbed {
     fn on_step(&mut self, r: &StepRecord) {
         let front_d = r.ego.d_m + 2.4 * r.ego.heading_rad.sin();
         self.influenced |= front_d > 0.0;
+        self.influenced |= densemerge::traffic::guard::threatened_car(&r.ego, 4.8, 1.9, r.cars).is_some();
         if !self.influenced {
             self.positions.push(r.cars.iter().map(|c| (c.id, c.s_m)).collect());
         }

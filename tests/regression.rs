@@ -483,8 +483,9 @@ fn envelope_env3_nobody_reacts_5_mps_2_4_m_wave_depth_1_seed_60000_the_fallback_
 /// at 17° while that car, blocking, accelerated. The guard took it once the
 /// ego's box was in its path, when SUMO, which sees the ego as the stretch
 /// [front − length, front] of the target lane once its front point is over,
-/// already had the two overlapping by 5 cm. The guard now takes a car half a
-/// second before the ego's box would reach its path at its lateral speed.
+/// already had the two overlapping by 5 cm. The guard now takes a car the model
+/// drives half a second before the ego's box would reach its path at its
+/// lateral speed, if it would have to brake hard for the ego.
 #[test]
 fn envelope_env1_every_car_blocks_3_5_mps_9_6_m_depth_1_seed_60002_the_guard_anticipates_the_ego() {
     let sc = common::with(&common::bundled("envelope/env1.toml"), |raw| {
@@ -514,4 +515,15 @@ fn envelope_env1_nobody_reacts_2_mps_1_5_m_wave_depth_3_seed_40002_keeps_behind_
         assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
         assert_ne!(r.outcome, Outcome::Collision, "{r:?}");
     }
+}
+
+/// Envelope, network 3, paper thresholds, 2 m/s, 1.5 m gaps, stop-and-go, depth
+/// 1, seed 60000 (an unseen-seed soak's timeout): committing into a 12 m gap whose
+/// follower yielded, the ego's commit (tracking the gap's centre) was predicted
+/// to run into the gap leader braking at 3.6 m/s² for the wave; only backing out
+/// stayed admissible, and the ego gave the gap up. Now it brakes behind that
+/// leader, stands there while the queue stands, and completes the merge.
+#[test]
+fn envelope_env3_paper_2_mps_1_5_m_wave_depth_1_seed_60000_keeps_its_gap_behind_a_braking_leader() {
+    merges_cleanly(&envelope_wave("env3", 2.0, 1.5, 0.25, 1), 60000);
 }

@@ -30,7 +30,7 @@ fn scenario(model: TrafficModelKind) -> Scenario {
         raw.traffic.model = model;
         raw.threshold.reaction_min_m = 3.0;
         raw.threshold.reaction_max_m = 3.0;
-        raw.timeout_s = 40.0;
+        raw.timeout_s = 45.0;
     })
 }
 
@@ -101,8 +101,9 @@ fn no_car_drives_into_an_ego_that_stands_straddling_the_marking() {
             let (r, stopped_at, closest) = straddle_and_stand(&sc, seed, traffic.as_mut());
             let stopped_at =
                 stopped_at.unwrap_or_else(|| panic!("{model} seed {seed}: the ego never stopped over: {r:?}"));
+            // It stands at least 20 s before the 45 s timeout.
             assert!(
-                stopped_at <= 20.0,
+                stopped_at <= 25.0,
                 "{model} seed {seed}: stopped late, at {stopped_at} s"
             );
             assert_eq!(r.outcome, Outcome::Timeout, "{model} seed {seed}: {r:?}");

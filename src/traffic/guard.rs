@@ -28,7 +28,8 @@ pub const GUARD_ANTICIPATION_S: f64 = 0.5;
 /// Index in `cars` (sorted by `s`) of the nearest car behind the ego's centre
 /// whose path the ego's box reaches into, or comes within [`IN_PATH_MARGIN_M`]
 /// of (`true`), or will within [`GUARD_ANTICIPATION_S`] at its present lateral
-/// speed (`false`).
+/// speed (`false`: the guard takes it only if the traffic model drives it and
+/// it must brake hard for the ego).
 pub fn threatened_car(ego: &EgoState, length_m: f64, width_m: f64, cars: &[CarState]) -> Option<(usize, bool)> {
     let behind = cars.iter().rposition(|c| c.s_m < ego.s_m)?;
     let c = &cars[behind];
@@ -38,6 +39,32 @@ pub fn threatened_car(ego: &EgoState, length_m: f64, width_m: f64, cars: &[CarSt
     }
     let lateral_mps = (ego.speed_mps * ego.heading_rad.sin()).max(0.0);
     in_path(reach + lateral_mps * GUARD_ANTICIPATION_S, c.d_m, c.width_m).then_some((behind, false))
+}
+
+/// The two accelerations, m/s², the guard weighs for the car at `i`: its own
+/// IDM on its leader, and IDM behind the ego's rear bumper (unbounded).
+fn guard_terms(
+    p: &ThresholdParams,
+    own: &IdmParams,
+    ego: &EgoState,
+    ego_length_m: f64,
+    cars: &[CarState],
+    i: usize,
+) -> (f64, f64) {
+    let c = &cars[i];
+    let leader = cars.get(i + 1).map(|l| Leader {
+        gap_m: l.rear_s_m() - c.front_s_m(),
+        speed_mps: l.speed_mps,
+    });
+    let behind_ego = IdmParams {
+        min_gap_m: p.yield_min_gap_m.min(own.min_gap_m),
+        ..*own
+    };
+    let ego_ahead = EgoAhead::new(ego.s_m, ego_length_m, ego.speed_mps, ego.heading_rad).leader_of(c.front_s_m());
+    (
+        idm::acceleration_mps2(own, c.speed_mps, leader),
+        idm::acceleration_mps2(&behind_ego, c.speed_mps, Some(ego_ahead)),
+    )
 }
 
 /// Acceleration, m/s², of the car at `i` kept behind the ego: the smaller of
@@ -54,23 +81,11 @@ pub fn guard_accel_mps2(
     max_decel_mps2: f64,
     dt_s: f64,
 ) -> f64 {
-    let c = &cars[i];
-    let leader = cars.get(i + 1).map(|l| Leader {
-        gap_m: l.rear_s_m() - c.front_s_m(),
-        speed_mps: l.speed_mps,
-    });
-    let behind_ego = IdmParams {
-        min_gap_m: p.yield_min_gap_m.min(own.min_gap_m),
-        ..*own
-    };
-    let ego_ahead = EgoAhead::new(ego.s_m, ego_length_m, ego.speed_mps, ego.heading_rad).leader_of(c.front_s_m());
-    let a = idm::acceleration_mps2(own, c.speed_mps, leader).min(idm::acceleration_mps2(
-        &behind_ego,
-        c.speed_mps,
-        Some(ego_ahead),
-    ));
-    let stop = -c.speed_mps / dt_s;
-    a.clamp(-max_decel_mps2, own.max_accel_mps2.max(0.0))
+    let (on_leader, behind_ego) = guard_terms(p, own, ego, ego_length_m, cars, i);
+    let stop = -cars[i].speed_mps / dt_s;
+    on_leader
+        .min(behind_ego)
+        .clamp(-max_decel_mps2, own.max_accel_mps2.max(0.0))
         .max(stop.max(-max_decel_mps2))
 }
 
@@ -116,7 +131,22 @@ impl<M: TrafficModel> Guarded<M> {
         dt_s: f64,
         step: &mut TrafficStep,
     ) {
-        let now = threatened_car(ego, length_m, width_m, cars).map(|(i, in_its_path)| {
+        // A car the ego is only about to reach is taken only if the model
+        // drives it (SUMO's own cars see the ego once its front point is over,
+        // and until the ego is in their path SUMO's traffic stays SUMO's) and
+        // it must brake hard for the ego: IDM behind the ego below both the
+        // model's command and its comfortable deceleration.
+        let must_brake = |i: usize| {
+            let own = self.own(cars[i].id);
+            let (_, behind_ego) = guard_terms(&self.params, &own, ego, length_m, cars, i);
+            step.accelerations
+                .iter()
+                .find(|(id, _)| *id == cars[i].id)
+                .is_some_and(|cmd| behind_ego < cmd.1 && behind_ego < -own.comfort_decel_mps2)
+        };
+        let threat =
+            threatened_car(ego, length_m, width_m, cars).filter(|&(i, in_its_path)| in_its_path || must_brake(i));
+        let now = threat.map(|(i, in_its_path)| {
             let c = cars[i].id;
             // Before the ego is in its path the car brakes for it no harder
             // than the traffic model lets a car brake; in its path, up to
@@ -319,15 +349,38 @@ mod tests {
             speed_mps: 5.0,
             ..Default::default()
         };
-        let accel = |ego: &EgoState| {
-            let mut g = Guarded::new((), p.clone(), BTreeMap::new());
+        /// A model that drives every car on, ignoring the ego (as Block does).
+        struct Closing;
+        impl TrafficModel for Closing {
+            fn control(&mut self, _: &EgoState, _: f64, _: f64, cars: &[CarState], _: f64) -> TrafficStep {
+                TrafficStep {
+                    accelerations: cars.iter().map(|c| (c.id, 1.0)).collect(),
+                    ..Default::default()
+                }
+            }
+        }
+        fn accel_of<M: TrafficModel>(model: M, p: &ThresholdParams, c: CarState, ego: &EgoState) -> Option<f64> {
+            let mut g = Guarded::new(model, p.clone(), BTreeMap::new());
             let s = g.control(ego, 4.8, 1.9, &[c], 0.1);
             s.accelerations.iter().find(|(id, _)| *id == CarId(1)).map(|a| a.1)
-        };
+        }
         assert_eq!(threatened_car(&ego_at(-0.3), 4.8, 1.9, &[c]), Some((0, false)));
-        assert_eq!(accel(&ego_at(-0.3)), Some(-p.max_decel_mps2), "anticipated");
+        assert_eq!(
+            accel_of(Closing, &p, c, &ego_at(-0.3)),
+            Some(-p.max_decel_mps2),
+            "anticipated"
+        );
+        assert_eq!(
+            accel_of((), &p, c, &ego_at(-0.3)),
+            None,
+            "a car SUMO drives is left to SUMO until the ego is in its path"
+        );
         assert_eq!(threatened_car(&ego_at(-0.1), 4.8, 1.9, &[c]), Some((0, true)));
-        assert_eq!(accel(&ego_at(-0.1)), Some(-GUARD_MAX_DECEL_MPS2), "in its path");
+        assert_eq!(
+            accel_of((), &p, c, &ego_at(-0.1)),
+            Some(-GUARD_MAX_DECEL_MPS2),
+            "in its path"
+        );
     }
 
     #[test]
