@@ -67,22 +67,18 @@ fn guard_terms(
     )
 }
 
-/// Acceleration, m/s², of the car at `i` kept behind the ego: the smaller of
-/// its own IDM on its leader and IDM behind the ego's rear bumper, braking at
-/// most `max_decel_mps2` (positive), never below a stop within the step.
-#[allow(clippy::too_many_arguments)]
-pub fn guard_accel_mps2(
-    p: &ThresholdParams,
+/// Acceleration, m/s², of a car at `speed_mps` kept behind the ego: the smaller
+/// of its two [`guard_terms`], braking at most `max_decel_mps2` (positive) and
+/// accelerating at most as its own IDM `own` does, never below a stop within the
+/// step.
+fn guard_accel_mps2(
+    (on_leader, behind_ego): (f64, f64),
     own: &IdmParams,
-    ego: &EgoState,
-    ego_length_m: f64,
-    cars: &[CarState],
-    i: usize,
+    speed_mps: f64,
     max_decel_mps2: f64,
     dt_s: f64,
 ) -> f64 {
-    let (on_leader, behind_ego) = guard_terms(p, own, ego, ego_length_m, cars, i);
-    let stop = -cars[i].speed_mps / dt_s;
+    let stop = -speed_mps / dt_s;
     on_leader
         .min(behind_ego)
         .clamp(-max_decel_mps2, own.max_accel_mps2.max(0.0))
@@ -156,7 +152,9 @@ impl<M: TrafficModel> Guarded<M> {
             } else {
                 self.params.max_decel_mps2.min(GUARD_MAX_DECEL_MPS2)
             };
-            let a = guard_accel_mps2(&self.params, &self.own(c), ego, length_m, cars, i, max_decel, dt_s);
+            let own = self.own(c);
+            let terms = guard_terms(&self.params, &own, ego, length_m, cars, i);
+            let a = guard_accel_mps2(terms, &own, cars[i].speed_mps, max_decel, dt_s);
             match step.accelerations.iter_mut().find(|(id, _)| *id == c) {
                 Some(cmd) => cmd.1 = cmd.1.min(a),
                 None => step.accelerations.push((c, a)),
