@@ -52,10 +52,30 @@ fn check(key: &str, v: f64, lo: f64, hi: f64, open_lo: bool) -> Result<(), Param
         Ok(())
     } else {
         let bracket = if open_lo { "(" } else { "[" };
-        Err(ParamError::new(
-            key,
-            format!("expected a value in {bracket}{lo}, {hi}], got {v}"),
-        ))
+        let got = number(v);
+        let expected = if hi == f64::MAX {
+            let relation = if open_lo { "above" } else { "at least" };
+            format!("expected a number {relation} {}, got {got}", number(lo))
+        } else {
+            format!(
+                "expected a value in {bracket}{}, {}], got {got}",
+                number(lo),
+                number(hi)
+            )
+        };
+        Err(ParamError::new(key, expected))
+    }
+}
+
+/// `v` as a user reads it in an error: plain for ordinary magnitudes
+/// (`0.25`, `120`), in scientific notation for very large or very small ones
+/// (`1e300`, `1e-9`), so that a message stays one short line.
+pub fn number(v: f64) -> String {
+    let magnitude = v.abs();
+    if v.is_finite() && v != 0.0 && !(1e-4..1e6).contains(&magnitude) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
     }
 }
 
@@ -73,6 +93,12 @@ mod tests {
             assert!(e.expected.contains("[0, 1]"), "{e}");
         }
         assert!(positive("k", 1e-9).is_ok() && positive("k", 0.0).is_err());
+        let e = positive("k", -2.0).expect_err("refused");
+        assert_eq!(e.expected, "expected a number above 0, got -2");
+        let e = in_range("k", 1e300, 0.0, 86400.0).expect_err("refused");
+        assert_eq!(e.expected, "expected a value in [0, 86400], got 1e300");
+        assert_eq!(number(1e-9), "1e-9");
+        assert_eq!(number(0.25), "0.25");
         assert_eq!(
             ParamError::new("gap_m", "x").within("traffic").to_string(),
             "key 'traffic.gap_m': x"

@@ -1,9 +1,10 @@
 //! Output paths, checked before any work starts: a file path must not be a
 //! folder, its folder must exist and take new files; a folder path must not be
-//! a file. Every failure is bad input (exit 2) naming the flag and the path.
+//! a file; no two outputs and no output and input are one file (however each
+//! is spelt). Every failure is bad input (exit 2) naming the flag and the path.
 
 use crate::bad_input::bad_input;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// The folder `path` would be written in.
 fn folder_of(path: &Path) -> &Path {
@@ -67,16 +68,44 @@ pub fn check_folder(flag: &str, dir: &Path) -> anyhow::Result<()> {
     }
 }
 
+/// The file `path` names, one spelling per file: its canonical path where it
+/// exists, else its folder's canonical path joined with its name (so `a.csv`,
+/// `./a.csv` and a symbolic link to it are one file).
+fn identity(path: &Path) -> PathBuf {
+    if let Ok(p) = path.canonicalize() {
+        return p;
+    }
+    match (folder_of(path).canonicalize(), path.file_name()) {
+        (Ok(dir), Some(name)) => dir.join(name),
+        _ => path.to_path_buf(),
+    }
+}
+
 /// `path` names no other file of the same command (two flags writing one file).
 pub fn check_distinct(paths: &[(&str, &Path)]) -> anyhow::Result<()> {
     for (i, (flag_a, a)) in paths.iter().enumerate() {
         for (flag_b, b) in &paths[i + 1..] {
-            if a == b {
+            if identity(a) == identity(b) {
                 return Err(bad_input(format!(
                     "{}: {flag_a} and {flag_b} name the same file",
                     a.display()
                 )));
             }
+        }
+    }
+    Ok(())
+}
+
+/// No output (`flag`, path) is one of the files the command reads (`what`,
+/// path), e.g. `--out` naming the scenario it runs.
+pub fn check_not_inputs(outputs: &[(&str, &Path)], inputs: &[(&str, &Path)]) -> anyhow::Result<()> {
+    for (flag, out) in outputs {
+        let out_id = identity(out);
+        if let Some((what, _)) = inputs.iter().find(|(_, input)| identity(input) == out_id) {
+            return Err(bad_input(format!(
+                "{}: {flag}: it is {what} this command reads, expected another file",
+                out.display()
+            )));
         }
     }
     Ok(())
@@ -98,5 +127,17 @@ mod tests {
         assert!(check_folder("--out-dir", &dir.path().join("new")).is_ok());
         assert!(check_folder("--out-dir", &dir.path().join("no/such")).is_err());
         assert!(check_distinct(&[("--out", &file), ("--trace", &file)]).is_err());
+        let spelt_otherwise = dir.path().join(".").join("a.csv");
+        assert!(check_distinct(&[("--out", &file), ("--trace", &spelt_otherwise)]).is_err());
+        let new = dir.path().join("new.csv");
+        let new_otherwise = dir.path().join(".").join("new.csv");
+        assert!(check_distinct(&[("--out", &new), ("--trace", &new_otherwise)]).is_err());
+        assert!(check_distinct(&[("--out", &file), ("--trace", &new)]).is_ok());
+        let e = check_not_inputs(&[("--out", &spelt_otherwise)], &[("the scenario", &file)]).expect_err("refused");
+        assert!(
+            e.to_string().contains("--out: it is the scenario this command reads"),
+            "{e}"
+        );
+        assert!(check_not_inputs(&[("--out", &new)], &[("the scenario", &file)]).is_ok());
     }
 }

@@ -58,6 +58,11 @@ impl BatchRun {
         let out = output_path(opts, &spec.name)?;
         let journal_file = journal_path(&out);
         outputs::check_file("--out", &journal_file)?;
+        let mut inputs: Vec<(&str, &Path)> = vec![("the batch spec", opts.spec.as_path())];
+        for sc in spec.scenarios.values() {
+            inputs.extend(sc.input_files());
+        }
+        outputs::check_not_inputs(&[("--out", &out), ("--out", &journal_file)], &inputs)?;
         // SUMO must take every scenario file before any episode runs (one case
         // each: `[[vary]]` cases change keys, not SUMO's files).
         let mut probed = BTreeSet::new();

@@ -10,7 +10,7 @@ use densemerge::runner::{run_scenario, RunOptions};
 use densemerge::scenario;
 use densemerge::world::CarId;
 use std::collections::BTreeMap;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 /// Run one episode and draw its time-space diagram.
@@ -25,7 +25,8 @@ pub struct PlotEpisodeArgs {
     /// Seed (overrides the scenario's `seed`).
     #[arg(long)]
     seed: Option<u64>,
-    /// Output path without extension (default: out/<scenario>-seed<N>-spacetime).
+    /// Output path without extension; `.svg` and `.png` are added (a given
+    /// `.svg` or `.png` is dropped first). Default: out/<scenario>-seed<N>-spacetime.
     #[arg(long, value_name = "STEM")]
     out: Option<PathBuf>,
 }
@@ -63,6 +64,20 @@ impl StepObserver for Collector {
     }
 }
 
+/// `stem` with `.ext` added to its whole name (a dot inside, as in `gap-4.8`,
+/// is kept), after dropping an `.svg` or `.png` the user gave.
+fn with_suffix(stem: &Path, ext: &str) -> PathBuf {
+    let given = stem.extension().and_then(|e| e.to_str());
+    let base = if matches!(given, Some("svg" | "png")) {
+        stem.with_extension("")
+    } else {
+        stem.to_path_buf()
+    };
+    let mut name = base.into_os_string();
+    name.push(format!(".{ext}"));
+    PathBuf::from(name)
+}
+
 pub(super) fn run(args: PlotEpisodeArgs) -> anyhow::Result<ExitCode> {
     let sc = scenario::load(&args.scenario).map_err(bad_input)?;
     let seed = args.seed.unwrap_or(sc.seed());
@@ -76,9 +91,10 @@ pub(super) fn run(args: PlotEpisodeArgs) -> anyhow::Result<ExitCode> {
             std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
         }
     }
-    let (svg, png) = (stem.with_extension("svg"), stem.with_extension("png"));
+    let (svg, png) = (with_suffix(&stem, "svg"), with_suffix(&stem, "png"));
     outputs::check_file("--out", &svg)?;
     outputs::check_file("--out", &png)?;
+    outputs::check_not_inputs(&[("--out", &svg), ("--out", &png)], &sc.input_files())?;
     let mut col = Collector::default();
     let report =
         run_scenario(&sc, seed, &RunOptions::default(), Box::new(()), &mut col).map_err(sim_error_in(sc.file()))?;
@@ -106,4 +122,19 @@ pub(super) fn run(args: PlotEpisodeArgs) -> anyhow::Result<ExitCode> {
         stem.display()
     );
     Ok(ExitCode::SUCCESS)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_suffix_is_added_to_the_whole_name() {
+        assert_eq!(
+            with_suffix(Path::new("p/gap-4.8"), "svg"),
+            PathBuf::from("p/gap-4.8.svg")
+        );
+        assert_eq!(with_suffix(Path::new("p/a.png"), "svg"), PathBuf::from("p/a.svg"));
+        assert_eq!(with_suffix(Path::new("a.svg"), "png"), PathBuf::from("a.png"));
+    }
 }

@@ -12,7 +12,7 @@ use densemerge::report::row::EpisodeRow;
 use densemerge::report::summary::{cells, dedup, spread, Cell};
 use densemerge::report::table::markdown;
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 /// Summarise result CSVs into tables, confidence intervals and plots.
@@ -125,6 +125,16 @@ fn read_rows(results: &[PathBuf]) -> anyhow::Result<Vec<EpisodeRow>> {
     Ok(rows)
 }
 
+/// The files a report writes in its folder.
+const REPORT_FILES: [&str; 6] = [
+    "report.md",
+    "cells.csv",
+    "merge_times.svg",
+    "merge_times.png",
+    "merge_time_cdf.svg",
+    "merge_time_cdf.png",
+];
+
 pub(super) fn run(args: ReportArgs) -> anyhow::Result<ExitCode> {
     let rows = read_rows(&args.results)?;
     let rows = dedup(rows);
@@ -143,6 +153,10 @@ pub(super) fn run(args: ReportArgs) -> anyhow::Result<ExitCode> {
         first.with_file_name(format!("{stem}-report"))
     });
     outputs::check_folder("--out-dir", &out_dir)?;
+    let written: Vec<PathBuf> = REPORT_FILES.iter().map(|f| out_dir.join(f)).collect();
+    let written: Vec<(&str, &Path)> = written.iter().map(|p| ("--out-dir", p.as_path())).collect();
+    let read: Vec<(&str, &Path)> = args.results.iter().map(|p| ("a result CSV", p.as_path())).collect();
+    outputs::check_not_inputs(&written, &read)?;
     let cells = cells(&rows);
     let mut md = markdown(&rows, &cells);
     if !args.by.is_empty() {

@@ -72,6 +72,7 @@ pub fn run_episode_with_files(
         outputs::check_file(flag, p)?;
     }
     outputs::check_distinct(&named)?;
+    outputs::check_not_inputs(&named, &sc.input_files())?;
     let sumo_file = |path: &Option<PathBuf>, what: &str| -> anyhow::Result<Option<AtomicFile>> {
         path.as_deref()
             .map(AtomicFile::create)

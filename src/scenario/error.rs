@@ -58,7 +58,18 @@ impl ScenarioError {
                 .unwrap_or_default();
             let key = line.split('=').next().unwrap_or_default().trim();
             let header = line.trim().strip_prefix('[').and_then(|l| l.split(']').next());
-            message = if let Some(name) = header.filter(|_| !line.contains('=')) {
+            let missing = e
+                .message()
+                .strip_prefix("missing field `")
+                .and_then(|m| m.split('`').next());
+            message = if let Some(field) = missing {
+                // The span is the whole table that lacks the field.
+                let within = match header.filter(|_| !line.contains('=')) {
+                    Some(name) => format!("{}.", name.trim_matches(['[', ']', ' '])),
+                    None => table,
+                };
+                format!("key '{within}{field}': missing, expected a value for it")
+            } else if let Some(name) = header.filter(|_| !line.contains('=')) {
                 format!(
                     "line {line_no}: table '{}': {message}",
                     name.trim_matches(['[', ']', ' '])
@@ -70,5 +81,45 @@ impl ScenarioError {
             };
         }
         Self::Syntax { file, message }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn message_of(text: &str) -> String {
+        #[derive(Debug, serde::Deserialize)]
+        #[allow(dead_code)]
+        struct Shape {
+            name: String,
+            seed_sets: u32,
+            traffic: Option<Traffic>,
+        }
+        #[derive(Debug, serde::Deserialize)]
+        #[serde(deny_unknown_fields)]
+        #[allow(dead_code)]
+        struct Traffic {
+            speed_mps: f64,
+        }
+        let e = toml::from_str::<Shape>(text).expect_err("refused");
+        ScenarioError::from_toml(PathBuf::from("s.toml"), text, &e).to_string()
+    }
+
+    #[test]
+    fn a_missing_key_is_named_not_the_first_key_of_its_table() {
+        assert_eq!(
+            message_of("name = \"x\"\n"),
+            "s.toml: key 'seed_sets': missing, expected a value for it"
+        );
+        assert_eq!(
+            message_of("name = \"x\"\nseed_sets = 1\n[traffic]\n"),
+            "s.toml: key 'traffic.speed_mps': missing, expected a value for it"
+        );
+        let unknown = message_of("name = \"x\"\nseed_sets = 1\n[traffic]\nspeed_mps = 1.0\nbogus = 2\n");
+        assert!(
+            unknown.starts_with("s.toml: line 5: key 'traffic.bogus': unknown field"),
+            "{unknown}"
+        );
     }
 }

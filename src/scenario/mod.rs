@@ -100,6 +100,18 @@ impl Scenario {
     pub fn route_files(&self) -> &[PathBuf] {
         &self.route_files
     }
+    /// Every file the scenario reads, each with what it is: the scenario, the
+    /// SUMO configuration, the network and any route files (an output must
+    /// not be one of them).
+    pub fn input_files(&self) -> Vec<(&'static str, &Path)> {
+        let mut files = vec![
+            ("the scenario", self.file()),
+            ("the SUMO configuration", self.sumocfg()),
+            ("the network", self.network.net_file.as_path()),
+        ];
+        files.extend(self.route_files.iter().map(|f| ("a route file", f.as_path())));
+        files
+    }
     /// The checked network.
     pub fn network(&self) -> &MergeNetwork {
         &self.network

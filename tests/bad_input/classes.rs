@@ -303,6 +303,63 @@ fn cases() -> Vec<Case> {
         case("net: steep ramp", &["--ramp-angle"], |d| os(&[&"net", &"--out", &d.join("n"), &"--ramp-angle", &"80"])),
         case("net: zero speed limit", &["--speed-limit"], |d| os(&[&"net", &"--out", &d.join("n"), &"--speed-limit", &"0"])),
         case("net: approach too short for the scenario", &["--approach"], |d| os(&[&"net", &"--out", &d.join("n"), &"--approach", &"30"])),
+        // An output that is one of the command's inputs, however it is spelt.
+        case("run: --out is the scenario", &["bad.toml", "--out", "the scenario this command reads"], |d| {
+            let sc = scenario(d, "seed = 1");
+            os(&[&"run", &sc, &"--out", &d.join(".").join("bad.toml")])
+        }),
+        case("run: --fcd is the network", &["merge.net.xml", "--fcd", "the network this command reads"], |d| {
+            let net = d.join("net");
+            std::fs::create_dir(&net).expect("dir");
+            for f in ["merge.sumocfg", "merge.net.xml"] {
+                std::fs::copy(common::root().join("sumo_nets/merge").join(f), net.join(f)).expect("copy");
+            }
+            let sc = scenario(d, "[network]\nsumocfg = \"net/merge.sumocfg\"");
+            os(&[&"run", &sc, &"--fcd", &net.join("merge.net.xml")])
+        }),
+        case("run: --out and --trace spelt differently", &["--out and --trace name the same file"], |d| {
+            let sc = scenario(d, "seed = 1");
+            os(&[&"run", &sc, &"--out", &d.join("o.csv"), &"--trace", &d.join(".").join("o.csv")])
+        }),
+        case("batch: --out is the spec", &["spec.toml", "--out", "the batch spec this command reads"], |d| {
+            let sc = common::root().join("scenarios/gap-9.6.toml");
+            let spec = common::write(
+                d,
+                "spec.toml",
+                &format!("scenarios = [{:?}]\nseed_sets = 1\nepisodes_per_set = 1", sc.to_string_lossy()),
+            );
+            os(&[&"batch", &spec, &"--out", &spec, &"--jobs", &"1"])
+        }),
+        case("batch: --out is a scenario", &["gap.toml", "--out", "the scenario this command reads"], |d| {
+            let sc = common::write(
+                d,
+                "gap.toml",
+                &std::fs::read_to_string(common::root().join("scenarios/gap-9.6.toml"))
+                    .expect("read")
+                    .replace("../sumo_nets", &common::root().join("sumo_nets").to_string_lossy()),
+            );
+            let spec = common::write(
+                d,
+                "spec.toml",
+                "scenarios = [\"gap.toml\"]\nseed_sets = 1\nepisodes_per_set = 1",
+            );
+            os(&[&"batch", &spec, &"--out", &sc, &"--jobs", &"1"])
+        }),
+        case("report: --out-dir would write over a result CSV", &["cells.csv", "--out-dir", "a result CSV"], |d| {
+            let results = results_with(d, "seed", "1");
+            let cells = d.join("cells.csv");
+            std::fs::rename(&results, &cells).expect("rename");
+            os(&[&"report", &cells, &"--out-dir", &d])
+        }),
+        case("batch: a key missing from the spec", &["spec.toml", "key 'seed_sets'", "missing"], |d| {
+            let spec = common::write(d, "spec.toml", "name = \"x\"\nscenarios = []\n");
+            os(&[&"batch", &spec, &"--out", &d.join("out.csv"), &"--jobs", &"1"])
+        }),
+        case("plot-episode: --out is the scenario", &["bad.svg", "--out", "the scenario this command reads"], |d| {
+            let sc = scenario(d, "seed = 1");
+            std::fs::rename(&sc, d.join("bad.svg")).expect("rename");
+            os(&[&"plot-episode", &d.join("bad.svg"), &"--out", &d.join("bad")])
+        }),
         // Plot-episode.
         case("plot-episode: folder missing", &["--out", "no-such"], |d| {
             os(&[&"plot-episode", &common::root().join("scenarios/gap-9.6.toml"), &"--seed", &"1", &"--out", &d.join("no-such/p")])
