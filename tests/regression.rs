@@ -305,6 +305,27 @@ fn cidm_9_6_c_1_gap_acceptance_seed_80000_no_car_ahead_stops_for_the_ego() {
     assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
 }
 
+/// Gap acceptance in the C-IDM lane drop (`scenarios/cidm-2.4.toml`, c = 1,
+/// seed 71002, found by the lane-drop batch on seeds it does not bundle): the
+/// ego turned towards a gap that was then refused, braked to its waiting
+/// position with its nose across the marking, and stood there 81.9 s, because
+/// a standing car cannot steer back. It now rolls at a crawl into its reserve
+/// while it steers back, and waits in its lane.
+#[test]
+fn cidm_2_4_c_1_gap_acceptance_seed_71002_rolls_to_steer_back_instead_of_standing_across_the_marking() {
+    let sc = common::with(&common::bundled("cidm-2.4.toml"), |raw| {
+        raw.policy = PolicyKind::GapAcceptance;
+        raw.cidm.c = Some(1.0);
+    });
+    let r = episode(&sc, 71002);
+    assert!(
+        r.straddle_stall_s <= 3.0,
+        "stood across the marking {} s: {r:?}",
+        r.straddle_stall_s
+    );
+    assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
+}
+
 /// The ego on the on-ramp route under SUMO's LC2013 (`scenarios/onramp-route.toml`,
 /// seed 1): it departs at 6 m/s, above its SUMO type's desired speed (the traffic's
 /// 4.8 m/s), and SUMO refused the departure ("Departure speed for vehicle 'ego' is

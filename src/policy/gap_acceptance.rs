@@ -1,8 +1,9 @@
 //! Gap acceptance, the paper's "wait indefinitely" baseline: drive in the ego
 //! lane at traffic speed; when a gap of ego length plus margins is visible, line
 //! up with it; merge only while that gap is alongside and its follower is not
-//! closing in (else steer back); otherwise stop before the end of the ego lane
-//! and wait.
+//! closing in (else steer back, rolling at a crawl past the waiting position
+//! while the body is across the marking, since a standing car cannot steer);
+//! otherwise stop before the end of the ego lane and wait.
 
 use super::EgoPolicy;
 use crate::checks::{in_range, ParamError};
@@ -10,6 +11,15 @@ use crate::vehicle::bicycle::{BicycleInput, BicycleParams};
 use crate::vehicle::tracking::{self, TrackingGains};
 use crate::world::{CarState, WorldView};
 use serde::{Deserialize, Serialize};
+
+/// Speed at which an ego whose body is across the marking rolls while it steers
+/// back to its lane with no gap alongside, m/s.
+const BACK_OUT_ROLL_MPS: f64 = 1.0;
+/// Room an ego backing out keeps to the end of its lane and to the car ahead, m.
+const BACK_OUT_GAP_M: f64 = 1.0;
+/// A car is in the ego's path when its body is within this of the ego's far
+/// side laterally, m.
+const PATH_MARGIN_M: f64 = 0.1;
 
 /// Parameters of gap acceptance.
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
@@ -137,8 +147,29 @@ impl EgoPolicy for GapAcceptance {
                 tracking::accel_towards_speed(&self.gains, ego.speed_mps, view.road.traffic_speed_mps),
             ),
         };
-        // Never run into the end of the ego lane while any of the body is still in it.
-        if ego.d_m - view.ego_width_m / 2.0 < 0.0 {
+        // The body's far side towards the target lane, its heading included.
+        let far_edge_d = ego.d_m + half * ego.heading_rad.sin().abs() + view.ego_width_m / 2.0 * ego.heading_rad.cos();
+        if far_edge_d > 0.0 && alongside.is_none() {
+            // Steering back with the body across the marking: a standing car
+            // cannot steer, so roll on at a crawl past the waiting position,
+            // short of the lane's end and of the car ahead in the ego's path.
+            accel = accel.max(tracking::accel_towards_speed(
+                &self.gains,
+                ego.speed_mps,
+                BACK_OUT_ROLL_MPS,
+            ));
+            let car_ahead_stop = view
+                .cars
+                .iter()
+                .filter(|c| c.rear_s_m() > ego.s_m && c.d_m - c.width_m / 2.0 < far_edge_d + PATH_MARGIN_M)
+                .map(|c| c.rear_s_m() - BACK_OUT_GAP_M - half)
+                .fold(f64::INFINITY, f64::min);
+            let stop = (view.road.ego_lane_end_s_m - BACK_OUT_GAP_M - half).min(car_ahead_stop);
+            if let Some(brake) = tracking::accel_to_stop_at(ego.s_m, ego.speed_mps, stop, 0.5) {
+                accel = accel.min(brake);
+            }
+        } else if ego.d_m - view.ego_width_m / 2.0 < 0.0 {
+            // Never run into the end of the ego lane while any of the body is still in it.
             if let Some(brake) = tracking::accel_to_stop_at(ego.s_m, ego.speed_mps, stop_centre_s, 1.0) {
                 accel = accel.min(brake);
             }
@@ -191,6 +222,41 @@ mod tests {
         let dense: Vec<CarState> = (0..8).map(|i| car(i, 100.0 - 7.2 * f64::from(i))).rev().collect();
         let cmd = p.act(&view(&dense, 70.0));
         assert!(cmd.steer_rad <= 0.0);
+    }
+
+    #[test]
+    fn a_standing_ego_across_the_marking_rolls_to_steer_back_short_of_the_car_ahead() {
+        let mut p = GapAcceptance::new(GapAcceptanceParams::default(), BicycleParams::default());
+        let dense: Vec<CarState> = (0..8).map(|i| car(i, 200.0 - 7.2 * f64::from(i))).rev().collect();
+        let mut v = view(&dense, 184.9);
+        v.ego.speed_mps = 0.0;
+        v.ego.d_m = -0.75;
+        let cmd = p.act(&v);
+        assert!(cmd.accel_mps2 > 0.0, "rolls, got {}", cmd.accel_mps2);
+        assert!(cmd.steer_rad < 0.0, "back towards its lane, got {}", cmd.steer_rad);
+        v.ego.d_m = -1.3;
+        v.ego.heading_rad = 0.3;
+        let cmd = p.act(&v);
+        assert!(
+            cmd.accel_mps2 > 0.0,
+            "its nose across, it rolls, got {}",
+            cmd.accel_mps2
+        );
+        v.ego.d_m = -1.85;
+        v.ego.heading_rad = 0.0;
+        let cmd = p.act(&v);
+        assert!(cmd.accel_mps2 <= 0.0, "in its lane it waits, got {}", cmd.accel_mps2);
+        // Deep across, the car ahead's rear 1.5 m ahead of the ego's front: it brakes.
+        let ahead = [car(0, 184.9 + 2.4 + 1.5 + 2.4)];
+        let mut v = view(&ahead, 184.9);
+        v.ego.speed_mps = 1.0;
+        v.ego.d_m = 0.0;
+        let cmd = p.act(&v);
+        assert!(
+            cmd.accel_mps2 < 0.0,
+            "keeps behind the car ahead, got {}",
+            cmd.accel_mps2
+        );
     }
 
     #[test]

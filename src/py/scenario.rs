@@ -1,7 +1,7 @@
 //! `densemerge.Scenario` (a loaded, validated scenario) and `densemerge.Road`
 //! (its road frame and lanes, with SUMO's vehicle-frame conversions).
 
-use super::values::PyEgo;
+use super::values::{finite, PyEgo};
 use super::{to_py_err, ScenarioError};
 use crate::episode::EpisodeSetup;
 use crate::geom::contact::EgoBody;
@@ -244,28 +244,33 @@ impl PyRoad {
     }
 
     /// `(s, d)` of the world point `(x, y)`, m.
-    fn to_road(&self, x_m: f64, y_m: f64) -> (f64, f64) {
-        self.frame.to_road(x_m, y_m)
+    fn to_road(&self, x_m: f64, y_m: f64) -> PyResult<(f64, f64)> {
+        finite_args("to_road", &[("x_m", x_m), ("y_m", y_m)])?;
+        Ok(self.frame.to_road(x_m, y_m))
     }
 
     /// `(x, y)` of the road point `(s, d)`, m.
-    fn to_world(&self, s_m: f64, d_m: f64) -> (f64, f64) {
-        self.frame.to_world(s_m, d_m)
+    fn to_world(&self, s_m: f64, d_m: f64) -> PyResult<(f64, f64)> {
+        finite_args("to_world", &[("s_m", s_m), ("d_m", d_m)])?;
+        Ok(self.frame.to_world(s_m, d_m))
     }
 
     /// The heading relative to the road at `s` of a world heading (rad, counter-clockwise from +x).
-    fn heading_to_road(&self, s_m: f64, world_rad: f64) -> f64 {
-        self.frame.heading_to_road(s_m, world_rad)
+    fn heading_to_road(&self, s_m: f64, world_rad: f64) -> PyResult<f64> {
+        finite_args("heading_to_road", &[("s_m", s_m), ("world_rad", world_rad)])?;
+        Ok(self.frame.heading_to_road(s_m, world_rad))
     }
 
     /// The world heading (rad, counter-clockwise from +x) of a heading relative to the road at `s`.
-    fn heading_to_world(&self, s_m: f64, relative_rad: f64) -> f64 {
-        self.frame.heading_to_world(s_m, relative_rad)
+    fn heading_to_world(&self, s_m: f64, relative_rad: f64) -> PyResult<f64> {
+        finite_args("heading_to_world", &[("s_m", s_m), ("relative_rad", relative_rad)])?;
+        Ok(self.frame.heading_to_world(s_m, relative_rad))
     }
 
     /// Whether a car whose centre is `d_m` from the marking is on the target lane.
-    fn on_target_lane(&self, d_m: f64) -> bool {
-        d_m > 0.0 && d_m < 2.0 * self.info.target_lane_d_m
+    fn on_target_lane(&self, d_m: f64) -> PyResult<bool> {
+        finite_args("on_target_lane", &[("d_m", d_m)])?;
+        Ok(d_m > 0.0 && d_m < 2.0 * self.info.target_lane_d_m)
     }
 
     /// Whether the ego's whole body is beyond the marking (what densemerge counts as merged).
@@ -287,10 +292,19 @@ impl PyRoad {
 
     /// `(s, d, heading_rad)` of a vehicle `length_m` long that SUMO reports at
     /// front-bumper point `(x, y)` with navigation angle `angle_deg`.
-    fn sumo_to_road(&self, x_m: f64, y_m: f64, angle_deg: f64, length_m: f64) -> (f64, f64, f64) {
+    fn sumo_to_road(&self, x_m: f64, y_m: f64, angle_deg: f64, length_m: f64) -> PyResult<(f64, f64, f64)> {
+        finite_args(
+            "sumo_to_road",
+            &[
+                ("x_m", x_m),
+                ("y_m", y_m),
+                ("angle_deg", angle_deg),
+                ("length_m", length_m),
+            ],
+        )?;
         let pose = frame::from_sumo(x_m, y_m, angle_deg, length_m);
         let (s, d) = self.frame.to_road(pose.x_m, pose.y_m);
-        (s, d, self.frame.heading_to_road(s, pose.heading_rad))
+        Ok((s, d, self.frame.heading_to_road(s, pose.heading_rad)))
     }
 
     fn __repr__(&self) -> String {
@@ -299,4 +313,10 @@ impl PyRoad {
             self.info.ego_lane_d_m, self.info.target_lane_d_m, self.info.ego_lane_end_s_m
         )
     }
+}
+
+/// Every argument of `Road.method` is finite, else a `ValueError` naming it.
+fn finite_args(method: &str, args: &[(&str, f64)]) -> PyResult<()> {
+    args.iter()
+        .try_for_each(|&(name, v)| finite(&format!("Road.{method}"), name, v))
 }

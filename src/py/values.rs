@@ -181,7 +181,8 @@ impl From<CarState> for PyCar {
     }
 }
 
-fn finite(class: &str, name: &str, v: f64) -> PyResult<()> {
+/// `v` is finite, else a `ValueError` naming `class.name` and the value.
+pub(super) fn finite(class: &str, name: &str, v: f64) -> PyResult<()> {
     if v.is_finite() {
         Ok(())
     } else {

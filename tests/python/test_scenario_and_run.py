@@ -121,3 +121,27 @@ def test_an_output_in_a_missing_folder_is_refused_before_sumo_starts(tmp_path: P
     sc = densemerge.Scenario.load(scenario_path)
     with pytest.raises(densemerge.ScenarioError, match="--trace"):
         densemerge.run(sc, trace=tmp_path / "missing" / "trace.csv")
+
+
+def test_an_output_that_is_the_scenario_is_refused_and_the_scenario_kept(tmp_path: Path, scenario_path: Path) -> None:
+    copy = tmp_path / "mine.toml"
+    copy.write_text(scenario_path.read_text().replace("../sumo_nets", str(scenario_path.parent.parent / "sumo_nets")))
+    before = copy.read_bytes()
+    sc = densemerge.Scenario.load(copy)
+    with pytest.raises(densemerge.ScenarioError, match="the scenario this command reads"):
+        densemerge.run(sc, seed=1, out=tmp_path / "." / "mine.toml")
+    assert copy.read_bytes() == before
+
+
+@pytest.mark.parametrize("method, args", [
+    ("to_road", (float("nan"), 0.0)),
+    ("to_world", (0.0, float("inf"))),
+    ("heading_to_road", (0.0, float("nan"))),
+    ("heading_to_world", (float("-inf"), 0.0)),
+    ("on_target_lane", (float("nan"),)),
+    ("sumo_to_road", (0.0, 0.0, float("nan"), 4.8)),
+])
+def test_road_conversions_refuse_numbers_that_are_not_finite(scenario_path: Path, method: str, args: tuple) -> None:
+    road = densemerge.Scenario.load(scenario_path).road()
+    with pytest.raises(ValueError, match=f"Road.{method}.*expected a finite number"):
+        getattr(road, method)(*args)
