@@ -64,8 +64,14 @@ impl ScenarioError {
                 .and_then(|m| m.split('`').next());
             message = if let Some(field) = missing {
                 // The span is the whole table that lacks the field.
+                let line_start = text[..span.start.min(text.len())].rfind('\n').map_or(0, |i| i + 1);
+                let inline = line
+                    .find('=')
+                    .is_some_and(|eq| span.start >= line_start + eq && !key.is_empty());
                 let within = match header.filter(|_| !line.contains('=')) {
                     Some(name) => format!("{}.", name.trim_matches(['[', ']', ' '])),
+                    // An inline table (`key = { … }`) lacks the field.
+                    None if inline => format!("{table}{key}."),
                     None => table,
                 };
                 format!("key '{within}{field}': missing, expected a value for it")
@@ -115,6 +121,11 @@ mod tests {
         assert_eq!(
             message_of("name = \"x\"\nseed_sets = 1\n[traffic]\n"),
             "s.toml: key 'traffic.speed_mps': missing, expected a value for it"
+        );
+        assert_eq!(
+            message_of("name = \"x\"\nseed_sets = 1\ntraffic = { }\n"),
+            "s.toml: key 'traffic.speed_mps': missing, expected a value for it",
+            "an inline table"
         );
         let unknown = message_of("name = \"x\"\nseed_sets = 1\n[traffic]\nspeed_mps = 1.0\nbogus = 2\n");
         assert!(

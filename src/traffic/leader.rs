@@ -110,6 +110,23 @@ impl LeaderSpeed {
     }
 }
 
+/// Reads `traffic.leader_profile` as `[[t_s, v_mps], …]`, refusing a point
+/// that is not exactly two numbers (serde's fixed-size array would drop a third).
+pub fn profile_points<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Vec<[f64; 2]>, D::Error> {
+    let raw: Vec<Vec<f64>> = serde::Deserialize::deserialize(d)?;
+    raw.into_iter()
+        .enumerate()
+        .map(|(i, point)| {
+            <[f64; 2]>::try_from(point.as_slice()).map_err(|_| {
+                serde::de::Error::custom(format!(
+                    "point {i}: expected [t_s, v_mps], two numbers, got {}",
+                    point.len()
+                ))
+            })
+        })
+        .collect()
+}
+
 /// Checks `traffic.leader_profile` and `traffic.leader_wave` for a queue at
 /// `speed_mps` (keys relative to `[traffic]`).
 pub fn validate(speed_mps: f64, profile: &[[f64; 2]], wave: Option<LeaderWave>) -> Result<(), ParamError> {

@@ -61,6 +61,7 @@ pub struct TrafficSpec {
     pub speed_mps: f64,
     /// The queue leader's speed over time: `[[t_s, v_mps], …]`, linear from
     /// `speed_mps` at t = 0 through each point, then held (empty: constant).
+    #[serde(deserialize_with = "super::leader::profile_points")]
     pub leader_profile: Vec<[f64; 2]>,
     /// Or a stop-and-go wave of the leader: `{ period_s, min_speed_mps }`.
     pub leader_wave: Option<LeaderWave>,

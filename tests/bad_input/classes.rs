@@ -133,6 +133,8 @@ fn cases() -> Vec<Case> {
         run_scenario_case("inf margin", "[gap_acceptance]\nfront_margin_m = inf", &["bad.toml", "gap_acceptance.front_margin_m", "finite"]),
         run_scenario_case("-inf weight", "[planner]\nweights = [1.0, -inf, 0.0]", &["bad.toml", "planner.weights[1]", "finite"]),
         run_scenario_case("nan intention offset", "[[planner.intentions]]\nname = \"x\"\nlateral_d_m = nan\nposition_gain_per_s2 = 0.1\nspeed_gain_per_s = 0.1", &["bad.toml", "planner.intentions[0].lateral_d_m"]),
+        run_scenario_case("a leader-profile point of three numbers", "[traffic]\nleader_profile = [[0.0, 5.0, 3.0]]", &["bad.toml", "traffic.leader_profile", "point 0", "two numbers"]),
+        run_scenario_case("a leader wave without its minimum speed", "[traffic]\nleader_wave = { period_s = 40.0 }", &["bad.toml", "traffic.leader_wave.min_speed_mps", "missing"]),
         run_scenario_case("nan threshold", "[threshold]\nreaction_min_m = nan", &["bad.toml", "threshold.reaction_min_m"]),
         run_scenario_case("nan gap", "[traffic]\ngap_mean_m = nan", &["bad.toml", "traffic.gap_mean_m"]),
         run_scenario_case("nan planner offset", "[planner]\ndistance_offset_m = nan", &["bad.toml", "planner.distance_offset_m"]),
