@@ -366,9 +366,32 @@ fn add_jobs(raw: &RawSpec, path: &Path, sc: &Scenario, case: &Case, jobs: &mut V
 /// one empty case without axes.
 fn cases(file: &Path, axes: &[VaryAxis]) -> Result<Vec<Case>, ScenarioError> {
     let mut out = vec![Case::default()];
+    let mut axis_labels: Vec<String> = Vec::new();
     for (i, axis) in axes.iter().enumerate() {
         let key = |k: &str| format!("vary[{i}].{k}");
         let steps = axis_cases(axis).map_err(|(k, expected)| invalid(file, &key(k), expected))?;
+        // Labels name the cells of reports and the rows of resumed batches: each must be one case's.
+        let axis_label = steps[0].label.split('=').next().unwrap_or_default().to_string();
+        if axis_labels.contains(&axis_label) {
+            return Err(invalid(
+                file,
+                &key("label"),
+                format!("expected a label no other axis has, got \"{axis_label}\" twice"),
+            ));
+        }
+        axis_labels.push(axis_label);
+        if let Some(twice) = steps
+            .iter()
+            .enumerate()
+            .find_map(|(j, a)| steps[..j].iter().any(|b| b.label == a.label).then_some(&a.label))
+        {
+            let what = if axis.key.is_some() { "values" } else { "names" };
+            return Err(invalid(
+                file,
+                &key(what),
+                format!("expected each case once, got '{twice}' twice"),
+            ));
+        }
         out = out
             .iter()
             .flat_map(|c| {

@@ -232,6 +232,8 @@ fn cases() -> Vec<Case> {
         case("--jobs beyond the memory", &["--jobs", "got 100000", "MiB"], |d| batch_jobs(d, "100000")),
         batch_case("seeds that wrap", "scenarios = [SCENARIO]\nseed_sets = 4000000000\nepisodes_per_set = 4000000000\nbase_seed = 9223372036854775807", &["spec.toml", "base_seed", "64 bits"]),
         batch_case("a seed beyond TOML's integers", "scenarios = [SCENARIO]\nseed_sets = 1\nepisodes_per_set = 1\nbase_seed = 18446744073709551614", &["spec.toml", "base_seed"]),
+        batch_case("two vary axes with one label", "scenarios = [SCENARIO]\nseed_sets = 1\nepisodes_per_set = 1\n[[vary]]\nlabel = \"x\"\nkey = \"traffic.speed_mps\"\nvalues = [1.0]\n[[vary]]\nlabel = \"x\"\nkey = \"traffic.gap_mean_m\"\nvalues = [5.0]", &["spec.toml", "vary[1].label", "twice"]),
+        batch_case("a vary value twice", "scenarios = [SCENARIO]\nseed_sets = 1\nepisodes_per_set = 1\n[[vary]]\nkey = \"traffic.speed_mps\"\nvalues = [1.0, 1.0]", &["spec.toml", "vary[0].values", "speed_mps=1.0"]),
         batch_case("enormous batch", "scenarios = [SCENARIO]\nseed_sets = 4000000000\nepisodes_per_set = 4000000000", &["spec.toml", "episodes_per_set", "at most"]),
         batch_case("unknown policy", "scenarios = [SCENARIO]\npolicies = [\"teleport\"]\nseed_sets = 1\nepisodes_per_set = 1", &["spec.toml", "policies", "game-tree"]),
         batch_case("unknown interaction", "scenarios = [SCENARIO]\ninteractions = [\"solo\"]\nseed_sets = 1\nepisodes_per_set = 1", &["spec.toml", "interactions", "joint"]),
