@@ -88,6 +88,9 @@ pub struct Commands {
     pub car_speeds: Vec<(CarId, f64)>,
     /// Queue cars that enter the simulation now, at their place (the bounded queue).
     pub insertions: Vec<CarInsertion>,
+    /// Cars that keep their lane this step (near an ego crossing the marking);
+    /// every other car changes lanes as its own model does.
+    pub lane_holds: Vec<CarId>,
     /// What a viewer may show of this step (a headless simulator ignores it).
     pub annotations: Annotations,
 }

@@ -198,3 +198,39 @@ fn net_lanes_3_ramp_angle_45_states_the_zone_as_built_and_merges_from_the_ramp()
     assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
     assert_eq!((r.collisions_own, r.collisions_sim), (0, 0));
 }
+
+/// A generated network with 3.08 m lanes (`net --lanes 3 --lane-width 3.08
+/// --ramp-angle 20 --ego-on-ramp`, traffic at 1.5 m/s with 2 m gaps, seed
+/// 33000, found by a soak over random generated networks): the probe waits at
+/// d = −0.51, just short of `unresponsive_from_d_m` (−0.5), so a car that
+/// ignored the probe never counted as not yielding. The ego paced that one car
+/// for 75 s and timed out, at every depth and mode. The threshold now follows
+/// the deepest waiting offset; the ego moves on to the next cars and merges.
+#[test]
+fn net_lane_width_3_08_ramp_20_seed_33000_a_probe_below_the_unresponsive_line_still_counts_an_ignoring_car() {
+    let dir = tempfile::tempdir().expect("dir");
+    let file = generate(
+        dir.path(),
+        "narrow",
+        &[
+            "--lanes",
+            "3",
+            "--lane-width",
+            "3.08",
+            "--ramp-angle",
+            "20",
+            "--ego-on-ramp",
+        ],
+    );
+    let sc = scenario::load(&file).unwrap_or_else(|e| panic!("{e}"));
+    let sc = common::with(&sc, |raw| {
+        raw.traffic.speed_mps = 1.5;
+        raw.traffic.gap_mean_m = 2.0;
+        raw.traffic.gap_noise_m = 0.3;
+    });
+    let r = run_scenario(&sc, 33000, &RunOptions::default(), Box::new(()), &mut ())
+        .expect("runs")
+        .result;
+    assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
+    assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
+}

@@ -363,3 +363,55 @@ fn a_car_cutting_in_ahead_is_seen_from_the_next_step_and_survived() {
         "the ego merged after the cut-in"
     );
 }
+
+/// The two-lane network with a demand that has cars of its own on the ego lane:
+/// an on-ramp flow departing standing at the start of the added lane (600
+/// veh/h) beside two main-lane flows of 1,620 veh/h each.
+fn ramp_flow_scenario(dir: &Path, policy: densemerge::PolicyKind) -> densemerge::Scenario {
+    common::write(
+        dir,
+        "ramp.rou.xml",
+        "<routes>\n    <vType id=\"car\" length=\"4.8\" width=\"1.9\" minGap=\"1.5\" carFollowModel=\"IDM\" accel=\"1.5\" decel=\"2.0\" tau=\"0.5\" speedFactor=\"normc(0.4320,0.0432,0.2592,0.6048)\"/>\n    <route id=\"main\" edges=\"upstream merge downstream\"/>\n    <route id=\"ramp\" edges=\"merge downstream\"/>\n    <flow id=\"c0\" type=\"car\" route=\"main\" begin=\"0\" end=\"3600\" vehsPerHour=\"1620\" departLane=\"0\" departPos=\"last\" departSpeed=\"max\"/>\n    <flow id=\"c1\" type=\"car\" route=\"main\" begin=\"0\" end=\"3600\" vehsPerHour=\"1620\" departLane=\"1\" departPos=\"last\" departSpeed=\"max\"/>\n    <flow id=\"e\" type=\"car\" route=\"ramp\" begin=\"0\" end=\"3600\" vehsPerHour=\"600\" departLane=\"0\" departPos=\"base\" departSpeed=\"0\"/>\n</routes>\n",
+    );
+    let file = routes_scenario(
+        dir,
+        "source = \"routes\"\nroute_files = [\"ramp.rou.xml\"]\nwarmup_s = 220.0\nspeed_mps = 5.0",
+    );
+    let sc = densemerge::load_scenario(&file).unwrap_or_else(|e| panic!("{e}"));
+    common::with(&sc, |raw| raw.policy = policy)
+}
+
+/// The ego was inserted with SUMO's insertion checks off, on top of a standing
+/// ramp car, and every such episode was a collision at its first step (seeds
+/// 3, 4 and 6 of 6). Among the user's own vehicles SUMO now inserts the ego
+/// where its place is safe, a little later if need be.
+#[test]
+fn a_ramp_flow_on_the_ego_lane_seeds_3_4_6_the_ego_departs_where_its_place_is_free() {
+    let dir = tempfile::tempdir().expect("dir");
+    let sc = ramp_flow_scenario(dir.path(), densemerge::PolicyKind::GameTree);
+    for seed in [3, 4, 6] {
+        let r = run_scenario(&sc, seed, &RunOptions::default(), Box::new(()), &mut ())
+            .unwrap_or_else(|e| panic!("seed {seed}: {e}"))
+            .result;
+        assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "seed {seed}: {r:?}");
+        assert!(r.sim_steps > 1, "seed {seed}: {r:?}");
+    }
+}
+
+/// Gap acceptance in the same demand, seeds 44016 and 44054 (found by a
+/// 960-episode soak of it): as the ego crossed the marking, a car on the far
+/// main lane changed lanes onto it (SUMO saw the ego on its own lane only, and
+/// its lane changes are instantaneous): a collision SUMO reported, and at
+/// 44054 the own check too. Cars near an ego crossing the marking now keep
+/// their lanes.
+#[test]
+fn a_ramp_flow_on_the_ego_lane_gap_acceptance_seeds_44016_44054_no_car_changes_lanes_onto_the_ego() {
+    let dir = tempfile::tempdir().expect("dir");
+    let sc = ramp_flow_scenario(dir.path(), densemerge::PolicyKind::GapAcceptance);
+    for seed in [44016, 44054] {
+        let r = run_scenario(&sc, seed, &RunOptions::default(), Box::new(()), &mut ())
+            .unwrap_or_else(|e| panic!("seed {seed}: {e}"))
+            .result;
+        assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "seed {seed}: {r:?}");
+    }
+}

@@ -125,6 +125,35 @@ fn read_rows(results: &[PathBuf]) -> anyhow::Result<Vec<EpisodeRow>> {
     Ok(rows)
 }
 
+/// Every `[[vary]]` axis named by `--by` is one some row's case has (a typo would
+/// otherwise put every row in one group named "–").
+fn check_axes(first: &Path, keys: &[GroupKey], rows: &[EpisodeRow]) -> anyhow::Result<()> {
+    let labels: std::collections::BTreeSet<&str> = rows
+        .iter()
+        .flat_map(|r| {
+            r.case
+                .split(' ')
+                .filter_map(|part| part.split_once('=').map(|(label, _)| label))
+        })
+        .collect();
+    for key in keys {
+        if let GroupKey::Axis(label) = key {
+            if !labels.contains(label.as_str()) {
+                let axes = if labels.is_empty() {
+                    "none: these rows have no [[vary]] case".to_string()
+                } else {
+                    labels.iter().copied().collect::<Vec<_>>().join(", ")
+                };
+                return Err(bad_input(format!(
+                    "{}: --by {label}: expected scenario, policy, depth, interaction, gap, speed or a [[vary]] axis of these results ({axes})",
+                    first.display()
+                )));
+            }
+        }
+    }
+    Ok(())
+}
+
 /// The files a report writes in its folder.
 const REPORT_FILES: [&str; 6] = [
     "report.md",
@@ -161,6 +190,7 @@ pub(super) fn run(args: ReportArgs) -> anyhow::Result<ExitCode> {
     let mut md = markdown(&rows, &cells);
     if !args.by.is_empty() {
         let keys: Vec<GroupKey> = args.by.iter().map(|k| GroupKey::parse(k)).collect();
+        check_axes(&args.results[0], &keys, &rows)?;
         md.push_str(&groups::markdown(&keys, &groups::groups(&rows, &keys)));
     }
     std::fs::create_dir_all(&out_dir).with_context(|| format!("cannot create {}", out_dir.display()))?;

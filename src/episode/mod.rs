@@ -4,7 +4,10 @@
 //! overrides target-lane cars; contact is judged on Rust's own oriented boxes
 //! (authoritative), beside the collisions the simulator reports. An ego on a
 //! route first follows its approach (`EpisodeSetup::approach`, e.g. an
-//! on-ramp) into the zone; its policy drives it from there.
+//! on-ramp) into the zone; its policy drives it from there. Whatever a Rust
+//! policy commands, the ego keeps behind a car ahead in its path that the policy
+//! does not see (`unseen_ahead`), and no car changes lanes onto an ego crossing
+//! the marking (`lane_change_hold`).
 //!
 //! Tick order per step `k` (state at `t_k` → `t_{k+1}`): sense what the ego
 //! sees at `t_k` → the policy and the traffic model decide → the ego is
@@ -14,16 +17,20 @@
 #[cfg(test)]
 mod fake;
 mod judge;
+mod lane_change_hold;
 mod metrics;
 mod observer;
 mod outcome;
 mod setup;
+mod unseen_ahead;
 
 pub use judge::{ending, judge, Verdict};
+pub use lane_change_hold::cars_to_hold;
 pub use metrics::{EpisodeMetrics, MetricStep, MetricsAccumulator};
 pub use observer::{DecisionRecord, FnDecisionObserver, FnObserver, StepObserver, StepRecord};
 pub use outcome::Outcome;
 pub use setup::EpisodeSetup;
+pub use unseen_ahead::{keep_behind_unseen_car_ahead, KEEP_BEHIND_M};
 
 use crate::geom::contact::EgoBody;
 use crate::policy::EgoPolicy;
@@ -250,6 +257,20 @@ impl<'a, 'd> Episode<'a, 'd> {
             }
             EgoDriver::Simulator => None,
         };
+        // Whatever it commands, a Rust-driven ego keeps behind a car ahead in its
+        // path that its policy does not see (a car on its own lane, from the user's demand).
+        let seen: Vec<CarId> = visible.iter().map(|c| c.id).collect();
+        let input = input.map(|mut input| {
+            input.accel_mps2 = keep_behind_unseen_car_ahead(
+                &view.ego,
+                setup.ego_length_m,
+                setup.ego_width_m,
+                &self.cars,
+                &seen,
+                input.accel_mps2,
+            );
+            input
+        });
         let decided = self
             .traffic
             .control(&view.ego, setup.ego_length_m, setup.ego_width_m, visible, setup.step_s);
@@ -298,6 +319,12 @@ impl<'a, 'd> Episode<'a, 'd> {
             car_releases: decided.releases,
             car_speeds,
             insertions,
+            lane_holds: cars_to_hold(
+                &EpisodeSetup::ego_state(&self.ego),
+                setup.ego_length_m,
+                setup.ego_width_m,
+                &self.cars,
+            ),
             annotations,
         })?;
         Ok(placement)
@@ -493,11 +520,12 @@ mod tests {
     }
 
     #[test]
-    fn cars_off_the_target_lane_are_not_the_policys_but_are_still_hit() {
+    fn cars_off_the_target_lane_are_not_the_policys_and_the_ego_keeps_behind_one_ahead() {
         let s = setup(20.0, 30.0);
         let lane = 2.0 * s.road.target_lane_d_m;
         // One target-lane car, one on the lane beyond it, and one standing on the
-        // ego's own lane 30 m ahead, into which the ego (holding its lane) drives.
+        // ego's own lane 30 m ahead, towards which the policy (holding its lane,
+        // never braking) drives: the ego stops behind it all the same.
         let car = |id, s_m, speed_mps, lane_shift_m| FakeCar {
             id: CarId(id),
             s_m,
@@ -521,7 +549,8 @@ mod tests {
             &mut FnDecisionObserver(|d: &DecisionRecord| seen.extend(d.visible.iter().map(|c| c.id))),
         );
         assert!(!seen.is_empty() && seen.iter().all(|&c| c == CarId(1)), "{seen:?}");
-        assert_eq!(r.outcome, Outcome::Collision, "{r:?}");
+        assert_ne!(r.outcome, Outcome::Collision, "{r:?}");
+        assert!(r.min_distance_m >= 0.9, "kept behind the standing car: {r:?}");
     }
 
     #[test]

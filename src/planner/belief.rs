@@ -37,8 +37,8 @@ pub enum Observation {
 
 /// Classifies the agent's response from its snapshot, its gap now (m), its
 /// acceleration now (m/s²), the ego's lateral offset now (m) and the ego's
-/// length (m). Unresponsive needs the ego over by `unresponsive_from_d_m`
-/// both at the decision and now (the car had a whole replan to respond); a car
+/// length (m). Unresponsive needs the ego over by
+/// [`PlannerParams::unresponsive_threshold_d_m`] both at the decision and now (the car had a whole replan to respond); a car
 /// holding a gap the ego fits in with IDM's minimum gap at both ends is not
 /// unresponsive: it is letting the ego in.
 pub fn observe(
@@ -54,7 +54,7 @@ pub fn observe(
         Observation::Yielded
     } else if accel_now_mps2 >= p.observe_accel_mps2 || growth <= -p.observe_gap_m {
         Observation::Closed
-    } else if before.ego_d_m.min(ego_d_m) >= p.unresponsive_from_d_m
+    } else if before.ego_d_m.min(ego_d_m) >= p.unresponsive_threshold_d_m()
         && gap_now_m < ego_length_m + 2.0 * p.prediction_idm.min_gap_m
     {
         Observation::Unresponsive
@@ -121,6 +121,31 @@ mod tests {
             assert!((g - h).abs() < 1e-12, "{got:?}");
         }
         assert_eq!(b.get(&p, CarId(8)), 0.5, "other cars keep the prior");
+    }
+
+    #[test]
+    fn a_probe_deeper_back_than_the_threshold_still_counts_an_ignoring_car() {
+        // A 3.08 m lane: the probe waits at −0.51, below the default −0.5.
+        let mut p = PlannerParams::default();
+        p.intentions[2].lateral_d_m = -0.51;
+        p.intentions[1].lateral_d_m = -0.59;
+        assert!((p.unresponsive_threshold_d_m() - (-0.56)).abs() < 1e-12);
+        let before = AgentSnapshot {
+            aligned: true,
+            ego_d_m: -0.51,
+            id: CarId(1),
+            gap_m: 2.0,
+        };
+        assert_eq!(observe(&p, &before, 2.0, 0.0, -0.51, 4.8), Observation::Unresponsive);
+        assert_eq!(
+            observe(&p, &before, 2.0, 0.0, -0.59, 4.8),
+            Observation::Nothing,
+            "at the nudge: not probing"
+        );
+        // The default lanes keep −0.5; a threshold set above the marking is kept as given.
+        assert_eq!(PlannerParams::default().unresponsive_threshold_d_m(), -0.5);
+        p.unresponsive_from_d_m = 5.0;
+        assert_eq!(p.unresponsive_threshold_d_m(), 5.0);
     }
 
     #[test]

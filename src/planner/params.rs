@@ -109,7 +109,10 @@ pub struct PlannerParams {
     pub observe_gap_m: f64,
     /// An agent that neither yields nor closes while the ego's centre is at
     /// least this far over (offset from the marking, m) counts as not yielding
-    /// (`o = 0`); set it above the target lane centre to never count so.
+    /// (`o = 0`); set it above the target lane centre to never count so. At or
+    /// below the marking it is capped at the deepest waiting offset less
+    /// [`UNRESPONSIVE_TOLERANCE_M`], so that an ego probing at −0.51 m in a
+    /// narrow lane still counts a car that ignores it.
     pub unresponsive_from_d_m: f64,
     /// The ego's intentions (N_e of them).
     pub intentions: Vec<IntentionSpec>,
@@ -169,7 +172,28 @@ fn three_weights<'de, D: serde::Deserializer<'de>>(d: D) -> Result<[f64; 3], D::
         .map_err(|_| serde::de::Error::invalid_length(n, &"3 weights: [risk, success, comfort]"))
 }
 
+/// How close to its deepest waiting offset the ego counts as probing, m.
+pub const UNRESPONSIVE_TOLERANCE_M: f64 = 0.05;
+
 impl PlannerParams {
+    /// The offset from which an agent that neither yields nor closes counts as
+    /// not yielding, m: `unresponsive_from_d_m`, capped at the marking's side
+    /// by the deepest waiting intention's offset less
+    /// [`UNRESPONSIVE_TOLERANCE_M`].
+    pub fn unresponsive_threshold_d_m(&self) -> f64 {
+        let deepest_wait = self
+            .intentions
+            .iter()
+            .map(|i| i.lateral_d_m)
+            .filter(|&d| d <= 0.0)
+            .fold(f64::NEG_INFINITY, f64::max);
+        if self.unresponsive_from_d_m <= 0.0 && deepest_wait.is_finite() {
+            self.unresponsive_from_d_m.min(deepest_wait - UNRESPONSIVE_TOLERANCE_M)
+        } else {
+            self.unresponsive_from_d_m
+        }
+    }
+
     /// Checks every key of `[planner]`, for a control step of `step_s` seconds.
     pub fn validate(&self, step_s: f64) -> Result<(), ParamError> {
         in_range("replan_period_s", self.replan_period_s, step_s, 10.0)?;

@@ -60,6 +60,8 @@ struct Api {
     set_speed: Py<PyAny>,
     set_acceleration: Py<PyAny>,
     set_speed_mode: Py<PyAny>,
+    set_lane_change_mode: Py<PyAny>,
+    get_lane_change_mode: Py<PyAny>,
     get_position: Py<PyAny>,
     get_angle: Py<PyAny>,
     get_speed: Py<PyAny>,
@@ -102,6 +104,8 @@ impl Api {
             set_speed: get("vehicle.setSpeed")?,
             set_acceleration: get("vehicle.setAcceleration")?,
             set_speed_mode: get("vehicle.setSpeedMode")?,
+            set_lane_change_mode: get("vehicle.setLaneChangeMode")?,
+            get_lane_change_mode: get("vehicle.getLaneChangeMode")?,
             get_position: get("vehicle.getPosition")?,
             get_angle: get("vehicle.getAngle")?,
             get_speed: get("vehicle.getSpeed")?,
@@ -334,7 +338,9 @@ fn sumo_args(
     Ok(args)
 }
 
-/// Steps SUMO until the ego is in (its departure step, after any warm-up).
+/// Steps SUMO until the ego is in (its departure step, after any warm-up, or
+/// later while the user's own vehicles hold its place, at most
+/// [`MAX_DEPARTURE_WAIT_S`]).
 /// A warm-up of the user's demand in which SUMO inserted none of the vehicles
 /// it loaded is an error: the demand cannot enter the network.
 fn step_until_ego_departs(ls: &Bound<'_, PyModule>, api: &Api, opts: &SumoOptions) -> PyResult<()> {
@@ -346,12 +352,10 @@ fn step_until_ego_departs(ls: &Bound<'_, PyModule>, api: &Api, opts: &SumoOption
         simulation.getattr("getDepartedNumber")?,
     );
     let (mut loaded, mut departed) = (0i64, 0i64);
-    let steps = (opts.ego_depart_s / opts.step_s).ceil() as u64 + 1;
+    let wait_s = MAX_DEPARTURE_WAIT_S;
+    let steps = ((opts.ego_depart_s + wait_s) / opts.step_s).ceil() as u64 + 1;
     for _ in 0..steps {
         api.step.call0(py)?;
-        if opts.ego_depart_s <= 0.0 {
-            return Ok(());
-        }
         loaded += loaded_now.call0()?.extract::<i64>()?;
         departed += departed_now.call0()?.extract::<i64>()?;
         let ids: Vec<String> = id_list.call0()?.extract()?;
@@ -368,10 +372,14 @@ fn step_until_ego_departs(ls: &Bound<'_, PyModule>, api: &Api, opts: &SumoOption
         }
     }
     Err(pyo3::exceptions::PyRuntimeError::new_err(format!(
-        "SUMO did not insert the ego at its departure ({} s); is its place on the ego lane free?",
+        "SUMO did not insert the ego within {wait_s} s of its departure ({} s): its place on the ego lane stayed occupied (by the route files' vehicles?)",
         opts.ego_depart_s
     )))
 }
+
+/// How long after its departure time SUMO may hold the ego back while its
+/// place is taken by the user's own vehicles, s (the episode starts when it is in).
+const MAX_DEPARTURE_WAIT_S: f64 = 60.0;
 
 /// The shortest warm-up after which a demand with no inserted vehicle is refused, s.
 const MIN_WARMUP_TO_JUDGE_S: f64 = 10.0;
@@ -410,6 +418,8 @@ pub struct LibsumoSimulator {
     closed: bool,
     /// Cars currently under Rust's acceleration control.
     overridden: BTreeSet<CarId>,
+    /// Cars kept in their lane, with the lane-change mode each had before.
+    lane_held: BTreeMap<CarId, i32>,
     /// Each car's type as SUMO has it, asked once.
     sizes: BTreeMap<CarId, CarType>,
     /// The viewer, in sumo-gui.
@@ -503,7 +513,7 @@ impl LibsumoSimulator {
                     SimError::command("episode setup", Some(Box::new(e)))
                 } else {
                     // Before the ego is in, what fails is the user's demand.
-                    SimError::rejected("SUMO refused the route files' vehicles before the ego departed", e)
+                    SimError::rejected("the episode could not start with the route files' demand", e)
                         .blaming("traffic.route_files")
                 }
             })?;
@@ -522,6 +532,7 @@ impl LibsumoSimulator {
             version,
             closed: false,
             overridden: BTreeSet::new(),
+            lane_held: BTreeMap::new(),
             sizes: BTreeMap::new(),
             view,
             positions: BTreeMap::new(),
@@ -629,6 +640,31 @@ impl Simulator for LibsumoSimulator {
     }
 }
 
+/// SUMO's lane-change mode that makes no change of its own (TraCI's requests only).
+const LANE_CHANGE_MODE_HOLD: i32 = 0;
+
+/// Keeps the cars of `hold` in their lanes and gives every other car of
+/// `held` its own lane-change mode back (a car that has left is forgotten).
+fn hold_lanes(py: Python<'_>, api: &Api, held: &mut BTreeMap<CarId, i32>, hold: &[CarId]) -> PyResult<()> {
+    let released: Vec<CarId> = held.keys().filter(|c| !hold.contains(c)).copied().collect();
+    for car in released {
+        if let Some(mode) = held.remove(&car) {
+            // SUMO raises for a vehicle that has left; it needs nothing back.
+            let _ = api.set_lane_change_mode.call1(py, (vehicle_id(car).as_str(), mode));
+        }
+    }
+    for &car in hold {
+        if let std::collections::btree_map::Entry::Vacant(slot) = held.entry(car) {
+            let id = vehicle_id(car);
+            let mode: i32 = api.get_lane_change_mode.call1(py, (id.as_str(),))?.extract(py)?;
+            api.set_lane_change_mode
+                .call1(py, (id.as_str(), LANE_CHANGE_MODE_HOLD))?;
+            slot.insert(mode);
+        }
+    }
+    Ok(())
+}
+
 impl LibsumoSimulator {
     fn observe_sumo(&mut self) -> Result<WorldSnapshot, SimError> {
         let api = &self.api;
@@ -701,7 +737,9 @@ impl LibsumoSimulator {
             .map(|e| (frame::to_sumo(&e.pose, self.opts.ego_length_m), e.speed_mps));
         let step_s = self.opts.step_s;
         let overridden = &mut self.overridden;
+        let lane_held = &mut self.lane_held;
         Python::attach(|py| -> PyResult<()> {
+            hold_lanes(py, api, lane_held, &cmd.lane_holds)?;
             if let Some(((fx, fy, deg), speed)) = placement {
                 api.move_to_xy.call1(py, (EGO_ID, "", -1, fx, fy, deg, 2))?;
                 api.set_speed.call1(py, (EGO_ID, speed))?;

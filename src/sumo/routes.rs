@@ -1,13 +1,14 @@
 //! The per-episode route file: one IDM vehicle type per target-lane car (its
 //! own headway holds its own gap), the cars placed at t = 0 at their queue
 //! positions with `insertionChecks="none"` (the rest enter later,
-//! `traffic::feed`), and the ego on its lane. Pure text building; the
+//! `traffic::feed`), and the ego on its lane (with the user's own demand,
+//! where SUMO finds its place safe). Pure text building; the
 //! bridge writes it to the episode's temporary folder.
 
 use super::ids::{vehicle_id, EGO_ID};
 use crate::network::MergeNetwork;
 use crate::scenario::SumoLcSpec;
-use crate::traffic::queue::{QueuedCar, TrafficSpec};
+use crate::traffic::queue::{QueuedCar, TrafficSource, TrafficSpec};
 use std::fmt::Write;
 
 /// Where and how fast the ego departs.
@@ -101,9 +102,16 @@ pub fn route_xml(
             v0 = p.desired_speed_mps,
         );
     }
+    // Among the user's own vehicles SUMO inserts the ego only where it is safe
+    // (one may stand at its place on the ego lane); the queue leaves the ego
+    // lane empty, and the ego departs there exactly at its time.
+    let checks = match traffic.source {
+        TrafficSource::Queue => " insertionChecks=\"none\"",
+        TrafficSource::Routes => "",
+    };
     let _ = writeln!(
         x,
-        "    <vehicle id=\"{EGO_ID}\" type=\"ego_type\" route=\"ego_route\" depart=\"{:.3}\" departLane=\"{}\" departPos=\"{:.4}\" departSpeed=\"{:.4}\" insertionChecks=\"none\"/>",
+        "    <vehicle id=\"{EGO_ID}\" type=\"ego_type\" route=\"ego_route\" depart=\"{:.3}\" departLane=\"{}\" departPos=\"{:.4}\" departSpeed=\"{:.4}\"{checks}/>",
         ego.depart_s, depart_lane, ego.front_pos_m, depart_speed
     );
     for car in placed {

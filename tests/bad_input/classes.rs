@@ -278,6 +278,9 @@ fn cases() -> Vec<Case> {
         case("report: unknown outcome", &["results.csv", "record 1"], |d| {
             os(&[&"report", &results_with(d, "outcome", "exploded"), &"--out-dir", &d.join("r")])
         }),
+        case("report: --by an axis no row has", &["results.csv", "--by regim", "[[vary]] axis"], |d| {
+            os(&[&"report", &results_with(d, "case", "regime=paper"), &"--by", &"regim", &"--out-dir", &d.join("r")])
+        }),
         case("report: --out-dir is a file", &["--out-dir", "is a file"], |d| {
             let results = results_with(d, "seed", "1");
             let file = common::write(d, "r", "a file");
