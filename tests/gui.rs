@@ -106,10 +106,13 @@ fn screenshots_track_the_ego_and_colour_the_rear_car_by_its_mode() {
     assert!(frames.len() >= 5, "{} screenshots", frames.len());
     let modes = [Mode::Ignore, Mode::Block, Mode::Yield].map(palette::mode);
     let mut rear_seen = 0;
-    for f in &frames {
+    for (i, f) in frames.iter().enumerate() {
         let img = image::open(f).expect("png").to_rgba8();
+        // The first frame may be rendered before sumo-gui has turned its view to
+        // the ego (seen once, on a machine loaded by a batch): tracking is judged
+        // from the second frame on.
         assert!(
-            count_colour(&img, palette::EGO, 0.4) > 50,
+            i == 0 || count_colour(&img, palette::EGO, 0.4) > 50,
             "{}: the ego's colour near the centre (the view tracks it)",
             f.display()
         );
