@@ -8,6 +8,7 @@
 //! clear of it. A car further ahead or behind may still change lanes: it lands
 //! in the target lane as a car the policy sees, or one the guard takes.
 
+use crate::geom::contact::EgoBody;
 use crate::world::{CarId, CarState, EgoState};
 
 /// A car whose body comes within this of the ego's along the road is held, m.
@@ -19,9 +20,7 @@ pub const NEAR_MARKING_M: f64 = 0.5;
 /// The cars of `cars` that may not change lanes now, for an ego of
 /// `length_m` × `width_m` (empty while its body is clear of the marking).
 pub fn cars_to_hold(ego: &EgoState, length_m: f64, width_m: f64, cars: &[CarState]) -> Vec<CarId> {
-    let (sin, cos) = (ego.heading_rad.sin().abs(), ego.heading_rad.cos());
-    let reach = width_m / 2.0 * cos + length_m / 2.0 * sin;
-    let (lo, hi) = (ego.d_m - reach, ego.d_m + reach);
+    let (_, _, lo, hi) = EgoBody::new(ego.s_m, ego.d_m, ego.heading_rad, length_m, width_m).bounds();
     let near_marking = lo < NEAR_MARKING_M && hi > -NEAR_MARKING_M;
     if !near_marking {
         return Vec::new();

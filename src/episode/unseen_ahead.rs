@@ -6,6 +6,7 @@
 //! its speed excess over that car before reaching that distance, and while the
 //! car brakes it stops that far behind where the car would stop.
 
+use crate::geom::contact::EgoBody;
 use crate::world::{CarId, CarState, EgoState};
 
 /// Room the ego keeps behind an unseen car ahead in its path, m.
@@ -28,13 +29,14 @@ pub fn keep_behind_unseen_car_ahead(
     seen: &[CarId],
     accel_mps2: f64,
 ) -> f64 {
-    let (sin, cos) = (ego.heading_rad.sin().abs(), ego.heading_rad.cos());
-    let reach = width_m / 2.0 * cos + length_m / 2.0 * sin;
-    let front = ego.s_m + length_m / 2.0 * cos;
+    let (_, _, lo_d, hi_d) = EgoBody::new(ego.s_m, ego.d_m, ego.heading_rad, length_m, width_m).bounds();
+    let front = ego.s_m + length_m / 2.0 * ego.heading_rad.cos();
     let nearest = cars
         .iter()
         .filter(|c| !seen.contains(&c.id) && c.rear_s_m() > ego.s_m)
-        .filter(|c| (c.d_m - ego.d_m).abs() < reach + c.width_m / 2.0 + LATERAL_MARGIN_M)
+        .filter(|c| {
+            c.d_m - c.width_m / 2.0 < hi_d + LATERAL_MARGIN_M && c.d_m + c.width_m / 2.0 > lo_d - LATERAL_MARGIN_M
+        })
         .min_by(|a, b| a.rear_s_m().total_cmp(&b.rear_s_m()));
     let Some(car) = nearest else {
         return accel_mps2;

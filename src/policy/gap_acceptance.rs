@@ -7,6 +7,7 @@
 
 use super::EgoPolicy;
 use crate::checks::{in_range, ParamError};
+use crate::geom::contact::EgoBody;
 use crate::vehicle::bicycle::{BicycleInput, BicycleParams};
 use crate::vehicle::tracking::{self, TrackingGains};
 use crate::world::{CarState, WorldView};
@@ -148,7 +149,8 @@ impl EgoPolicy for GapAcceptance {
             ),
         };
         // The body's far side towards the target lane, its heading included.
-        let far_edge_d = ego.d_m + half * ego.heading_rad.sin().abs() + view.ego_width_m / 2.0 * ego.heading_rad.cos();
+        let (_, _, _, far_edge_d) =
+            EgoBody::new(ego.s_m, ego.d_m, ego.heading_rad, view.ego_length_m, view.ego_width_m).bounds();
         if far_edge_d > 0.0 && alongside.is_none() {
             // Steering back with the body across the marking: a standing car
             // cannot steer, so roll on at a crawl past the waiting position,
