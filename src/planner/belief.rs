@@ -9,15 +9,14 @@ use super::params::PlannerParams;
 use crate::world::CarId;
 use std::collections::BTreeMap;
 
-/// What was seen of the interactive agent when a decision was made.
+/// What was seen of the car beside the ego (the one its offset probes) when a
+/// decision was made.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AgentSnapshot {
     /// The car.
     pub id: CarId,
     /// Its gap to its leader then, m.
     pub gap_m: f64,
-    /// The ego was aligned between it and its leader then.
-    pub aligned: bool,
     /// The ego's lateral offset then, m.
     pub ego_d_m: f64,
 }
@@ -131,7 +130,6 @@ mod tests {
         p.intentions[1].lateral_d_m = -0.59;
         assert!((p.unresponsive_threshold_d_m() - (-0.56)).abs() < 1e-12);
         let before = AgentSnapshot {
-            aligned: true,
             ego_d_m: -0.51,
             id: CarId(1),
             gap_m: 2.0,
@@ -152,7 +150,6 @@ mod tests {
     fn observations_classify_yield_close_and_nothing() {
         let p = PlannerParams::default();
         let before = AgentSnapshot {
-            aligned: true,
             ego_d_m: -0.2,
             id: CarId(1),
             gap_m: 2.4,

@@ -493,7 +493,7 @@ mod tests {
                 m.bike.max_brake_mps2,
                 m.bike.max_steer_rad
             ),
-            (0.15, 2.0, 6.0, 0.5)
+            (0.1, 2.0, 6.0, 0.5)
         );
         // Free stretch [2.4, 17.6]; the ego's body [14.0, 18.8] hangs 1.2 m past
         // the leader's rear: 3.6 of its 4.8 m are in the gap. Centre on the marking.
@@ -509,7 +509,7 @@ mod tests {
             binding: 0,
         };
         let [risk, success, comfort] = reward(&p, &m, &world, &it, &run, 1.0);
-        assert!((risk - 0.4).abs() < 1e-12, "0.06 m of a 0.15 m scale: {risk}");
+        assert!((risk - 0.6).abs() < 1e-12, "0.06 m of a 0.1 m scale: {risk}");
         assert!(
             (success - 0.5 * 0.75).abs() < 1e-12,
             "half-way across, 3/4 aligned: {success}"

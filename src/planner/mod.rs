@@ -1,7 +1,7 @@
 //! The game-tree planner (PLANNER.md §4), pure Rust, as an [`EgoPolicy`].
 //!
-//! Every replan (1 s): update the yield beliefs from what the last interactive
-//! agent did; list the gaps and their merge probabilities; search the gap tree
+//! Every replan (1 s): update the yield beliefs from what the car beside the
+//! ego did since the last one; list the gaps and their merge probabilities; search the gap tree
 //! to the configured depth for the target gap; predict its follower's two
 //! intentions; play the matrix game of ego intentions against them with safety
 //! pruning; drive the chosen intention's controller until the next replan.
@@ -65,7 +65,7 @@ pub struct GameTreePlanner {
     plan: Plan,
     steps: u64,
     replan_every: u64,
-    last_agent: Option<AgentSnapshot>,
+    last_probed: Option<AgentSnapshot>,
     sink: Box<dyn DecisionSink>,
 }
 
@@ -92,7 +92,7 @@ impl GameTreePlanner {
             },
             steps: 0,
             replan_every,
-            last_agent: None,
+            last_probed: None,
             sink,
         }
     }
@@ -111,12 +111,12 @@ impl GameTreePlanner {
         }
     }
 
-    /// Observes the last agent's response, only when the ego was aligned
-    /// between it and its leader both at the decision and now: a car further
-    /// away cannot be responding to the ego, and its gap changes are the
-    /// traffic's own.
+    /// Observes the response of the car the ego was beside at the last
+    /// decision ([`probed_car`]), only when the ego is still between it and its
+    /// leader: a car further away cannot be responding to the ego, and its gap
+    /// changes are the traffic's own.
     fn update_beliefs(&mut self, cars: &[CarState], ego_s_m: f64, ego_d_m: f64, ego_length_m: f64) {
-        let Some(before) = self.last_agent.take() else {
+        let Some(before) = self.last_probed.take() else {
             return;
         };
         let Some(i) = cars.iter().position(|c| c.id == before.id) else {
@@ -125,7 +125,7 @@ impl GameTreePlanner {
         let Some(leader) = cars.get(i + 1) else {
             return;
         };
-        if !(before.aligned && aligned(&cars[i], leader, ego_s_m)) {
+        if !aligned(&cars[i], leader, ego_s_m) {
             return;
         }
         let gap_now = leader.rear_s_m() - cars[i].front_s_m();
@@ -179,15 +179,7 @@ impl GameTreePlanner {
             controller: game.chosen,
             gap: Some((target.follower, target.leader)),
         };
-        self.last_agent = Some(AgentSnapshot {
-            id: agent.id,
-            ego_d_m: view.ego.d_m,
-            aligned: view
-                .cars
-                .get(chosen_gap + 1)
-                .is_some_and(|l| aligned(&agent, l, ego.x_m)),
-            gap_m: target.length_m,
-        });
+        self.last_probed = probed_car(view);
         Replan {
             time_s: view.time_s,
             ego_s_m: ego.x_m,
@@ -328,6 +320,21 @@ fn gap_containing_ego(view: &WorldView) -> Option<usize> {
     }
     let ahead = view.cars.iter().position(|c| c.s_m >= view.ego.s_m)?;
     ahead.checked_sub(1)
+}
+
+/// The car the ego is probing: the target-lane car its centre is alongside
+/// the gap ahead of — between that car and its leader — whatever gap the tree
+/// chose. Its response is what the ego's lateral offset tests; when the ego is
+/// in its target gap, it is the interactive agent. None when the ego is not
+/// between two cars.
+fn probed_car(view: &WorldView) -> Option<AgentSnapshot> {
+    let leader = view.cars.iter().position(|c| c.s_m >= view.ego.s_m)?;
+    let follower = &view.cars[leader.checked_sub(1)?];
+    Some(AgentSnapshot {
+        id: follower.id,
+        ego_d_m: view.ego.d_m,
+        gap_m: view.cars[leader].rear_s_m() - follower.front_s_m(),
+    })
 }
 
 /// The ego's centre at `ego_s_m` is between `follower` and its `leader`.
@@ -496,5 +503,28 @@ mod tests {
         planner.replan(&view(&closing, 2.0));
         assert!((planner.belief(CarId(7)) - 0.455).abs() < 1e-12);
         assert_eq!(planner.belief(CarId(6)), 0.5, "the leader was never the agent");
+    }
+
+    #[test]
+    fn the_car_beside_the_ego_is_observed_whatever_gap_the_tree_chose() {
+        let mut planner =
+            GameTreePlanner::new(PlannerParams::default(), 1, BicycleParams::default(), 0.1, Box::new(()));
+        // The ego (s = 50) is beside a 1.2 m gap (7 → 6); a 20 m gap (8 → 7) is behind it.
+        let first = [car(8, 20.0, 0.0), car(7, 45.0, 0.0), car(6, 51.0, 0.0)];
+        let r = planner.replan(&view(&first, 0.0));
+        assert_eq!(
+            r.agent.map(|a| a.0),
+            Some(CarId(8)),
+            "the tree chose the open gap behind"
+        );
+        // The car beside the ego brakes for its probe: yielded, 0.7·0.5 + 0.3 = 0.65.
+        let braking = [car(8, 21.0, 0.0), car(7, 45.0, -1.0), car(6, 51.0, 0.0)];
+        planner.replan(&view(&braking, 1.0));
+        assert!((planner.belief(CarId(7)) - 0.65).abs() < 1e-12);
+        assert_eq!(
+            planner.belief(CarId(8)),
+            0.5,
+            "the target's follower was not beside the ego"
+        );
     }
 }

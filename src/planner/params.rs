@@ -140,7 +140,9 @@ pub struct PlannerParams {
     pub open_road_m: f64,
     /// A box distance below this counts as contact in the forward simulation, m.
     pub safety_margin_m: f64,
-    /// Box distance at which the risk reward reaches 1, m.
+    /// Box distance at which the risk reward reaches 1, m. Below the probes'
+    /// clearance to the cars beside (0.15 m in the bundled and generated
+    /// lanes), so that waiting at the probe costs no risk.
     pub risk_scale_m: f64,
     /// Weights of (risk, success, comfort) in the L1 selection.
     #[serde(deserialize_with = "three_weights")]
@@ -284,7 +286,7 @@ impl Default for PlannerParams {
             fallback_roll_mps: 1.0,
             open_road_m: 50.0,
             safety_margin_m: 0.1,
-            risk_scale_m: 0.15,
+            risk_scale_m: 0.1,
             weights: [1.0, 1.0, 1.0],
             stop_margin_m: 12.0,
             in_path_decel_mps2: 3.0,
