@@ -24,6 +24,11 @@ pub struct Gap {
     pub centre_s_m: f64,
 }
 
+/// Bumper-to-bumper length of the gap between `follower` and its `leader`, m.
+pub fn length_between(follower: &CarState, leader: &CarState) -> f64 {
+    leader.rear_s_m() - follower.front_s_m()
+}
+
 /// The gaps between consecutive cars of `cars` (sorted by `s`).
 pub fn gaps(cars: &[CarState]) -> Vec<Gap> {
     cars.windows(2)
@@ -32,7 +37,7 @@ pub fn gaps(cars: &[CarState]) -> Vec<Gap> {
             index,
             follower: w[0].id,
             leader: w[1].id,
-            length_m: w[1].rear_s_m() - w[0].front_s_m(),
+            length_m: length_between(&w[0], &w[1]),
             centre_s_m: (w[1].rear_s_m() + w[0].front_s_m()) / 2.0,
         })
         .collect()

@@ -128,7 +128,7 @@ impl GameTreePlanner {
         if !aligned(&cars[i], leader, ego_s_m) {
             return;
         }
-        let gap_now = leader.rear_s_m() - cars[i].front_s_m();
+        let gap_now = gaps::length_between(&cars[i], leader);
         let o = observe(
             &self.params,
             &before,
@@ -318,6 +318,13 @@ fn gap_containing_ego(view: &WorldView) -> Option<usize> {
     if view.ego.d_m <= 0.0 {
         return None;
     }
+    gap_beside_ego(view)
+}
+
+/// The gap the ego's centre is alongside, whichever lane it is in: the index in
+/// `view.cars` of its follower (its leader is the next car). None when the ego
+/// is not between two cars.
+fn gap_beside_ego(view: &WorldView) -> Option<usize> {
     let ahead = view.cars.iter().position(|c| c.s_m >= view.ego.s_m)?;
     ahead.checked_sub(1)
 }
@@ -328,12 +335,12 @@ fn gap_containing_ego(view: &WorldView) -> Option<usize> {
 /// in its target gap, it is the interactive agent. None when the ego is not
 /// between two cars.
 fn probed_car(view: &WorldView) -> Option<AgentSnapshot> {
-    let leader = view.cars.iter().position(|c| c.s_m >= view.ego.s_m)?;
-    let follower = &view.cars[leader.checked_sub(1)?];
+    let i = gap_beside_ego(view)?;
+    let (follower, leader) = (&view.cars[i], &view.cars[i + 1]);
     Some(AgentSnapshot {
         id: follower.id,
         ego_d_m: view.ego.d_m,
-        gap_m: view.cars[leader].rear_s_m() - follower.front_s_m(),
+        gap_m: gaps::length_between(follower, leader),
     })
 }
 
