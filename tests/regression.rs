@@ -596,3 +596,28 @@ fn envelope_env3_paper_2_mps_1_5_m_wave_seed_60000_merges_at_depth_3_and_waits_s
     assert!(depth_1.straddle_stall_s <= 3.0, "{depth_1:?}");
     merges_cleanly(&envelope_wave("env3", 2.0, 1.5, 0.25, 3), 60000);
 }
+
+/// Envelope, network 2, paper thresholds, 1 m/s, 1.5 m gaps, stop-and-go, depth 2
+/// joint, seed 120002 (a timeout on seeds the envelope does not use, at five of the
+/// six planner variants): with the pure-pursuit look-ahead at least 6 m (the
+/// default), the ego's lateral error decays e-fold per 6 m of travel, and at
+/// 1 m/s, in a queue that stands for much of each wave, it took 56 s to steer from
+/// −1.6 to its probe (−0.45) while the cars it could have probed went by; the
+/// first that yields came beside it 13 s before the timeout. With
+/// `steer_lookahead_min_m` = 4 m and `observe_following_as_neither` (a car
+/// following its leader through the wave is not read as yielding) it merges at
+/// 106 s; with either alone it times out. Not the defaults: they cost the depth
+/// ablation its significant depth-2 gain (`docs/readings.md`).
+#[test]
+fn envelope_env2_paper_1_mps_1_5_m_wave_depth_2_joint_seed_120002_merges_with_the_slow_traffic_options() {
+    let sc = joint(&envelope_wave("env2", 1.0, 1.5, 0.25, 2));
+    let old = episode(&sc, 120002);
+    assert_eq!(old.outcome, Outcome::Timeout, "the default 6 m look-ahead: {old:?}");
+    let both = common::with(&sc, |raw| {
+        raw.planner.steer_lookahead_min_m = 4.0;
+        raw.planner.observe_following_as_neither = true;
+    });
+    merges_cleanly(&both, 120002);
+    let look_ahead_only = common::with(&sc, |raw| raw.planner.steer_lookahead_min_m = 4.0);
+    assert_eq!(episode(&look_ahead_only, 120002).outcome, Outcome::Timeout);
+}

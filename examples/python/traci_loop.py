@@ -49,7 +49,7 @@ def merge_in_own_loop(scenario: densemerge.Scenario, seed: int, use_traci: bool 
                 if any("ego" in (c.collider, c.victim) for c in sumo.simulation.getCollisions()):
                     return "collision", None, target
                 if road.merged(ego):
-                    return "merged", steps * scenario.step_s, target
+                    return "merged", round(steps * scenario.step_s, 6), target
             return "timeout", None, target
         finally:
             sumo.simulationStep()

@@ -1,9 +1,12 @@
 //! Yield beliefs `P(m|y)` per car id, kept for the whole episode, and their
 //! update after each replan (PLANNER.md §4.8):
 //! `P_t = α P_{t−1} + (1 − α) o`, `o = 1` if the car yielded (decelerated or its
-//! gap to its leader grew), `o = 0` if it closed the gap — or kept it although
-//! the ego was well over towards it (the paper's o is "yielding or not") — and
-//! no update otherwise.
+//! gap to its leader grew), `o = 0` if it closed the gap (accelerated or its gap
+//! shrank) — or did neither although the ego was well over towards it (the
+//! paper's o is "yielding or not") — and no update otherwise. With
+//! `observe_following_as_neither`, evidence that contradicts itself (braking
+//! while the gap shrinks, speeding up while it grows) is a car following its
+//! leader through a wave, and counts as neither.
 
 use super::params::PlannerParams;
 use crate::world::CarId;
@@ -49,9 +52,23 @@ pub fn observe(
     ego_length_m: f64,
 ) -> Observation {
     let growth = gap_now_m - before.gap_m;
-    if accel_now_mps2 <= -p.observe_accel_mps2 || growth >= p.observe_gap_m {
+    let (braked, accelerated) = (
+        accel_now_mps2 <= -p.observe_accel_mps2,
+        accel_now_mps2 >= p.observe_accel_mps2,
+    );
+    let (grew, shrank) = (growth >= p.observe_gap_m, growth <= -p.observe_gap_m);
+    // Optionally, contradicting signals are a car following its leader.
+    let (yielded, closed) = if p.observe_following_as_neither {
+        (
+            (braked && !shrank) || (grew && !accelerated),
+            (accelerated && !grew) || (shrank && !braked),
+        )
+    } else {
+        (braked || grew, accelerated || shrank)
+    };
+    if yielded {
         Observation::Yielded
-    } else if accel_now_mps2 >= p.observe_accel_mps2 || growth <= -p.observe_gap_m {
+    } else if closed {
         Observation::Closed
     } else if before.ego_d_m.min(ego_d_m) >= p.unresponsive_threshold_d_m()
         && gap_now_m < ego_length_m + 2.0 * p.prediction_idm.min_gap_m
@@ -159,6 +176,31 @@ mod tests {
         assert_eq!(observe(&p, &before, 1.5, 0.0, -1.85, 4.8), Observation::Closed);
         assert_eq!(observe(&p, &before, 2.4, 1.0, -1.85, 4.8), Observation::Closed);
         assert_eq!(observe(&p, &before, 2.5, 0.1, -1.85, 4.8), Observation::Nothing);
+        // The paper's rule: either signal alone counts, yield first.
+        assert_eq!(observe(&p, &before, 3.0, 1.0, -1.85, 4.8), Observation::Yielded);
+        assert_eq!(observe(&p, &before, 1.5, -1.0, -1.85, 4.8), Observation::Yielded);
+        // With `observe_following_as_neither`, both at once still count
+        // (braking and opening its gap yields, speeding up while closing it
+        // closes), but evidence that contradicts itself is a car following
+        // its leader through a stop-and-go wave, not a response to the ego:
+        // speeding up as its leader pulls away (the gap grows), braking behind
+        // a braking leader (the gap shrinks).
+        let following = PlannerParams {
+            observe_following_as_neither: true,
+            ..PlannerParams::default()
+        };
+        let q = &following;
+        assert_eq!(observe(q, &before, 3.0, -1.0, -1.85, 4.8), Observation::Yielded);
+        assert_eq!(observe(q, &before, 1.5, 1.0, -1.85, 4.8), Observation::Closed);
+        assert_eq!(observe(q, &before, 2.4, -1.0, -1.85, 4.8), Observation::Yielded);
+        assert_eq!(observe(q, &before, 2.4, 1.0, -1.85, 4.8), Observation::Closed);
+        assert_eq!(observe(q, &before, 3.0, 1.0, -1.85, 4.8), Observation::Nothing);
+        assert_eq!(observe(q, &before, 1.5, -1.0, -1.85, 4.8), Observation::Nothing);
+        assert_eq!(
+            observe(q, &before, 3.0, 1.0, -0.2, 4.8),
+            Observation::Unresponsive,
+            "probed, it follows its leader"
+        );
         assert_eq!(
             observe(&p, &before, 2.5, 0.1, -0.2, 4.8),
             Observation::Unresponsive,

@@ -274,6 +274,7 @@ pub fn command(
     };
     let gains = TrackingGains {
         lookahead_max_m: max_lookahead,
+        lookahead_min_m: p.steer_lookahead_min_m,
         ..TrackingGains::default()
     };
     BicycleInput {

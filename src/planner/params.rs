@@ -107,6 +107,10 @@ pub struct PlannerParams {
     pub observe_accel_mps2: f64,
     /// Gap growth that counts as yielding (and shrinkage as closing), m.
     pub observe_gap_m: f64,
+    /// Braking while the gap shrinks, or speeding up while it grows, counts as
+    /// neither yielding nor closing: a car following its leader (false: the
+    /// paper's rule, either signal alone counts; `docs/readings.md`).
+    pub observe_following_as_neither: bool,
     /// An agent that neither yields nor closes while the ego's centre is at
     /// least this far over (offset from the marking, m) counts as not yielding
     /// (`o = 0`); set it above the target lane centre to never count so. At or
@@ -134,6 +138,12 @@ pub struct PlannerParams {
     /// Fallback with any of the body over the marking: below this speed it
     /// rolls at it while steering home (a standing car cannot steer), m/s; 0: it stands.
     pub fallback_roll_mps: f64,
+    /// The shortest pure-pursuit look-ahead of the ego's intentions and
+    /// fallback, m (above it, 1.5 s of travel): at low speed a lateral move
+    /// takes about this scale of distance, whatever the speed. 6 m, the
+    /// tracking controllers' own; shorter merges faster in slow traffic
+    /// (`docs/readings.md`).
+    pub steer_lookahead_min_m: f64,
     /// The open road: where the planner assumes a car may be beyond what it
     /// sees, m ahead of and behind the ego (the sensing range); an open stretch
     /// between there and the nearest visible car is a gap of its own (`open_road`).
@@ -228,6 +238,7 @@ impl PlannerParams {
         in_range("slot_margin_m", self.slot_margin_m, 0.0, 1000.0)?;
         positive("fallback_decel_mps2", self.fallback_decel_mps2)?;
         in_range("fallback_roll_mps", self.fallback_roll_mps, 0.0, 5.0)?;
+        in_range("steer_lookahead_min_m", self.steer_lookahead_min_m, 0.5, 50.0)?;
         in_range("open_road_m", self.open_road_m, 5.0, 500.0)?;
         in_range("safety_margin_m", self.safety_margin_m, 0.0, 5.0)?;
         positive("risk_scale_m", self.risk_scale_m)?;
@@ -272,6 +283,7 @@ impl Default for PlannerParams {
             belief_alpha: 0.7,
             observe_accel_mps2: 0.3,
             observe_gap_m: 0.3,
+            observe_following_as_neither: false,
             unresponsive_from_d_m: -0.5,
             intentions: vec![
                 IntentionSpec::new("hold", -1.85, 0.15, 0.6),
@@ -284,6 +296,7 @@ impl Default for PlannerParams {
             slot_margin_m: 3.0,
             fallback_decel_mps2: 2.0,
             fallback_roll_mps: 1.0,
+            steer_lookahead_min_m: 6.0,
             open_road_m: 50.0,
             safety_margin_m: 0.1,
             risk_scale_m: 0.1,

@@ -1,8 +1,9 @@
 //! `report --by KEY…`: outcomes summed over groups of rows that share the
 //! chosen columns (scenario, policy, depth, interaction, gap, speed) or
 //! `[[vary]]` axes (the `label` of `label=name` in the row's case): episodes,
-//! merged share, collisions (the own check and SUMO's), timeouts, errors, the
-//! longest stall and how many stalls passed [`STALL_LIMIT_S`].
+//! merged share, collisions (the own check and SUMO's), timeouts and those in
+//! which no car yielded to the ego, errors, the longest stall and how many
+//! stalls passed [`STALL_LIMIT_S`].
 
 use super::row::EpisodeRow;
 use crate::episode::Outcome;
@@ -89,6 +90,9 @@ pub struct Group {
     pub merged: usize,
     /// Timeouts.
     pub timeouts: usize,
+    /// Timeouts in which no car yielded to the ego (the threshold model's
+    /// Yield): the ego waited for a car that never came.
+    pub timeouts_unyielded: usize,
     /// Episodes that ended in a collision.
     pub collisions: usize,
     /// Contacts the own check counted, summed.
@@ -117,7 +121,10 @@ pub fn groups(rows: &[EpisodeRow], keys: &[GroupKey]) -> Vec<Group> {
         g.episodes += 1;
         match r.outcome {
             Outcome::Merged => g.merged += 1,
-            Outcome::Timeout => g.timeouts += 1,
+            Outcome::Timeout => {
+                g.timeouts += 1;
+                g.timeouts_unyielded += usize::from(r.cars_yielded == 0);
+            }
             Outcome::Collision => g.collisions += 1,
             Outcome::Error => g.errors += 1,
         }
@@ -140,10 +147,14 @@ pub fn markdown(keys: &[GroupKey], groups: &[Group]) -> String {
     let _ = writeln!(out, "\n### Outcomes by {}\n", names.join(", "));
     let _ = writeln!(
         out,
-        "| {} | Episodes | Merged | Collisions (episodes / own / SUMO) | Timeouts | Errors | Max stall (s) | Stalls > {STALL_LIMIT_S} s | Mean merge (s) |",
+        "| {} | Episodes | Merged | Collisions (episodes / own / SUMO) | Timeouts | Timeouts, no car yielded | Errors | Max stall (s) | Stalls > {STALL_LIMIT_S} s | Mean merge (s) |",
         names.join(" | ")
     );
-    let _ = writeln!(out, "|{}---|---|---|---|---|---|---|---|", "---|".repeat(keys.len()));
+    let _ = writeln!(
+        out,
+        "|{}---|---|---|---|---|---|---|---|---|",
+        "---|".repeat(keys.len())
+    );
     for g in groups {
         let mean = if g.merge_times_s.is_empty() {
             "–".to_string()
@@ -155,7 +166,7 @@ pub fn markdown(keys: &[GroupKey], groups: &[Group]) -> String {
         };
         let _ = writeln!(
             out,
-            "| {} | {} | {:.1} % | {} / {} / {} | {} | {} | {:.1} | {} | {mean} |",
+            "| {} | {} | {:.1} % | {} / {} / {} | {} | {} | {} | {:.1} | {} | {mean} |",
             g.key.join(" | "),
             g.episodes,
             100.0 * g.merged as f64 / g.episodes.max(1) as f64,
@@ -163,6 +174,7 @@ pub fn markdown(keys: &[GroupKey], groups: &[Group]) -> String {
             g.collisions_own,
             g.collisions_sumo,
             g.timeouts,
+            g.timeouts_unyielded,
             g.errors,
             g.max_stall_s,
             g.stalls_over_limit,
@@ -177,6 +189,7 @@ mod tests {
 
     fn row(scenario: &str, case: &str, outcome: Outcome, stall: f64) -> EpisodeRow {
         EpisodeRow {
+            cars_yielded: u32::from(case.ends_with("speed=3")),
             scenario: scenario.into(),
             case: case.into(),
             outcome,
@@ -192,18 +205,20 @@ mod tests {
         let rows = [
             row("env", "regime=paper speed=1", Outcome::Merged, 0.0),
             row("env", "regime=paper speed=2", Outcome::Timeout, 3.5),
+            row("env", "regime=paper speed=3", Outcome::Timeout, 0.0),
             row("env", "regime=none speed=1", Outcome::Collision, 1.0),
             row("other", "", Outcome::Merged, 0.0),
         ];
         let g = groups(&rows, &[GroupKey::parse("regime")]);
         let keys: Vec<&str> = g.iter().map(|g| g.key[0].as_str()).collect();
         assert_eq!(keys, ["none", "paper", "–"]);
-        assert_eq!((g[1].episodes, g[1].merged, g[1].timeouts), (2, 1, 1));
+        assert_eq!((g[1].episodes, g[1].merged, g[1].timeouts), (3, 1, 2));
+        assert_eq!(g[1].timeouts_unyielded, 1, "one timeout had a car yield");
         assert_eq!((g[1].max_stall_s, g[1].stalls_over_limit), (3.5, 1));
         assert_eq!((g[0].collisions, g[0].collisions_own), (1, 1));
         let md = markdown(&[GroupKey::parse("regime")], &g);
         assert!(
-            md.contains("| paper | 2 | 50.0 % | 0 / 0 / 0 | 1 | 0 | 3.5 | 1 | 10.0 |"),
+            md.contains("| paper | 3 | 33.3 % | 0 / 0 / 0 | 2 | 1 | 0 | 3.5 | 1 | 10.0 |"),
             "{md}"
         );
         // "speed" is the row's traffic speed column, not the axis.
