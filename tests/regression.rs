@@ -621,3 +621,17 @@ fn envelope_env2_paper_1_mps_1_5_m_wave_depth_2_joint_seed_120002_merges_with_th
     let look_ahead_only = common::with(&sc, |raw| raw.planner.steer_lookahead_min_m = 4.0);
     assert_eq!(episode(&look_ahead_only, 120002).outcome, Outcome::Timeout);
 }
+
+/// Envelope, network 3, paper thresholds, 5 m/s, 3.6 m gaps, stop-and-go, depth 3
+/// joint, seed 40001 (the spec's one timeout in this world): the first car that
+/// yields came at 112 s and stopped with its front 1.2 m ahead of the ego's rear
+/// and a gap of 20–25 m open ahead of it. The ego stood at its waiting line, 12 m
+/// before its lane's end, where every move into that gap steered its body into the
+/// yielding car: the commit was inadmissible at every replan to the timeout. Now,
+/// while its gap's follower stands or crawls, a waiting intention pulls its rear
+/// 1 m ahead of that car (within half the reserve) and the ego merges, at 118.9 s.
+/// Before (3d78259): a timeout.
+#[test]
+fn envelope_env3_paper_5_mps_3_6_m_wave_depth_3_joint_seed_40001_pulls_ahead_of_a_yielding_car_beside_its_rear() {
+    merges_cleanly(&joint(&envelope_wave("env3", 5.0, 3.6, 0.6, 3)), 40001);
+}

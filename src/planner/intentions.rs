@@ -43,6 +43,10 @@ pub struct GapTrack {
     pub centre_s_m: f64,
     /// Speed of the gap (mean of its two cars), m/s.
     pub speed_mps: f64,
+    /// Front of the gap's follower (where the gap's free stretch begins), m.
+    pub follower_front_s_m: f64,
+    /// Speed of the gap's follower, m/s.
+    pub follower_speed_mps: f64,
     /// Rear of the nearest target-lane car ahead of the ego's centre, m (∞: none
     /// seen, or not looked for: only the fallback and an intention's roll with
     /// the body over the marking need it).
@@ -60,6 +64,8 @@ impl GapTrack {
         Self {
             centre_s_m: (leader.rear_s_m() + follower.front_s_m()) / 2.0,
             speed_mps: (leader.speed_mps + follower.speed_mps) / 2.0,
+            follower_front_s_m: follower.front_s_m(),
+            follower_speed_mps: follower.speed_mps,
             ahead_rear_s_m: f64::INFINITY,
             ahead_speed_mps: 0.0,
             ahead_accel_mps2: 0.0,
@@ -191,7 +197,7 @@ pub fn command(
         model.road.target_lane_d_m,
         model.width_m,
     );
-    let waiting_line = model.road.ego_lane_end_s_m - p.stop_margin_m - model.length_m / 2.0;
+    let waiting_line = waiting_line_s_m(p, model, gap);
     // A waiting intention past its line (a move into the target lane given up
     // there).
     let overshot = match controller {
@@ -254,9 +260,9 @@ pub fn command(
         let margin = if matches!(controller, Controller::Fallback) || target_d > 0.0 {
             WALL_MARGIN_M
         } else if overshot {
-            (p.stop_margin_m / 2.0).max(WALL_MARGIN_M)
+            last_waiting_margin_m(p)
         } else {
-            p.stop_margin_m
+            model.road.ego_lane_end_s_m - model.length_m / 2.0 - waiting_line
         };
         let stop_centre = model.road.ego_lane_end_s_m - margin - model.length_m / 2.0;
         if let Some(brake) = accel_to_stop_at(ego.x_m, ego.speed_mps, stop_centre, 0.5) {
@@ -281,6 +287,30 @@ pub fn command(
         accel_mps2: accel,
         steer_rad: steer_towards_offset(&model.bike, &gains, ego.y_m, ego.heading_rad, ego.speed_mps, target_d),
     }
+}
+
+/// Where a waiting intention's centre stops before the end of the ego lane,
+/// m: `stop_margin_m` before it — or, while the target gap's follower is slower
+/// than `fallback_roll_mps` (it stands or crawls), further on, up to
+/// [`last_waiting_margin_m`] before it, as far as the ego's rear must be to be
+/// `FALLBACK_GAP_M` ahead of that follower. A yielding follower can stop beside
+/// the ego's rear with its gap open ahead; from beside it, a move into the gap
+/// would steer the body into it, so the ego waits where that move is clear.
+fn waiting_line_s_m(p: &PlannerParams, model: &EgoModel, gap: Option<GapTrack>) -> f64 {
+    let end = model.road.ego_lane_end_s_m - model.length_m / 2.0;
+    let line = end - p.stop_margin_m;
+    match gap {
+        Some(g) if g.follower_speed_mps < p.fallback_roll_mps => {
+            line.max((g.follower_front_s_m + FALLBACK_GAP_M + model.length_m / 2.0).min(end - last_waiting_margin_m(p)))
+        }
+        _ => line,
+    }
+}
+
+/// The least room a waiting intention keeps before the end of the ego lane: half
+/// of `stop_margin_m` (at least `WALL_MARGIN_M`), m.
+fn last_waiting_margin_m(p: &PlannerParams) -> f64 {
+    (p.stop_margin_m / 2.0).max(WALL_MARGIN_M)
 }
 
 /// The gap of `cars` (sorted by `s`) whose centre is nearest `ego_s_m`, as
@@ -314,6 +344,8 @@ mod tests {
         Some(GapTrack {
             centre_s_m: 40.0,
             speed_mps: 5.0,
+            follower_front_s_m: 40.0 - 5.0,
+            follower_speed_mps: 0.0,
             ahead_rear_s_m: rear_s_m,
             ahead_speed_mps: 0.0,
             ahead_accel_mps2: 0.0,
@@ -366,6 +398,8 @@ mod tests {
         let ahead = GapTrack {
             centre_s_m: 40.0,
             speed_mps: 5.0,
+            follower_front_s_m: 40.0 - 5.0,
+            follower_speed_mps: 0.0,
             ahead_rear_s_m: 55.4,
             ahead_speed_mps: 2.0,
             ahead_accel_mps2: 0.0,
@@ -405,6 +439,8 @@ mod tests {
         let gap = Some(GapTrack {
             centre_s_m: 52.0,
             speed_mps: 8.0,
+            follower_front_s_m: 52.0 - 5.0,
+            follower_speed_mps: 0.0,
             ahead_rear_s_m: 55.4,
             ahead_speed_mps: 2.0,
             ahead_accel_mps2: 0.0,
@@ -432,6 +468,8 @@ mod tests {
         let braking = Some(GapTrack {
             centre_s_m: 52.0,
             speed_mps: 6.0,
+            follower_front_s_m: 52.0 - 5.0,
+            follower_speed_mps: 0.0,
             ahead_rear_s_m: 53.4,
             ahead_speed_mps: 6.0,
             ahead_accel_mps2: -3.0,
@@ -462,6 +500,8 @@ mod tests {
         let gap = GapTrack {
             centre_s_m: 40.0,
             speed_mps: 2.0,
+            follower_front_s_m: 40.0 - 5.0,
+            follower_speed_mps: 0.0,
             ahead_rear_s_m,
             ahead_speed_mps: 0.0,
             ahead_accel_mps2: 0.0,
@@ -553,6 +593,8 @@ mod tests {
         let standing_gap = |x_m: f64| GapTrack {
             centre_s_m: x_m - 10.0,
             speed_mps: 0.0,
+            follower_front_s_m: x_m - 10.0 - 5.0,
+            follower_speed_mps: 0.0,
             ahead_rear_s_m: f64::INFINITY,
             ahead_speed_mps: 0.0,
             ahead_accel_mps2: 0.0,
@@ -588,6 +630,65 @@ mod tests {
             ..Default::default()
         };
         assert!(command(&p, &model, Controller::Fallback, &creeping, Some(standing_gap(line))).accel_mps2 < 0.0);
+    }
+
+    /// Envelope network 3, paper thresholds, 5 m/s, 3.6 m gaps, stop-and-go,
+    /// depth 3 joint, seed 40001: a car that yielded stopped with its front
+    /// 1.2 m ahead of the ego's rear and a 20 m gap open ahead of it. The ego
+    /// stood at its waiting line, where every move into that gap steered its
+    /// body into the yielding car, to the timeout. A follower that moves on is
+    /// not waited beside: the gap comes to the ego.
+    #[test]
+    fn a_waiting_intention_pulls_ahead_of_its_gaps_follower_within_half_the_reserve() {
+        let p = PlannerParams::default();
+        let model = ego_model();
+        let probe = p.intentions.iter().position(|i| i.name == "probe").expect("probe");
+        let line = 200.0 - p.stop_margin_m - 2.4;
+        let half = 200.0 - p.stop_margin_m / 2.0 - 2.4;
+        // A standing gap whose follower's front is at `front_m`, open 20 m ahead.
+        let gap = |front_m: f64| GapTrack {
+            centre_s_m: front_m + 10.0,
+            speed_mps: 0.0,
+            follower_front_s_m: front_m,
+            follower_speed_mps: 0.0,
+            ahead_rear_s_m: f64::INFINITY,
+            ahead_speed_mps: 0.0,
+            ahead_accel_mps2: 0.0,
+        };
+        let accel_at = |x_m: f64, front_m: f64| {
+            let ego = BicycleState {
+                x_m,
+                y_m: p.intentions[probe].lateral_d_m,
+                ..Default::default()
+            };
+            command(&p, &model, Controller::Intention(probe), &ego, Some(gap(front_m))).accel_mps2
+        };
+        // The follower's front 1.2 m ahead of the ego's rear at the line.
+        let beside = line - 2.4 + 1.2;
+        assert!(accel_at(line, beside) > 0.0, "beside the follower it rolls on");
+        let clear = beside + FALLBACK_GAP_M + 2.4;
+        assert!(accel_at(clear, beside) <= 0.0, "its rear 1 m ahead of it, it stands");
+        assert!(
+            accel_at(line, line - 10.0) <= 0.0,
+            "a follower behind: it waits at the line"
+        );
+        let moving = GapTrack {
+            follower_speed_mps: p.fallback_roll_mps,
+            ..gap(beside)
+        };
+        let ego = BicycleState {
+            x_m: line,
+            y_m: p.intentions[probe].lateral_d_m,
+            ..Default::default()
+        };
+        assert!(
+            command(&p, &model, Controller::Intention(probe), &ego, Some(moving)).accel_mps2 <= 0.0,
+            "a follower that moves on: it waits at the line"
+        );
+        assert!(
+            accel_at(half - 0.3, half) > 0.0 && accel_at(half, half) <= 0.0,
+            "never beyond half the reserve"
+        );
     }
 
     #[test]
