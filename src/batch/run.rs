@@ -85,6 +85,17 @@ impl BatchRun {
 
     /// The jobs still to run, in order (opens the journal with the finished rows).
     pub fn todo(&mut self) -> anyhow::Result<Vec<Job>> {
+        self.open_journal()?;
+        Ok(self
+            .jobs
+            .iter()
+            .filter(|j| !self.done.contains_key(&j.index))
+            .cloned()
+            .collect())
+    }
+
+    /// Opens the journal, once, with the rows finished so far.
+    fn open_journal(&mut self) -> anyhow::Result<()> {
         if self.journal.is_none() {
             let rows: Vec<EpisodeRow> = self.done.values().cloned().collect();
             self.journal = Some(
@@ -92,12 +103,7 @@ impl BatchRun {
                     .with_context(|| format!("cannot write {}", self.journal_file.display()))?,
             );
         }
-        Ok(self
-            .jobs
-            .iter()
-            .filter(|j| !self.done.contains_key(&j.index))
-            .cloned()
-            .collect())
+        Ok(())
     }
 
     /// How many rows were already finished when the batch was opened.
@@ -112,7 +118,7 @@ impl BatchRun {
 
     /// Appends `row`, the result of `job`, to the journal at once.
     pub fn record(&mut self, job: &Job, row: EpisodeRow) -> anyhow::Result<()> {
-        self.todo()?;
+        self.open_journal()?;
         if let Some(journal) = self.journal.as_mut() {
             journal
                 .append(&row)

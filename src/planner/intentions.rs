@@ -340,6 +340,20 @@ mod tests {
         command(p, &ego_model(), Controller::Fallback, &ego, gap).accel_mps2
     }
 
+    /// A standing gap centred at `centre_s_m`, its follower's front at
+    /// `follower_front_s_m`, no car ahead.
+    fn standing_gap(centre_s_m: f64, follower_front_s_m: f64) -> GapTrack {
+        GapTrack {
+            centre_s_m,
+            speed_mps: 0.0,
+            follower_front_s_m,
+            follower_speed_mps: 0.0,
+            ahead_rear_s_m: f64::INFINITY,
+            ahead_speed_mps: 0.0,
+            ahead_accel_mps2: 0.0,
+        }
+    }
+
     fn gap_with_car_ahead_at(rear_s_m: f64) -> Option<GapTrack> {
         Some(GapTrack {
             centre_s_m: 40.0,
@@ -590,15 +604,7 @@ mod tests {
         let probe_d = p.intentions[probe].lateral_d_m;
         let line = 200.0 - p.stop_margin_m - 2.4;
         // The gap is 10 m behind and stands: before its line the ego stands too.
-        let standing_gap = |x_m: f64| GapTrack {
-            centre_s_m: x_m - 10.0,
-            speed_mps: 0.0,
-            follower_front_s_m: x_m - 10.0 - 5.0,
-            follower_speed_mps: 0.0,
-            ahead_rear_s_m: f64::INFINITY,
-            ahead_speed_mps: 0.0,
-            ahead_accel_mps2: 0.0,
-        };
+        let standing_gap = |x_m: f64| standing_gap(x_m - 10.0, x_m - 15.0);
         let at = |x_m: f64, d_m: f64| {
             let ego = BicycleState {
                 x_m,
@@ -646,23 +652,16 @@ mod tests {
         let line = 200.0 - p.stop_margin_m - 2.4;
         let half = 200.0 - p.stop_margin_m / 2.0 - 2.4;
         // A standing gap whose follower's front is at `front_m`, open 20 m ahead.
-        let gap = |front_m: f64| GapTrack {
-            centre_s_m: front_m + 10.0,
-            speed_mps: 0.0,
-            follower_front_s_m: front_m,
-            follower_speed_mps: 0.0,
-            ahead_rear_s_m: f64::INFINITY,
-            ahead_speed_mps: 0.0,
-            ahead_accel_mps2: 0.0,
-        };
-        let accel_at = |x_m: f64, front_m: f64| {
+        let gap = |front_m: f64| standing_gap(front_m + 10.0, front_m);
+        let accel_with = |x_m: f64, g: GapTrack| {
             let ego = BicycleState {
                 x_m,
                 y_m: p.intentions[probe].lateral_d_m,
                 ..Default::default()
             };
-            command(&p, &model, Controller::Intention(probe), &ego, Some(gap(front_m))).accel_mps2
+            command(&p, &model, Controller::Intention(probe), &ego, Some(g)).accel_mps2
         };
+        let accel_at = |x_m: f64, front_m: f64| accel_with(x_m, gap(front_m));
         // The follower's front 1.2 m ahead of the ego's rear at the line.
         let beside = line - 2.4 + 1.2;
         assert!(accel_at(line, beside) > 0.0, "beside the follower it rolls on");
@@ -676,13 +675,8 @@ mod tests {
             follower_speed_mps: p.fallback_roll_mps,
             ..gap(beside)
         };
-        let ego = BicycleState {
-            x_m: line,
-            y_m: p.intentions[probe].lateral_d_m,
-            ..Default::default()
-        };
         assert!(
-            command(&p, &model, Controller::Intention(probe), &ego, Some(moving)).accel_mps2 <= 0.0,
+            accel_with(line, moving) <= 0.0,
             "a follower that moves on: it waits at the line"
         );
         assert!(
