@@ -635,3 +635,54 @@ fn envelope_env2_paper_1_mps_1_5_m_wave_depth_2_joint_seed_120002_merges_with_th
 fn envelope_env3_paper_5_mps_3_6_m_wave_depth_3_joint_seed_40001_pulls_ahead_of_a_yielding_car_beside_its_rear() {
     merges_cleanly(&joint(&envelope_wave("env3", 5.0, 3.6, 0.6, 3)), 40001);
 }
+
+/// Envelope, network 3 (300 m zone), paper thresholds, 1 m/s, 9.6 m gaps, steady
+/// queue, depth 2, seed 80002 (a timeout on seeds the envelope does not use, in
+/// both modes, with and without the wave): committing at 4 s into a 9.8 m gap,
+/// the ego tracked the gap at its crawl and its lateral move stalled with its
+/// nose across the marking when the follower (η = −0.51) blocked and the gap
+/// closed; from there it probed cars that ignored it to the timeout. Across the
+/// marking in a gap that stands or crawls a move into the target lane now creeps
+/// on at `fallback_roll_mps` (a standing car cannot steer): the ego's centre
+/// passed that car's η, the car yielded, and the ego merged at 20 s.
+/// Before (df022d5): a timeout.
+#[test]
+fn envelope_env3_paper_1_mps_9_6_m_depth_2_seed_80002_creeps_on_across_the_marking_and_merges() {
+    let sc = common::with(&common::bundled("envelope/env3.toml"), |raw| {
+        raw.depth = 2;
+        raw.traffic.speed_mps = 1.0;
+        raw.traffic.gap_mean_m = 9.6;
+        raw.traffic.gap_noise_m = 1.6;
+    });
+    merges_cleanly(&sc, 80002);
+}
+
+/// Envelope, network 1, paper thresholds, 5 m/s, 3.6 m gaps, stop-and-go, depth 2,
+/// seed 40002 (the spec's slowest merge in its world): committed into the gap a car
+/// yielded, the ego stood from 80 s to 90 s 1 m behind the standing gap leader,
+/// its heading 0.2 rad and its rear corner 3 cm short of the marking, until the
+/// wave moved the queue on. It now creeps to half a metre behind that car, which
+/// straightens it over the marking. Before (df022d5): merged at 90.7 s.
+#[test]
+fn envelope_env1_paper_5_mps_3_6_m_wave_depth_2_seed_40002_does_not_stand_yawed_short_of_the_marking() {
+    let r = episode(&envelope_wave("env1", 5.0, 3.6, 0.6, 2), 40002);
+    assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
+    let t = r.merge_time_s.unwrap_or(f64::INFINITY);
+    assert!(t < 88.0, "merged at {t} s: {r:?}");
+}
+
+/// Envelope, network 2, paper thresholds, 8 m/s, 2.4 m gaps, stop-and-go, depth 1,
+/// seed 80002 (a 7.6 s stall while the creep was tried alone): creeping on, the
+/// ego's nose was 0.5 m behind the standing gap leader with its centre 2 cm short
+/// of the marking. The target stayed with the gap the ego's body was in only once
+/// its centre was over, so the tree switched to the 0.9 m gap ahead (its follower's
+/// belief was higher), where nothing was admissible. A body in the path of the
+/// cars beside it is now in their gap whatever its centre, as a centre over the
+/// marking is.
+#[test]
+fn envelope_env2_paper_8_mps_2_4_m_wave_depth_1_seed_80002_a_nose_in_its_gap_keeps_that_gap_as_target() {
+    let r = episode(&envelope_wave("env2", 8.0, 2.4, 0.4, 1), 80002);
+    assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
+    assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
+    assert!(r.straddle_stall_s <= 3.0, "{r:?}");
+}

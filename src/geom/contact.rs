@@ -26,6 +26,13 @@ pub fn reach_d_m(d_m: f64, heading_rad: f64, length_m: f64, width_m: f64) -> f64
     d_m + (length_m / 2.0) * s.abs() + (width_m / 2.0) * c.abs()
 }
 
+/// How far towards the ego lane a box centred at offset `d_m` with heading
+/// `heading_rad` reaches: the smallest `d` of its corners, m (below zero while
+/// some of the body is on the ego lane's side of the marking).
+pub fn trailing_d_m(d_m: f64, heading_rad: f64, length_m: f64, width_m: f64) -> f64 {
+    2.0 * d_m - reach_d_m(d_m, heading_rad, length_m, width_m)
+}
+
 /// Whether a body reaching to `reach_m` ([`reach_d_m`]) is in the path of a
 /// car centred at `car_d_m`, `car_width_m` wide, or within [`IN_PATH_MARGIN_M`] of it.
 pub fn in_path(reach_m: f64, car_d_m: f64, car_width_m: f64) -> bool {

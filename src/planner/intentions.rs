@@ -2,12 +2,13 @@
 //! §4.5): track the target gap's centre longitudinally with the intention's
 //! aggressiveness while steering to its lateral target; the fallback brakes and
 //! returns to the ego lane centre (rolling slowly while any of the body is over
-//! the marking: a standing car cannot steer). With the body in the path of the
-//! target-lane car ahead, every controller keeps behind that car. The same
-//! function drives the real ego and the predicted one.
+//! the marking: a standing car cannot steer; a move into the target lane creeps
+//! on across the marking in a standing gap for the same reason). With the body
+//! in the path of the target-lane car ahead, every controller keeps behind that
+//! car. The same function drives the real ego and the predicted one.
 
 use super::params::{IntentionSpec, PlannerParams};
-use crate::geom::contact::{in_path, reach_d_m};
+use crate::geom::contact::{in_path, reach_d_m, trailing_d_m};
 use crate::vehicle::bicycle::{BicycleInput, BicycleParams, BicycleState};
 use crate::vehicle::tracking::{accel_to_stop_at, steer_towards_offset, TrackingGains};
 use crate::world::{CarState, RoadInfo};
@@ -99,6 +100,12 @@ impl GapTrack {
 /// How far behind the car ahead a backing-out fallback stops, m.
 pub const FALLBACK_GAP_M: f64 = 1.0;
 
+/// How far behind the car ahead a move into the target lane creeps while the
+/// body is still across the marking and the gap stands or crawls, m: closer
+/// than the fallback's stop (every centimetre of travel straightens the body),
+/// well outside the safety margin.
+pub const CREEP_GAP_M: f64 = 0.5;
+
 /// Everything fixed about the ego during an episode.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EgoModel {
@@ -136,22 +143,22 @@ fn fallback_accel(
         _ => 0.0,
     };
     match gap {
-        Some(g) if in_its_path => accel.min(brake_for_car_ahead(model, ego, &g)),
+        Some(g) if in_its_path => accel.min(brake_for_car_ahead(model, ego, &g, FALLBACK_GAP_M)),
         _ => accel,
     }
 }
 
-/// The braking (m/s², < 0) that keeps the ego's front `FALLBACK_GAP_M` behind
+/// The braking (m/s², < 0) that keeps the ego's front `behind_m` behind
 /// the rear of the car ahead in `g`: it sheds the ego's speed excess over that
 /// car within the room to that point and, while that car brakes, stops behind
 /// where that car would stop at its present deceleration (at least
 /// [`MIN_CLOSING_ROOM_M`] of room is assumed, so a small excess close behind it
 /// is shed gently); ∞ (no bound) when neither applies or there is no car ahead.
-fn brake_for_car_ahead(model: &EgoModel, ego: &BicycleState, g: &GapTrack) -> f64 {
+fn brake_for_car_ahead(model: &EgoModel, ego: &BicycleState, g: &GapTrack, behind_m: f64) -> f64 {
     if !g.ahead_rear_s_m.is_finite() {
         return f64::INFINITY;
     }
-    let room = g.ahead_rear_s_m - FALLBACK_GAP_M - (ego.x_m + model.length_m / 2.0);
+    let room = g.ahead_rear_s_m - behind_m - (ego.x_m + model.length_m / 2.0);
     let excess = ego.speed_mps - g.ahead_speed_mps;
     let closing = if excess > 0.0 {
         excess * excess / (2.0 * room.max(MIN_CLOSING_ROOM_M))
@@ -217,6 +224,15 @@ pub fn command(
             } else {
                 1.0
             };
+            // A move into the target lane with the body across the marking
+            // in a gap that stands or crawls: a standing car cannot steer, so
+            // it creeps on as the fallback rolls, up to `CREEP_GAP_M` behind
+            // the car ahead.
+            let creeping = spec.lateral_d_m > 0.0
+                && in_its_path
+                && gap.is_some_and(|g| g.speed_mps < p.fallback_roll_mps)
+                && trailing_d_m(ego.y_m, ego.heading_rad, model.length_m, model.width_m) < 0.0;
+            let behind_m = if creeping { CREEP_GAP_M } else { FALLBACK_GAP_M };
             let accel = match gap {
                 Some(g) => {
                     // A gap behind is waited for rolling, not standing: the
@@ -229,13 +245,21 @@ pub fn command(
                     } else {
                         let track = spec.position_gain_per_s2 * (g.centre_s_m - ego.x_m)
                             + spec.speed_gain_per_s * (g.speed_mps - ego.speed_mps);
-                        (track, p.roll_share * steering_share * g.speed_mps)
+                        let roll = p.roll_share * steering_share * g.speed_mps;
+                        (
+                            track,
+                            if creeping {
+                                roll.max(p.fallback_roll_mps * steering_share)
+                            } else {
+                                roll
+                            },
+                        )
                     };
                     let mut floor = spec.speed_gain_per_s * (roll - ego.speed_mps);
                     // Never rolling into the car ahead: with the body in its
-                    // path, the roll stops `FALLBACK_GAP_M` behind it.
+                    // path, the roll stops `behind_m` behind it.
                     if in_its_path {
-                        let stop = g.ahead_rear_s_m - FALLBACK_GAP_M - model.length_m / 2.0;
+                        let stop = g.ahead_rear_s_m - behind_m - model.length_m / 2.0;
                         if let Some(brake) = accel_to_stop_at(ego.x_m, ego.speed_mps, stop, 0.5) {
                             floor = floor.min(brake);
                         }
@@ -246,7 +270,7 @@ pub fn command(
             };
             // Nor catching up with it.
             let accel = match gap {
-                Some(g) if in_its_path => accel.min(brake_for_car_ahead(model, ego, &g)),
+                Some(g) if in_its_path => accel.min(brake_for_car_ahead(model, ego, &g, behind_m)),
                 _ => accel,
             };
             (spec.lateral_d_m, accel)
@@ -682,6 +706,53 @@ mod tests {
         assert!(
             accel_at(half - 0.3, half) > 0.0 && accel_at(half, half) <= 0.0,
             "never beyond half the reserve"
+        );
+    }
+
+    /// Envelope network 1, paper thresholds, 5 m/s, 3.6 m gaps, stop-and-go,
+    /// depth 2, seed 40002: committed, the ego stood 1 m behind the standing gap
+    /// leader with its heading 0.2 rad and its rear corner 3 cm short of the
+    /// marking for 10 s. Across the marking in a standing gap a move into the
+    /// target lane now creeps on to `CREEP_GAP_M` behind the car ahead; a body
+    /// beyond the marking, or a waiting intention, stands.
+    #[test]
+    fn a_commit_across_the_marking_creeps_on_in_a_standing_gap_to_half_a_metre_behind_the_car_ahead() {
+        let p = PlannerParams::default();
+        let model = ego_model();
+        let commit = p.intentions.iter().position(|i| i.name == "commit").expect("commit");
+        let probe = p.intentions.iter().position(|i| i.name == "probe").expect("probe");
+        let leader_rear = 60.0;
+        // The ego's centre when its front is `room_m` behind the leader's rear.
+        let centre = |room_m: f64| leader_rear - room_m - model.length_m / 2.0;
+        // A standing gap centred where the ego stands 0.9 m behind its leader:
+        // tracking it asks for nothing.
+        let gap = GapTrack {
+            ahead_rear_s_m: leader_rear,
+            ..standing_gap(centre(0.9), centre(0.9) - 3.4)
+        };
+        let at = |room_m: f64, d_m: f64, heading_rad: f64| BicycleState {
+            x_m: centre(room_m),
+            y_m: d_m,
+            heading_rad,
+            ..Default::default()
+        };
+        let accel =
+            |c: usize, ego: &BicycleState| command(&p, &model, Controller::Intention(c), ego, Some(gap)).accel_mps2;
+        assert!(
+            accel(commit, &at(0.9, 1.38, 0.2)) > 0.0,
+            "0.9 m behind it, it creeps on"
+        );
+        assert!(
+            accel(commit, &at(CREEP_GAP_M, 1.38, 0.2)) <= 0.0,
+            "it stops half a metre behind it"
+        );
+        assert!(
+            accel(commit, &at(0.9, 1.85, 0.0)) <= 0.0,
+            "beyond the marking it stands"
+        );
+        assert!(
+            accel(probe, &at(0.9, -0.1, 0.2)) <= 0.0,
+            "a waiting intention does not creep"
         );
     }
 

@@ -18,6 +18,7 @@ pub mod prediction;
 pub mod rollout;
 pub mod tree;
 
+use crate::geom::contact::{in_path, reach_d_m};
 use crate::policy::{EgoPolicy, PolicyStatus};
 use crate::vehicle::bicycle::{BicycleInput, BicycleParams, BicycleState};
 use crate::world::{CarId, CarState, WorldView};
@@ -311,14 +312,16 @@ fn best_of_all_gaps(offsets: &[f64], play: impl Fn(usize) -> GameResult) -> Opti
     best
 }
 
-/// Once the ego's centre is over the marking it is in a gap: the gap between
-/// the cars behind and ahead of it (their index in `view.cars`), the only
-/// sensible target from there.
+/// Once the ego's centre is over the marking, or its body is in the path of
+/// the target-lane cars behind or ahead of it (its nose between them: neither
+/// can pass it), it is in a gap: the gap between those cars (their index in
+/// `view.cars`), the only sensible target from there.
 fn gap_containing_ego(view: &WorldView) -> Option<usize> {
-    if view.ego.d_m <= 0.0 {
-        return None;
-    }
-    gap_beside_ego(view)
+    let i = gap_beside_ego(view)?;
+    let e = &view.ego;
+    let reach = reach_d_m(e.d_m, e.heading_rad, view.ego_length_m, view.ego_width_m);
+    let in_their_path = view.cars[i..=i + 1].iter().any(|c| in_path(reach, c.d_m, c.width_m));
+    (e.d_m > 0.0 || in_their_path).then_some(i)
 }
 
 /// The gap the ego's centre is alongside, whichever lane it is in: the index in
