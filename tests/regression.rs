@@ -392,14 +392,20 @@ fn merges_cleanly(sc: &densemerge::scenario::Scenario, seed: u64) {
     assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
 }
 
-/// An envelope case: `env` at `speed_mps`, gaps of `gap_m` ± `noise_m`, stop-and-go,
-/// paper thresholds, at `depth` (single interaction).
-fn envelope_wave(env: &str, speed_mps: f64, gap_m: f64, noise_m: f64, depth: u32) -> densemerge::scenario::Scenario {
+/// An envelope case: `env` at `speed_mps`, gaps of `gap_m` ± `noise_m`, a steady
+/// queue, paper thresholds, at `depth` (single interaction).
+fn envelope_steady(env: &str, speed_mps: f64, gap_m: f64, noise_m: f64, depth: u32) -> densemerge::scenario::Scenario {
     common::with(&common::bundled(&format!("envelope/{env}.toml")), |raw| {
         raw.depth = depth;
         raw.traffic.speed_mps = speed_mps;
         raw.traffic.gap_mean_m = gap_m;
         raw.traffic.gap_noise_m = noise_m;
+    })
+}
+
+/// [`envelope_steady`] with stop-and-go: the queue's leader stops every 40 s.
+fn envelope_wave(env: &str, speed_mps: f64, gap_m: f64, noise_m: f64, depth: u32) -> densemerge::scenario::Scenario {
+    common::with(&envelope_steady(env, speed_mps, gap_m, noise_m, depth), |raw| {
         raw.traffic.leader_wave = Some(densemerge::traffic::leader::LeaderWave {
             period_s: 40.0,
             min_speed_mps: 0.0,
@@ -417,13 +423,7 @@ fn envelope_wave(env: &str, speed_mps: f64, gap_m: f64, noise_m: f64, depth: u32
 /// whatever gap the tree chose. Before (adb73e4): a timeout.
 #[test]
 fn envelope_env2_paper_1_mps_2_4_m_depth_1_seed_40001_observes_the_car_beside_the_ego() {
-    let sc = common::with(&common::bundled("envelope/env2.toml"), |raw| {
-        raw.depth = 1;
-        raw.traffic.speed_mps = 1.0;
-        raw.traffic.gap_mean_m = 2.4;
-        raw.traffic.gap_noise_m = 0.4;
-    });
-    let r = episode(&sc, 40001);
+    let r = episode(&envelope_steady("env2", 1.0, 2.4, 0.4, 1), 40001);
     assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
     assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
 }
@@ -648,13 +648,7 @@ fn envelope_env3_paper_5_mps_3_6_m_wave_depth_3_joint_seed_40001_pulls_ahead_of_
 /// Before (df022d5): a timeout.
 #[test]
 fn envelope_env3_paper_1_mps_9_6_m_depth_2_seed_80002_creeps_on_across_the_marking_and_merges() {
-    let sc = common::with(&common::bundled("envelope/env3.toml"), |raw| {
-        raw.depth = 2;
-        raw.traffic.speed_mps = 1.0;
-        raw.traffic.gap_mean_m = 9.6;
-        raw.traffic.gap_noise_m = 1.6;
-    });
-    merges_cleanly(&sc, 80002);
+    merges_cleanly(&envelope_steady("env3", 1.0, 9.6, 1.6, 2), 80002);
 }
 
 /// Envelope, network 1, paper thresholds, 5 m/s, 3.6 m gaps, stop-and-go, depth 2,
