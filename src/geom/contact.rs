@@ -26,11 +26,12 @@ pub fn reach_d_m(d_m: f64, heading_rad: f64, length_m: f64, width_m: f64) -> f64
     d_m + (length_m / 2.0) * s.abs() + (width_m / 2.0) * c.abs()
 }
 
-/// How far towards the ego lane a box centred at offset `d_m` with heading
-/// `heading_rad` reaches: the smallest `d` of its corners, m (below zero while
-/// some of the body is on the ego lane's side of the marking).
-pub fn trailing_d_m(d_m: f64, heading_rad: f64, length_m: f64, width_m: f64) -> f64 {
-    2.0 * d_m - reach_d_m(d_m, heading_rad, length_m, width_m)
+/// How far towards the ego lane a box centred at offset `d_m` reaches, given
+/// its [`reach_d_m`] `reach_m` (the box is symmetric about its centre): the
+/// smallest `d` of its corners, m (below zero while some of the body is on the
+/// ego lane's side of the marking).
+pub fn trailing_d_m(d_m: f64, reach_m: f64) -> f64 {
+    2.0 * d_m - reach_m
 }
 
 /// Whether a body reaching to `reach_m` ([`reach_d_m`]) is in the path of a

@@ -199,11 +199,8 @@ pub fn command(
 ) -> BicycleInput {
     let in_ego_lane = ego.y_m - model.width_m / 2.0 < 0.0;
     // The body in the path of the target-lane car ahead.
-    let in_its_path = in_path(
-        reach_d_m(ego.y_m, ego.heading_rad, model.length_m, model.width_m),
-        model.road.target_lane_d_m,
-        model.width_m,
-    );
+    let reach = reach_d_m(ego.y_m, ego.heading_rad, model.length_m, model.width_m);
+    let in_its_path = in_path(reach, model.road.target_lane_d_m, model.width_m);
     let waiting_line = waiting_line_s_m(p, model, gap);
     // A waiting intention past its line (a move into the target lane given up
     // there).
@@ -231,7 +228,7 @@ pub fn command(
             let creeping = spec.lateral_d_m > 0.0
                 && in_its_path
                 && gap.is_some_and(|g| g.speed_mps < p.fallback_roll_mps)
-                && trailing_d_m(ego.y_m, ego.heading_rad, model.length_m, model.width_m) < 0.0;
+                && trailing_d_m(ego.y_m, reach) < 0.0;
             let behind_m = if creeping { CREEP_GAP_M } else { FALLBACK_GAP_M };
             let accel = match gap {
                 Some(g) => {
