@@ -439,7 +439,12 @@ fn envelope_env2_paper_1_mps_2_4_m_depth_1_seed_40001_observes_the_car_beside_th
 /// Before (0.15): a timeout.
 #[test]
 fn envelope_env1_paper_2_mps_1_5_m_wave_depth_2_seed_80000_probes_instead_of_nudging_for_ever() {
-    let sc = envelope_wave("env1", 2.0, 1.5, 0.25, 2);
+    // Under the paper's observation rule, as when it was found: reading what a
+    // car's leader explains as no response changes this episode (the ego
+    // merges at 215.6 s in the envelope's 240 s, and the old scale at 138.5 s).
+    let sc = common::with(&envelope_wave("env1", 2.0, 1.5, 0.25, 2), |raw| {
+        raw.planner.observe_leader_explained = false;
+    });
     let r = episode(&sc, 80000);
     assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
     assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
@@ -456,7 +461,9 @@ fn envelope_env1_paper_2_mps_1_5_m_wave_depth_2_seed_80000_probes_instead_of_nud
 /// (`roll_until_m = 0`, the old behaviour): a timeout.
 #[test]
 fn envelope_env2_paper_2_mps_1_5_m_wave_depth_2_seed_40002_waits_standing_at_its_probe() {
-    let sc = envelope_wave("env2", 2.0, 1.5, 0.25, 2);
+    // The envelope's 240 s: since what a car's leader explains is no response,
+    // the ego merges here at 125.7 s (rolling all the way, at 180.6 s).
+    let sc = common::with(&envelope_wave("env2", 2.0, 1.5, 0.25, 2), |raw| raw.timeout_s = 240.0);
     let now = episode(&sc, 40002);
     assert_eq!(now.outcome, Outcome::Merged, "{now:?}");
     let t_now = now.merge_time_s.expect("merge time");
@@ -679,4 +686,19 @@ fn envelope_env2_paper_8_mps_2_4_m_wave_depth_1_seed_80002_a_nose_in_its_gap_kee
     assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
     assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
     assert!(r.straddle_stall_s <= 3.0, "{r:?}");
+}
+
+/// Envelope, network 3, paper thresholds, 2 m/s, 1.5 m gaps, stop-and-go, depth 1,
+/// seed 160000 (a timeout at 120 s and at 240 s): the ego went along beside the
+/// same two cars from 26 s to the end, one blocking, one that never reacts at the
+/// probe's −0.30. Each time the queue set off, that car's leader went first and
+/// its gap grew; each time the queue stopped, it braked behind its leader. Both
+/// read as yielding, its belief rose to 0.96, and the tree kept to its gap, which
+/// opened to 7.7 m for a second at 4 m/s² and closed again, so no car came by.
+/// What a car's own leader explains is no longer read as a response to the ego.
+#[test]
+fn envelope_env3_paper_2_mps_1_5_m_wave_depth_1_seed_160000_does_not_read_following_its_leader_as_yielding() {
+    let r = episode(&envelope_wave("env3", 2.0, 1.5, 0.25, 1), 160000);
+    assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
+    assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
 }

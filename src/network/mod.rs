@@ -446,7 +446,8 @@ mod tests {
         assert_eq!(p.lane.id, "merge_1");
         assert!((p.pos_m - 53.2).abs() < 1e-9, "{}", p.pos_m);
         let up = n.locate(-10.0);
-        assert!((up.pos_m - 1190.0).abs() < 1e-9, "{}", up.pos_m);
+        // 10 m before the zone on the 2,000 m approach.
+        assert!((up.pos_m - 1990.0).abs() < 1e-9, "{}", up.pos_m);
         let plain = MergeNetwork::load(&root.join("sumo_nets/envelope/env2/env2.net.xml"), "merge_2", "merge_1")
             .expect("valid merge");
         assert!(

@@ -3,10 +3,13 @@
 //! `P_t = α P_{t−1} + (1 − α) o`, `o = 1` if the car yielded (decelerated or its
 //! gap to its leader grew), `o = 0` if it closed the gap (accelerated or its gap
 //! shrank) — or did neither although the ego was well over towards it (the
-//! paper's o is "yielding or not") — and no update otherwise. With
-//! `observe_following_as_neither`, evidence that contradicts itself (braking
-//! while the gap shrinks, speeding up while it grows) is a car following its
-//! leader through a wave, and counts as neither.
+//! paper's o is "yielding or not") — and no update otherwise. A signal the
+//! car's own leader explains (braking or a shrinking gap while the leader
+//! brakes, speeding up or a growing gap while it speeds up) is a car
+//! following its leader through a wave, not a response to the ego
+//! (`observe_leader_explained`). With `observe_following_as_neither`,
+//! evidence that contradicts itself (braking while the gap shrinks, speeding
+//! up while it grows) counts as neither too.
 
 use super::params::PlannerParams;
 use crate::world::CarId;
@@ -22,6 +25,17 @@ pub struct AgentSnapshot {
     pub gap_m: f64,
     /// The ego's lateral offset then, m.
     pub ego_d_m: f64,
+}
+
+/// The agent as seen at the next decision.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AgentNow {
+    /// Its gap to its leader, m.
+    pub gap_m: f64,
+    /// Its acceleration, m/s².
+    pub accel_mps2: f64,
+    /// Its leader's acceleration, m/s².
+    pub leader_accel_mps2: f64,
 }
 
 /// What the agent did since.
@@ -46,17 +60,25 @@ pub enum Observation {
 pub fn observe(
     p: &PlannerParams,
     before: &AgentSnapshot,
-    gap_now_m: f64,
-    accel_now_mps2: f64,
+    now: AgentNow,
     ego_d_m: f64,
     ego_length_m: f64,
 ) -> Observation {
-    let growth = gap_now_m - before.gap_m;
-    let (braked, accelerated) = (
-        accel_now_mps2 <= -p.observe_accel_mps2,
-        accel_now_mps2 >= p.observe_accel_mps2,
+    let growth = now.gap_m - before.gap_m;
+    let (mut braked, mut accelerated) = (
+        now.accel_mps2 <= -p.observe_accel_mps2,
+        now.accel_mps2 >= p.observe_accel_mps2,
     );
-    let (grew, shrank) = (growth >= p.observe_gap_m, growth <= -p.observe_gap_m);
+    let (mut grew, mut shrank) = (growth >= p.observe_gap_m, growth <= -p.observe_gap_m);
+    // Optionally, what the car's leader does explains the car's signals.
+    if p.observe_leader_explained {
+        let leader_braking = now.leader_accel_mps2 <= -p.observe_accel_mps2;
+        let leader_speeding_up = now.leader_accel_mps2 >= p.observe_accel_mps2;
+        braked &= !leader_braking;
+        shrank &= !leader_braking;
+        accelerated &= !leader_speeding_up;
+        grew &= !leader_speeding_up;
+    }
     // Optionally, contradicting signals are a car following its leader.
     let (yielded, closed) = if p.observe_following_as_neither {
         (
@@ -71,7 +93,7 @@ pub fn observe(
     } else if closed {
         Observation::Closed
     } else if before.ego_d_m.min(ego_d_m) >= p.unresponsive_threshold_d_m()
-        && gap_now_m < ego_length_m + 2.0 * p.prediction_idm.min_gap_m
+        && now.gap_m < ego_length_m + 2.0 * p.prediction_idm.min_gap_m
     {
         Observation::Unresponsive
     } else {
@@ -107,6 +129,15 @@ impl Beliefs {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The agent now with a leader that holds its speed.
+    fn steady(gap_m: f64, accel_mps2: f64) -> AgentNow {
+        AgentNow {
+            gap_m,
+            accel_mps2,
+            leader_accel_mps2: 0.0,
+        }
+    }
 
     #[test]
     fn belief_sequence_follows_the_difference_equation() {
@@ -151,9 +182,12 @@ mod tests {
             id: CarId(1),
             gap_m: 2.0,
         };
-        assert_eq!(observe(&p, &before, 2.0, 0.0, -0.51, 4.8), Observation::Unresponsive);
         assert_eq!(
-            observe(&p, &before, 2.0, 0.0, -0.59, 4.8),
+            observe(&p, &before, steady(2.0, 0.0), -0.51, 4.8),
+            Observation::Unresponsive
+        );
+        assert_eq!(
+            observe(&p, &before, steady(2.0, 0.0), -0.59, 4.8),
             Observation::Nothing,
             "at the nudge: not probing"
         );
@@ -171,14 +205,20 @@ mod tests {
             id: CarId(1),
             gap_m: 2.4,
         };
-        assert_eq!(observe(&p, &before, 2.4, -1.0, -1.85, 4.8), Observation::Yielded);
-        assert_eq!(observe(&p, &before, 3.0, 0.0, -1.85, 4.8), Observation::Yielded);
-        assert_eq!(observe(&p, &before, 1.5, 0.0, -1.85, 4.8), Observation::Closed);
-        assert_eq!(observe(&p, &before, 2.4, 1.0, -1.85, 4.8), Observation::Closed);
-        assert_eq!(observe(&p, &before, 2.5, 0.1, -1.85, 4.8), Observation::Nothing);
+        assert_eq!(
+            observe(&p, &before, steady(2.4, -1.0), -1.85, 4.8),
+            Observation::Yielded
+        );
+        assert_eq!(observe(&p, &before, steady(3.0, 0.0), -1.85, 4.8), Observation::Yielded);
+        assert_eq!(observe(&p, &before, steady(1.5, 0.0), -1.85, 4.8), Observation::Closed);
+        assert_eq!(observe(&p, &before, steady(2.4, 1.0), -1.85, 4.8), Observation::Closed);
+        assert_eq!(observe(&p, &before, steady(2.5, 0.1), -1.85, 4.8), Observation::Nothing);
         // The paper's rule: either signal alone counts, yield first.
-        assert_eq!(observe(&p, &before, 3.0, 1.0, -1.85, 4.8), Observation::Yielded);
-        assert_eq!(observe(&p, &before, 1.5, -1.0, -1.85, 4.8), Observation::Yielded);
+        assert_eq!(observe(&p, &before, steady(3.0, 1.0), -1.85, 4.8), Observation::Yielded);
+        assert_eq!(
+            observe(&p, &before, steady(1.5, -1.0), -1.85, 4.8),
+            Observation::Yielded
+        );
         // With `observe_following_as_neither`, both at once still count
         // (braking and opening its gap yields, speeding up while closing it
         // closes), but evidence that contradicts itself is a car following
@@ -190,32 +230,91 @@ mod tests {
             ..PlannerParams::default()
         };
         let q = &following;
-        assert_eq!(observe(q, &before, 3.0, -1.0, -1.85, 4.8), Observation::Yielded);
-        assert_eq!(observe(q, &before, 1.5, 1.0, -1.85, 4.8), Observation::Closed);
-        assert_eq!(observe(q, &before, 2.4, -1.0, -1.85, 4.8), Observation::Yielded);
-        assert_eq!(observe(q, &before, 2.4, 1.0, -1.85, 4.8), Observation::Closed);
-        assert_eq!(observe(q, &before, 3.0, 1.0, -1.85, 4.8), Observation::Nothing);
-        assert_eq!(observe(q, &before, 1.5, -1.0, -1.85, 4.8), Observation::Nothing);
+        assert_eq!(observe(q, &before, steady(3.0, -1.0), -1.85, 4.8), Observation::Yielded);
+        assert_eq!(observe(q, &before, steady(1.5, 1.0), -1.85, 4.8), Observation::Closed);
+        assert_eq!(observe(q, &before, steady(2.4, -1.0), -1.85, 4.8), Observation::Yielded);
+        assert_eq!(observe(q, &before, steady(2.4, 1.0), -1.85, 4.8), Observation::Closed);
+        assert_eq!(observe(q, &before, steady(3.0, 1.0), -1.85, 4.8), Observation::Nothing);
+        assert_eq!(observe(q, &before, steady(1.5, -1.0), -1.85, 4.8), Observation::Nothing);
         assert_eq!(
-            observe(q, &before, 3.0, 1.0, -0.2, 4.8),
+            observe(q, &before, steady(3.0, 1.0), -0.2, 4.8),
             Observation::Unresponsive,
             "probed, it follows its leader"
         );
         assert_eq!(
-            observe(&p, &before, 2.5, 0.1, -0.2, 4.8),
+            observe(&p, &before, steady(2.5, 0.1), -0.2, 4.8),
             Observation::Unresponsive,
             "probed, no response"
         );
         let wide = AgentSnapshot { gap_m: 6.8, ..before };
         assert_eq!(
-            observe(&p, &wide, 6.8, 0.1, -0.2, 4.8),
+            observe(&p, &wide, steady(6.8, 0.1), -0.2, 4.8),
             Observation::Nothing,
             "probed, holding a gap the ego fits in: letting it in"
         );
         assert_eq!(
-            observe(&p, &AgentSnapshot { gap_m: 6.7, ..before }, 6.7, 0.1, -0.2, 4.8),
+            observe(&p, &AgentSnapshot { gap_m: 6.7, ..before }, steady(6.7, 0.1), -0.2, 4.8),
             Observation::Unresponsive,
             "a gap the ego fits in only bumper to bumper is not an invitation"
+        );
+    }
+
+    /// Network 3, 2 m/s, 1.5 m, stop-and-go, seed 160000: the ego went along
+    /// for 214 s beside the same two cars, one blocking, one never reacting.
+    /// The second's gap grew each time the queue set off (its leader first)
+    /// and it braked each time the queue stopped, both read as yielding, so
+    /// its belief rose to 0.96 and the ego kept to its gap.
+    #[test]
+    fn what_the_leader_explains_is_no_response_to_the_ego() {
+        let p = PlannerParams::default();
+        assert!(p.observe_leader_explained);
+        let before = AgentSnapshot {
+            ego_d_m: -1.85,
+            id: CarId(1),
+            gap_m: 2.4,
+        };
+        let behind = |gap_m: f64, accel_mps2: f64, leader_accel_mps2: f64| AgentNow {
+            gap_m,
+            accel_mps2,
+            leader_accel_mps2,
+        };
+        // Its leader sets off first: the gap grows while both speed up.
+        assert_eq!(
+            observe(&p, &before, behind(3.0, 1.0, 2.0), -1.85, 4.8),
+            Observation::Nothing
+        );
+        // Its leader stops: the gap shrinks while both brake.
+        assert_eq!(
+            observe(&p, &before, behind(1.5, -1.0, -2.0), -1.85, 4.8),
+            Observation::Nothing
+        );
+        // A car that opens its gap while its leader brakes yields; one that
+        // closes it while its leader speeds up closes.
+        assert_eq!(
+            observe(&p, &before, behind(3.0, -2.0, -1.0), -1.85, 4.8),
+            Observation::Yielded
+        );
+        assert_eq!(
+            observe(&p, &before, behind(1.5, 2.0, 1.0), -1.85, 4.8),
+            Observation::Closed
+        );
+        // Following its leader with the ego well over towards it: no response.
+        let probed = AgentSnapshot {
+            ego_d_m: -0.2,
+            ..before
+        };
+        assert_eq!(
+            observe(&p, &probed, behind(1.5, -1.0, -2.0), -0.2, 4.8),
+            Observation::Unresponsive
+        );
+        // The paper's rule reads the first as yielding.
+        let paper = PlannerParams {
+            observe_leader_explained: false,
+            ..PlannerParams::default()
+        };
+        assert_eq!(
+            observe(&paper, &before, behind(3.0, 1.0, 2.0), -1.85, 4.8),
+            Observation::Yielded
         );
     }
 }

@@ -22,7 +22,7 @@ use crate::geom::contact::{in_path, reach_d_m};
 use crate::policy::{EgoPolicy, PolicyStatus};
 use crate::vehicle::bicycle::{BicycleInput, BicycleParams, BicycleState};
 use crate::world::{CarId, CarState, WorldView};
-use belief::{observe, AgentSnapshot, Beliefs};
+use belief::{observe, AgentNow, AgentSnapshot, Beliefs};
 use decisions::DecisionSink;
 use game::GameResult;
 use intentions::{command, Controller, EgoModel, GapTrack};
@@ -130,14 +130,12 @@ impl GameTreePlanner {
             return;
         }
         let gap_now = gaps::length_between(&cars[i], leader);
-        let o = observe(
-            &self.params,
-            &before,
-            gap_now,
-            cars[i].accel_mps2,
-            ego_d_m,
-            ego_length_m,
-        );
+        let now = AgentNow {
+            gap_m: gap_now,
+            accel_mps2: cars[i].accel_mps2,
+            leader_accel_mps2: leader.accel_mps2,
+        };
+        let o = observe(&self.params, &before, now, ego_d_m, ego_length_m);
         self.beliefs.update(&self.params, before.id, o);
     }
 

@@ -111,6 +111,13 @@ pub struct PlannerParams {
     /// neither yielding nor closing: a car following its leader (false: the
     /// paper's rule, either signal alone counts; `docs/readings.md`).
     pub observe_following_as_neither: bool,
+    /// What the car's own leader explains is no response to the ego: braking
+    /// while its leader brakes, or a gap that grew while its leader sped up,
+    /// is not yielding, and speeding up while its leader speeds up, or a gap
+    /// that shrank while its leader braked, is not closing (a car following
+    /// its leader through a stop-and-go wave; false: the paper's rule,
+    /// `docs/readings.md`).
+    pub observe_leader_explained: bool,
     /// An agent that neither yields nor closes while the ego's centre is at
     /// least this far over (offset from the marking, m) counts as not yielding
     /// (`o = 0`); set it above the target lane centre to never count so. At or
@@ -284,6 +291,7 @@ impl Default for PlannerParams {
             observe_accel_mps2: 0.3,
             observe_gap_m: 0.3,
             observe_following_as_neither: false,
+            observe_leader_explained: true,
             unresponsive_from_d_m: -0.5,
             intentions: vec![
                 IntentionSpec::new("hold", -1.85, 0.15, 0.6),

@@ -27,21 +27,21 @@
 
 <net version="1.20" junctionCornerDetail="5" limitTurnSpeed="5.50" xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://sumo.dlr.de/xsd/net_file.xsd">
 
-    <location netOffset="0.00,0.00" convBoundary="-1200.00,0.00,1400.00,0.00" origBoundary="-1200.00,0.00,1400.00,0.00" projParameter="!"/>
+    <location netOffset="0.00,0.00" convBoundary="-2000.00,0.00,2200.00,0.00" origBoundary="-2000.00,0.00,2200.00,0.00" projParameter="!"/>
 
     <edge id="downstream" from="zone_end" to="exit" priority="-1">
-        <lane id="downstream_0" index="0" speed="20.00" length="1200.00" width="3.70" shape="200.00,-1.85 1400.00,-1.85"/>
+        <lane id="downstream_0" index="0" speed="20.00" length="2000.00" width="3.70" shape="200.00,-1.85 2200.00,-1.85"/>
     </edge>
     <edge id="merge" from="zone_start" to="zone_end" priority="-1">
         <lane id="merge_0" index="0" speed="20.00" length="200.00" width="3.70" shape="0.00,-5.55 200.00,-5.55"/>
         <lane id="merge_1" index="1" speed="20.00" length="200.00" width="3.70" shape="0.00,-1.85 200.00,-1.85"/>
     </edge>
     <edge id="upstream" from="entry" to="zone_start" priority="-1">
-        <lane id="upstream_0" index="0" speed="20.00" length="1200.00" width="3.70" shape="-1200.00,-1.85 0.00,-1.85"/>
+        <lane id="upstream_0" index="0" speed="20.00" length="2000.00" width="3.70" shape="-2000.00,-1.85 0.00,-1.85"/>
     </edge>
 
-    <junction id="entry" type="dead_end" x="-1200.00" y="0.00" incLanes="" intLanes="" shape="-1200.00,0.00 -1200.00,-3.70"/>
-    <junction id="exit" type="dead_end" x="1400.00" y="0.00" incLanes="downstream_0" intLanes="" shape="1400.00,-3.70 1400.00,0.00"/>
+    <junction id="entry" type="dead_end" x="-2000.00" y="0.00" incLanes="" intLanes="" shape="-2000.00,0.00 -2000.00,-3.70"/>
+    <junction id="exit" type="dead_end" x="2200.00" y="0.00" incLanes="downstream_0" intLanes="" shape="2200.00,-3.70 2200.00,0.00"/>
     <junction id="zone_end" type="priority" x="200.00" y="0.00" incLanes="merge_0 merge_1" intLanes="" shape="200.00,0.00 200.00,-7.40 200.00,0.00" radius="0.00">
         <request index="0" response="0" foes="0"/>
     </junction>

@@ -4,13 +4,13 @@
 <netconvertConfiguration xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://sumo.dlr.de/xsd/netconvertConfiguration.xsd">
 
     <input>
-        <node-files value="/tmp/tmp.OCe2VTkSsN/env2/env2.nod.xml"/>
-        <edge-files value="/tmp/tmp.OCe2VTkSsN/env2/env2.edg.xml"/>
-        <connection-files value="/tmp/tmp.OCe2VTkSsN/env2/env2.con.xml"/>
+        <node-files value="/tmp/envnets/env2/env2.nod.xml"/>
+        <edge-files value="/tmp/envnets/env2/env2.edg.xml"/>
+        <connection-files value="/tmp/envnets/env2/env2.con.xml"/>
     </input>
 
     <output>
-        <output-file value="/tmp/tmp.OCe2VTkSsN/env2/env2.net.xml"/>
+        <output-file value="/tmp/envnets/env2/env2.net.xml"/>
     </output>
 
     <processing>
@@ -27,11 +27,11 @@
 
 <net version="1.20" junctionCornerDetail="5" limitTurnSpeed="5.50" xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://sumo.dlr.de/xsd/net_file.xsd">
 
-    <location netOffset="0.00,0.00" convBoundary="-1200.00,0.00,1300.00,3.20" origBoundary="-1200.00,0.00,1300.00,3.20" projParameter="!"/>
+    <location netOffset="0.00,0.00" convBoundary="-2000.00,0.00,2100.00,3.20" origBoundary="-2000.00,0.00,2100.00,3.20" projParameter="!"/>
 
     <edge id="downstream" from="zone_end" to="exit" priority="-1">
-        <lane id="downstream_0" index="0" speed="20.00" length="1200.00" width="3.20" shape="100.00,-4.80 1300.00,-4.80"/>
-        <lane id="downstream_1" index="1" speed="20.00" length="1200.00" width="3.20" shape="100.00,-1.60 1300.00,-1.60"/>
+        <lane id="downstream_0" index="0" speed="20.00" length="2000.00" width="3.20" shape="100.00,-4.80 2100.00,-4.80"/>
+        <lane id="downstream_1" index="1" speed="20.00" length="2000.00" width="3.20" shape="100.00,-1.60 2100.00,-1.60"/>
     </edge>
     <edge id="merge" from="zone_start" to="zone_end" priority="-1" length="100.00" shape="0.00,3.20 100.00,3.20">
         <lane id="merge_0" index="0" speed="20.00" length="100.00" width="3.20" shape="0.00,-4.80 100.00,-4.80"/>
@@ -39,12 +39,12 @@
         <lane id="merge_2" index="2" speed="20.00" length="100.00" width="3.20" shape="0.00,1.60 100.00,1.60"/>
     </edge>
     <edge id="upstream" from="entry" to="zone_start" priority="-1">
-        <lane id="upstream_0" index="0" speed="20.00" length="1200.00" width="3.20" shape="-1200.00,-4.80 0.00,-4.80"/>
-        <lane id="upstream_1" index="1" speed="20.00" length="1200.00" width="3.20" shape="-1200.00,-1.60 0.00,-1.60"/>
+        <lane id="upstream_0" index="0" speed="20.00" length="2000.00" width="3.20" shape="-2000.00,-4.80 0.00,-4.80"/>
+        <lane id="upstream_1" index="1" speed="20.00" length="2000.00" width="3.20" shape="-2000.00,-1.60 0.00,-1.60"/>
     </edge>
 
-    <junction id="entry" type="dead_end" x="-1200.00" y="0.00" incLanes="" intLanes="" shape="-1200.00,0.00 -1200.00,-6.40"/>
-    <junction id="exit" type="dead_end" x="1300.00" y="0.00" incLanes="downstream_0 downstream_1" intLanes="" shape="1300.00,-6.40 1300.00,0.00"/>
+    <junction id="entry" type="dead_end" x="-2000.00" y="0.00" incLanes="" intLanes="" shape="-2000.00,0.00 -2000.00,-6.40"/>
+    <junction id="exit" type="dead_end" x="2100.00" y="0.00" incLanes="downstream_0 downstream_1" intLanes="" shape="2100.00,-6.40 2100.00,0.00"/>
     <junction id="zone_end" type="priority" x="100.00" y="0.00" incLanes="merge_0 merge_1 merge_2" intLanes="" shape="100.00,0.00 100.00,-6.40 100.00,3.20" radius="0.00">
         <request index="0" response="00" foes="00"/>
         <request index="1" response="00" foes="00"/>

@@ -27,12 +27,12 @@
 
 <net version="1.20" junctionCornerDetail="5" limitTurnSpeed="5.50" xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://sumo.dlr.de/xsd/net_file.xsd">
 
-    <location netOffset="0.00,0.00" convBoundary="-1200.00,0.00,1500.00,0.00" origBoundary="-1200.00,0.00,1500.00,0.00" projParameter="!"/>
+    <location netOffset="0.00,0.00" convBoundary="-2000.00,0.00,2300.00,0.00" origBoundary="-2000.00,0.00,2300.00,0.00" projParameter="!"/>
 
     <edge id="downstream" from="zone_end" to="exit" priority="-1">
-        <lane id="downstream_0" index="0" speed="20.00" length="1200.00" width="3.50" shape="300.00,-8.75 1500.00,-8.75"/>
-        <lane id="downstream_1" index="1" speed="20.00" length="1200.00" width="3.50" shape="300.00,-5.25 1500.00,-5.25"/>
-        <lane id="downstream_2" index="2" speed="20.00" length="1200.00" width="3.50" shape="300.00,-1.75 1500.00,-1.75"/>
+        <lane id="downstream_0" index="0" speed="20.00" length="2000.00" width="3.50" shape="300.00,-8.75 2300.00,-8.75"/>
+        <lane id="downstream_1" index="1" speed="20.00" length="2000.00" width="3.50" shape="300.00,-5.25 2300.00,-5.25"/>
+        <lane id="downstream_2" index="2" speed="20.00" length="2000.00" width="3.50" shape="300.00,-1.75 2300.00,-1.75"/>
     </edge>
     <edge id="merge" from="zone_start" to="zone_end" priority="-1">
         <lane id="merge_0" index="0" speed="20.00" length="300.00" width="3.50" shape="0.00,-12.25 300.00,-12.25"/>
@@ -41,13 +41,13 @@
         <lane id="merge_3" index="3" speed="20.00" length="300.00" width="3.50" shape="0.00,-1.75 300.00,-1.75"/>
     </edge>
     <edge id="upstream" from="entry" to="zone_start" priority="-1">
-        <lane id="upstream_0" index="0" speed="20.00" length="1200.00" width="3.50" shape="-1200.00,-8.75 0.00,-8.75"/>
-        <lane id="upstream_1" index="1" speed="20.00" length="1200.00" width="3.50" shape="-1200.00,-5.25 0.00,-5.25"/>
-        <lane id="upstream_2" index="2" speed="20.00" length="1200.00" width="3.50" shape="-1200.00,-1.75 0.00,-1.75"/>
+        <lane id="upstream_0" index="0" speed="20.00" length="2000.00" width="3.50" shape="-2000.00,-8.75 0.00,-8.75"/>
+        <lane id="upstream_1" index="1" speed="20.00" length="2000.00" width="3.50" shape="-2000.00,-5.25 0.00,-5.25"/>
+        <lane id="upstream_2" index="2" speed="20.00" length="2000.00" width="3.50" shape="-2000.00,-1.75 0.00,-1.75"/>
     </edge>
 
-    <junction id="entry" type="dead_end" x="-1200.00" y="0.00" incLanes="" intLanes="" shape="-1200.00,0.00 -1200.00,-10.50"/>
-    <junction id="exit" type="dead_end" x="1500.00" y="0.00" incLanes="downstream_0 downstream_1 downstream_2" intLanes="" shape="1500.00,-10.50 1500.00,0.00"/>
+    <junction id="entry" type="dead_end" x="-2000.00" y="0.00" incLanes="" intLanes="" shape="-2000.00,0.00 -2000.00,-10.50"/>
+    <junction id="exit" type="dead_end" x="2300.00" y="0.00" incLanes="downstream_0 downstream_1 downstream_2" intLanes="" shape="2300.00,-10.50 2300.00,0.00"/>
     <junction id="zone_end" type="priority" x="300.00" y="0.00" incLanes="merge_0 merge_1 merge_2 merge_3" intLanes="" shape="300.00,0.00 300.00,-14.00 300.00,0.00" radius="0.00">
         <request index="0" response="000" foes="000"/>
         <request index="1" response="000" foes="000"/>
