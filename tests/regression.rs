@@ -702,3 +702,24 @@ fn envelope_env3_paper_2_mps_1_5_m_wave_depth_1_seed_160000_does_not_read_follow
     assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
     assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
 }
+
+/// Network 4 (4 main lanes, ego lane on the right, 180 m zone, 3.3 m lanes; a soak
+/// of generated networks that the envelope spec does not run), paper thresholds,
+/// 8 m/s, 4.8 m gaps, stop-and-go, depth 3 joint, seed 300000 (240 s): standing
+/// 5.4 m before its lane's end, the ego committed into the gap a yielding car
+/// opened, steered to 32° and stopped at 111.5 s with its centre 0.6 m over the
+/// marking and its front 0.5 m before the end, where the wall stops a body aligned
+/// with the road. The part of its body still in the ego lane was 2.2 m before the
+/// end; standing, it could not steer, and it stood there to the timeout with the
+/// commit admissible (so no stall was counted). The wall now stops the part of the
+/// body in the ego lane. Before (1c89fea): a timeout.
+#[test]
+fn envelope_env4_paper_8_mps_4_8_m_wave_depth_3_joint_seed_300000_steers_on_past_a_wall_only_its_rear_could_meet() {
+    let sc = common::with(&envelope_wave("env4", 8.0, 4.8, 0.8, 3), |raw| {
+        raw.planner.interaction = densemerge::planner::params::InteractionMode::Joint;
+        raw.timeout_s = 240.0;
+    });
+    let r = episode(&sc, 300000);
+    assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
+    assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
+}

@@ -72,6 +72,28 @@ impl EgoBody {
         self.corners().iter().any(|&(s, d)| s > lane_end_s_m && d < 0.0)
     }
 
+    /// How far along the road the part of the body still in the ego lane
+    /// (`d < 0`) reaches: the largest `s` of the box clipped to that side of the
+    /// marking, m (`None` when the whole body is beyond the marking). For a box
+    /// aligned with the road this is its front; for one yawed across the
+    /// marking, where its trailing side crosses the marking or a corner behind.
+    pub fn ego_lane_part_front_s_m(&self) -> Option<f64> {
+        let c = self.corners();
+        let mut front: Option<f64> = None;
+        for (k, &(s, d)) in c.iter().enumerate() {
+            let (s2, d2) = c[(k + 1) % c.len()];
+            if d < 0.0 {
+                front = Some(front.map_or(s, |f| f.max(s)));
+            }
+            if (d < 0.0) != (d2 < 0.0) {
+                // Where this edge crosses the marking.
+                let at = s + (s2 - s) * (d / (d - d2));
+                front = Some(front.map_or(at, |f| f.max(at)));
+            }
+        }
+        front
+    }
+
     /// True when the whole body is on the target lane's side of the marking (merged).
     pub fn beyond_marking(&self) -> bool {
         self.corners().iter().all(|&(_, d)| d >= 0.0)
@@ -116,6 +138,30 @@ impl EgoBody {
 mod tests {
     use super::*;
     use rand::{Rng, SeedableRng};
+
+    #[test]
+    fn the_ego_lane_part_of_a_body_yawed_across_the_marking_ends_where_its_trailing_side_crosses() {
+        // Aligned with the road, below the marking: the part is the whole body.
+        let below = EgoBody::new(100.0, -1.0, 0.0, 4.8, 1.8);
+        assert!((below.ego_lane_part_front_s_m().expect("in the ego lane") - 102.4).abs() < 1e-9);
+        // Aligned, straddling: still its front.
+        let across = EgoBody::new(100.0, 0.3, 0.0, 4.8, 1.8);
+        assert!((across.ego_lane_part_front_s_m().expect("across") - 102.4).abs() < 1e-9);
+        // Yawed 32° towards the target lane with its centre 0.6 m beyond the
+        // marking (envelope-like network: 4 lanes, 3.3 m, seed 300000): the
+        // front corners are beyond it; the part in the ego lane ends where the
+        // trailing side crosses the marking, 1.7 m behind the front.
+        let yawed = EgoBody::new(177.07, 0.598, 0.566, 4.8, 1.8);
+        let front = yawed.ego_lane_part_front_s_m().expect("the rear is in the ego lane");
+        let (_, hi_s, _, _) = yawed.bounds();
+        assert!(
+            front < hi_s - 1.5 && front > 177.0,
+            "part's front {front}, body's {hi_s}"
+        );
+        // Wholly beyond the marking: no part in the ego lane.
+        let merged = EgoBody::new(100.0, 1.0, 0.0, 4.8, 1.8);
+        assert_eq!(merged.ego_lane_part_front_s_m(), None);
+    }
 
     #[test]
     fn the_lane_end_is_a_wall_only_for_the_part_still_in_the_ego_lane() {

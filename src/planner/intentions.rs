@@ -8,7 +8,7 @@
 //! car. The same function drives the real ego and the predicted one.
 
 use super::params::{IntentionSpec, PlannerParams};
-use crate::geom::contact::{in_path, reach_d_m, trailing_d_m};
+use crate::geom::contact::{in_path, reach_d_m, trailing_d_m, EgoBody};
 use crate::vehicle::bicycle::{BicycleInput, BicycleParams, BicycleState};
 use crate::vehicle::tracking::{accel_to_stop_at, steer_towards_offset, TrackingGains};
 use crate::world::{CarState, RoadInfo};
@@ -274,18 +274,29 @@ pub fn command(
         }
     };
     // The end of the ego lane is a wall while any of the body is in that lane.
-    // Waiting intentions stop `stop_margin_m` before it (room to merge from
-    // there; half of it once past that line); an intention into the target
-    // lane and the fallback may use the room up to the wall itself.
-    if in_ego_lane {
-        let margin = if matches!(controller, Controller::Fallback) || target_d > 0.0 {
-            WALL_MARGIN_M
-        } else if overshot {
+    // Waiting intentions stop their centre `stop_margin_m` before it (room to
+    // merge from there; half of it once past that line). An intention into the
+    // target lane and the fallback may use the room up to the wall itself: the
+    // part of the body still in the ego lane stops `WALL_MARGIN_M` before it.
+    // Yawed across the marking, that part ends well behind the front; a
+    // standing car cannot steer, so stopping the front there would hold it
+    // across the marking for good.
+    let end = model.road.ego_lane_end_s_m;
+    if matches!(controller, Controller::Fallback) || target_d > 0.0 {
+        let body = EgoBody::new(ego.x_m, ego.y_m, ego.heading_rad, model.length_m, model.width_m);
+        if let Some(part_front) = body.ego_lane_part_front_s_m() {
+            let stop_centre = ego.x_m + (end - WALL_MARGIN_M - part_front);
+            if let Some(brake) = accel_to_stop_at(ego.x_m, ego.speed_mps, stop_centre, 0.5) {
+                accel = accel.min(brake);
+            }
+        }
+    } else if in_ego_lane {
+        let margin = if overshot {
             last_waiting_margin_m(p)
         } else {
-            model.road.ego_lane_end_s_m - model.length_m / 2.0 - waiting_line
+            end - model.length_m / 2.0 - waiting_line
         };
-        let stop_centre = model.road.ego_lane_end_s_m - margin - model.length_m / 2.0;
+        let stop_centre = end - margin - model.length_m / 2.0;
         if let Some(brake) = accel_to_stop_at(ego.x_m, ego.speed_mps, stop_centre, 0.5) {
             accel = accel.min(brake);
         }
@@ -610,6 +621,41 @@ mod tests {
             command(&p, &model, Controller::Intention(probe), &ego, None).steer_rad,
             command(&p, &model, Controller::Intention(probe), &far_ego, None).steer_rad
         );
+    }
+
+    /// Envelope network 4 (4 lanes, 3.3 m, 180 m zone), paper thresholds, 8 m/s,
+    /// 4.8 m gaps, stop-and-go, depth 3 joint, seed 300000: committing from a
+    /// stand 5.4 m before its lane's end, the ego steered to 32° and stopped with
+    /// its centre 2.9 m before the end, where the wall stops a body aligned with
+    /// the road, though the part of its body still in the ego lane was 2.2 m
+    /// before it; a standing car cannot steer, and it stood there to the timeout.
+    #[test]
+    fn a_body_yawed_across_the_marking_meets_the_wall_with_its_part_in_the_ego_lane() {
+        let p = PlannerParams::default();
+        let model = ego_model();
+        let commit = p.intentions.iter().position(|i| i.name == "commit").expect("commit");
+        let accel_at = |x_m: f64, heading_rad: f64| {
+            let ego = BicycleState {
+                x_m,
+                y_m: 0.6,
+                heading_rad,
+                ..Default::default()
+            };
+            command(&p, &model, Controller::Intention(commit), &ego, None).accel_mps2
+        };
+        // Where the wall stops the centre of a body aligned with the road.
+        let stop_centre = 200.0 - WALL_MARGIN_M - model.length_m / 2.0;
+        assert_eq!(
+            accel_at(stop_centre - 0.01, 0.0),
+            f64::NEG_INFINITY,
+            "aligned: at the wall"
+        );
+        assert!(accel_at(stop_centre - 0.01, 0.566) > 0.0, "yawed: room before the wall");
+        // Once its part in the ego lane reaches the wall's margin, it stops too.
+        let body = EgoBody::new(0.0, 0.6, 0.566, model.length_m, model.width_m);
+        let part_ahead_of_centre = body.ego_lane_part_front_s_m().expect("the rear is in the ego lane");
+        let at_its_wall = 200.0 - WALL_MARGIN_M - part_ahead_of_centre + 0.01;
+        assert_eq!(accel_at(at_its_wall, 0.566), f64::NEG_INFINITY);
     }
 
     /// Envelope network 1, paper thresholds, 8 m/s, 3.6 m gaps, stop-and-go,
