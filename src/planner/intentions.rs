@@ -283,12 +283,8 @@ pub fn command(
     // across the marking for good.
     let end = model.road.ego_lane_end_s_m;
     if matches!(controller, Controller::Fallback) || target_d > 0.0 {
-        let body = EgoBody::new(ego.x_m, ego.y_m, ego.heading_rad, model.length_m, model.width_m);
-        if let Some(part_front) = body.ego_lane_part_front_s_m() {
-            let stop_centre = ego.x_m + (end - WALL_MARGIN_M - part_front);
-            if let Some(brake) = accel_to_stop_at(ego.x_m, ego.speed_mps, stop_centre, 0.5) {
-                accel = accel.min(brake);
-            }
+        if let Some(brake) = brake_for_lane_end(model, ego) {
+            accel = accel.min(brake);
         }
     } else if in_ego_lane {
         let margin = if overshot {
@@ -319,6 +315,20 @@ pub fn command(
         accel_mps2: accel,
         steer_rad: steer_towards_offset(&model.bike, &gains, ego.y_m, ego.heading_rad, ego.speed_mps, target_d),
     }
+}
+
+/// The braking (m/s², < 0) that stops the part of the body still in the ego
+/// lane `WALL_MARGIN_M` before the lane's end (`None`: none needed, or the body
+/// is wholly beyond the marking). No part of the body reaches further than half
+/// its diagonal from the centre: while even that stop needs no braking, the
+/// exact one needs none, and the box is not built (most steps of a rollout).
+fn brake_for_lane_end(model: &EgoModel, ego: &BicycleState) -> Option<f64> {
+    let wall_s = model.road.ego_lane_end_s_m - WALL_MARGIN_M;
+    let half_diagonal = model.length_m.hypot(model.width_m) / 2.0;
+    accel_to_stop_at(ego.x_m, ego.speed_mps, wall_s - half_diagonal, 0.5)?;
+    let body = EgoBody::new(ego.x_m, ego.y_m, ego.heading_rad, model.length_m, model.width_m);
+    let part_front = body.ego_lane_part_front_s_m()?;
+    accel_to_stop_at(ego.x_m, ego.speed_mps, ego.x_m + (wall_s - part_front), 0.5)
 }
 
 /// Where a waiting intention's centre stops before the end of the ego lane,
