@@ -43,6 +43,13 @@ use crate::world::{CarId, CarState, WorldView};
 use std::collections::BTreeSet;
 use std::time::{Duration, Instant};
 
+/// The binding limit of a step on which the approach follower drives the ego.
+pub const APPROACH: &str = "approach";
+
+/// The binding limit of a step on which the ego keeps behind a car ahead that
+/// its policy does not see ([`keep_behind_unseen_car_ahead`]).
+pub const UNSEEN_CAR_AHEAD: &str = "unseen_car_ahead";
+
 /// Wall-clock cost of each part of every step, µs.
 #[derive(Debug, Clone, Default)]
 pub struct StepTimings {
@@ -242,26 +249,30 @@ impl<'a, 'd> Episode<'a, 'd> {
             cars: visible,
             road: setup.road,
         };
-        let input = match &mut self.driver {
-            EgoDriver::Rust(_) if setup.approaching(&self.ego) => setup.approach.as_ref().map(|path| {
-                let gains = crate::vehicle::tracking::TrackingGains::default();
-                path.input(&setup.bike, &gains, &self.ego, setup.road.traffic_speed_mps)
-            }),
+        let (input, binding) = match &mut self.driver {
+            EgoDriver::Rust(_) if setup.approaching(&self.ego) => (
+                setup.approach.as_ref().map(|path| {
+                    let gains = crate::vehicle::tracking::TrackingGains::default();
+                    path.input(&setup.bike, &gains, &self.ego, setup.road.traffic_speed_mps)
+                }),
+                Some(APPROACH),
+            ),
             EgoDriver::Rust(policy) => {
                 let started = Instant::now();
                 let input = policy.act(&view);
                 if policy.replanned() {
                     self.timings.replan_us.push(started.elapsed().as_secs_f64() * 1e6);
                 }
-                Some(input)
+                (Some(input), policy.binding_limit())
             }
-            EgoDriver::Simulator => None,
+            EgoDriver::Simulator => (None, None),
         };
         // Whatever it commands, a Rust-driven ego keeps behind a car ahead in its
         // path that its policy does not see (a car on its own lane, from the user's demand).
         let seen: Vec<CarId> = visible.iter().map(|c| c.id).collect();
+        let mut binding = binding;
         let input = input.map(|mut input| {
-            input.accel_mps2 = keep_behind_unseen_car_ahead(
+            let kept = keep_behind_unseen_car_ahead(
                 &view.ego,
                 setup.ego_length_m,
                 setup.ego_width_m,
@@ -269,6 +280,10 @@ impl<'a, 'd> Episode<'a, 'd> {
                 &seen,
                 input.accel_mps2,
             );
+            if kept != input.accel_mps2 {
+                binding = Some(UNSEEN_CAR_AHEAD);
+            }
+            input.accel_mps2 = kept;
             input
         });
         let decided = self
@@ -280,6 +295,7 @@ impl<'a, 'd> Episode<'a, 'd> {
             ego: view.ego,
             visible,
             traffic: &decided,
+            binding_limit: binding,
         });
         (input, decided)
     }

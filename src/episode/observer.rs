@@ -33,6 +33,10 @@ pub struct DecisionRecord<'a> {
     pub visible: &'a [CarState],
     /// The traffic model's overrides for the coming step.
     pub traffic: &'a TrafficStep,
+    /// What bound the ego's acceleration for the coming step: a
+    /// `planner::limits::Limit` name, `approach`, `unseen_car_ahead` (None: the
+    /// simulator drives the ego, or its policy does not say).
+    pub binding_limit: Option<&'static str>,
 }
 
 /// Receives every step; `()` ignores them.

@@ -7,26 +7,11 @@
 //! in the path of the target-lane car ahead, every controller keeps behind that
 //! car. The same function drives the real ego and the predicted one.
 
+use super::limits::{self, Bound, Limit, Situation, CREEP_GAP_M, FALLBACK_GAP_M};
 use super::params::{IntentionSpec, PlannerParams};
-use crate::geom::contact::{in_path, reach_d_m, trailing_d_m, EgoBody};
 use crate::vehicle::bicycle::{BicycleInput, BicycleParams, BicycleState};
-use crate::vehicle::tracking::{accel_to_stop_at, steer_towards_offset, TrackingGains};
+use crate::vehicle::tracking::{steer_towards_offset, TrackingGains};
 use crate::world::{CarState, RoadInfo};
-
-/// How far before the end of the ego lane an ego still partly in it must stop, m.
-pub const WALL_MARGIN_M: f64 = 0.5;
-
-/// Near its lane's end a move into the target lane looks ahead at most the room
-/// left divided by this (the lateral error decays about e-fold per look-ahead).
-const END_LOOKAHEADS: f64 = 3.0;
-
-/// The shortest such look-ahead, m.
-const MIN_END_LOOKAHEAD_M: f64 = 2.0;
-
-/// How far past its waiting line the ego must be for a waiting intention to
-/// creep on instead of standing at the line, m (stopping there is exact to a
-/// few centimetres).
-const OVERSHOOT_M: f64 = 0.1;
 
 /// Which controller drives the ego.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -97,15 +82,6 @@ impl GapTrack {
     }
 }
 
-/// How far behind the car ahead a backing-out fallback stops, m.
-pub const FALLBACK_GAP_M: f64 = 1.0;
-
-/// How far behind the car ahead a move into the target lane creeps while the
-/// body is still across the marking and the gap stands or crawls, m: closer
-/// than the fallback's stop (every centimetre of travel straightens the body),
-/// well outside the safety margin.
-pub const CREEP_GAP_M: f64 = 0.5;
-
 /// Everything fixed about the ego during an episode.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EgoModel {
@@ -119,74 +95,14 @@ pub struct EgoModel {
     pub road: RoadInfo,
 }
 
-/// The fallback's acceleration: brake — but with any of its body over the
-/// marking, below `fallback_roll_mps` it rolls at that speed instead (a
-/// standing car cannot steer home), stopping `FALLBACK_GAP_M` behind the car
-/// ahead. Without a target gap in sight it only brakes. With its body in the
-/// path of the car ahead (`in_its_path`) it brakes at least as hard as keeping
-/// behind that car needs ([`brake_for_car_ahead`]).
-fn fallback_accel(
-    p: &PlannerParams,
-    model: &EgoModel,
-    ego: &BicycleState,
-    gap: Option<GapTrack>,
-    in_its_path: bool,
-) -> f64 {
-    let over = ego.y_m + model.width_m / 2.0 > 0.0;
-    let accel = match gap {
-        Some(g) if over && ego.speed_mps < p.fallback_roll_mps => {
-            let roll = ROLL_GAIN_PER_S * (p.fallback_roll_mps - ego.speed_mps);
-            let stop = g.ahead_rear_s_m - FALLBACK_GAP_M - model.length_m / 2.0;
-            accel_to_stop_at(ego.x_m, ego.speed_mps, stop, 0.5).map_or(roll, |brake| brake.min(roll))
-        }
-        _ if ego.speed_mps > 0.0 => -p.fallback_decel_mps2,
-        _ => 0.0,
-    };
-    match gap {
-        Some(g) if in_its_path => accel.min(brake_for_car_ahead(model, ego, &g, FALLBACK_GAP_M)),
-        _ => accel,
-    }
+/// The ego's input and the limit that bound its acceleration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Command {
+    /// What the ego is given.
+    pub input: BicycleInput,
+    /// The rule that set the acceleration ([`Limit::Nominal`]: none did).
+    pub binding: Limit,
 }
-
-/// The braking (m/s², < 0) that keeps the ego's front `behind_m` behind
-/// the rear of the car ahead in `g`: it sheds the ego's speed excess over that
-/// car within the room to that point and, while that car brakes, stops behind
-/// where that car would stop at its present deceleration (at least
-/// [`MIN_CLOSING_ROOM_M`] of room is assumed, so a small excess close behind it
-/// is shed gently); ∞ (no bound) when neither applies or there is no car ahead.
-fn brake_for_car_ahead(model: &EgoModel, ego: &BicycleState, g: &GapTrack, behind_m: f64) -> f64 {
-    if !g.ahead_rear_s_m.is_finite() {
-        return f64::INFINITY;
-    }
-    let room = g.ahead_rear_s_m - behind_m - (ego.x_m + model.length_m / 2.0);
-    let excess = ego.speed_mps - g.ahead_speed_mps;
-    let closing = if excess > 0.0 {
-        excess * excess / (2.0 * room.max(MIN_CLOSING_ROOM_M))
-    } else {
-        0.0
-    };
-    let stopping = if g.ahead_accel_mps2 < -BRAKING_MPS2 && ego.speed_mps > 0.0 {
-        let its_stop = g.ahead_speed_mps * g.ahead_speed_mps / (2.0 * -g.ahead_accel_mps2);
-        ego.speed_mps * ego.speed_mps / (2.0 * (room + its_stop).max(MIN_CLOSING_ROOM_M))
-    } else {
-        0.0
-    };
-    let needed = closing.max(stopping);
-    if needed > 0.0 {
-        -needed
-    } else {
-        f64::INFINITY
-    }
-}
-
-/// A car ahead decelerating harder than this is braking, m/s².
-const BRAKING_MPS2: f64 = 0.1;
-
-/// The least room [`brake_for_car_ahead`] assumes, m.
-const MIN_CLOSING_ROOM_M: f64 = 0.1;
-
-/// Gain of the backing-out fallback's roll on its speed error, 1/s.
-const ROLL_GAIN_PER_S: f64 = 0.5;
 
 /// The input `controller` gives the ego in road-frame state `ego`, tracking `gap`
 /// (if there is one; else holding the traffic speed).
@@ -197,162 +113,74 @@ pub fn command(
     ego: &BicycleState,
     gap: Option<GapTrack>,
 ) -> BicycleInput {
-    let in_ego_lane = ego.y_m - model.width_m / 2.0 < 0.0;
-    // The body in the path of the target-lane car ahead.
-    let reach = reach_d_m(ego.y_m, ego.heading_rad, model.length_m, model.width_m);
-    let in_its_path = in_path(reach, model.road.target_lane_d_m, model.width_m);
-    let waiting_line = waiting_line_s_m(p, model, gap);
-    // A waiting intention past its line (a move into the target lane given up
-    // there).
-    let overshot = match controller {
-        Controller::Intention(i) => {
-            p.intentions[i].lateral_d_m <= 0.0 && in_ego_lane && ego.x_m > waiting_line + OVERSHOOT_M
+    command_limited(p, model, controller, ego, gap).input
+}
+
+/// [`command`] with the limit that bound it: the nominal acceleration (the
+/// gap tracking of PLANNER.md §4.5, or the fallback's braking) clamped between
+/// the floors and ceilings of [`super::limits`].
+pub fn command_limited(
+    p: &PlannerParams,
+    model: &EgoModel,
+    controller: Controller,
+    ego: &BicycleState,
+    gap: Option<GapTrack>,
+) -> Command {
+    let s = Situation::new(p, model, ego, gap);
+    let (target_d, overshot, accel) = match controller {
+        Controller::Fallback => {
+            let rolling = limits::fallback_roll(&s);
+            let accel = Bound::nominal(limits::fallback_brake(&s))
+                .at_least(rolling)
+                .at_most(rolling.and_then(|_| limits::roll_stop(&s, FALLBACK_GAP_M)))
+                .at_most(limits::car_ahead(&s, FALLBACK_GAP_M))
+                .at_most(limits::lane_end_wall(&s));
+            (model.road.ego_lane_d_m, false, accel)
         }
-        Controller::Fallback => false,
-    };
-    let (target_d, mut accel) = match controller {
-        Controller::Fallback => (model.road.ego_lane_d_m, fallback_accel(p, model, ego, gap, in_its_path)),
         Controller::Intention(i) => {
-            let spec: &IntentionSpec = &p.intentions[i];
-            // Once at its offset it needs no steering and may stand.
-            let error = (spec.lateral_d_m - ego.y_m).abs();
-            let steering_share = if p.roll_until_m > 0.0 {
-                (error / p.roll_until_m).min(1.0)
-            } else {
-                1.0
-            };
-            // A move into the target lane with the body across the marking
-            // in a gap that stands or crawls: a standing car cannot steer, so
-            // it creeps on as the fallback rolls, up to `CREEP_GAP_M` behind
-            // the car ahead.
-            let creeping = spec.lateral_d_m > 0.0
-                && in_its_path
-                && gap.is_some_and(|g| g.speed_mps < p.fallback_roll_mps)
-                && trailing_d_m(ego.y_m, reach) < 0.0;
-            let behind_m = if creeping { CREEP_GAP_M } else { FALLBACK_GAP_M };
-            let accel = match gap {
+            let spec = &p.intentions[i];
+            let overshot = s.overshot(spec);
+            let behind_m = if s.creeping(spec) { CREEP_GAP_M } else { FALLBACK_GAP_M };
+            let nominal = match gap {
                 Some(g) => {
-                    // A gap behind is waited for rolling, not standing: the
-                    // ego keeps `roll_share` of the gap's speed (and so can
-                    // still steer) while the gap catches up. Past its waiting
-                    // line the ego creeps at `fallback_roll_mps` instead, to
-                    // steer to its offset and stand there, whatever the gap.
-                    let (track, roll) = if overshot {
-                        (f64::NEG_INFINITY, p.fallback_roll_mps * steering_share)
+                    let floor = limits::intention_floor(&s, spec, &g, limits::steering_share(p, spec, ego))
+                        .at_most(s.in_its_path.then(|| limits::roll_stop(&s, behind_m)).flatten());
+                    Bound::nominal(if overshot {
+                        f64::NEG_INFINITY
                     } else {
-                        let track = spec.position_gain_per_s2 * (g.centre_s_m - ego.x_m)
-                            + spec.speed_gain_per_s * (g.speed_mps - ego.speed_mps);
-                        let roll = p.roll_share * steering_share * g.speed_mps;
-                        (
-                            track,
-                            if creeping {
-                                roll.max(p.fallback_roll_mps * steering_share)
-                            } else {
-                                roll
-                            },
-                        )
-                    };
-                    let mut floor = spec.speed_gain_per_s * (roll - ego.speed_mps);
-                    // Never rolling into the car ahead: with the body in its
-                    // path, the roll stops `behind_m` behind it.
-                    if in_its_path {
-                        let stop = g.ahead_rear_s_m - behind_m - model.length_m / 2.0;
-                        if let Some(brake) = accel_to_stop_at(ego.x_m, ego.speed_mps, stop, 0.5) {
-                            floor = floor.min(brake);
-                        }
-                    }
-                    track.max(floor)
+                        track(spec, &g, ego)
+                    })
+                    .at_least(Some(floor))
                 }
-                None => spec.speed_gain_per_s * (model.road.traffic_speed_mps - ego.speed_mps),
+                None => Bound::nominal(spec.speed_gain_per_s * (model.road.traffic_speed_mps - ego.speed_mps)),
             };
-            // Nor catching up with it.
-            let accel = match gap {
-                Some(g) if in_its_path => accel.min(brake_for_car_ahead(model, ego, &g, behind_m)),
-                _ => accel,
+            let end = if spec.lateral_d_m > 0.0 {
+                limits::lane_end_wall(&s)
+            } else {
+                limits::waiting_line(&s, overshot)
             };
-            (spec.lateral_d_m, accel)
+            let accel = nominal.at_most(limits::car_ahead(&s, behind_m)).at_most(end);
+            (spec.lateral_d_m, overshot, accel)
         }
-    };
-    // The end of the ego lane is a wall while any of the body is in that lane.
-    // Waiting intentions stop their centre `stop_margin_m` before it (room to
-    // merge from there; half of it once past that line). An intention into the
-    // target lane and the fallback may use the room up to the wall itself: the
-    // part of the body still in the ego lane stops `WALL_MARGIN_M` before it.
-    // Yawed across the marking, that part ends well behind the front; a
-    // standing car cannot steer, so stopping the front there would hold it
-    // across the marking for good.
-    let end = model.road.ego_lane_end_s_m;
-    if matches!(controller, Controller::Fallback) || target_d > 0.0 {
-        if let Some(brake) = brake_for_lane_end(model, ego) {
-            accel = accel.min(brake);
-        }
-    } else if in_ego_lane {
-        let margin = if overshot {
-            last_waiting_margin_m(p)
-        } else {
-            end - model.length_m / 2.0 - waiting_line
-        };
-        let stop_centre = end - margin - model.length_m / 2.0;
-        if let Some(brake) = accel_to_stop_at(ego.x_m, ego.speed_mps, stop_centre, 0.5) {
-            accel = accel.min(brake);
-        }
-    }
-    // A move into the target lane with the body still in the ego lane, or a
-    // waiting intention past its line, steers within the room left before the
-    // lane's end.
-    let max_lookahead = if in_ego_lane && (target_d > 0.0 || overshot) {
-        let room = model.road.ego_lane_end_s_m - (ego.x_m + model.length_m / 2.0);
-        (room / END_LOOKAHEADS).max(MIN_END_LOOKAHEAD_M)
-    } else {
-        f64::INFINITY
     };
     let gains = TrackingGains {
-        lookahead_max_m: max_lookahead,
+        lookahead_max_m: limits::end_lookahead_max_m(&s, target_d > 0.0, overshot),
         lookahead_min_m: p.steer_lookahead_min_m,
         ..TrackingGains::default()
     };
-    BicycleInput {
-        accel_mps2: accel,
-        steer_rad: steer_towards_offset(&model.bike, &gains, ego.y_m, ego.heading_rad, ego.speed_mps, target_d),
+    Command {
+        input: BicycleInput {
+            accel_mps2: accel.accel_mps2,
+            steer_rad: steer_towards_offset(&model.bike, &gains, ego.y_m, ego.heading_rad, ego.speed_mps, target_d),
+        },
+        binding: accel.limit,
     }
 }
 
-/// The braking (m/s², < 0) that stops the part of the body still in the ego
-/// lane `WALL_MARGIN_M` before the lane's end (`None`: none needed, or the body
-/// is wholly beyond the marking). No part of the body reaches further than half
-/// its diagonal from the centre: while even that stop needs no braking, the
-/// exact one needs none, and the box is not built (most steps of a rollout).
-fn brake_for_lane_end(model: &EgoModel, ego: &BicycleState) -> Option<f64> {
-    let wall_s = model.road.ego_lane_end_s_m - WALL_MARGIN_M;
-    let half_diagonal = model.length_m.hypot(model.width_m) / 2.0;
-    accel_to_stop_at(ego.x_m, ego.speed_mps, wall_s - half_diagonal, 0.5)?;
-    let body = EgoBody::new(ego.x_m, ego.y_m, ego.heading_rad, model.length_m, model.width_m);
-    let part_front = body.ego_lane_part_front_s_m()?;
-    accel_to_stop_at(ego.x_m, ego.speed_mps, ego.x_m + (wall_s - part_front), 0.5)
-}
-
-/// Where a waiting intention's centre stops before the end of the ego lane,
-/// m: `stop_margin_m` before it — or, while the target gap's follower is slower
-/// than `fallback_roll_mps` (it stands or crawls), further on, up to
-/// [`last_waiting_margin_m`] before it, as far as the ego's rear must be to be
-/// `FALLBACK_GAP_M` ahead of that follower. A yielding follower can stop beside
-/// the ego's rear with its gap open ahead; from beside it, a move into the gap
-/// would steer the body into it, so the ego waits where that move is clear.
-fn waiting_line_s_m(p: &PlannerParams, model: &EgoModel, gap: Option<GapTrack>) -> f64 {
-    let end = model.road.ego_lane_end_s_m - model.length_m / 2.0;
-    let line = end - p.stop_margin_m;
-    match gap {
-        Some(g) if g.follower_speed_mps < p.fallback_roll_mps => {
-            line.max((g.follower_front_s_m + FALLBACK_GAP_M + model.length_m / 2.0).min(end - last_waiting_margin_m(p)))
-        }
-        _ => line,
-    }
-}
-
-/// The least room a waiting intention keeps before the end of the ego lane: half
-/// of `stop_margin_m` (at least `WALL_MARGIN_M`), m.
-fn last_waiting_margin_m(p: &PlannerParams) -> f64 {
-    (p.stop_margin_m / 2.0).max(WALL_MARGIN_M)
+/// The paper's gap tracking (PLANNER.md §4.5): the intention's gains on the
+/// distance to the gap's centre and on the speed difference to it, m/s².
+fn track(spec: &IntentionSpec, g: &GapTrack, ego: &BicycleState) -> f64 {
+    spec.position_gain_per_s2 * (g.centre_s_m - ego.x_m) + spec.speed_gain_per_s * (g.speed_mps - ego.speed_mps)
 }
 
 /// The gap of `cars` (sorted by `s`) whose centre is nearest `ego_s_m`, as
@@ -370,6 +198,8 @@ pub fn nearest_gap(ego_s_m: f64, cars: &[CarState]) -> Option<GapTrack> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geom::contact::EgoBody;
+    use crate::planner::limits::WALL_MARGIN_M;
     use crate::test_support::{car_at, ego_model};
 
     fn fallback_at(p: &PlannerParams, d_m: f64, speed_mps: f64, gap: Option<GapTrack>) -> f64 {

@@ -12,6 +12,7 @@ pub mod game;
 pub mod gaps;
 pub mod intentions;
 pub mod joint;
+pub mod limits;
 pub mod open_road;
 pub mod params;
 pub mod prediction;
@@ -25,7 +26,8 @@ use crate::world::{CarId, CarState, WorldView};
 use belief::{observe, AgentNow, AgentSnapshot, Beliefs};
 use decisions::DecisionSink;
 use game::GameResult;
-use intentions::{command, Controller, EgoModel, GapTrack};
+use intentions::{command_limited, Controller, EgoModel, GapTrack};
+use limits::Limit;
 use params::{InteractionMode, PlannerParams};
 use prediction::intention_probabilities;
 use rollout::{Interaction, SimWorld};
@@ -54,6 +56,9 @@ pub struct Replan {
     pub game: Option<GameResult>,
     /// What is driven now.
     pub chosen: Controller,
+    /// The limit that bound the acceleration commanded at the replan (None:
+    /// the replan was made outside `act`, by a bench or a test).
+    pub binding: Option<Limit>,
 }
 
 /// The game-tree planner.
@@ -68,6 +73,8 @@ pub struct GameTreePlanner {
     replan_every: u64,
     last_probed: Option<AgentSnapshot>,
     sink: Box<dyn DecisionSink>,
+    /// The limit that bound the last command.
+    binding: Limit,
 }
 
 impl GameTreePlanner {
@@ -95,6 +102,7 @@ impl GameTreePlanner {
             replan_every,
             last_probed: None,
             sink,
+            binding: Limit::Nominal,
         }
     }
 
@@ -163,6 +171,7 @@ impl GameTreePlanner {
                 agent: None,
                 game: None,
                 chosen: self.plan.controller,
+                binding: None,
             };
         };
         if let Some(inside) = gap_containing_ego(view) {
@@ -186,6 +195,7 @@ impl GameTreePlanner {
             agent: Some((agent.id, belief, probabilities)),
             game: Some(game),
             chosen: self.plan.controller,
+            binding: None,
         }
     }
 
@@ -386,12 +396,14 @@ impl EgoPolicy for GameTreePlanner {
     fn act(&mut self, view: &WorldView) -> BicycleInput {
         let cars = open_road::with_open_road(&self.params, view);
         let view = &WorldView { cars: &cars, ..*view };
-        if self.steps % self.replan_every == 0 {
-            let replan = self.replan(view);
-            self.sink.record(&self.params, &replan);
-        } else if self.params.monitor {
-            self.monitor(view);
-        }
+        let replan = if self.steps % self.replan_every == 0 {
+            Some(self.replan(view))
+        } else {
+            if self.params.monitor {
+                self.monitor(view);
+            }
+            None
+        };
         self.steps += 1;
         let gap = self.live_gap(view).map(|(g, _)| g);
         let controller = if gap.is_none() && self.plan.gap.is_some() {
@@ -399,7 +411,17 @@ impl EgoPolicy for GameTreePlanner {
         } else {
             self.plan.controller
         };
-        command(&self.params, &self.model(view), controller, &bicycle_state(view), gap)
+        let cmd = command_limited(&self.params, &self.model(view), controller, &bicycle_state(view), gap);
+        self.binding = cmd.binding;
+        if let Some(mut replan) = replan {
+            replan.binding = Some(cmd.binding);
+            self.sink.record(&self.params, &replan);
+        }
+        cmd.input
+    }
+
+    fn binding_limit(&self) -> Option<&'static str> {
+        Some(self.binding.name())
     }
 }
 

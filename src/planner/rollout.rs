@@ -143,13 +143,28 @@ pub fn gap_track(world: &SimWorld, it: &Interaction) -> GapTrack {
     GapTrack::between(&world.cars[it.follower].car, &world.cars[it.leader].car)
 }
 
+/// The prediction's rules for a traffic car beyond level-0 IDM on its leader
+/// (PLANNER.md §4.6), each a ceiling on that acceleration, applied in this order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PredictionRule {
+    /// A yielding car (the agent under Yield, the joint game's other yielding
+    /// cars) with the ego ahead of it keeps IDM's distance behind the ego.
+    YieldBehindEgo,
+    /// A car at or behind the agent, or behind the ego at the replan
+    /// ([`SimWorld::reacting_to_ego`]), with the ego ahead of it and the ego's
+    /// box in its path keeps IDM's distance behind the ego, braking at most
+    /// `in_path_decel_mps2` for it, whatever its intention.
+    InPathBraking,
+    /// A car ahead of the agent that was braking at the replan keeps braking
+    /// at least as hard for `braking_persists_s` (what it brakes for may be out
+    /// of sight).
+    BrakingPersists,
+}
+
 /// Accelerations of the `live` rearmost cars (all when `live` is the car count)
-/// at step `step` from the replan. A car at or behind the agent, or behind the
-/// ego at the replan ([`SimWorld::reacting_to_ego`]), with the ego ahead of it
-/// and the ego's box in its path keeps IDM's distance behind the ego, braking
-/// at most `in_path_decel_mps2` for it, whatever its intention. A
-/// car ahead of the agent that was braking at the replan keeps braking at least
-/// as hard for `braking_persists_s` (what it brakes for may be out of sight).
+/// at step `step` from the replan: each car's IDM on its leader under the
+/// [`PredictionRule`]s, clamped to [−9 m/s², its maximum]. Returns the cars
+/// (bit per position) for which yielding asked for less than their own IDM.
 fn accelerations(
     p: &PlannerParams,
     world: &SimWorld,
@@ -172,30 +187,40 @@ fn accelerations(
             speed_mps: l.car.speed_mps,
         });
         let mut a = acceleration_mps2(&sim.idm, c.speed_mps, leader);
-        let yields = it.yields(i);
         let ego_ahead = ego.x_m > c.s_m;
-        if (yields || it.track_binding) && ego_ahead {
-            let y = acceleration_mps2(&sim.idm, c.speed_mps, Some(ahead.leader_of(c.front_s_m())));
-            if y < a {
-                if i < 64 {
-                    binding |= 1 << i;
-                }
-                if yields {
-                    a = y;
-                }
+        let yields = it.yields(i);
+        let tracks_yield = ego_ahead && (yields || it.track_binding);
+        let in_its_path = ego_ahead && p.in_path_decel_mps2 > 0.0 && i < reacting && in_path(reach, c.d_m, c.width_m);
+        // IDM with the ego as its leader, when a rule asks for it.
+        let behind_ego = if tracks_yield || in_its_path {
+            acceleration_mps2(&sim.idm, c.speed_mps, Some(ahead.leader_of(c.front_s_m())))
+        } else {
+            f64::INFINITY
+        };
+        // PredictionRule::YieldBehindEgo (and which cars it binds, when tracked).
+        if tracks_yield && behind_ego < a {
+            if i < 64 {
+                binding |= 1 << i;
+            }
+            if yields {
+                a = behind_ego;
             }
         }
-        if p.in_path_decel_mps2 > 0.0 && i < reacting && ego_ahead && in_path(reach, c.d_m, c.width_m) {
-            let behind = acceleration_mps2(&sim.idm, c.speed_mps, Some(ahead.leader_of(c.front_s_m())));
-            a = a.min(behind.max(-p.in_path_decel_mps2));
+        // PredictionRule::InPathBraking.
+        if in_its_path {
+            a = a.min(behind_ego.max(-p.in_path_decel_mps2));
         }
+        // PredictionRule::BrakingPersists.
         if persisting && i > it.follower && c.accel_mps2 < 0.0 {
             a = a.min(c.accel_mps2);
         }
-        out.push(a.clamp(-9.0, sim.idm.max_accel_mps2.max(0.0)));
+        out.push(a.clamp(-MAX_DECEL_MPS2, sim.idm.max_accel_mps2.max(0.0)));
     }
     binding
 }
+
+/// The hardest braking a predicted car applies, m/s².
+const MAX_DECEL_MPS2: f64 = 9.0;
 
 /// Moves each car with its acceleration in `accel` (rearmost first) over one step.
 fn advance_cars(cars: &mut [SimCar], accel: &[f64], dt_s: f64) {

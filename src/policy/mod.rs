@@ -30,6 +30,12 @@ pub trait EgoPolicy {
         false
     }
 
+    /// The rule that bound the acceleration of the last [`EgoPolicy::act`]
+    /// (`nominal`, `car_ahead`, … of `planner::limits::Limit`), if it says.
+    fn binding_limit(&self) -> Option<&'static str> {
+        None
+    }
+
     /// Whether it is falling back for want of anything admissible (a standstill
     /// across the marking then counts as a stall). A policy that cannot say
     /// counts every such standstill.

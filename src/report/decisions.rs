@@ -82,6 +82,9 @@ pub struct DecisionRow {
     pub frontier: String,
     /// The intention driven until the next replan.
     pub chosen: String,
+    /// On the chosen row: what bound the acceleration commanded at the replan
+    /// (`nominal`, `car_ahead`, `lane_end_wall`, … of `planner::limits::Limit`).
+    pub binding_limit: String,
 }
 
 fn f(v: f64) -> String {
@@ -122,6 +125,10 @@ impl DecisionRow {
                 .find(|c| c.response == t)
                 .map_or(String::new(), |c| yes(c.safe))
         };
+        let binding = |chosen: bool| match r.binding {
+            Some(b) if chosen => b.name().to_string(),
+            _ => String::new(),
+        };
         let mut rows: Vec<DecisionRow> = match &r.game {
             Some(game) => game
                 .evals
@@ -137,6 +144,7 @@ impl DecisionRow {
                     l1: f(e.l1),
                     frontier: yes(e.on_frontier),
                     chosen: yes(e.controller == r.chosen),
+                    binding_limit: binding(e.controller == r.chosen),
                     ..head.clone()
                 })
                 .collect(),
@@ -146,6 +154,7 @@ impl DecisionRow {
             rows.push(DecisionRow {
                 intention: name(r.chosen),
                 chosen: "yes".into(),
+                binding_limit: binding(true),
                 ..head
             });
         }

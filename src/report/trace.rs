@@ -42,6 +42,9 @@ pub struct TraceRow {
     pub accel_mps2: String,
     /// Acceleration Rust commands for the next step, m/s² (overridden cars only).
     pub commanded_accel_mps2: String,
+    /// What bound the ego's acceleration for the next step (`nominal`,
+    /// `car_ahead`, `lane_end_wall`, …; empty when the policy does not say).
+    pub binding_limit: &'static str,
 }
 
 /// Writes the trace while the episode runs; [`TraceWriter::finish`] hands back the file to commit.
@@ -129,6 +132,7 @@ impl StepObserver for TraceWriter {
                     .find(|(i, _)| *i == car.id)
                     .map(|(_, a)| f(*a, 3))
                     .unwrap_or_default(),
+                binding_limit: r.binding_limit.unwrap_or_default(),
             };
             if let Err(e) = self.writer.serialize(&row) {
                 self.error = Some(e);
