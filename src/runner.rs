@@ -1,5 +1,7 @@
-//! One episode of a scenario, end to end with the real SUMO: draw the queue,
-//! write the route file, start libsumo, build the policy, run the loop.
+//! One episode of a scenario, end to end with the real SUMO: plan it once (the
+//! queue drawn, the cars placed at t = 0, the feed of the rest, the route
+//! file: [`EpisodePlan`]), build its traffic model and policy, start libsumo,
+//! run the loop.
 
 use crate::episode::{run_episode, EgoDriver, EpisodeResult, EpisodeSetup, StepObserver};
 use crate::planner::decisions::DecisionSink;
@@ -62,6 +64,38 @@ pub fn traffic_queue(scenario: &Scenario, seed: u64) -> Vec<QueuedCar> {
     build_queue(t, front, back, &mut seeds::stream(seed, "traffic"))
 }
 
+/// Everything drawn for one episode of a scenario under a seed, made once and
+/// handed to the traffic model and the simulator.
+#[derive(Debug, Clone)]
+pub struct EpisodePlan {
+    /// The master seed.
+    pub seed: u64,
+    /// The target-lane queue, leader first ([`traffic_queue`]).
+    pub queue: Vec<QueuedCar>,
+    /// Its cars in SUMO at t = 0; the rest wait in the feed.
+    pub placed: Vec<QueuedCar>,
+    /// The cars entering later (`traffic::feed`; None: none wait).
+    pub feed: Option<QueueFeed>,
+    /// The episode's route file (XML text).
+    pub routes: String,
+}
+
+impl EpisodePlan {
+    /// The plan of `scenario` under `seed`.
+    pub fn new(scenario: &Scenario, seed: u64) -> Self {
+        let queue = traffic_queue(scenario, seed);
+        let (placed, feed) = placed_queue(scenario, queue.clone());
+        let routes = route_file(scenario, &queue, &placed);
+        Self {
+            seed,
+            queue,
+            placed,
+            feed,
+            routes,
+        }
+    }
+}
+
 /// How far behind the ego's centre the queue's cars enter SUMO, m: 4 car
 /// lengths beyond the sensing range, one beyond the default observation radius.
 pub fn entry_behind_ego_m(scenario: &Scenario) -> f64 {
@@ -79,16 +113,14 @@ pub fn placed_queue(scenario: &Scenario, queue: Vec<QueuedCar>) -> (Vec<QueuedCa
         EpisodeSetup::from_scenario(scenario).ego_start.x_m,
         entry_behind_ego_m(scenario),
         scenario.traffic.car_length_m,
-        &scenario.network,
+        scenario.network.lane_chain(),
     )
 }
 
 /// The route file of `scenario` under `seed`: a vehicle type for every car of
 /// the queue, a vehicle for those placed at t = 0.
 pub fn routes_for(scenario: &Scenario, seed: u64) -> String {
-    let queue = traffic_queue(scenario, seed);
-    let (placed, _) = placed_queue(scenario, queue.clone());
-    route_file(scenario, &queue, &placed)
+    EpisodePlan::new(scenario, seed).routes
 }
 
 /// The route file of `scenario` for `queue`, of which `placed` are in at t = 0.
@@ -138,20 +170,34 @@ pub fn make_policy_logging(scenario: &Scenario, sink: Box<dyn DecisionSink>) -> 
 
 /// The threshold model of `scenario` under `seed`, thresholds from each car's own stream.
 pub fn threshold_traffic(scenario: &Scenario, seed: u64) -> ThresholdTraffic {
+    threshold_traffic_of(scenario, seed, &traffic_queue(scenario, seed))
+}
+
+/// The threshold model of `scenario` under `seed` for its drawn `queue`.
+fn threshold_traffic_of(scenario: &Scenario, seed: u64, queue: &[QueuedCar]) -> ThresholdTraffic {
     let source = ThresholdSource::PerCar {
         seed,
         params: scenario.threshold.clone(),
     };
-    ThresholdTraffic::new(scenario.threshold.clone(), source, &traffic_queue(scenario, seed))
+    ThresholdTraffic::new(scenario.threshold.clone(), source, queue)
 }
 
 /// The scenario's own traffic model, under the co-simulation safety guard
 /// (no car SUMO drives moves into the ego's body; `traffic::guard`).
 pub fn make_traffic(scenario: &Scenario, seed: u64) -> Box<dyn TrafficModel> {
-    let own_idm = traffic_queue(scenario, seed).iter().map(|c| (c.id, c.idm)).collect();
+    traffic_for(scenario, seed, &traffic_queue(scenario, seed))
+}
+
+/// [`make_traffic`] for the episode `plan`.
+pub fn make_planned_traffic(scenario: &Scenario, plan: &EpisodePlan) -> Box<dyn TrafficModel> {
+    traffic_for(scenario, plan.seed, &plan.queue)
+}
+
+fn traffic_for(scenario: &Scenario, seed: u64, queue: &[QueuedCar]) -> Box<dyn TrafficModel> {
+    let own_idm = queue.iter().map(|c| (c.id, c.idm)).collect();
     match scenario.traffic.model {
         TrafficModelKind::Threshold => Box::new(Guarded::new(
-            threshold_traffic(scenario, seed),
+            threshold_traffic_of(scenario, seed, queue),
             scenario.threshold.clone(),
             own_idm,
         )),
@@ -234,18 +280,14 @@ pub fn run_scenario(
     sink: Box<dyn DecisionSink>,
     observer: &mut dyn StepObserver,
 ) -> Result<EpisodeReport, SimError> {
-    let mut traffic = make_traffic(scenario, seed);
-    match make_policy_logging(scenario, sink) {
-        Some(mut policy) => run_in_sumo(
-            scenario,
-            seed,
-            opts,
-            EgoDriver::Rust(policy.as_mut()),
-            traffic.as_mut(),
-            observer,
-        ),
-        None => run_in_sumo(scenario, seed, opts, EgoDriver::Simulator, traffic.as_mut(), observer),
-    }
+    let plan = EpisodePlan::new(scenario, seed);
+    let mut traffic = make_planned_traffic(scenario, &plan);
+    let mut policy = make_policy_logging(scenario, sink);
+    let driver = match policy.as_mut() {
+        Some(p) => EgoDriver::Rust(p.as_mut()),
+        None => EgoDriver::Simulator,
+    };
+    run_planned(scenario, plan, opts, driver, traffic.as_mut(), observer)
 }
 
 /// Runs one episode of `scenario` with `seed`, the ego driven by `driver`.
@@ -257,12 +299,23 @@ pub fn run_in_sumo(
     traffic: &mut dyn TrafficModel,
     observer: &mut dyn StepObserver,
 ) -> Result<EpisodeReport, SimError> {
+    run_planned(scenario, EpisodePlan::new(scenario, seed), opts, driver, traffic, observer)
+}
+
+/// Runs the episode `plan` of `scenario`, the ego driven by `driver`.
+pub fn run_planned(
+    scenario: &Scenario,
+    plan: EpisodePlan,
+    opts: &RunOptions,
+    driver: EgoDriver,
+    traffic: &mut dyn TrafficModel,
+    observer: &mut dyn StepObserver,
+) -> Result<EpisodeReport, SimError> {
     let started = Instant::now();
-    let queue = traffic_queue(scenario, seed);
-    let (placed, feed) = placed_queue(scenario, queue.clone());
-    let mut sim = start_sumo(scenario, seed, opts, &route_file(scenario, &queue, &placed))?;
+    let seed = plan.seed;
+    let mut sim = start_sumo(scenario, seed, opts, &plan.routes)?;
     let setup = EpisodeSetup {
-        feed,
+        feed: plan.feed,
         ..EpisodeSetup::from_scenario(scenario)
     };
     let result = run_episode(&mut sim, driver, traffic, &setup, observer)?;

@@ -8,6 +8,7 @@
 mod route;
 
 use crate::geom::RoadFrame;
+use crate::traffic::feed::{ChainLane, LaneChain};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -374,25 +375,32 @@ impl MergeNetwork {
     /// The chain lane and lane position of the road-frame point `s_m`
     /// (clamped into the chain).
     pub fn locate(&self, s_m: f64) -> LanePosition<'_> {
-        let mut start = -self.chain[..self.target_index]
-            .iter()
-            .map(|l| shape_length(&l.shape))
-            .sum::<f64>();
-        for (i, l) in self.chain.iter().enumerate() {
-            let len = shape_length(&l.shape);
-            if s_m < start + len || i + 1 == self.chain.len() {
-                // SUMO measures positions in the lane's own length, which
-                // netconvert may make differ from its drawn shape's.
-                let scale = if len > 0.0 { l.length_m / len } else { 1.0 };
-                return LanePosition {
-                    lane: l,
-                    chain_index: i,
-                    pos_m: (s_m - start).clamp(0.0, len) * scale,
-                };
-            }
-            start += len;
+        let (chain_index, pos_m) = self.lane_chain().locate(s_m);
+        LanePosition {
+            lane: &self.chain[chain_index],
+            chain_index,
+            pos_m,
         }
-        unreachable!("chain is never empty")
+    }
+
+    /// The target lane's chain as the queue's feed places cars on it.
+    pub fn lane_chain(&self) -> LaneChain {
+        LaneChain {
+            start_s_m: -self.chain[..self.target_index]
+                .iter()
+                .map(|l| shape_length(&l.shape))
+                .sum::<f64>(),
+            lanes: self
+                .chain
+                .iter()
+                .map(|l| ChainLane {
+                    id: l.id.clone(),
+                    index: l.index,
+                    drawn_length_m: shape_length(&l.shape),
+                    length_m: l.length_m,
+                })
+                .collect(),
+        }
     }
 }
 
@@ -403,6 +411,10 @@ fn shape_length(shape: &[(f64, f64)]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::seeds;
+    use crate::traffic::feed::QueueFeed;
+    use crate::traffic::queue::{build_queue, TrafficSpec};
+    use crate::world::CarId;
 
     fn bundled() -> MergeNetwork {
         let cfg = Path::new(env!("CARGO_MANIFEST_DIR")).join("sumo_nets/merge/merge.sumocfg");
@@ -520,5 +532,66 @@ mod tests {
         assert!(e.to_string().contains("to end"), "{e}");
         let e = MergeNetwork::load(&net, "merge_7", "merge_1").expect_err("no such lane");
         assert!(e.to_string().contains("no such lane"), "{e}");
+    }
+
+    // The queue's feed (traffic::feed) on the bundled network's lane chain.
+    #[test]
+    fn the_fed_queue_is_the_whole_queue_entering_at_the_edge() {
+        let net = bundled();
+        let spec = TrafficSpec {
+            gap_mean_m: 2.4,
+            gap_noise_m: 0.4,
+            ..TrafficSpec::default()
+        };
+        let queue = build_queue(&spec, 260.0, -600.0, &mut seeds::stream(3, "traffic"));
+        let (placed, feed) = QueueFeed::split(queue.clone(), 2.4, 64.0, 4.8, net.lane_chain());
+        let mut feed = feed.unwrap_or_else(|| panic!("cars wait"));
+        assert!(placed.iter().all(|c| c.front_s_m - 4.8 >= 2.4 - 64.0));
+        assert_eq!(placed.len() + feed.pending(), queue.len());
+        assert_eq!(feed.tail(), placed[placed.len() - 1].id);
+        // The queue moves at 5 m/s; the ego stands. Each car enters exactly
+        // where the whole queue would have it by then.
+        let front_at = |id: CarId, t: f64| {
+            queue
+                .iter()
+                .find(|c| c.id == id)
+                .map_or(f64::NAN, |c| c.front_s_m + 5.0 * t)
+        };
+        let mut entered = Vec::new();
+        for k in 1..=400 {
+            let t = k as f64 * 0.1;
+            for ins in feed.due(2.4, front_at(feed.tail(), t), 5.0) {
+                let expected = front_at(ins.id, t);
+                let lane = net.locate(expected);
+                assert_eq!((ins.chain_index, ins.lane_index), (lane.chain_index, lane.lane.index));
+                assert!((ins.pos_m - lane.pos_m).abs() < 1e-9, "{ins:?} vs {expected}");
+                assert_eq!(ins.speed_mps, 5.0);
+                assert!(
+                    expected - 4.8 >= 2.4 - 64.0 - 1e-9,
+                    "entered behind the edge: {expected}"
+                );
+                assert!(expected - 4.8 < 2.4 - 64.0 + 0.5 + 1e-9, "entered late: {expected}");
+                entered.push(ins.id.0);
+            }
+        }
+        assert!(entered.len() > 20, "{}", entered.len());
+        assert!(
+            entered.windows(2).all(|w| w[1] == w[0] + 1),
+            "in queue order: {entered:?}"
+        );
+    }
+
+    #[test]
+    fn a_standing_queue_lets_nobody_in_and_a_lost_tail_stops_the_feed() {
+        let net = bundled();
+        let queue = build_queue(&TrafficSpec::default(), 260.0, -600.0, &mut seeds::stream(4, "traffic"));
+        let (placed, feed) = QueueFeed::split(queue, 2.4, 64.0, 4.8, net.lane_chain());
+        let mut feed = feed.unwrap_or_else(|| panic!("cars wait"));
+        let tail_front = placed[placed.len() - 1].front_s_m;
+        assert!(feed.due(2.4, tail_front, 0.0).is_empty());
+        let waiting = feed.pending();
+        feed.stop();
+        assert_eq!((feed.pending(), waiting > 0), (0, true));
+        assert!(feed.due(2.4, tail_front + 100.0, 5.0).is_empty());
     }
 }

@@ -14,7 +14,7 @@ use crate::planner::open_road::with_open_road;
 use crate::policy::EgoPolicy;
 use crate::report::episode_outputs::{run_episode_with_files, EpisodeFiles};
 use crate::report::row::{header_line, EpisodeRow};
-use crate::runner::{make_traffic, run_in_sumo, RunOptions};
+use crate::runner::{make_planned_traffic, run_planned, EpisodePlan, RunOptions};
 use crate::scenario::Scenario;
 use crate::vehicle::bicycle::BicycleInput;
 use crate::world::{CarState, EgoState, WorldView};
@@ -202,15 +202,16 @@ fn episode_thread(
 ) {
     let last_word = to_python.clone();
     let ran = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        let mut traffic = make_traffic(&sc, seed);
+        let plan = EpisodePlan::new(&sc, seed);
+        let mut traffic = make_planned_traffic(&sc, &plan);
         let mut policy = ChannelPolicy {
             to_python,
             from_python,
             gone: false,
         };
-        run_in_sumo(
+        run_planned(
             &sc,
-            seed,
+            plan,
             &RunOptions::default(),
             EgoDriver::Rust(&mut policy),
             traffic.as_mut(),

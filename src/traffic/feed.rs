@@ -12,7 +12,6 @@
 //! held car no longer drifts with it).
 
 use super::queue::QueuedCar;
-use crate::network::MergeNetwork;
 use crate::world::CarId;
 use std::collections::VecDeque;
 
@@ -35,6 +34,47 @@ pub struct CarInsertion {
     pub speed_mps: f64,
 }
 
+/// The chain of lanes the queue drives along (the target lane and the lanes
+/// before and after it), upstream first, as the feed places cars on it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LaneChain {
+    /// Road-frame `s` where the first lane of the chain starts, m.
+    pub start_s_m: f64,
+    /// The lanes, upstream first (never empty).
+    pub lanes: Vec<ChainLane>,
+}
+
+/// One lane of a [`LaneChain`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChainLane {
+    /// SUMO's lane id.
+    pub id: String,
+    /// Its index on its edge.
+    pub index: u32,
+    /// The length of its drawn shape (the road frame's measure), m.
+    pub drawn_length_m: f64,
+    /// Its length as SUMO measures positions on it (netconvert may make it
+    /// differ from the drawn shape's), m.
+    pub length_m: f64,
+}
+
+impl LaneChain {
+    /// The lane (its place in `lanes`) and the position on it as SUMO measures
+    /// it, m, of the road-frame point `s_m` (clamped into the chain).
+    pub fn locate(&self, s_m: f64) -> (usize, f64) {
+        let mut start = self.start_s_m;
+        for (i, l) in self.lanes.iter().enumerate() {
+            let len = l.drawn_length_m;
+            if s_m < start + len || i + 1 == self.lanes.len() {
+                let scale = if len > 0.0 { l.length_m / len } else { 1.0 };
+                return (i, (s_m - start).clamp(0.0, len) * scale);
+            }
+            start += len;
+        }
+        unreachable!("a lane chain is never empty")
+    }
+}
+
 /// The queue's cars not yet in SUMO and where they enter.
 #[derive(Debug, Clone)]
 pub struct QueueFeed {
@@ -46,7 +86,7 @@ pub struct QueueFeed {
     behind_ego_m: f64,
     /// Car length, m.
     car_length_m: f64,
-    network: MergeNetwork,
+    lanes: LaneChain,
 }
 
 impl QueueFeed {
@@ -58,7 +98,7 @@ impl QueueFeed {
         ego_s_m: f64,
         behind_ego_m: f64,
         car_length_m: f64,
-        network: &MergeNetwork,
+        lanes: LaneChain,
     ) -> (Vec<QueuedCar>, Option<QueueFeed>) {
         let edge = ego_s_m - behind_ego_m;
         let placed = queue
@@ -77,7 +117,7 @@ impl QueueFeed {
             tail,
             behind_ego_m,
             car_length_m,
-            network: network.clone(),
+            lanes,
         };
         (placed_cars, Some(feed))
     }
@@ -104,13 +144,14 @@ impl QueueFeed {
             if at - self.car_length_m < edge {
                 break;
             }
-            let lane = self.network.locate(at);
+            let (chain_index, pos_m) = self.lanes.locate(at);
+            let lane = &self.lanes.lanes[chain_index];
             out.push(CarInsertion {
                 id: next.id,
-                chain_index: lane.chain_index,
-                lane_id: lane.lane.id.clone(),
-                lane_index: lane.lane.index,
-                pos_m: lane.pos_m,
+                chain_index,
+                lane_id: lane.id.clone(),
+                lane_index: lane.index,
+                pos_m,
                 front_s_m: at,
                 speed_mps: tail_speed_mps,
             });
@@ -124,78 +165,5 @@ impl QueueFeed {
     /// The tail is gone from the simulation (it cannot be followed): nothing more enters.
     pub fn stop(&mut self) {
         self.pending.clear();
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::seeds;
-    use crate::traffic::queue::{build_queue, TrafficSpec};
-    use std::path::Path;
-
-    fn bundled() -> MergeNetwork {
-        let net = Path::new(env!("CARGO_MANIFEST_DIR")).join("sumo_nets/merge/merge.net.xml");
-        MergeNetwork::load(&net, "merge_0", "merge_1").unwrap_or_else(|e| panic!("{e}"))
-    }
-
-    #[test]
-    fn the_fed_queue_is_the_whole_queue_entering_at_the_edge() {
-        let net = bundled();
-        let spec = TrafficSpec {
-            gap_mean_m: 2.4,
-            gap_noise_m: 0.4,
-            ..TrafficSpec::default()
-        };
-        let queue = build_queue(&spec, 260.0, -600.0, &mut seeds::stream(3, "traffic"));
-        let (placed, feed) = QueueFeed::split(queue.clone(), 2.4, 64.0, 4.8, &net);
-        let mut feed = feed.unwrap_or_else(|| panic!("cars wait"));
-        assert!(placed.iter().all(|c| c.front_s_m - 4.8 >= 2.4 - 64.0));
-        assert_eq!(placed.len() + feed.pending(), queue.len());
-        assert_eq!(feed.tail(), placed[placed.len() - 1].id);
-        // The queue moves at 5 m/s; the ego stands. Each car enters exactly
-        // where the whole queue would have it by then.
-        let front_at = |id: CarId, t: f64| {
-            queue
-                .iter()
-                .find(|c| c.id == id)
-                .map_or(f64::NAN, |c| c.front_s_m + 5.0 * t)
-        };
-        let mut entered = Vec::new();
-        for k in 1..=400 {
-            let t = k as f64 * 0.1;
-            for ins in feed.due(2.4, front_at(feed.tail(), t), 5.0) {
-                let expected = front_at(ins.id, t);
-                let lane = net.locate(expected);
-                assert_eq!((ins.chain_index, ins.lane_index), (lane.chain_index, lane.lane.index));
-                assert!((ins.pos_m - lane.pos_m).abs() < 1e-9, "{ins:?} vs {expected}");
-                assert_eq!(ins.speed_mps, 5.0);
-                assert!(
-                    expected - 4.8 >= 2.4 - 64.0 - 1e-9,
-                    "entered behind the edge: {expected}"
-                );
-                assert!(expected - 4.8 < 2.4 - 64.0 + 0.5 + 1e-9, "entered late: {expected}");
-                entered.push(ins.id.0);
-            }
-        }
-        assert!(entered.len() > 20, "{}", entered.len());
-        assert!(
-            entered.windows(2).all(|w| w[1] == w[0] + 1),
-            "in queue order: {entered:?}"
-        );
-    }
-
-    #[test]
-    fn a_standing_queue_lets_nobody_in_and_a_lost_tail_stops_the_feed() {
-        let net = bundled();
-        let queue = build_queue(&TrafficSpec::default(), 260.0, -600.0, &mut seeds::stream(4, "traffic"));
-        let (placed, feed) = QueueFeed::split(queue, 2.4, 64.0, 4.8, &net);
-        let mut feed = feed.unwrap_or_else(|| panic!("cars wait"));
-        let tail_front = placed[placed.len() - 1].front_s_m;
-        assert!(feed.due(2.4, tail_front, 0.0).is_empty());
-        let waiting = feed.pending();
-        feed.stop();
-        assert_eq!((feed.pending(), waiting > 0), (0, true));
-        assert!(feed.due(2.4, tail_front + 100.0, 5.0).is_empty());
     }
 }

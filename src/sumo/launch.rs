@@ -1,0 +1,453 @@
+//! Starting SUMO for an episode: its command line from [`SumoOptions`], the
+//! display check for sumo-gui, SUMO's standard error captured while it starts
+//! (its refusal reported in one line, blamed on the user's route files when
+//! they are the cause), and the warm-up until the ego is in.
+
+use super::api::Api;
+use super::gui::GuiOptions;
+use super::ids::EGO_ID;
+use crate::simulator::SimError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use std::path::PathBuf;
+
+/// How to start SUMO for an episode.
+#[derive(Debug, Clone)]
+pub struct SumoOptions {
+    /// Base configuration (`.sumocfg`).
+    pub sumocfg: PathBuf,
+    /// Step length, s.
+    pub step_s: f64,
+    /// SUMO's `--seed`.
+    pub seed: u32,
+    /// The user's route files, after the episode's own (traffic from SUMO's demand).
+    pub route_files: Vec<PathBuf>,
+    /// When the ego departs, s (the demand's warm-up before it).
+    pub ego_depart_s: f64,
+    /// Where SUMO writes its FCD output, if anywhere (format by extension).
+    pub fcd_output: Option<PathBuf>,
+    /// Where SUMO writes its trip information, if anywhere.
+    pub tripinfo_output: Option<PathBuf>,
+    /// Where SUMO writes the collisions it detects, if anywhere.
+    pub collision_output: Option<PathBuf>,
+    /// Radius around the ego within which cars are reported, m.
+    pub observe_range_m: f64,
+    /// Ego length, m (front bumper ↔ centre).
+    pub ego_length_m: f64,
+    /// SUMO drives the ego itself (its speed and lane-change modes stay SUMO's).
+    pub ego_driven_by_sumo: bool,
+    /// `--lateral-resolution` (the sublane model), m; `None`: off.
+    pub lateral_resolution_m: Option<f64>,
+    /// Run in sumo-gui through `traci` (the same API) instead of headless libsumo.
+    pub gui: Option<GuiOptions>,
+}
+
+/// sumo-gui needs an X display: `DISPLAY` set, and for a local one (`:N`) its
+/// socket present. Checked before starting it, which would otherwise wait.
+pub(super) fn check_display() -> Result<(), SimError> {
+    let display = std::env::var("DISPLAY").unwrap_or_default();
+    match display_problem(&display, std::path::Path::new("/tmp/.X11-unix")) {
+        Some(problem) => Err(SimError::setup(problem)),
+        None => Ok(()),
+    }
+}
+
+/// What keeps sumo-gui from the display `display` whose local sockets are in
+/// `x11_dir` (None: nothing).
+fn display_problem(display: &str, x11_dir: &std::path::Path) -> Option<String> {
+    let headless = "sumo-gui needs a display; on a headless machine run the command under xvfb-run -a (apt-get install xvfb), see docs/reference.md";
+    if display.is_empty() {
+        return Some(format!("{headless} (DISPLAY is not set)"));
+    }
+    let local = display.strip_prefix("unix:").unwrap_or(display);
+    let n = local.strip_prefix(':')?;
+    let number = n.split('.').next().unwrap_or_default();
+    let socket = x11_dir.join(format!("X{number}"));
+    (!socket.exists()).then(|| {
+        format!(
+            "{headless} (DISPLAY={display}, but there is no X server at {})",
+            socket.display()
+        )
+    })
+}
+
+/// Runs `f` with the process's standard error (file descriptor 2, where SUMO
+/// writes its complaints) sent to a temporary file, and Python's `sys.stdout`
+/// (where traci prints its retries) sent there too, so that nothing lands in a
+/// CSV on standard output; returns `f`'s result and what was written.
+fn with_stderr_captured<T>(py: Python<'_>, f: impl FnOnce() -> PyResult<T>) -> PyResult<(PyResult<T>, String)> {
+    let sys = py.import("sys")?;
+    let saved_stdout = sys.getattr("stdout")?;
+    sys.setattr("stdout", sys.getattr("stderr")?)?;
+    let captured = capture_fd2(py, f);
+    sys.getattr("stderr")?.getattr("flush")?.call0()?;
+    sys.setattr("stdout", saved_stdout)?;
+    captured
+}
+
+fn capture_fd2<T>(py: Python<'_>, f: impl FnOnce() -> PyResult<T>) -> PyResult<(PyResult<T>, String)> {
+    let os = py.import("os")?;
+    let sink = py.import("tempfile")?.getattr("TemporaryFile")?.call1(("w+b",))?;
+    let saved = os.getattr("dup")?.call1((2,))?;
+    os.getattr("dup2")?.call1((sink.getattr("fileno")?.call0()?, 2))?;
+    let result = f();
+    py.import("sys")?.getattr("stderr")?.getattr("flush")?.call0()?;
+    os.getattr("dup2")?.call1((&saved, 2))?;
+    os.getattr("close")?.call1((saved,))?;
+    sink.getattr("seek")?.call1((0,))?;
+    let bytes: Vec<u8> = sink.getattr("read")?.call0()?.extract()?;
+    sink.getattr("close")?.call0()?;
+    Ok((result, String::from_utf8_lossy(&bytes).into_owned()))
+}
+
+/// A Python error in a libsumo call as a simulator error naming `what` was done.
+pub(super) fn cmd_err(what: &str) -> impl Fn(PyErr) -> SimError + '_ {
+    move |e| SimError::command(what, Some(Box::new(e)))
+}
+
+/// `start` of libsumo or traci with `args`; SUMO's complaints on standard error
+/// are kept in the error (one line), and repeated on standard error otherwise.
+pub(super) fn start_sumo(
+    py: Python<'_>,
+    ls: &Bound<'_, PyModule>,
+    args: Vec<String>,
+    opts: &SumoOptions,
+) -> Result<(), SimError> {
+    let (started, said) = with_stderr_captured(py, || {
+        if opts.gui.is_some() {
+            let kwargs = PyDict::new(py);
+            kwargs.set_item("numRetries", GUI_CONNECT_RETRIES)?;
+            ls.getattr("start")
+                .and_then(|f| f.call((args,), Some(&kwargs)))
+                .map(drop)
+        } else {
+            ls.getattr("start").and_then(|f| f.call1((args,))).map(drop)
+        }
+    })
+    .map_err(cmd_err("capturing SUMO's messages"))?;
+    started.map_err(|e| {
+        let reason = said
+            .lines()
+            .map(str::trim)
+            .filter(|l| !l.is_empty())
+            .collect::<Vec<_>>()
+            .join(" ");
+        let reason = if reason.is_empty() {
+            String::new()
+        } else {
+            format!(" ({reason})")
+        };
+        SimError::rejected(
+            format!("SUMO refused to start with {}{reason}", opts.sumocfg.display()),
+            e,
+        )
+    })?;
+    if !said.is_empty() {
+        eprint!("{said}");
+    }
+    Ok(())
+}
+
+/// A refusal with the user's route files blames them (`traffic.route_files`)
+/// when SUMO takes the same start without them.
+pub(super) fn blame_route_files(
+    py: Python<'_>,
+    ls: &Bound<'_, PyModule>,
+    refused: SimError,
+    opts: &SumoOptions,
+    route_file: &std::path::Path,
+    settings_file: &std::path::Path,
+) -> SimError {
+    if opts.route_files.is_empty() || refused.key().is_none() {
+        return refused;
+    }
+    let without = SumoOptions {
+        route_files: Vec::new(),
+        gui: None,
+        fcd_output: None,
+        tripinfo_output: None,
+        collision_output: None,
+        ..opts.clone()
+    };
+    let Ok(args) = sumo_args(&without, route_file, settings_file) else {
+        return refused;
+    };
+    match start_sumo(py, ls, args, &without) {
+        Ok(()) => {
+            let _ = ls.getattr("close").and_then(|c| c.call0());
+            refused.blaming("traffic.route_files")
+        }
+        Err(_) => refused,
+    }
+}
+
+/// How often traci retries connecting to sumo-gui (waits 1 + 2 + … s).
+const GUI_CONNECT_RETRIES: u32 = 4;
+
+/// SUMO's command line for `opts` with the episode's route file `route_file`
+/// (headless; what `libsumo.start` or `traci.start` take).
+pub fn command_line(opts: &SumoOptions, route_file: &std::path::Path) -> Result<Vec<String>, SimError> {
+    let headless = SumoOptions {
+        gui: None,
+        ..opts.clone()
+    };
+    let mut args = sumo_args(&headless, route_file, route_file)?;
+    if let Ok(program) = super::python::sumo_program("sumo") {
+        args[0] = program.to_string_lossy().into_owned();
+    }
+    Ok(args)
+}
+
+pub(super) fn sumo_args(
+    opts: &SumoOptions,
+    route_file: &std::path::Path,
+    settings_file: &std::path::Path,
+) -> Result<Vec<String>, SimError> {
+    let program = if opts.gui.is_some() {
+        super::python::sumo_program("sumo-gui")?.to_string_lossy().into_owned()
+    } else {
+        "sumo".into()
+    };
+    let mut args: Vec<String> = vec![
+        program,
+        "-c".into(),
+        opts.sumocfg.to_string_lossy().into_owned(),
+        "--route-files".into(),
+        std::iter::once(route_file)
+            .chain(opts.route_files.iter().map(PathBuf::as_path))
+            .map(|f| f.to_string_lossy().into_owned())
+            .collect::<Vec<_>>()
+            .join(","),
+        "--step-length".into(),
+        format!("{}", opts.step_s),
+        "--seed".into(),
+        opts.seed.to_string(),
+        "--no-warnings".into(),
+        "true".into(),
+        "--no-step-log".into(),
+        "true".into(),
+    ];
+    if let Some(g) = &opts.gui {
+        let delay_ms = g.delay_ms.unwrap_or(opts.step_s * 1000.0);
+        args.extend(["--start".to_string(), "--window-size".into(), "1280,800".into()]);
+        args.extend(["--delay".to_string(), format!("{delay_ms}")]);
+        args.extend([
+            "--gui-settings-file".to_string(),
+            settings_file.to_string_lossy().into_owned(),
+        ]);
+        if g.close_at_end {
+            args.push("--quit-on-end".into());
+        }
+    }
+    if !opts.route_files.is_empty() {
+        // Every route read at the start, so that a bad one is refused there
+        // and not when its vehicle is due.
+        args.extend(["--route-steps".to_string(), "0".into()]);
+    }
+    if let Some(res) = opts.lateral_resolution_m {
+        args.push("--lateral-resolution".into());
+        args.push(format!("{res}"));
+    }
+    if let Some(fcd) = &opts.fcd_output {
+        args.push("--fcd-output".into());
+        args.push(fcd.to_string_lossy().into_owned());
+    }
+    if let Some(trips) = &opts.tripinfo_output {
+        // The episode ends before the traffic arrives: unfinished trips too.
+        args.extend(["--tripinfo-output".to_string(), trips.to_string_lossy().into_owned()]);
+        args.extend(["--tripinfo-output.write-unfinished".to_string(), "true".into()]);
+    }
+    if let Some(collisions) = &opts.collision_output {
+        args.extend([
+            "--collision-output".to_string(),
+            collisions.to_string_lossy().into_owned(),
+        ]);
+    }
+    Ok(args)
+}
+
+/// Steps SUMO until the ego is in (its departure step, after any warm-up, or
+/// later while the user's own vehicles hold its place, at most
+/// [`MAX_DEPARTURE_WAIT_S`]).
+/// A warm-up of the user's demand in which SUMO inserted none of the vehicles
+/// it loaded is an error: the demand cannot enter the network.
+fn step_until_ego_departs(ls: &Bound<'_, PyModule>, api: &Api, opts: &SumoOptions) -> PyResult<()> {
+    let py = ls.py();
+    let id_list = ls.getattr("vehicle")?.getattr("getIDList")?;
+    let simulation = ls.getattr("simulation")?;
+    let (loaded_now, departed_now) = (
+        simulation.getattr("getLoadedNumber")?,
+        simulation.getattr("getDepartedNumber")?,
+    );
+    let (mut loaded, mut departed) = (0i64, 0i64);
+    let wait_s = MAX_DEPARTURE_WAIT_S;
+    let steps = ((opts.ego_depart_s + wait_s) / opts.step_s).ceil() as u64 + 1;
+    for _ in 0..steps {
+        api.step.call0(py)?;
+        loaded += loaded_now.call0()?.extract::<i64>()?;
+        departed += departed_now.call0()?.extract::<i64>()?;
+        let ids: Vec<String> = id_list.call0()?.extract()?;
+        if ids.iter().any(|id| id == EGO_ID) {
+            // The ego itself is one of the loaded and departed.
+            if loaded > 1 && departed <= 1 && opts.ego_depart_s >= MIN_WARMUP_TO_JUDGE_S {
+                return Err(pyo3::exceptions::PyValueError::new_err(format!(
+                    "SUMO inserted none of the {} vehicles the route files loaded in the {} s warm-up (is their depart lane, position or speed possible?)",
+                    loaded - 1,
+                    opts.ego_depart_s
+                )));
+            }
+            return Ok(());
+        }
+    }
+    Err(pyo3::exceptions::PyRuntimeError::new_err(format!(
+        "SUMO did not insert the ego within {wait_s} s of its departure ({} s): its place on the ego lane stayed occupied (by the route files' vehicles?)",
+        opts.ego_depart_s
+    )))
+}
+
+/// How long after its departure time SUMO may hold the ego back while its
+/// place is taken by the user's own vehicles, s (the episode starts when it is in).
+const MAX_DEPARTURE_WAIT_S: f64 = 60.0;
+
+/// The shortest warm-up after which a demand with no inserted vehicle is refused, s.
+const MIN_WARMUP_TO_JUDGE_S: f64 = 10.0;
+
+/// The insertion step, the ego's modes (Rust drives it unless SUMO does), the
+/// context subscription around the ego; returns SUMO's version.
+pub(super) fn prepare_episode(ls: &Bound<'_, PyModule>, api: &Api, opts: &SumoOptions) -> PyResult<String> {
+    step_until_ego_departs(ls, api, opts)?;
+    let vehicle = ls.getattr("vehicle")?;
+    if !opts.ego_driven_by_sumo {
+        vehicle.getattr("setSpeedMode")?.call1((EGO_ID, 0))?;
+        vehicle.getattr("setLaneChangeMode")?.call1((EGO_ID, 0))?;
+    }
+    let c = ls.getattr("constants")?;
+    let vars = vec![api.var_position, api.var_angle, api.var_speed, api.var_accel];
+    vehicle.getattr("subscribeContext")?.call1((
+        EGO_ID,
+        c.getattr("CMD_GET_VEHICLE_VARIABLE")?,
+        opts.observe_range_m,
+        vars,
+    ))?;
+    let (_, v): (i32, String) = ls.getattr("getVersion")?.call0()?.extract()?;
+    Ok(v.trim_start_matches("SUMO ").to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn options() -> SumoOptions {
+        SumoOptions {
+            sumocfg: PathBuf::from("nets/m.sumocfg"),
+            step_s: 0.1,
+            seed: 7,
+            route_files: Vec::new(),
+            ego_depart_s: 0.0,
+            fcd_output: None,
+            tripinfo_output: None,
+            collision_output: None,
+            observe_range_m: 100.0,
+            ego_length_m: 4.8,
+            ego_driven_by_sumo: false,
+            lateral_resolution_m: None,
+            gui: None,
+        }
+    }
+
+    /// The value after `flag` in `args`.
+    fn value_of<'a>(args: &'a [String], flag: &str) -> Option<&'a str> {
+        args.iter().position(|a| a == flag).map(|i| args[i + 1].as_str())
+    }
+
+    #[test]
+    fn the_headless_command_line_names_the_config_the_routes_the_step_and_the_seed() {
+        let route = std::path::Path::new("/tmp/ep/routes.rou.xml");
+        let args = sumo_args(&options(), route, route).expect("args");
+        assert_eq!(args[0], "sumo");
+        assert_eq!(value_of(&args, "-c"), Some("nets/m.sumocfg"));
+        assert_eq!(value_of(&args, "--route-files"), Some("/tmp/ep/routes.rou.xml"));
+        assert_eq!(value_of(&args, "--step-length"), Some("0.1"));
+        assert_eq!(value_of(&args, "--seed"), Some("7"));
+        for absent in [
+            "--route-steps",
+            "--lateral-resolution",
+            "--fcd-output",
+            "--tripinfo-output",
+            "--start",
+        ] {
+            assert!(!args.iter().any(|a| a == absent), "{absent} in {args:?}");
+        }
+    }
+
+    #[test]
+    fn the_users_routes_outputs_and_sublanes_reach_the_command_line() {
+        let opts = SumoOptions {
+            route_files: vec![PathBuf::from("demand.rou.xml"), PathBuf::from("more.rou.xml")],
+            fcd_output: Some(PathBuf::from("out/fcd.xml")),
+            tripinfo_output: Some(PathBuf::from("out/trips.xml")),
+            collision_output: Some(PathBuf::from("out/col.xml")),
+            lateral_resolution_m: Some(0.8),
+            ..options()
+        };
+        let route = std::path::Path::new("ep.rou.xml");
+        let args = sumo_args(&opts, route, route).expect("args");
+        assert_eq!(
+            value_of(&args, "--route-files"),
+            Some("ep.rou.xml,demand.rou.xml,more.rou.xml"),
+            "the episode's own first"
+        );
+        assert_eq!(
+            value_of(&args, "--route-steps"),
+            Some("0"),
+            "every route read at the start"
+        );
+        assert_eq!(value_of(&args, "--lateral-resolution"), Some("0.8"));
+        assert_eq!(value_of(&args, "--fcd-output"), Some("out/fcd.xml"));
+        assert_eq!(value_of(&args, "--tripinfo-output"), Some("out/trips.xml"));
+        assert_eq!(value_of(&args, "--tripinfo-output.write-unfinished"), Some("true"));
+        assert_eq!(value_of(&args, "--collision-output"), Some("out/col.xml"));
+    }
+
+    #[test]
+    fn the_display_check_names_what_is_missing() {
+        let dir = std::env::temp_dir().join(format!("densemerge-x11-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("scratch");
+        std::fs::write(dir.join("X3"), "").expect("socket stand-in");
+        let unset = display_problem("", &dir).expect("unset");
+        assert!(
+            unset.contains("DISPLAY is not set") && unset.contains("xvfb-run"),
+            "{unset}"
+        );
+        let none = display_problem(":4", &dir).expect("no server");
+        assert!(none.contains("DISPLAY=:4") && none.contains("X4"), "{none}");
+        assert_eq!(display_problem(":3", &dir), None);
+        assert_eq!(display_problem("unix:3.0", &dir), None, "a screen of a local display");
+        assert_eq!(
+            display_problem("remote:0", &dir),
+            None,
+            "a remote display is not looked for"
+        );
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn what_is_written_to_standard_error_is_captured_and_the_result_kept() {
+        let (result, said) = Python::attach(|py| {
+            with_stderr_captured(py, || {
+                let os = py.import("os")?;
+                os.getattr("write")?
+                    .call1((2, pyo3::types::PyBytes::new(py, b"Error: no such file\n")))?;
+                py.import("sys")?
+                    .getattr("stdout")?
+                    .getattr("write")?
+                    .call1(("a retry\n",))?;
+                Ok(42)
+            })
+        })
+        .expect("capture");
+        assert_eq!(result.expect("f's result"), 42);
+        assert!(said.contains("Error: no such file"), "{said:?}");
+        assert!(said.contains("a retry"), "Python's stdout goes there too: {said:?}");
+    }
+}
