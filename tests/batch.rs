@@ -47,6 +47,38 @@ fn one_and_two_workers_give_byte_identical_csv() {
 }
 
 #[test]
+fn three_workers_more_workers_than_episodes_and_thirds_give_the_same_rows() {
+    let dir = tempfile::tempdir().expect("dir");
+    let spec = spec(dir.path(), 1);
+    let one = dir.path().join("one.csv");
+    ok(&batch(&spec, &one, &["--jobs", "1"], &[]));
+    let whole = std::fs::read_to_string(&one).expect("one");
+    assert_eq!(whole.lines().count(), 1 + 2 * 2 * 2, "header + 8 episodes");
+    for jobs in ["3", "9"] {
+        let out = dir.path().join(format!("jobs{jobs}.csv"));
+        ok(&batch(&spec, &out, &["--jobs", jobs], &[]));
+        assert_eq!(std::fs::read_to_string(&out).expect("csv"), whole, "--jobs {jobs}");
+    }
+    let mut thirds = Vec::new();
+    for k in 1..=3 {
+        let out = dir.path().join(format!("third{k}.csv"));
+        ok(&batch(&spec, &out, &["--jobs", "2", "--shard", &format!("{k}/3")], &[]));
+        thirds.extend(
+            std::fs::read_to_string(&out)
+                .expect("shard")
+                .lines()
+                .skip(1)
+                .map(String::from),
+        );
+    }
+    let mut all: Vec<String> = whole.lines().skip(1).map(String::from).collect();
+    assert_eq!(thirds.len(), all.len(), "every episode in exactly one third");
+    thirds.sort();
+    all.sort();
+    assert_eq!(thirds, all);
+}
+
+#[test]
 fn a_killed_batch_resumes_to_the_same_csv_without_redoing_rows() {
     let dir = tempfile::tempdir().expect("dir");
     let spec = spec(dir.path(), 3);
@@ -79,13 +111,23 @@ fn a_killed_batch_resumes_to_the_same_csv_without_redoing_rows() {
     assert!(!out.exists(), "no final CSV from a killed batch");
     let kept = finished_rows(&journal);
     assert!(kept >= 4);
+    // Mark one finished row as the job would never make it: a resume that ran
+    // the job again would lose the mark.
+    let original = mark_first_row(&journal, "min_distance_m", "123.456");
 
     // Without --resume the journal is not overwritten.
     let refused = batch(&spec, &out, &["--jobs", "1"], &[]);
     assert_eq!(refused.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&refused.stderr).contains("--resume"));
 
-    let err = ok(&batch(&spec, &out, &["--jobs", "2", "--resume"], &[]));
+    let jobs = dir.path().join("jobs.log");
+    let jobs_s = jobs.to_string_lossy().into_owned();
+    let err = ok(&batch(
+        &spec,
+        &out,
+        &["--jobs", "2", "--resume"],
+        &[("DENSEMERGE_JOB_LOG", &jobs_s)],
+    ));
     // Every complete journal line is kept (a line torn by the kill is run again).
     let resumed: usize = err
         .split(" resumed)")
@@ -97,10 +139,44 @@ fn a_killed_batch_resumes_to_the_same_csv_without_redoing_rows() {
         resumed == kept || resumed + 1 == kept,
         "kept {kept}, resumed {resumed}: {err}"
     );
-    assert_eq!(
-        std::fs::read(&out).expect("resumed"),
-        std::fs::read(&whole).expect("whole")
+    let total = 2 * 2 * 2 * 3;
+    assert!(
+        err.contains(&format!("({resumed} already done, {} to run)", total - resumed)),
+        "only the unfinished episodes ran: {err}"
     );
+    let ran = std::fs::read_to_string(&jobs).map_or(0, |t| t.lines().count());
+    assert_eq!(ran, total - resumed, "the workers ran only the unfinished episodes");
+    let after = std::fs::read_to_string(&out).expect("resumed");
+    assert_eq!(
+        after.matches("123.456").count(),
+        1,
+        "the marked row was kept, not re-run"
+    );
+    assert_eq!(
+        after.replacen("123.456", &original, 1),
+        std::fs::read_to_string(&whole).expect("whole"),
+        "and every other row is the whole batch's"
+    );
+}
+
+/// Sets `column` of the first data row of the CSV at `path` to `value`;
+/// returns the value it had.
+fn mark_first_row(path: &Path, column: &str, value: &str) -> String {
+    let text = std::fs::read_to_string(path).expect("csv");
+    let mut reader = csv::Reader::from_reader(text.as_bytes());
+    let header = reader.headers().expect("header").clone();
+    let at = header.iter().position(|h| h == column).expect("column");
+    let mut records: Vec<csv::StringRecord> = reader.records().filter_map(Result::ok).collect();
+    let mut first: Vec<String> = records[0].iter().map(String::from).collect();
+    let original = std::mem::replace(&mut first[at], value.to_string());
+    records[0] = csv::StringRecord::from(first);
+    let mut w = csv::Writer::from_path(path).expect("writer");
+    w.write_record(&header).expect("header");
+    for r in &records {
+        w.write_record(r).expect("row");
+    }
+    w.flush().expect("flush");
+    original
 }
 
 #[test]
@@ -300,14 +376,23 @@ fn another_seed_gives_another_episode() {
             .expect("runs");
         assert!(out.status.success());
         let text = String::from_utf8_lossy(&out.stdout).into_owned();
-        let line = text.lines().nth(1).expect("row").to_string();
-        // Everything but the seed and the wall-clock columns.
-        let cols: Vec<&str> = line.split(',').collect();
-        (cols[14].to_string(), cols[15].to_string(), cols[18].to_string())
+        // Every column but the seed and the wall-clock ones, by name.
+        common::rows_by_name(&text, &["seed"])
     };
     let (a, b, c) = (row("1"), row("2"), row("1"));
-    assert_eq!(a, c, "the same seed gives the same episode");
-    assert_ne!(a, b, "another seed gives another (merge time, distance, steps)");
+    assert_eq!(a, c, "the same seed gives the same episode, column for column");
+    let differing: Vec<&str> = a[0]
+        .iter()
+        .zip(&b[0])
+        .filter(|(x, y)| x != y)
+        .map(|(x, _)| x.0.as_str())
+        .collect();
+    assert!(
+        ["merge_time_s", "min_distance_m", "sim_steps"]
+            .iter()
+            .any(|c| differing.contains(c)),
+        "another seed gives another episode: {differing:?}"
+    );
 }
 
 #[test]

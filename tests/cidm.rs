@@ -37,6 +37,12 @@ fn overrides_with(c: f64) -> usize {
     )
     .expect("runs");
     assert_ne!(report.result.outcome, Outcome::Collision, "{:?}", report.result);
+    assert_eq!(
+        (report.result.collisions_own, report.result.collisions_sim),
+        (0, 0),
+        "no contact by either check: {:?}",
+        report.result
+    );
     driven
 }
 

@@ -75,11 +75,8 @@ fn a_route_file_episode_is_deterministic_and_names_the_sumo_vehicles() {
             .expect("binary runs");
         assert!(st.success());
         let row = std::fs::read_to_string(&out).expect("row");
-        // The wall-clock columns are last; everything before them must match.
-        let kept: Vec<String> = row
-            .lines()
-            .map(|l| l.split(',').take(25).collect::<Vec<_>>().join(","))
-            .collect();
+        // Every column but the wall-clock ones, by name.
+        let kept = common::rows_by_name(&row, &[]);
         (kept, std::fs::read_to_string(&trace).expect("trace"))
     };
     let (a, trace_a) = run("a");

@@ -164,6 +164,11 @@ fn gap_acceptance_merges_at_9_6_m_and_times_out_at_2_4_m() {
             .expect("runs")
             .result;
         assert_ne!(r.outcome, Outcome::Collision, "seed {seed}");
+        assert_eq!(
+            (r.collisions_own, r.collisions_sim),
+            (0, 0),
+            "seed {seed}: no contact by either check: {r:?}"
+        );
         merged += usize::from(r.outcome == Outcome::Merged);
     }
     assert!(merged >= 6, "merged {merged} of 10");
@@ -179,7 +184,7 @@ fn gap_acceptance_merges_at_9_6_m_and_times_out_at_2_4_m() {
         "the baseline waits indefinitely in dense traffic"
     );
     assert_eq!(r.sim_steps, 1200);
-    assert_eq!(r.collisions_own, 0);
+    assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
 }
 
 fn csv_without_wall_columns(path: &std::path::Path) -> String {
@@ -299,7 +304,7 @@ fn at_time_zero_every_car_and_the_ego_are_where_the_scenario_puts_them() {
 
 /// The ego, straddling with its front point over the marking (so SUMO has it on
 /// the target lane), accelerates into the car ahead of it.
-fn rear_end_into_the_leader(seed: u64) -> densemerge::episode::EpisodeResult {
+fn rear_end_into_the_leader(seed: u64, opts: &RunOptions) -> densemerge::episode::EpisodeResult {
     let sc = common::with(&common::bundled("gap-9.6.toml"), |raw| {
         raw.policy = PolicyKind::GapAcceptance;
         raw.traffic.model = TrafficModelKind::Idm;
@@ -332,25 +337,30 @@ fn rear_end_into_the_leader(seed: u64) -> densemerge::episode::EpisodeResult {
             steer_rad: steer_towards_offset(&bike, &gains, v.ego.d_m, v.ego.heading_rad, v.ego.speed_mps, target),
         }
     });
-    run_in_sumo(
-        &sc,
-        seed,
-        &RunOptions::default(),
-        EgoDriver::Rust(&mut ram),
-        &mut (),
-        &mut (),
-    )
-    .expect("episode runs")
-    .result
+    run_in_sumo(&sc, seed, opts, EgoDriver::Rust(&mut ram), &mut (), &mut ())
+        .expect("episode runs")
+        .result
 }
 
 #[test]
 fn a_scripted_rear_end_is_reported_by_sumo_and_by_the_own_check() {
+    let dir = tempfile::tempdir().expect("dir");
     for seed in [1, 2, 3] {
-        let r = rear_end_into_the_leader(seed);
+        let collisions = dir.path().join(format!("collisions-{seed}.xml"));
+        let opts = RunOptions {
+            collision_output: Some(collisions.clone()),
+            ..RunOptions::default()
+        };
+        let r = rear_end_into_the_leader(seed, &opts);
         assert_eq!(r.outcome, Outcome::Collision, "seed {seed}: {r:?}");
         assert!(r.collisions_own >= 1, "seed {seed}: {r:?}");
         assert!(r.collisions_sim >= 1, "seed {seed}: SUMO must report it: {r:?}");
+        // SUMO's own collision output names the ego as one of the two.
+        let xml = std::fs::read_to_string(&collisions).expect("SUMO wrote its collision output");
+        assert!(
+            xml.contains("<collision") && (xml.contains("collider=\"ego\"") || xml.contains("victim=\"ego\"")),
+            "seed {seed}: {xml}"
+        );
     }
 }
 

@@ -108,4 +108,62 @@ mod tests {
         j.remove().unwrap_or_else(|e| panic!("{e}"));
         assert!(!path.exists());
     }
+
+    #[test]
+    fn a_full_row_round_trips_through_the_journal_unchanged() {
+        let full = EpisodeRow {
+            scenario: "env1".into(),
+            case: "regime=paper speed=1.0 gap=1.5".into(),
+            seed_set: "3".into(),
+            seed: 40_002,
+            policy: crate::scenario::PolicyKind::GapAcceptance,
+            depth: 3,
+            interaction: crate::planner::params::InteractionMode::Joint,
+            traffic_model: crate::scenario::TrafficModelKind::CIdm,
+            gap_mean_m: 1.5,
+            gap_noise_m: 0.25,
+            traffic_speed_mps: 2.0,
+            reaction_range_m: "-1.5:0.4".into(),
+            yield_range_m: "-2.2:1.1".into(),
+            block_idm: "0.5:0.1:2.5".into(),
+            outcome: Outcome::Error,
+            merge_time_s: Some(125.7),
+            min_distance_m: Some(0.139),
+            collisions_own: 1,
+            collisions_sumo: 2,
+            sim_steps: 1257,
+            straddle_stall_s: Some(0.9),
+            min_ttc_s: Some(1.234),
+            min_headway_s: Some(0.044),
+            rear_max_decel_mps2: Some(4.778),
+            traffic_max_decel_mps2: Some(9.0),
+            traffic_delay_s: Some(2.885),
+            cars_yielded: 4,
+            ego_max_jerk_mps3: Some(6.523),
+            ego_max_lat_accel_mps2: Some(1.388),
+            sumo_version: "1.28.0".into(),
+            densemerge_version: "0.1.0".into(),
+            config: "bd38ad4d28b3b675".into(),
+            error: "env1.toml: SUMO said \"no\", twice\nand more".into(),
+            wall_episode_s: Some(0.383),
+            wall_sumo_step_us: Some(107.2),
+            wall_observe_us: Some(26.5),
+            wall_control_us: Some(28.1),
+            wall_replan_p50_us: Some(158.7),
+            wall_replan_p99_us: Some(204.4),
+            ..row(0)
+        };
+        let dir = tempfile::tempdir().unwrap_or_else(|e| panic!("{e}"));
+        let (a, b) = (dir.path().join("a.journal"), dir.path().join("b.journal"));
+        Journal::rewrite(&a, std::slice::from_ref(&full)).unwrap_or_else(|e| panic!("{e}"));
+        let read = read_rows(&a).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(read.len(), 1);
+        assert_eq!(read[0], full, "every field read back as written");
+        Journal::rewrite(&b, &read).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(
+            std::fs::read(&a).unwrap_or_else(|e| panic!("{e}")),
+            std::fs::read(&b).unwrap_or_else(|e| panic!("{e}")),
+            "and written again byte for byte"
+        );
+    }
 }

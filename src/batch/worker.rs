@@ -28,6 +28,10 @@ pub const FAULT_VAR: &str = "DENSEMERGE_FAULT";
 /// id when it starts (for tests that must see how many workers ran).
 pub const WORKER_LOG_VAR: &str = "DENSEMERGE_WORKER_LOG";
 
+/// Environment variable naming a file to which each worker appends the index
+/// of every job it runs (for tests that must see which episodes ran).
+pub const JOB_LOG_VAR: &str = "DENSEMERGE_JOB_LOG";
+
 /// A worker's answer to one job.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Reply {
@@ -148,6 +152,10 @@ pub fn serve(timings: bool) -> anyhow::Result<()> {
             continue;
         }
         let job: Job = serde_json::from_str(&line)?;
+        if let Some(log) = std::env::var_os(JOB_LOG_VAR) {
+            let mut f = std::fs::OpenOptions::new().create(true).append(true).open(log)?;
+            writeln!(f, "{}", job.index)?;
+        }
         let row = answer(&mut cache, &job, timings);
         let reply = serde_json::to_string(&Reply { index: job.index, row })?;
         writeln!(stdout, "{REPLY_PREFIX}{reply}")?;

@@ -30,3 +30,23 @@ pub fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
     std::fs::write(&p, text).expect("write test file");
     p
 }
+
+/// The rows of a CSV text as (column, value) pairs, header by header, leaving
+/// out the columns `skip` names and every `wall_*` column (wall-clock times,
+/// the only columns that differ between two runs of one episode).
+pub fn rows_by_name(csv_text: &str, skip: &[&str]) -> Vec<Vec<(String, String)>> {
+    let mut reader = csv::Reader::from_reader(csv_text.as_bytes());
+    let header = reader.headers().expect("a header").clone();
+    reader
+        .records()
+        .map(|r| {
+            let r = r.expect("a row");
+            header
+                .iter()
+                .zip(r.iter())
+                .filter(|(h, _)| !h.starts_with("wall_") && !skip.contains(h))
+                .map(|(h, v)| (h.to_string(), v.to_string()))
+                .collect()
+        })
+        .collect()
+}
