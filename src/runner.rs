@@ -299,7 +299,14 @@ pub fn run_in_sumo(
     traffic: &mut dyn TrafficModel,
     observer: &mut dyn StepObserver,
 ) -> Result<EpisodeReport, SimError> {
-    run_planned(scenario, EpisodePlan::new(scenario, seed), opts, driver, traffic, observer)
+    run_planned(
+        scenario,
+        EpisodePlan::new(scenario, seed),
+        opts,
+        driver,
+        traffic,
+        observer,
+    )
 }
 
 /// Runs the episode `plan` of `scenario`, the ego driven by `driver`.
