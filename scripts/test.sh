@@ -6,11 +6,28 @@
 # without xvfb-run it fails, unless DENSEMERGE_SKIP_GUI_TEST=1 says to skip them),
 # then the Python package's pytest suite (scripts/ensure-python.sh builds the
 # package into .venv first). Extra arguments go to cargo test. Idempotent.
+#
+# scripts/test.sh --fast: the edit-test loop's tier, a few minutes here: the
+# unit tests, the integration tests that need no SUMO, and a small smoke set
+# with the real SUMO (a rear-end SUMO reports, the lane-end wall, a timeout,
+# the placement at t = 0). The full suite stays the README's test command.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/scripts/ensure-sumo.sh"
 export DENSEMERGE_VENV="$root/.venv"
 cd "$root"
+if [ "${1:-}" = "--fast" ]; then
+    echo "test.sh --fast: unit tests and the integration tests without SUMO"
+    cargo test --lib --bins --test layers --test docs --test geometry_properties --test fuzz_scenarios --test scenarios
+    echo "test.sh --fast: the SUMO smoke set"
+    cargo test --test sumo_episode -- \
+        a_scripted_rear_end_is_reported_by_sumo_and_by_the_own_check \
+        holding_the_lane_to_its_end_hits_the_wall \
+        at_time_zero_every_car_and_the_ego_are_where_the_scenario_puts_them \
+        each_density_holds_its_gaps_in_the_merge_zone
+    cargo test --test regression -- --exact seed_16_a_blocking_car_does_not_ram_an_ego_already_in_its_path
+    exit 0
+fi
 echo "test.sh: cargo test $*"
 cargo test "$@"
 if ! command -v xvfb-run >/dev/null 2>&1 && [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
