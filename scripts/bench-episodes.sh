@@ -2,7 +2,7 @@
 # Episode speed with the real SUMO: for each bundled density scenario, the
 # median SUMO step, observation and control time over 20 seeded episodes
 # (the CSV's wall_* columns), then the wall time of the 900-episode depth
-# ablation with --jobs 2. Prints a Markdown table (the README's).
+# ablation with --jobs 2. Prints a Markdown table (docs/results/speed.md's).
 #   scripts/bench-episodes.sh [path/to/densemerge]   (default: a release build)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"

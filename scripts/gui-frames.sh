@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Makes the README's two sumo-gui frames of a bundled merge: runs gap-2.4 seed 3
+# Makes the two sumo-gui frames of docs/reference.md of a bundled merge: runs gap-2.4 seed 3
 # in sumo-gui under a virtual display with a screenshot every 20 steps, and
 # copies two of them (the ego probing, and the ego crossing over) to docs/gui/.
 # Needs xvfb-run (apt-get install xvfb) and the pinned SUMO (scripts/ensure-sumo.sh).

@@ -31,7 +31,7 @@ fn every_baseline_runs_at_every_density_and_yields_a_well_formed_row() {
             let row = EpisodeRow::new(&sc, &report);
             assert_eq!(row.policy, policy);
             assert_eq!(row.sumo_version, "1.28.0");
-            // The README's claim: no baseline collides, in any density.
+            // The claim of docs/results/baselines.md: no baseline collides, in any density.
             assert!([Outcome::Merged, Outcome::Timeout].contains(&row.outcome), "{row:?}");
             assert_eq!((row.collisions_own, row.collisions_sumo), (0, 0), "{row:?}");
             assert_eq!(row.merge_time_s.is_none(), row.outcome != Outcome::Merged);

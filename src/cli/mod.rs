@@ -4,6 +4,8 @@
 
 mod batch;
 mod check;
+#[cfg(test)]
+mod doc_commands;
 mod net;
 mod plot_episode;
 mod report;
@@ -38,7 +40,7 @@ pub fn exit_code_of(e: &anyhow::Error) -> ExitCode {
 /// Merge an autonomous car into dense traffic by game-tree decision making,
 /// co-simulated with Eclipse SUMO (libsumo, in-process, headless).
 ///
-/// A scenario file (TOML, see scenarios/ and the README) fixes the network, the
+/// A scenario file (TOML, see scenarios/ and docs/reference.md) fixes the network, the
 /// traffic density, the policy and every model parameter. Results are CSV rows,
 /// one per episode.
 #[derive(Debug, Parser)]

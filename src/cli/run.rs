@@ -52,7 +52,7 @@ pub struct RunArgs {
     /// mode: ignore blue, block orange, yield green, hand-back purple; target
     /// gap leader cyan, follower yellow), the planner's intention labels its
     /// target gap, the outcome is shown at the end and the window stays open.
-    /// Needs a display (see the README).
+    /// Needs a display (see docs/reference.md).
     #[arg(long)]
     gui: bool,
     /// With --gui: delay per step, ms (default: the step length, real time).

@@ -1,4 +1,4 @@
-//! One CSV row per episode. Columns are documented in the README; wall-clock
+//! One CSV row per episode. Columns are documented in docs/reference.md; wall-clock
 //! columns are named `wall_*` and are the only ones that differ between two
 //! runs of the same scenario and seed.
 

@@ -81,7 +81,7 @@ fn criticality(out: &mut String, cells: &[Cell]) {
     };
     let _ = writeln!(
         out,
-        "\n### Criticality and traffic impact per episode: mean [p5, p95] (columns as in the CSV; README)\n"
+        "\n### Criticality and traffic impact per episode: mean [p5, p95] (columns as in the CSV; docs/reference.md)\n"
     );
     let _ = write!(out, "| Scenario | Policy | Depth |");
     for (name, _) in &first.metrics {
