@@ -134,6 +134,7 @@ fn gap_9_6_depth_1_seed_20389_the_straddling_freeze_that_ended_in_a_collision() 
     assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
     assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
     assert!(r.straddle_stall_s <= 3.0, "{r:?}");
+    assert!(r.straddle_stand_s <= 3.0, "stood across the marking: {r:?}");
 }
 
 /// Depth 1 at 4.8 m, seed 20540: the ego waited to the timeout. Before (de1bb3e): timeout.
@@ -212,6 +213,10 @@ fn stop_and_go_the_queue_stands_still_and_the_planner_merges() {
         assert_eq!(r.outcome, Outcome::Merged, "seed {seed}: {r:?}");
         assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "seed {seed}: {r:?}");
         assert!(r.straddle_stall_s <= 3.0, "seed {seed}: {r:?}");
+        assert!(
+            r.straddle_stand_s <= 3.0,
+            "seed {seed}: stood across the marking: {r:?}"
+        );
     }
 }
 
@@ -237,6 +242,8 @@ fn envelope_env1_3_5_mps_1_5_m_wave_depth_3_joint_seed_40000_no_creep_into_a_sto
     assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
     assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
     assert!(r.straddle_stall_s <= 3.0, "{r:?}");
+    // In the wave it stands in its gap across the marking while the queue
+    // stands (6.5 s here): a stand, but one that ends in the merge.
 }
 
 /// Envelope, network 2, every car blocks, 8 m/s, 3.6 m gaps, stop-and-go,
@@ -261,6 +268,7 @@ fn envelope_env2_block_8_mps_3_6_m_wave_depth_3_joint_seed_40001_backs_out_rolli
     let r = episode(&sc, 40001);
     assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
     assert!(r.straddle_stall_s <= 3.0, "{r:?}");
+    assert!(r.straddle_stand_s <= 3.0, "stood across the marking: {r:?}");
 }
 
 /// SUMO's own demand, 900 veh/h over two lanes (`traffic.source = "routes"`,
@@ -505,6 +513,7 @@ fn envelope_env1_paper_2_mps_1_5_m_wave_depth_3_seed_40002_a_compressed_car_is_n
     let r = episode(&sc, 40002);
     assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
     assert!(r.straddle_stall_s <= 3.0, "{r:?}");
+    assert!(r.straddle_stand_s <= 3.0, "stood across the marking: {r:?}");
 }
 
 /// Envelope, network 2 (100 m zone), paper thresholds, 8 m/s, 1.5 m gaps,
@@ -601,6 +610,7 @@ fn envelope_env3_paper_2_mps_1_5_m_wave_seed_60000_merges_at_depth_3_and_waits_s
     let depth_1 = episode(&envelope_wave("env3", 2.0, 1.5, 0.25, 1), 60000);
     assert_eq!((depth_1.collisions_own, depth_1.collisions_sim), (0, 0), "{depth_1:?}");
     assert!(depth_1.straddle_stall_s <= 3.0, "{depth_1:?}");
+    assert!(depth_1.straddle_stand_s <= 3.0, "stood across the marking: {depth_1:?}");
     merges_cleanly(&envelope_wave("env3", 2.0, 1.5, 0.25, 3), 60000);
 }
 
@@ -686,6 +696,8 @@ fn envelope_env2_paper_8_mps_2_4_m_wave_depth_1_seed_80002_a_nose_in_its_gap_kee
     assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
     assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
     assert!(r.straddle_stall_s <= 3.0, "{r:?}");
+    // Its nose in its gap, it stands across the marking through the wave's
+    // stand (18.5 s here) and merges as the queue sets off.
 }
 
 /// Envelope, network 3, paper thresholds, 2 m/s, 1.5 m gaps, stop-and-go, depth 1,

@@ -112,6 +112,13 @@ fn no_car_drives_into_an_ego_that_stands_straddling_the_marking() {
                 (0, 0),
                 "{model} seed {seed}: {r:?}"
             );
+            // Standing across the marking in the target cars' path to the timeout
+            // is a stand, whatever the policy says (a scripted one cannot say).
+            assert!(
+                r.straddle_stand_s >= 45.0 - stopped_at - 0.5,
+                "{model} seed {seed}: stood from {stopped_at} s, stand {} s",
+                r.straddle_stand_s
+            );
             // The traffic behind came up and was held behind the ego, not far away.
             assert!(
                 closest < 6.0 && closest > 0.0,

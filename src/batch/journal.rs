@@ -133,6 +133,7 @@ mod tests {
             collisions_sumo: 2,
             sim_steps: 1257,
             straddle_stall_s: Some(0.9),
+            straddle_stand_s: Some(12.8),
             min_ttc_s: Some(1.234),
             min_headway_s: Some(0.044),
             rear_max_decel_mps2: Some(4.778),

@@ -32,7 +32,7 @@ pub use outcome::Outcome;
 pub use setup::EpisodeSetup;
 pub use unseen_ahead::{keep_behind_unseen_car_ahead, KEEP_BEHIND_M};
 
-use crate::geom::contact::EgoBody;
+use crate::geom::contact::{in_path, reach_d_m, EgoBody};
 use crate::policy::EgoPolicy;
 use crate::simulator::{Annotations, Commands, EgoPlacement, SimError, Simulator, Vehicle, WorldSnapshot};
 use crate::traffic::feed::{CarInsertion, QueueFeed};
@@ -96,6 +96,12 @@ pub struct EpisodeResult {
     /// Longest stall, s: the ego standing still (below [`STALL_SPEED_MPS`])
     /// across the marking while its policy falls back with nothing admissible.
     pub straddle_stall_s: f64,
+    /// Longest stand across the marking, s: the ego standing still (below
+    /// [`STALL_SPEED_MPS`]) with its body across the marking and in the path
+    /// of the target-lane cars, whatever its policy is doing (an admissible
+    /// intention that stands there counts too; a probe waiting short of their
+    /// path does not).
+    pub straddle_stand_s: f64,
     /// What the merge cost the traffic and how critical it was.
     pub metrics: EpisodeMetrics,
     /// Where the time went.
@@ -142,6 +148,8 @@ pub struct Episode<'a, 'd> {
     sim_pairs: BTreeSet<(Vehicle, Vehicle)>,
     /// Steps of the current stall, and of the longest.
     stall_steps: (u64, u64),
+    /// Steps of the current stand across the marking, and of the longest.
+    stand_steps: (u64, u64),
     timings: StepTimings,
     /// The queue's cars still to enter the simulation.
     feed: Option<QueueFeed>,
@@ -182,6 +190,7 @@ impl<'a, 'd> Episode<'a, 'd> {
             min_distance_m: f64::INFINITY,
             sim_pairs: BTreeSet::new(),
             stall_steps: (0, 0),
+            stand_steps: (0, 0),
             timings: StepTimings::default(),
             feed: setup.feed.clone(),
             met: BTreeSet::new(),
@@ -226,6 +235,7 @@ impl<'a, 'd> Episode<'a, 'd> {
                 collisions_sim: self.sim_pairs.len() as u32,
                 sim_steps: self.steps,
                 straddle_stall_s: self.stall_steps.1 as f64 * self.setup.step_s,
+                straddle_stand_s: self.stand_steps.1 as f64 * self.setup.step_s,
                 metrics: std::mem::take(&mut self.metrics).finish(),
                 timings: std::mem::take(&mut self.timings),
             }),
@@ -416,16 +426,19 @@ impl<'a, 'd> Episode<'a, 'd> {
         verdict
     }
 
-    /// Extends or ends the current stall (see [`EpisodeResult::straddle_stall_s`]).
+    /// Extends or ends the current stall and stand across the marking (see
+    /// [`EpisodeResult::straddle_stall_s`] and [`EpisodeResult::straddle_stand_s`]).
     fn count_stall(&mut self, body: &EgoBody) {
         let falling_back = match &self.driver {
             EgoDriver::Rust(policy) => policy.falling_back(),
             EgoDriver::Simulator => true,
         };
-        let stalled = self.ego.speed_mps < STALL_SPEED_MPS && body.straddles_marking() && falling_back;
-        let (current, longest) = &mut self.stall_steps;
-        *current = if stalled { *current + 1 } else { 0 };
-        *longest = (*longest).max(*current);
+        let standing_across = self.ego.speed_mps < STALL_SPEED_MPS && body.straddles_marking();
+        let (e, setup) = (&self.ego, self.setup);
+        let reach = reach_d_m(e.y_m, e.heading_rad, setup.ego_length_m, setup.ego_width_m);
+        let in_their_path = in_path(reach, setup.road.target_lane_d_m, setup.ego_width_m);
+        extend_run(&mut self.stand_steps, standing_across && in_their_path);
+        extend_run(&mut self.stall_steps, standing_across && falling_back);
     }
 
     fn record_timings(&mut self, [t0, t1, t2, t3, t4]: [Instant; 5]) {
@@ -434,6 +447,12 @@ impl<'a, 'd> Episode<'a, 'd> {
         self.timings.sim_step_us.push(us(t2 - t1));
         self.timings.observe_us.push(us(t3 - t2));
     }
+}
+
+/// A run of steps (current, longest) extended by one step where `on`, ended otherwise.
+fn extend_run((current, longest): &mut (u64, u64), on: bool) {
+    *current = if on { *current + 1 } else { 0 };
+    *longest = (*longest).max(*current);
 }
 
 /// Runs one episode to its outcome.
@@ -662,10 +681,36 @@ mod tests {
             "stood from {stopped_at} s to the timeout, stall {} s",
             r.straddle_stall_s
         );
+        assert_eq!(
+            r.straddle_stand_s, r.straddle_stall_s,
+            "a stall is a stand across the marking"
+        );
         let mut sim = FakeSimulator::new(&s, vec![]);
         let mut stand_in_lane = stop_over(-1.8);
         let r = run(&s, &mut sim, &mut stand_in_lane, &mut ());
         assert_eq!((r.outcome, r.straddle_stall_s), (Outcome::Timeout, 0.0), "{r:?}");
+        assert_eq!(r.straddle_stand_s, 0.0, "{r:?}");
+    }
+
+    /// A policy that stands across the marking while saying it is not falling
+    /// back (its intention admissible) has no stall but a stand.
+    #[test]
+    fn standing_across_the_marking_with_an_admissible_intention_is_a_stand_not_a_stall() {
+        struct Admissible<P>(P);
+        impl<P: EgoPolicy> EgoPolicy for Admissible<P> {
+            fn act(&mut self, view: &WorldView) -> BicycleInput {
+                self.0.act(view)
+            }
+            fn falling_back(&self) -> bool {
+                false
+            }
+        }
+        let s = setup(20.0, 12.0);
+        let mut sim = FakeSimulator::new(&s, vec![]);
+        let mut policy = Admissible(stop_over(-0.5));
+        let r = run(&s, &mut sim, &mut policy, &mut ());
+        assert_eq!(r.straddle_stall_s, 0.0, "{r:?}");
+        assert!(r.straddle_stand_s > 5.0, "it stood across the marking: {r:?}");
     }
 
     #[test]

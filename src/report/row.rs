@@ -62,6 +62,10 @@ pub struct EpisodeRow {
     /// policy falls back with nothing admissible (written to 0.1 s).
     #[serde(with = "decimals_1", default)]
     pub straddle_stall_s: Option<f64>,
+    /// Longest stand across the marking, s: the ego standing still with its
+    /// body over the marking whatever its policy is doing (written to 0.1 s).
+    #[serde(with = "decimals_1", default)]
+    pub straddle_stand_s: Option<f64>,
     /// Minimum time-to-collision between the ego and the nearest target-lane car
     /// ahead or behind once the ego's body reaches over the marking, s (closing
     /// only; empty if never closing). Written to 1 ms like the metrics below.
@@ -168,6 +172,7 @@ impl EpisodeRow {
             collisions_sumo: r.collisions_sim,
             sim_steps: r.sim_steps,
             straddle_stall_s: Some(r.straddle_stall_s),
+            straddle_stand_s: Some(r.straddle_stand_s),
             min_ttc_s: r.metrics.min_ttc_s,
             min_headway_s: r.metrics.min_headway_s,
             rear_max_decel_mps2: r.metrics.rear_max_decel_mps2,
