@@ -152,7 +152,6 @@ mod tests {
             wall_control_us: Some(28.1),
             wall_replan_p50_us: Some(158.7),
             wall_replan_p99_us: Some(204.4),
-            ..row(0)
         };
         let dir = tempfile::tempdir().unwrap_or_else(|e| panic!("{e}"));
         let (a, b) = (dir.path().join("a.journal"), dir.path().join("b.journal"));
