@@ -412,3 +412,50 @@ fn a_ramp_flow_on_the_ego_lane_gap_acceptance_seeds_44016_44054_no_car_changes_l
         assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "seed {seed}: {r:?}");
     }
 }
+
+/// Issue #37: a SUMO car's desired speed was taken as `getSpeedFactor ×
+/// getAllowedSpeed`, but SUMO's allowed speed already applies the speed factor:
+/// a car with speed factor 0.25 on a 13.89 m/s road was given 0.87 m/s instead
+/// of 3.47 m/s, and every car Rust drove braked towards that. The desired speed
+/// of each SUMO car is its own maximum or the lane's limit times its factor.
+#[test]
+fn a_sumo_cars_desired_speed_applies_its_speed_factor_once() {
+    let dir = tempfile::tempdir().expect("dir");
+    common::write(
+        dir.path(),
+        "slow.rou.xml",
+        "<routes>\n    <vType id=\"slow\" length=\"4.8\" width=\"1.9\" carFollowModel=\"IDM\" speedFactor=\"0.25\" speedDev=\"0\"/>\n    <vType id=\"capped\" length=\"4.8\" width=\"1.9\" carFollowModel=\"IDM\" maxSpeed=\"2.5\" speedFactor=\"1\" speedDev=\"0\"/>\n    <route id=\"zone\" edges=\"merge downstream\"/>\n    <flow id=\"s\" type=\"slow\" route=\"zone\" begin=\"0\" end=\"600\" vehsPerHour=\"600\" departLane=\"1\" departSpeed=\"max\"/>\n    <flow id=\"c\" type=\"capped\" route=\"zone\" begin=\"0\" end=\"600\" vehsPerHour=\"300\" departLane=\"1\" departSpeed=\"max\"/>\n</routes>\n",
+    );
+    let file = routes_scenario(
+        dir.path(),
+        "source = \"routes\"\nroute_files = [\"slow.rou.xml\"]\nwarmup_s = 20.0\nspeed_mps = 2.0\ndesired_speed_mps = 3.0",
+    );
+    let sc = densemerge::load_scenario(&file).unwrap_or_else(|e| panic!("{e}"));
+    let sc = common::with(&sc, |raw| raw.timeout_s = 3.0);
+    let mut desired: Vec<(String, f64)> = Vec::new();
+    let mut obs = densemerge::episode::FnObserver(|r: &densemerge::episode::StepRecord| {
+        for c in &r.snapshot.cars {
+            if let Some(k) = &c.kind {
+                desired.push((k.vtype.clone().unwrap_or_default(), k.idm.desired_speed_mps));
+            }
+        }
+    });
+    run_scenario(&sc, 1, &RunOptions::default(), Box::new(()), &mut obs).expect("runs");
+    let of = |t: &str| {
+        desired
+            .iter()
+            .filter(|(v, _)| v == t)
+            .map(|(_, d)| *d)
+            .collect::<Vec<_>>()
+    };
+    let (slow, capped) = (of("slow"), of("capped"));
+    assert!(!slow.is_empty() && !capped.is_empty(), "both types seen: {desired:?}");
+    assert!(
+        slow.iter().all(|d| (d - 0.25 * 13.89).abs() < 1e-6),
+        "a quarter of the 13.89 m/s limit: {slow:?}"
+    );
+    assert!(
+        capped.iter().all(|d| (d - 2.5).abs() < 1e-6),
+        "its own maximum: {capped:?}"
+    );
+}

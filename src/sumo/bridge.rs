@@ -69,7 +69,9 @@ fn type_of(
         return Ok(t.clone());
     }
     let ask = |f: &Py<PyAny>| -> PyResult<f64> { f.call1(py, (sumo_id,))?.extract(py) };
-    let desired = ask(&api.get_max_speed)?.min(ask(&api.get_speed_factor)? * ask(&api.get_allowed_speed)?);
+    // SUMO's allowed speed is the lane's limit times the car's own speed
+    // factor already ("regarding speed factor"): the factor applies once.
+    let desired = ask(&api.get_max_speed)?.min(ask(&api.get_allowed_speed)?);
     let t = CarType {
         length_m: ask(&api.get_length)?,
         width_m: ask(&api.get_width)?,
