@@ -139,11 +139,12 @@ pub fn command_limited(
         }
         Controller::Intention(i) => {
             let spec = &p.intentions[i];
-            let overshot = s.overshot(spec);
-            let behind_m = if s.creeping(spec) { CREEP_GAP_M } else { FALLBACK_GAP_M };
+            let (overshot, creeping) = (s.overshot(spec), s.creeping(spec));
+            let behind_m = if creeping { CREEP_GAP_M } else { FALLBACK_GAP_M };
             let nominal = match gap {
                 Some(g) => {
-                    let floor = limits::intention_floor(&s, spec, &g, limits::steering_share(p, spec, ego))
+                    let share = limits::steering_share(p, spec, ego);
+                    let floor = limits::intention_floor(&s, spec, &g, share, (overshot, creeping))
                         .at_most(s.in_its_path.then(|| limits::roll_stop(&s, behind_m)).flatten());
                     Bound::nominal(if overshot {
                         f64::NEG_INFINITY
@@ -179,6 +180,7 @@ pub fn command_limited(
 
 /// The paper's gap tracking (PLANNER.md §4.5): the intention's gains on the
 /// distance to the gap's centre and on the speed difference to it, m/s².
+#[inline]
 fn track(spec: &IntentionSpec, g: &GapTrack, ego: &BicycleState) -> f64 {
     spec.position_gain_per_s2 * (g.centre_s_m - ego.x_m) + spec.speed_gain_per_s * (g.speed_mps - ego.speed_mps)
 }

@@ -81,6 +81,7 @@ pub enum Limit {
 
 impl Limit {
     /// The name in decision records and traces (`nominal`, `car_ahead`, …).
+    #[inline]
     pub fn name(self) -> &'static str {
         self.into()
     }
@@ -97,16 +98,19 @@ pub struct Bound {
 
 impl Bound {
     /// `accel_mps2`, set by `limit`.
+    #[inline]
     pub fn new(accel_mps2: f64, limit: Limit) -> Self {
         Self { accel_mps2, limit }
     }
 
     /// The nominal acceleration, m/s².
+    #[inline]
     pub fn nominal(accel_mps2: f64) -> Self {
         Self::new(accel_mps2, Limit::Nominal)
     }
 
     /// Raised to `floor` where that is higher.
+    #[inline]
     pub fn at_least(self, floor: Option<Bound>) -> Self {
         match floor {
             Some(f) => self.replaced_by(self.accel_mps2.max(f.accel_mps2), f.limit),
@@ -115,6 +119,7 @@ impl Bound {
     }
 
     /// Lowered to `ceiling` where that is lower.
+    #[inline]
     pub fn at_most(self, ceiling: Option<Bound>) -> Self {
         match ceiling {
             Some(c) => self.replaced_by(self.accel_mps2.min(c.accel_mps2), c.limit),
@@ -122,6 +127,7 @@ impl Bound {
         }
     }
 
+    #[inline]
     fn replaced_by(self, accel_mps2: f64, limit: Limit) -> Self {
         if accel_mps2 == self.accel_mps2 {
             self
@@ -154,6 +160,7 @@ pub struct Situation<'a> {
 
 impl<'a> Situation<'a> {
     /// The situation of `ego` tracking `gap`.
+    #[inline]
     pub fn new(p: &'a PlannerParams, model: &'a EgoModel, ego: &'a BicycleState, gap: Option<GapTrack>) -> Self {
         let reach_m = reach_d_m(ego.y_m, ego.heading_rad, model.length_m, model.width_m);
         Self {
@@ -170,12 +177,14 @@ impl<'a> Situation<'a> {
 
     /// A waiting intention (`spec` into no lane) is past its line: a move into
     /// the target lane was given up there.
+    #[inline]
     pub fn overshot(&self, spec: &IntentionSpec) -> bool {
         spec.lateral_d_m <= 0.0 && self.in_ego_lane && self.ego.x_m > self.waiting_line_s_m + OVERSHOOT_M
     }
 
     /// A move into the target lane (`spec`) with the body across the marking in
     /// a gap that stands or crawls: it creeps on ([`Limit::Creep`]).
+    #[inline]
     pub fn creeping(&self, spec: &IntentionSpec) -> bool {
         spec.lateral_d_m > 0.0
             && self.in_its_path
@@ -185,6 +194,7 @@ impl<'a> Situation<'a> {
 }
 
 /// The fallback's nominal acceleration: brake at `fallback_decel_mps2`, m/s².
+#[inline]
 pub fn fallback_brake(s: &Situation) -> f64 {
     if s.ego.speed_mps > 0.0 {
         -s.p.fallback_decel_mps2
@@ -195,6 +205,7 @@ pub fn fallback_brake(s: &Situation) -> f64 {
 
 /// [`Limit::FallbackRoll`]: with any of its body over the marking and a gap in
 /// sight, below `fallback_roll_mps` the fallback rolls at that speed.
+#[inline]
 pub fn fallback_roll(s: &Situation) -> Option<Bound> {
     let over = s.ego.y_m + s.model.width_m / 2.0 > 0.0;
     (s.gap.is_some() && over && s.ego.speed_mps < s.p.fallback_roll_mps).then(|| {
@@ -207,13 +218,21 @@ pub fn fallback_roll(s: &Situation) -> Option<Bound> {
 
 /// The floor of an intention tracking a gap ([`Limit::Roll`],
 /// [`Limit::Creep`], [`Limit::Overshoot`]): it keeps rolling at a speed that
-/// fades with its distance to its offset (`steering_share`), so it can steer.
-pub fn intention_floor(s: &Situation, spec: &IntentionSpec, g: &GapTrack, steering_share: f64) -> Bound {
-    let (speed, limit) = if s.overshot(spec) {
+/// fades with its distance to its offset (`steering_share`), so it can steer;
+/// `overshot` and `creeping` as [`Situation::overshot`] and [`Situation::creeping`] say.
+#[inline]
+pub fn intention_floor(
+    s: &Situation,
+    spec: &IntentionSpec,
+    g: &GapTrack,
+    steering_share: f64,
+    (overshot, creeping): (bool, bool),
+) -> Bound {
+    let (speed, limit) = if overshot {
         (s.p.fallback_roll_mps * steering_share, Limit::Overshoot)
     } else {
         let roll = s.p.roll_share * steering_share * g.speed_mps;
-        if s.creeping(spec) {
+        if creeping {
             let speed = roll.max(s.p.fallback_roll_mps * steering_share);
             (speed, if speed == roll { Limit::Roll } else { Limit::Creep })
         } else {
@@ -225,6 +244,7 @@ pub fn intention_floor(s: &Situation, spec: &IntentionSpec, g: &GapTrack, steeri
 
 /// How much of its roll an intention keeps: its lateral error over
 /// `roll_until_m`, at most 1 (once at its offset it needs no steering and may stand).
+#[inline]
 pub fn steering_share(p: &PlannerParams, spec: &IntentionSpec, ego: &BicycleState) -> f64 {
     let error = (spec.lateral_d_m - ego.y_m).abs();
     if p.roll_until_m > 0.0 {
@@ -236,6 +256,7 @@ pub fn steering_share(p: &PlannerParams, spec: &IntentionSpec, ego: &BicycleStat
 
 /// [`Limit::RollStop`]: the braking that stops the ego's front `behind_m`
 /// behind the rear of the car ahead in the gap track (None: none needed yet).
+#[inline]
 pub fn roll_stop(s: &Situation, behind_m: f64) -> Option<Bound> {
     let g = s.gap?;
     let stop = g.ahead_rear_s_m - behind_m - s.model.length_m / 2.0;
@@ -249,6 +270,7 @@ pub fn roll_stop(s: &Situation, behind_m: f64) -> Option<Bound> {
 /// present deceleration (at least [`MIN_CLOSING_ROOM_M`] of room is assumed,
 /// so a small excess close behind it is shed gently). None when neither
 /// applies, the body is beside its path or there is no car ahead.
+#[inline]
 pub fn car_ahead(s: &Situation, behind_m: f64) -> Option<Bound> {
     let g = s.gap.filter(|g| s.in_its_path && g.ahead_rear_s_m.is_finite())?;
     let (ego, length_m) = (s.ego, s.model.length_m);
@@ -277,6 +299,7 @@ pub fn car_ahead(s: &Situation, behind_m: f64) -> Option<Bound> {
 /// part of the body reaches further than half its diagonal from the centre:
 /// while even that stop needs no braking, the exact one needs none, and the
 /// box is not built (most steps of a rollout).
+#[inline]
 pub fn lane_end_wall(s: &Situation) -> Option<Bound> {
     let (model, ego) = (s.model, s.ego);
     let wall_s = model.road.ego_lane_end_s_m - WALL_MARGIN_M;
@@ -296,6 +319,7 @@ pub fn lane_end_wall(s: &Situation) -> Option<Bound> {
 /// [`Limit::WaitingLine`]: while some of its body is in the ego lane, a waiting
 /// intention's centre stops at its waiting line — or, once past it
 /// (`overshot`), [`last_waiting_margin_m`] before the lane's end.
+#[inline]
 pub fn waiting_line(s: &Situation, overshot: bool) -> Option<Bound> {
     if !s.in_ego_lane {
         return None;
@@ -315,6 +339,7 @@ pub fn waiting_line(s: &Situation, overshot: bool) -> Option<Bound> {
 /// The steering look-ahead's ceiling, m: a move into the target lane with the
 /// body still in the ego lane, or a waiting intention past its line
 /// (`overshot`), steers within the room left before the lane's end (∞ otherwise).
+#[inline]
 pub fn end_lookahead_max_m(s: &Situation, into_target_lane: bool, overshot: bool) -> f64 {
     if s.in_ego_lane && (into_target_lane || overshot) {
         let room = s.model.road.ego_lane_end_s_m - (s.ego.x_m + s.model.length_m / 2.0);
@@ -331,6 +356,7 @@ pub fn end_lookahead_max_m(s: &Situation, into_target_lane: bool, overshot: bool
 /// `FALLBACK_GAP_M` ahead of that follower. A yielding follower can stop beside
 /// the ego's rear with its gap open ahead; from beside it, a move into the gap
 /// would steer the body into it, so the ego waits where that move is clear.
+#[inline]
 pub fn waiting_line_s_m(p: &PlannerParams, model: &EgoModel, gap: Option<GapTrack>) -> f64 {
     let end = model.road.ego_lane_end_s_m - model.length_m / 2.0;
     let line = end - p.stop_margin_m;
@@ -344,6 +370,7 @@ pub fn waiting_line_s_m(p: &PlannerParams, model: &EgoModel, gap: Option<GapTrac
 
 /// The least room a waiting intention keeps before the end of the ego lane: half
 /// of `stop_margin_m` (at least `WALL_MARGIN_M`), m.
+#[inline]
 pub fn last_waiting_margin_m(p: &PlannerParams) -> f64 {
     (p.stop_margin_m / 2.0).max(WALL_MARGIN_M)
 }
