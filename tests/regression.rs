@@ -10,7 +10,7 @@ use densemerge::planner::params::PlannerParams;
 use densemerge::planner::prediction::AgentIntention;
 use densemerge::planner::rollout::{simulate, Interaction, RunSpec, SimWorld};
 use densemerge::runner::{run_scenario, RunOptions};
-use densemerge::scenario::PolicyKind;
+use densemerge::scenario::{PolicyKind, TrafficModelKind};
 use densemerge::vehicle::bicycle::{BicycleParams, BicycleState};
 use densemerge::world::{CarId, CarState, RoadInfo};
 
@@ -338,11 +338,14 @@ fn cidm_2_4_c_1_gap_acceptance_seed_71002_rolls_to_steer_back_instead_of_standin
 /// seed 1): it departs at 6 m/s, above its SUMO type's desired speed (the traffic's
 /// 4.8 m/s), and SUMO refused the departure ("Departure speed for vehicle 'ego' is
 /// too high"): every episode an error row. A SUMO-driven ego now departs at most at
-/// its desired speed.
+/// its desired speed. (In SUMO's own traffic, where its cars make room for a
+/// SUMO lane changer, it then merges; among the threshold model's blocking rear
+/// cars it rarely does.)
 #[test]
 fn onramp_route_sumo_lc2013_seed_1_departs_at_most_at_its_desired_speed() {
     let sc = common::with(&common::bundled("onramp-route.toml"), |raw| {
         raw.policy = PolicyKind::SumoLc2013;
+        raw.traffic.model = TrafficModelKind::Idm;
     });
     let r = run_scenario(&sc, 1, &RunOptions::default(), Box::new(()), &mut ())
         .unwrap_or_else(|e| panic!("{e}"))
