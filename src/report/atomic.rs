@@ -27,10 +27,14 @@ impl AtomicFile {
             Some(ext) => format!(".tmp.{}", ext.to_string_lossy()),
             None => ".tmp".to_string(),
         };
-        let temp = tempfile::Builder::new()
-            .prefix(&format!(".{name}."))
-            .suffix(&suffix)
-            .tempfile_in(dir)?;
+        let prefix = format!(".{name}.");
+        let mut builder = tempfile::Builder::new();
+        builder.prefix(&prefix).suffix(&suffix);
+        // An output file follows the umask as any file the user makes does (a
+        // temporary file would be private, 0600, and keep that once renamed).
+        #[cfg(unix)]
+        builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
+        let temp = builder.tempfile_in(dir)?;
         Ok(Self {
             target: target.to_path_buf(),
             temp,
@@ -112,5 +116,26 @@ mod tests {
         f.write_all(b"whole").expect("write");
         f.commit().expect("commit");
         assert_eq!(std::fs::read_to_string(&target).expect("read"), "whole");
+    }
+
+    /// The process's umask as Linux reports it (`Umask:` in /proc/self/status).
+    #[cfg(target_os = "linux")]
+    fn umask() -> u32 {
+        let status = std::fs::read_to_string("/proc/self/status").expect("status");
+        let line = status.lines().find(|l| l.starts_with("Umask:")).expect("a Umask line");
+        u32::from_str_radix(line["Umask:".len()..].trim(), 8).expect("octal")
+    }
+
+    #[cfg(target_os = "linux")]
+    #[test]
+    fn a_committed_file_follows_the_umask_not_the_temporary_files_0600() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = tempfile::tempdir().expect("dir");
+        let target = dir.path().join("report.md");
+        let mut f = AtomicFile::create(&target).expect("create");
+        f.write_all(b"x").expect("write");
+        f.commit().expect("commit");
+        let mode = std::fs::metadata(&target).expect("meta").permissions().mode() & 0o777;
+        assert_eq!(mode, 0o666 & !umask(), "mode {mode:o}");
     }
 }
