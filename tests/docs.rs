@@ -2,22 +2,13 @@
 //! README.md and docs/ that is not a web address names a file of the
 //! repository, and its `#anchor` (if any) a heading of that file.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
 fn doc_files(root: &Path) -> Vec<PathBuf> {
     let mut out = vec![root.join("README.md")];
-    let mut stack = vec![root.join("docs")];
-    while let Some(d) = stack.pop() {
-        for entry in std::fs::read_dir(&d).expect("docs/") {
-            let path = entry.expect("entry").path();
-            if path.is_dir() {
-                stack.push(path);
-            } else if path.extension().is_some_and(|e| e == "md") {
-                out.push(path);
-            }
-        }
-    }
-    out.sort();
+    out.extend(common::files_with_extension(&root.join("docs"), "md"));
     out
 }
 

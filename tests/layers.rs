@@ -4,6 +4,8 @@
 //! name (`crate::x`) a module of a later layer. Every function stays within
 //! 80 lines.
 
+mod common;
+
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -38,20 +40,7 @@ fn layers(lib_rs: &str) -> BTreeMap<String, usize> {
 
 /// Every `.rs` file under `dir`.
 fn rust_files(dir: &Path) -> Vec<PathBuf> {
-    let mut out = Vec::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for entry in std::fs::read_dir(&d).expect("read src") {
-            let path = entry.expect("entry").path();
-            if path.is_dir() {
-                stack.push(path);
-            } else if path.extension().is_some_and(|e| e == "rs") {
-                out.push(path);
-            }
-        }
-    }
-    out.sort();
-    out
+    common::files_with_extension(dir, "rs")
 }
 
 /// The top-level module a file of `src/` belongs to (`src/planner/game.rs` → `planner`).
