@@ -157,7 +157,10 @@ pub fn make_policy(scenario: &Scenario) -> Option<Box<dyn EgoPolicy>> {
 pub fn make_policy_logging(scenario: &Scenario, sink: Box<dyn DecisionSink>) -> Option<Box<dyn EgoPolicy>> {
     Some(match scenario.policy {
         PolicyKind::SumoLc2013 | PolicyKind::SumoSl2015 => return None,
-        PolicyKind::GapAcceptance => Box::new(GapAcceptance::new(scenario.gap_acceptance, scenario.ego.bicycle)),
+        PolicyKind::GapAcceptance => Box::new(
+            GapAcceptance::new(scenario.gap_acceptance, scenario.ego.bicycle)
+                .judging_followers_with(scenario.planner.prediction_idm),
+        ),
         PolicyKind::GameTree => Box::new(GameTreePlanner::new(
             scenario.planner.clone(),
             scenario.depth,
@@ -234,6 +237,7 @@ pub fn sumo_options(scenario: &Scenario, seed: u64, opts: &RunOptions) -> SumoOp
         gui: opts.gui.clone(),
         lateral_resolution_m: (scenario.policy == PolicyKind::SumoSl2015)
             .then_some(scenario.sumo_lc.lateral_resolution_m),
+        car_following: scenario.traffic.car_following,
     }
 }
 

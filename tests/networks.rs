@@ -105,6 +105,34 @@ fn a_generated_demand_drives_every_main_lane_and_the_planner_merges_into_it() {
     );
 }
 
+/// `net --demand-car-following eidm` writes SUMO's EIDM (the ACC model's
+/// counterpart) into both vehicle types, and SUMO runs that demand.
+#[test]
+fn an_eidm_demand_is_written_for_every_type_and_sumo_runs_it() {
+    let dir = tempfile::tempdir().expect("dir");
+    let file = generate(
+        dir.path(),
+        "eidm",
+        &[
+            "--ramp-angle",
+            "15",
+            "--demand",
+            "1800",
+            "--demand-car-following",
+            "eidm",
+        ],
+    );
+    let rou = std::fs::read_to_string(dir.path().join("eidm/eidm.rou.xml")).expect("route file");
+    assert_eq!(rou.matches("carFollowModel=\"EIDM\"").count(), 2, "{rou}");
+    assert!(!rou.contains("carFollowModel=\"IDM\""), "{rou}");
+    let sc = scenario::load(&file).unwrap_or_else(|e| panic!("{e}"));
+    let r = run_scenario(&sc, 2, &RunOptions::default(), Box::new(()), &mut ())
+        .expect("runs")
+        .result;
+    assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
+    assert!(r.sim_steps > 0, "{r:?}");
+}
+
 fn check_error(scenario: &Path) -> String {
     let o = densemerge(&["check", scenario.to_str().expect("utf8")]);
     assert_eq!(o.status.code(), Some(2));

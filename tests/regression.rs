@@ -374,6 +374,59 @@ fn cidm_published_c_1_seed_95028_merges_into_the_long_gap_it_stands_in() {
     // too (at 16.8 s), so it is no longer a control for this fix.
 }
 
+/// Depth 3 at 9.6 m with `b_safe` = 4 m/s², seeds 30010 and 30021 (issue #38):
+/// the planner predicted the yielding car behind the ego to brake as hard as its
+/// model asked, up to 9 m/s², so it committed to a gap that only an emergency
+/// yield could open, and the car did brake 9 m/s². A considerate planner counts
+/// on a yield of at most `b_safe`. Before (the yield not bounded): imposed
+/// braking 9.0 m/s² in both, merged at 4.5 and 5.4 s.
+#[test]
+fn gap_9_6_depth_3_b_safe_4_seeds_30010_30021_a_yield_is_not_counted_on_beyond_b_safe() {
+    let sc = common::with(&common::bundled("gap-9.6.toml"), |raw| {
+        raw.depth = 3;
+        raw.planner.b_safe_mps2 = Some(4.0);
+    });
+    for seed in [30010, 30021] {
+        let r = episode(&sc, seed);
+        assert_eq!(r.outcome, Outcome::Merged, "seed {seed}: {r:?}");
+        assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "seed {seed}: {r:?}");
+        let imposed = r.metrics.imposed_max_decel_mps2.expect("a car is behind the ego");
+        assert!(
+            imposed < 8.0,
+            "seed {seed}: a car braked {imposed} m/s² for the ego: {r:?}"
+        );
+    }
+}
+
+/// Envelope, network 1, every car yields, 8 m/s, 2.4 m gaps, depth 1, seed
+/// 40002 (issue #38's envelope soak, imposed braking ≥ 8 m/s² with `b_safe`
+/// on): the ego probed near its lane's end and the car ahead of it left the
+/// sensing range; with no car ahead in view the threshold model had no rear car
+/// and handed the yielding car behind the ego back to SUMO, which does not see
+/// an ego beside it: it accelerated to 0.5 m behind the ego's rear, and when
+/// the ego's body entered its path the guard braked it at 9 m/s². The rear car
+/// now stays the rear car on a free road. Before: imposed 9.0 m/s², min headway 0.20 s.
+#[test]
+fn envelope_env1_yield_8_mps_2_4_m_seed_40002_the_rear_car_is_not_released_when_no_car_ahead_is_in_view() {
+    let sc = common::with(&common::bundled("envelope/env1.toml"), |raw| {
+        raw.depth = 1;
+        raw.timeout_s = 240.0;
+        raw.traffic.speed_mps = 8.0;
+        raw.traffic.gap_mean_m = 2.4;
+        raw.traffic.gap_noise_m = 0.4;
+        raw.threshold.reaction_min_m = -1.5;
+        raw.threshold.reaction_max_m = -1.5;
+        raw.threshold.yield_min_m = -2.2;
+        raw.threshold.yield_max_m = -2.2;
+    });
+    let r = episode(&sc, 40002);
+    assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
+    assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
+    let imposed = r.metrics.imposed_max_decel_mps2.expect("a car is behind the ego");
+    assert!(imposed <= 4.5 + 1e-9, "a car braked {imposed} m/s² for the ego: {r:?}");
+    assert!(r.metrics.min_headway_s.is_some_and(|h| h > 0.3), "{r:?}");
+}
+
 /// The envelope's "every car blocks" regime: every car reacts at −1.5 m and
 /// never yields.
 fn every_car_blocks(raw: &mut densemerge::scenario::RawScenario) {

@@ -3,7 +3,7 @@
 use super::{bad_input, outputs, sim_error};
 use anyhow::Context;
 use clap::{Args, ValueEnum};
-use densemerge::netgen::{self, DemandParams, EndingSide, MergeNetParams};
+use densemerge::netgen::{self, DemandCarFollowing, DemandParams, EndingSide, MergeNetParams};
 use densemerge::report::atomic::{AtomicFile, OutputSet};
 use densemerge::scenario;
 use densemerge::sumo::netconvert::{net_xml, PlainXml};
@@ -90,6 +90,29 @@ pub struct NetArgs {
     /// With --demand: the cars' desired speed, m/s (trucks 0.9 of it).
     #[arg(long, default_value_t = 6.0, requires = "demand")]
     demand_speed: f64,
+    /// With --demand: SUMO's car-following model of the demand's cars and
+    /// trucks.
+    #[arg(long, value_enum, default_value_t = DemandModel::Idm, requires = "demand")]
+    demand_car_following: DemandModel,
+}
+
+/// `--demand-car-following`: SUMO's car-following model of the demand.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum DemandModel {
+    /// SUMO's IDM.
+    Idm,
+    /// SUMO's EIDM, the counterpart of the ACC model (`traffic.car_following = "acc"`):
+    /// a car cut in on at a short but not closing gap brakes mildly.
+    Eidm,
+}
+
+impl From<DemandModel> for DemandCarFollowing {
+    fn from(m: DemandModel) -> Self {
+        match m {
+            DemandModel::Idm => DemandCarFollowing::Idm,
+            DemandModel::Eidm => DemandCarFollowing::Eidm,
+        }
+    }
 }
 
 /// `--name`: a plain file name, so that every file stays inside `--out`.
@@ -125,6 +148,7 @@ pub(super) fn run(args: NetArgs) -> anyhow::Result<ExitCode> {
         veh_per_h_per_lane,
         truck_share: args.truck_share,
         desired_speed_mps: args.demand_speed,
+        car_following: args.demand_car_following.into(),
     });
     if let Some(d) = &demand {
         netgen::check_demand(&p, d).map_err(bad_input)?;

@@ -6,6 +6,15 @@
 //!   ego's body is in (`contact::in_path`), the strongest
 //!   deceleration of the rear car and of any target-lane car within the
 //!   sensing range;
+//! - over the whole episode, the braking the ego imposed: for each target-lane
+//!   car within the sensing range whose front is behind the ego's front, its
+//!   deceleration minus the deceleration its own car-following model (IDM or
+//!   ACC, its own parameters) commands on its own leader in a world without
+//!   the ego, both in the same state (the step's start), the largest over cars
+//!   and steps;
+//! - once the ego's whole body is in the target lane: the smallest time
+//!   headway between it and the cars ahead and behind (the merge's squeeze
+//!   while crossing is left to `min_headway_s`);
 //! - over the whole episode: the seconds the target-lane cars within the
 //!   sensing range lost against the traffic's speed without the ego (known for
 //!   a queue whose leader keeps a constant speed), the cars that yielded, the
@@ -14,8 +23,9 @@
 use crate::geom::contact::{self, EgoBody};
 use crate::traffic::threshold::Mode;
 use crate::vehicle::bicycle::BicycleState;
+use crate::vehicle::idm::{self, IdmParams, Leader};
 use crate::world::{CarId, CarState};
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
 
 /// The episode's metrics (see the module header); `None` where nothing was measured.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -28,6 +38,12 @@ pub struct EpisodeMetrics {
     pub rear_max_decel_mps2: Option<f64>,
     /// Strongest deceleration of any target-lane car within range while the ego merges, m/s².
     pub traffic_max_decel_mps2: Option<f64>,
+    /// Strongest braking the ego imposed on a target-lane car, m/s² (its
+    /// deceleration minus its own model's without the ego; see the module header).
+    pub imposed_max_decel_mps2: Option<f64>,
+    /// Smallest time headway between the ego and the car ahead of or behind it
+    /// once its whole body is in the target lane, s.
+    pub merged_headway_s: Option<f64>,
     /// Seconds lost by target-lane cars within the sensing range against the
     /// traffic's own speed, s (`None` when that speed is not known).
     pub traffic_delay_s: Option<f64>,
@@ -58,6 +74,10 @@ pub struct MetricStep<'a> {
     pub reference_speed_mps: Option<f64>,
 }
 
+/// The hardest braking a car's own model is taken to command without the
+/// ego, m/s² (SUMO's emergency deceleration of a passenger car).
+pub const WITHOUT_EGO_MAX_DECEL_MPS2: f64 = 9.0;
+
 /// Accumulates [`EpisodeMetrics`] over the steps.
 #[derive(Debug, Clone, Default)]
 pub struct MetricsAccumulator {
@@ -67,6 +87,11 @@ pub struct MetricsAccumulator {
     delay_s: f64,
     delay_known: bool,
     last: Option<(f64, f64, f64)>,
+    /// Each car's own car-following parameters, as met.
+    own: BTreeMap<CarId, IdmParams>,
+    /// The acceleration each car's own model commanded without the ego, m/s²,
+    /// in the state at the start of the coming step.
+    without_ego: BTreeMap<CarId, f64>,
 }
 
 fn keep_min(slot: &mut Option<f64>, v: f64) {
@@ -90,9 +115,15 @@ impl MetricsAccumulator {
         }
     }
 
+    /// Records `car`'s own car-following parameters (cars not met count as default IDM).
+    pub fn meet(&mut self, car: CarId, own: IdmParams) {
+        self.own.insert(car, own);
+    }
+
     /// Takes one judged step.
     pub fn step(&mut self, s: &MetricStep) {
         self.ego_dynamics(s);
+        self.imposed_braking(s);
         if let Some((car, Mode::Yield)) = s.rear {
             self.yielded.insert(car);
         }
@@ -107,6 +138,30 @@ impl MetricsAccumulator {
         self.merging |= s.body.corners().iter().any(|&(_, d)| d > 0.0);
         if self.merging {
             self.criticality(s);
+        }
+    }
+
+    /// Compares each car's acceleration over this step with its own model's
+    /// command without the ego at the step's start, then records that command
+    /// for the next step.
+    fn imposed_braking(&mut self, s: &MetricStep) {
+        for c in s.cars {
+            if let Some(&without) = self.without_ego.get(&c.id) {
+                let imposed = without.min(0.0) - c.accel_mps2.min(0.0);
+                keep_max(&mut self.m.imposed_max_decel_mps2, imposed.max(0.0));
+            }
+        }
+        let ego_front = s.ego.x_m + s.ego_length_m / 2.0;
+        self.without_ego.clear();
+        for (i, c) in s.cars.iter().enumerate() {
+            if c.front_s_m() > ego_front {
+                continue;
+            }
+            let own = self.own.get(&c.id).copied().unwrap_or_default();
+            let leader = s.cars.get(i + 1).map(|l| Leader::car(l, c.front_s_m()));
+            let a = idm::acceleration_mps2(&own, c.speed_mps, leader);
+            self.without_ego
+                .insert(c.id, a.clamp(-WITHOUT_EGO_MAX_DECEL_MPS2, own.max_accel_mps2));
         }
     }
 
@@ -156,10 +211,19 @@ impl MetricsAccumulator {
                 keep_min(&mut self.m.min_ttc_s, gap / (e.speed_mps - a.speed_mps));
             }
         }
+        let wholly_in = s.body.corners().iter().all(|&(_, d)| d > 0.0);
+        if let (Some(a), true) = (ahead, wholly_in) {
+            if e.speed_mps > 0.0 {
+                keep_min(&mut self.m.merged_headway_s, (a.rear_s_m() - front) / e.speed_mps);
+            }
+        }
         if let Some(b) = behind {
             let gap = rear - b.front_s_m();
             if b.speed_mps > 0.0 {
                 keep_min(&mut self.m.min_headway_s, gap / b.speed_mps);
+                if wholly_in {
+                    keep_min(&mut self.m.merged_headway_s, gap / b.speed_mps);
+                }
             }
             if b.speed_mps > e.speed_mps {
                 keep_min(&mut self.m.min_ttc_s, gap / (b.speed_mps - e.speed_mps));
@@ -278,5 +342,45 @@ mod tests {
             reference_speed_mps: None,
         });
         assert_eq!(unknown.finish().traffic_delay_s, None);
+    }
+
+    #[test]
+    fn imposed_braking_is_braking_beyond_what_the_cars_own_model_asks_by_hand() {
+        let mut acc = MetricsAccumulator::new();
+        acc.meet(CarId(1), IdmParams::default());
+        acc.meet(CarId(2), IdmParams::default());
+        let e = ego(20.0, -1.85, 5.0, 0.0);
+        // Car 1 at 5 m/s, 1.2 m behind car 2 (its IDM brakes at the 9 m/s²
+        // cap); car 2 on a free road (IDM accelerates). Neither brakes yet.
+        let at = |a1: f64, a2: f64| [car(1, 0.0, 5.0, a1), car(2, 6.0, 5.0, a2)];
+        feed(&mut acc, &e, &at(0.0, 0.0), None);
+        assert_eq!(
+            acc.clone().finish().imposed_max_decel_mps2,
+            None,
+            "nothing to compare yet"
+        );
+        // Car 1 brakes 9 m/s², as its own model does: nothing imposed. Car 2
+        // brakes 3 m/s² where its own model would accelerate: 3 imposed.
+        feed(&mut acc, &e, &at(-9.0, -3.0), None);
+        assert_eq!(acc.clone().finish().imposed_max_decel_mps2, Some(3.0));
+        // A car whose front is ahead of the ego's front cannot be braking for it.
+        let mut ahead = MetricsAccumulator::new();
+        let behind_the_car = ego(-10.0, -1.85, 5.0, 0.0);
+        feed(&mut ahead, &behind_the_car, &at(0.0, 0.0), None);
+        feed(&mut ahead, &behind_the_car, &at(-9.0, -3.0), None);
+        assert_eq!(ahead.finish().imposed_max_decel_mps2, None);
+    }
+
+    #[test]
+    fn the_merged_headway_counts_only_with_the_whole_body_in_the_target_lane() {
+        let mut acc = MetricsAccumulator::new();
+        // Crossing (centre at 0.2): headway 0.2 s to the car behind, but not "merged".
+        let cars = [car(1, 0.0, 6.0, 0.0), car(2, 12.0, 4.0, 0.0)];
+        feed(&mut acc, &ego(6.0, 0.2, 5.0, 0.0), &cars, None);
+        assert_eq!(acc.clone().finish().merged_headway_s, None);
+        // Wholly in (centre at 1.85): behind 1.2 m at 6 m/s = 0.2 s; ahead 1.2 m at 5 m/s = 0.24 s.
+        feed(&mut acc, &ego(6.0, 1.85, 5.0, 0.0), &cars, None);
+        let m = acc.finish();
+        assert!((m.merged_headway_s.expect("in") - 0.2).abs() < 1e-12, "{m:?}");
     }
 }

@@ -376,6 +376,7 @@ impl<'a, 'd> Episode<'a, 'd> {
             if let Some(kind) = c.kind.as_ref().filter(|_| !self.met.contains(&c.id)) {
                 self.met.insert(c.id);
                 self.traffic.meet(c.id, kind);
+                self.metrics.meet(c.id, kind.idm);
             }
         }
     }
@@ -607,6 +608,7 @@ mod tests {
         let mut hold = Scripted(|_: &WorldView| BicycleInput::default());
         let m = run(&s, &mut sim, &mut hold, &mut ()).metrics;
         assert!((m.traffic_delay_s.expect("known") - 0.2).abs() < 1e-9, "{m:?}");
+        assert_eq!(m.merged_headway_s, None, "never in the target lane");
         assert_eq!(
             (m.min_ttc_s, m.min_headway_s, m.rear_max_decel_mps2),
             (None, None, None)
@@ -811,5 +813,23 @@ mod tests {
         let mut lost = FakeSimulator::new(&s, vec![]);
         lost.ego = None;
         assert!(run_episode(&mut lost, EgoDriver::Simulator, &mut (), &s, &mut ()).is_err());
+    }
+
+    #[test]
+    fn the_imposed_braking_is_zero_when_no_car_reacts_to_the_ego() {
+        // Three target-lane cars at constant speeds around an ego that holds
+        // its lane: none brakes, so none is braking for the ego, though the
+        // one 1.5 m behind its leader would brake on its own IDM.
+        let s = setup(20.0, 2.0);
+        let at = |id: u32, s_m: f64| FakeCar {
+            id: CarId(id),
+            s_m,
+            speed_mps: 5.0,
+            ..FakeCar::default()
+        };
+        let mut sim = FakeSimulator::new(&s, vec![at(1, 0.0), at(2, 6.3), at(3, 40.0)]);
+        let mut hold = Scripted(|_: &WorldView| BicycleInput::default());
+        let m = run(&s, &mut sim, &mut hold, &mut ()).metrics;
+        assert_eq!(m.imposed_max_decel_mps2, Some(0.0), "{m:?}");
     }
 }

@@ -10,11 +10,18 @@
 //! when `e` alone makes contact. Selection: the Pareto frontier of admissible
 //! intentions' expected vectors, then the largest weighted L1 norm; ties go to
 //! the earlier (more cautious) intention. Nothing admissible: the fallback.
+//!
+//! With `b_safe_mps2` on (MOBIL's safety criterion), imposing on a car whose
+//! path the ego's body enters more braking than the limit ([`braking_limit_mps2`])
+//! counts like contact: in admissibility, in the switch to the fallback, and a
+//! cell's risk reward falls with the braking imposed.
 
 use super::intentions::{command, Controller, EgoModel};
 use super::params::PlannerParams;
 use super::prediction::AgentIntention;
-use super::rollout::{gap_track, simulate, Interaction, RunSpec, SimWorld, Stretch, TrafficTape};
+use super::rollout::{
+    accelerations, gap_track, simulate, Interaction, RunSpec, SimWorld, Stretch, TrafficTape, MAX_DECEL_MPS2,
+};
 
 /// One cell of the matrix: ego intention × agent response.
 #[derive(Debug, Clone, PartialEq)]
@@ -31,6 +38,9 @@ pub struct Cell {
     pub reward: [f64; 3],
     /// Smallest box distance on that trajectory, m.
     pub min_distance_m: f64,
+    /// Strongest braking that trajectory imposes on a car whose path the
+    /// ego's body enters, m/s² (0 with `b_safe_mps2` off).
+    pub imposed_mps2: f64,
 }
 
 /// One ego intention's row of the matrix.
@@ -105,6 +115,11 @@ pub fn reward(
     reachable: f64,
 ) -> [f64; 3] {
     let risk = (run.min_distance_m / p.risk_scale_m).clamp(0.0, 1.0);
+    let risk = if p.b_safe_mps2.is_some() {
+        risk.min(1.0 - (run.imposed_mps2 / MAX_DECEL_MPS2).clamp(0.0, 1.0))
+    } else {
+        risk
+    };
     let e = &world.ego;
     let progress = lateral_progress(model, e.y_m);
     let progress = if progress > 0.0 {
@@ -165,6 +180,7 @@ pub fn play_with(
     let mut scratch = Vec::with_capacity(world.cars.len());
     let tape = use_tape.then(|| TrafficTape::record(p, world, model, &base, steps.horizon(), dt_s));
     let reachable = reachable_progress(p, model, world, &base, steps.horizon(), dt_s);
+    let limit = braking_limit_mps2(p, model, world, &base, dt_s);
     let evals: Vec<IntentionEval> = (0..p.intentions.len())
         .map(|i| {
             let controller = Controller::Intention(i);
@@ -173,14 +189,24 @@ pub fn play_with(
                 .zip(probabilities)
                 .map(|(&response, probability)| {
                     let it = Interaction::single(follower, leader, response);
-                    let c = run_cell(p, model, world, controller, it, tape.as_ref(), steps, &mut scratch);
+                    let c = run_cell(
+                        p,
+                        model,
+                        world,
+                        controller,
+                        it,
+                        (tape.as_ref(), limit),
+                        steps,
+                        &mut scratch,
+                    );
                     Cell {
                         response,
                         probability,
-                        safe: c.run.first_contact.is_none(),
+                        safe: c.safe,
                         rerouted: c.rerouted,
                         reward: reward(p, model, &c.end, &it, &c.run, reachable),
                         min_distance_m: c.run.min_distance_m,
+                        imposed_mps2: c.run.imposed_mps2,
                     }
                 })
                 .collect();
@@ -197,6 +223,28 @@ pub fn play_with(
         })
         .collect();
     select(evals)
+}
+
+/// Above this much more braking than a car already must apply at the replan,
+/// m/s², an intention imposes it.
+pub const IMPOSED_TOLERANCE_MPS2: f64 = 0.1;
+
+/// The braking a cell may impose on a car whose path the ego's body enters,
+/// m/s² (`None`: `b_safe_mps2` off): `b_safe_mps2`, or — when a car already
+/// has the ego in its path and must brake harder than that at the replan —
+/// that braking plus [`IMPOSED_TOLERANCE_MPS2`] (what is already so cannot be
+/// undone; making it worse can be avoided).
+pub fn braking_limit_mps2(
+    p: &PlannerParams,
+    model: &EgoModel,
+    world: &SimWorld,
+    base: &Interaction,
+    dt_s: f64,
+) -> Option<f64> {
+    let b_safe = p.b_safe_mps2?;
+    let mut scratch = Vec::with_capacity(world.cars.len());
+    let now = accelerations(p, world, model, base, (world.cars.len(), 0, dt_s), &mut scratch).imposed_mps2;
+    Some(b_safe.max(now + IMPOSED_TOLERANCE_MPS2))
 }
 
 /// Step counts of a cell: to the time-to-reaction, then to the horizon.
@@ -246,10 +294,13 @@ pub struct CellRun {
     pub end: SimWorld,
     /// Whether the ego had to switch to the fallback at the time-to-reaction.
     pub rerouted: bool,
+    /// The stretch driven makes no contact and imposes no more braking than the limit.
+    pub safe: bool,
 }
 
 /// Simulates `controller` against the interaction `it` from `world`: to the
-/// time-to-reaction, then on to the horizon; if that makes contact, the
+/// time-to-reaction, then on to the horizon; if that makes contact or imposes
+/// more braking than `braking_limit` (m/s², [`braking_limit_mps2`]), the
 /// fallback from the time-to-reaction instead.
 #[allow(clippy::too_many_arguments)]
 pub fn run_cell(
@@ -258,10 +309,11 @@ pub fn run_cell(
     world: &SimWorld,
     controller: Controller,
     it: Interaction,
-    tape: Option<&TrafficTape>,
+    (tape, braking_limit): (Option<&TrafficTape>, Option<f64>),
     steps: CellSteps,
     scratch: &mut Vec<f64>,
 ) -> CellRun {
+    let safe = |r: &Stretch| r.first_contact.is_none() && braking_limit.is_none_or(|b| r.imposed_mps2 <= b);
     let dt_s = steps.dt_s;
     let spec = |controller, n, start_step| RunSpec {
         controller,
@@ -281,11 +333,12 @@ pub fn run_cell(
         &spec(controller, steps.rest, steps.to_reaction),
         scratch,
     ));
-    if own.first_contact.is_none() {
+    if safe(&own) {
         return CellRun {
             run: own,
             end: w,
             rerouted: false,
+            safe: true,
         };
     }
     let fb = simulate(
@@ -295,8 +348,10 @@ pub fn run_cell(
         &spec(Controller::Fallback, steps.rest, steps.to_reaction),
         scratch,
     );
+    let run = first.then(&fb);
     CellRun {
-        run: first.then(&fb),
+        safe: safe(&run),
+        run,
         end: exit,
         rerouted: true,
     }
@@ -459,6 +514,7 @@ mod tests {
             steer_effort: 0.0,
             steps: 20,
             binding: 0,
+            imposed_mps2: 0.0,
         };
         let success = |reachable: f64| reward(&p, &m, &world, &it, &run, reachable)[1];
         assert!(
@@ -507,6 +563,7 @@ mod tests {
             steer_effort: 2.0,
             steps: 20,
             binding: 0,
+            imposed_mps2: 0.0,
         };
         let [risk, success, comfort] = reward(&p, &m, &world, &it, &run, 1.0);
         assert!((risk - 0.6).abs() < 1e-12, "0.06 m of a 0.1 m scale: {risk}");
@@ -657,10 +714,13 @@ mod tests {
 
     #[test]
     fn the_recorded_traffic_gives_exactly_the_live_results() {
-        let p = PlannerParams::default();
         let m = model();
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
-        for _ in 0..100 {
+        for k in 0..200 {
+            let p = PlannerParams {
+                b_safe_mps2: (k % 2 == 1).then_some(4.0),
+                ..PlannerParams::default()
+            };
             let mut s = 0.0;
             let mut cars = Vec::new();
             for i in 0..8u32 {
@@ -742,5 +802,70 @@ mod tests {
             chosen_intentions > 100,
             "most random worlds have an admissible intention"
         );
+    }
+
+    /// MOBIL's safety criterion: the follower 7.5 m behind the ego's rear
+    /// bumper at the ego's speed, headway fitted to its 27 m gap (3 s, the
+    /// cap): committing into its path makes its IDM brake about 6 m/s² for the
+    /// ego if it maintains. Contact-free, so the paper's planner keeps it;
+    /// with `b_safe_mps2` = 4 it is pruned, and 1.5 m further back (under
+    /// 4 m/s²) it is kept again.
+    #[test]
+    fn an_intention_that_would_force_6_mps2_on_the_follower_is_pruned_only_with_b_safe() {
+        let m = model();
+        let commit_with = |b_safe: Option<f64>, g: f64| {
+            let p = PlannerParams {
+                b_safe_mps2: b_safe,
+                ..PlannerParams::default()
+            };
+            let cars = [
+                car(1, 100.0 - 2.4 - g - 2.4, 5.0),
+                car(2, 100.0 + 2.4 + 2.0 * g + 2.4, 5.0),
+            ];
+            let world = SimWorld::new(&p, ego(100.0, -0.6, 5.0), &cars);
+            let g = play(&p, &m, &world, 0, 1, [1.0, 0.0], 0.1);
+            let commit = p.intentions.iter().position(|i| i.name == "commit").expect("commit");
+            g.evals[commit].clone()
+        };
+        let off = commit_with(None, 7.5);
+        assert!(off.admissible, "contact-free: the paper's planner keeps it");
+        assert!(
+            off.cells.iter().all(|c| c.imposed_mps2 == 0.0),
+            "off: nothing is measured"
+        );
+        let on = commit_with(Some(4.0), 7.5);
+        assert!(!on.admissible, "b_safe 4 prunes it");
+        let maintain = on
+            .cells
+            .iter()
+            .find(|c| c.response == AgentIntention::Maintain)
+            .expect("cell");
+        assert!(
+            (5.0..7.0).contains(&maintain.imposed_mps2) && !maintain.safe,
+            "about 6 m/s² imposed: {maintain:?}"
+        );
+        let further = commit_with(Some(4.0), 9.0);
+        assert!(further.admissible, "under 4 m/s² further back: kept");
+        assert!(further.cells.iter().all(|c| c.imposed_mps2 <= 4.0));
+    }
+
+    #[test]
+    fn a_braking_already_imposed_at_the_replan_raises_the_limit_to_it() {
+        // The ego's body already 0.2 m into the path of a car 1 m behind it:
+        // every intention imposes what is imposed now; the limit is that, not
+        // 4 m/s² (which nothing could meet), so an intention that makes it no
+        // worse stays admissible.
+        let m = model();
+        let p = PlannerParams {
+            b_safe_mps2: Some(4.0),
+            ..PlannerParams::default()
+        };
+        let cars = [car(1, 100.0 - 2.4 - 1.0 - 2.4, 5.0), car(2, 130.0, 5.0)];
+        let world = SimWorld::new(&p, ego(100.0, 0.15, 5.0), &cars);
+        let base = Interaction::single(0, 1, AgentIntention::Maintain);
+        let limit = braking_limit_mps2(&p, &m, &world, &base, 0.1).expect("on");
+        assert!(limit > 8.0, "IDM behind an ego 1 m ahead brakes at the cap: {limit}");
+        let off = PlannerParams::default();
+        assert_eq!(braking_limit_mps2(&off, &m, &world, &base, 0.1), None);
     }
 }

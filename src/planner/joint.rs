@@ -16,7 +16,8 @@
 //! (with the single agent's two outcomes this is the matrix game's rule).
 
 use super::game::{
-    reachable_progress, reference_speed_mps, reward, run_cell, select, CellRun, CellSteps, GameResult, IntentionEval,
+    braking_limit_mps2, reachable_progress, reference_speed_mps, reward, run_cell, select, CellRun, CellSteps,
+    GameResult, IntentionEval,
 };
 use super::intentions::{Controller, EgoModel};
 use super::params::PlannerParams;
@@ -49,6 +50,8 @@ struct Ctx<'a> {
     all: u64,
     /// Lateral progress reachable at the horizon (`game::reachable_progress`).
     reachable: f64,
+    /// The braking a cell may impose (`game::braking_limit_mps2`), m/s².
+    braking_limit: Option<f64>,
 }
 
 impl Ctx<'_> {
@@ -70,7 +73,7 @@ impl Ctx<'_> {
             self.world,
             self.controller,
             self.interaction(yielding),
-            None,
+            (None, self.braking_limit),
             self.steps,
             scratch,
         )
@@ -88,7 +91,7 @@ impl Ctx<'_> {
         for (e, x) in acc.expected.iter_mut().zip(r) {
             *e += probability * x;
         }
-        if cell.run.first_contact.is_some() {
+        if !cell.safe {
             acc.unsafe_mass += probability;
         }
     }
@@ -160,6 +163,7 @@ fn evaluate(
     let base = Interaction::single(follower, leader, AgentIntention::Maintain);
     let steps = CellSteps::of(p, dt_s, reference_speed_mps(world, &base));
     let reachable = reachable_progress(p, model, world, &base, steps.horizon(), dt_s);
+    let braking_limit = braking_limit_mps2(p, model, world, &base, dt_s);
     let evals = (0..p.intentions.len())
         .map(|i| {
             let ctx = Ctx {
@@ -173,6 +177,7 @@ fn evaluate(
                 steps,
                 all: (1u64 << n) - 1,
                 reachable,
+                braking_limit,
             };
             let mut acc = Accumulator {
                 expected: [0.0; 3],

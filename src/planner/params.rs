@@ -181,6 +181,14 @@ pub struct PlannerParams {
     /// Between replans, switch to the fallback when the current intention is
     /// predicted to make contact within the time-to-reaction.
     pub monitor: bool,
+    /// MOBIL's safety criterion `b_safe`, m/s² (positive): an intention is
+    /// admissible only if, under every likely response, no car whose path the
+    /// ego's body enters is made to brake harder than this for it (its own
+    /// car-following model with the ego as leader, against the same model on
+    /// its own leader), or harder than some car already must at the replan;
+    /// and the braking imposed lowers the risk reward. Absent: off (the paper's planner).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub b_safe_mps2: Option<f64>,
 }
 
 /// `weights`: exactly three numbers (serde's arrays take the first three of more).
@@ -255,6 +263,9 @@ impl PlannerParams {
         in_range("stop_margin_m", self.stop_margin_m, 0.0, 100.0)?;
         in_range("in_path_decel_mps2", self.in_path_decel_mps2, 0.0, 9.0)?;
         in_range("braking_persists_s", self.braking_persists_s, 0.0, 60.0)?;
+        if let Some(b) = self.b_safe_mps2 {
+            in_range_above("b_safe_mps2", b, 0.0, 9.0)?;
+        }
         self.prediction_idm.validate().map_err(|e| e.within("prediction_idm"))
     }
 }
@@ -314,6 +325,7 @@ impl Default for PlannerParams {
             braking_persists_s: 1.0,
             prediction_idm: IdmParams::default(),
             monitor: true,
+            b_safe_mps2: None,
         }
     }
 }

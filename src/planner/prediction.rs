@@ -102,14 +102,7 @@ mod tests {
         let p = PlannerParams::default();
         for gap in [2.0, 2.4, 4.8, 9.6] {
             let idm = fitted_idm(&p, 5.0, Some(gap));
-            let a = acceleration_mps2(
-                &idm,
-                5.0,
-                Some(Leader {
-                    gap_m: gap,
-                    speed_mps: 5.0,
-                }),
-            );
+            let a = acceleration_mps2(&idm, 5.0, Some(Leader::at(gap, 5.0)));
             assert!(a.abs() < 1e-6, "gap {gap}: a = {a}");
         }
         let free = fitted_idm(&p, 5.0, None);
@@ -122,7 +115,7 @@ mod tests {
         let gap = 0.75;
         assert!(gap < p.prediction_idm.min_gap_m);
         let idm = fitted_idm(&p, 0.0, Some(gap));
-        let standing = |g: f64, v: f64| acceleration_mps2(&idm, 0.0, Some(Leader { gap_m: g, speed_mps: v }));
+        let standing = |g: f64, v: f64| acceleration_mps2(&idm, 0.0, Some(Leader::at(g, v)));
         assert!(
             standing(gap, 0.0).abs() < 1e-9,
             "it holds its gap: {}",

@@ -8,7 +8,7 @@ use super::params::PlannerParams;
 use super::prediction::{fitted_idm, AgentIntention};
 use crate::geom::contact::{car_box, in_path, reach_d_m, EgoBody};
 use crate::vehicle::bicycle::BicycleState;
-use crate::vehicle::idm::{acceleration_mps2, EgoAhead, IdmParams, Leader};
+use crate::vehicle::idm::{acceleration_mps2, imposed_braking_mps2, EgoAhead, IdmParams, Leader};
 use crate::world::CarState;
 
 /// A predicted traffic car: its state as seen at the replan, advanced by the
@@ -122,6 +122,9 @@ pub struct Stretch {
     /// for less than their own IDM at some step: the cars whose intention
     /// changed or would change this stretch. Filled when tracking is on.
     pub binding: u64,
+    /// The strongest braking the ego imposed on a car whose path its body is
+    /// in (`vehicle::idm::imposed_braking_mps2`), m/s²; 0 with `b_safe_mps2` off.
+    pub imposed_mps2: f64,
 }
 
 impl Stretch {
@@ -134,6 +137,7 @@ impl Stretch {
             steer_effort: self.steer_effort + next.steer_effort,
             steps: self.steps + next.steps,
             binding: self.binding | next.binding,
+            imposed_mps2: self.imposed_mps2.max(next.imposed_mps2),
         }
     }
 }
@@ -148,7 +152,8 @@ pub fn gap_track(world: &SimWorld, it: &Interaction) -> GapTrack {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum PredictionRule {
     /// A yielding car (the agent under Yield, the joint game's other yielding
-    /// cars) with the ego ahead of it keeps IDM's distance behind the ego.
+    /// cars) with the ego ahead of it keeps IDM's distance behind the ego
+    /// (braking at most `b_safe_mps2` when that is on).
     YieldBehindEgo,
     /// A car at or behind the agent, or behind the ego at the replan
     /// ([`SimWorld::reacting_to_ego`]), with the ego ahead of it and the ego's
@@ -161,49 +166,64 @@ pub enum PredictionRule {
     BrakingPersists,
 }
 
+/// What one step of the traffic's accelerations tells beyond the accelerations.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct StepFacts {
+    /// Cars (bit per position) for which yielding asked for less than their own IDM.
+    pub binding: u64,
+    /// The strongest braking imposed on a car whose path the ego's body is in
+    /// (`vehicle::idm::imposed_braking_mps2`; only with `b_safe_mps2` on), m/s².
+    pub imposed_mps2: f64,
+}
+
 /// Accelerations of the `live` rearmost cars (all when `live` is the car count)
 /// at step `step` from the replan: each car's IDM on its leader under the
-/// [`PredictionRule`]s, clamped to [−9 m/s², its maximum]. Returns the cars
-/// (bit per position) for which yielding asked for less than their own IDM.
-fn accelerations(
+/// [`PredictionRule`]s, clamped to [−9 m/s², its maximum]; and the [`StepFacts`].
+pub fn accelerations(
     p: &PlannerParams,
     world: &SimWorld,
     model: &EgoModel,
     it: &Interaction,
     (live, step, dt_s): (usize, usize, f64),
     out: &mut Vec<f64>,
-) -> u64 {
+) -> StepFacts {
     let persisting = (step as f64) * dt_s < p.braking_persists_s - 1e-9;
     let reacting = world.reacting_to_ego(it);
     out.clear();
     let mut binding = 0u64;
+    let mut imposed = 0.0f64;
     let ego = &world.ego;
     let ahead = EgoAhead::new(ego.x_m, model.length_m, ego.speed_mps, ego.heading_rad);
     let reach = reach_d_m(ego.y_m, ego.heading_rad, model.length_m, model.width_m);
     for (i, sim) in world.cars.iter().enumerate().take(live) {
         let c = &sim.car;
-        let leader = world.cars.get(i + 1).map(|l| Leader {
-            gap_m: l.car.rear_s_m() - c.front_s_m(),
-            speed_mps: l.car.speed_mps,
-        });
+        let leader = world.cars.get(i + 1).map(|l| Leader::car(&l.car, c.front_s_m()));
         let mut a = acceleration_mps2(&sim.idm, c.speed_mps, leader);
         let ego_ahead = ego.x_m > c.s_m;
         let yields = it.yields(i);
         let tracks_yield = ego_ahead && (yields || it.track_binding);
-        let in_its_path = ego_ahead && p.in_path_decel_mps2 > 0.0 && i < reacting && in_path(reach, c.d_m, c.width_m);
+        let ego_in_path = ego_ahead && i < reacting && in_path(reach, c.d_m, c.width_m);
+        let in_its_path = ego_in_path && p.in_path_decel_mps2 > 0.0;
+        let judges_braking = ego_in_path && p.b_safe_mps2.is_some();
         // IDM with the ego as its leader, when a rule asks for it.
-        let behind_ego = if tracks_yield || in_its_path {
+        let behind_ego = if tracks_yield || in_its_path || judges_braking {
             acceleration_mps2(&sim.idm, c.speed_mps, Some(ahead.leader_of(c.front_s_m())))
         } else {
             f64::INFINITY
         };
+        if judges_braking {
+            imposed = imposed.max(imposed_braking_mps2(a, behind_ego, MAX_DECEL_MPS2));
+        }
         // PredictionRule::YieldBehindEgo (and which cars it binds, when tracked).
         if tracks_yield && behind_ego < a {
             if i < 64 {
                 binding |= 1 << i;
             }
             if yields {
-                a = behind_ego;
+                // A considerate planner does not count on a yield harder than
+                // it would impose: with `b_safe_mps2` on, a yielding car is
+                // predicted to brake at most that.
+                a = p.b_safe_mps2.map_or(behind_ego, |b| behind_ego.max(-b));
             }
         }
         // PredictionRule::InPathBraking.
@@ -216,11 +236,14 @@ fn accelerations(
         }
         out.push(a.clamp(-MAX_DECEL_MPS2, sim.idm.max_accel_mps2.max(0.0)));
     }
-    binding
+    StepFacts {
+        binding,
+        imposed_mps2: imposed,
+    }
 }
 
 /// The hardest braking a predicted car applies, m/s².
-const MAX_DECEL_MPS2: f64 = 9.0;
+pub const MAX_DECEL_MPS2: f64 = 9.0;
 
 /// Moves each car with its acceleration in `accel` (rearmost first) over one step.
 fn advance_cars(cars: &mut [SimCar], accel: &[f64], dt_s: f64) {
@@ -383,6 +406,7 @@ pub fn simulate(
         steer_effort: 0.0,
         steps,
         binding: 0,
+        imposed_mps2: 0.0,
     };
     for k in 1..=steps {
         // The fallback, and an intention with the body over the marking (or
@@ -394,7 +418,9 @@ pub fn simulate(
             gap_track(world, it)
         };
         let input = command(p, model, controller, &world.ego, Some(gap));
-        out.binding |= accelerations(p, world, model, it, (live, start_step + k - 1, dt_s), scratch);
+        let facts = accelerations(p, world, model, it, (live, start_step + k - 1, dt_s), scratch);
+        out.binding |= facts.binding;
+        out.imposed_mps2 = out.imposed_mps2.max(facts.imposed_mps2);
         let applied = model.bike.limit(world.ego.steer_rad, input, dt_s);
         world.ego = model.bike.step(&world.ego, input, dt_s);
         advance_cars(&mut world.cars[..live], scratch, dt_s);

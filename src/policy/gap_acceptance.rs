@@ -3,12 +3,15 @@
 //! up with it; merge only while that gap is alongside and its follower is not
 //! closing in (else steer back, rolling at a crawl past the waiting position
 //! while the body is across the marking, since a standing car cannot steer);
-//! otherwise stop before the end of the ego lane and wait.
+//! otherwise stop before the end of the ego lane and wait. With `b_safe_mps2`
+//! it is MOBIL-like: a gap is also refused while its follower's car-following
+//! model, with the ego as its leader, would brake harder than that for it.
 
 use super::EgoPolicy;
 use crate::checks::{in_range, ParamError};
 use crate::geom::contact::EgoBody;
 use crate::vehicle::bicycle::{BicycleInput, BicycleParams};
+use crate::vehicle::idm::{self, EgoAhead, IdmParams, Leader};
 use crate::vehicle::tracking::{self, TrackingGains};
 use crate::world::{CarState, WorldView};
 use serde::{Deserialize, Serialize};
@@ -37,6 +40,12 @@ pub struct GapAcceptanceParams {
     pub closing_speed_mps: f64,
     /// A gap is refused while its follower accelerates harder than this, m/s².
     pub closing_accel_mps2: f64,
+    /// MOBIL's safety criterion, m/s² (positive): a gap is refused while its
+    /// follower, with the ego as its leader, would brake harder than this
+    /// beyond its braking for its own leader (its car-following model: the
+    /// planner's prediction IDM or ACC). Absent: off.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub b_safe_mps2: Option<f64>,
 }
 
 impl GapAcceptanceParams {
@@ -46,7 +55,11 @@ impl GapAcceptanceParams {
         in_range("rear_margin_m", self.rear_margin_m, 0.0, 50.0)?;
         in_range("stop_margin_m", self.stop_margin_m, 0.0, 50.0)?;
         in_range("closing_speed_mps", self.closing_speed_mps, 0.0, 50.0)?;
-        in_range("closing_accel_mps2", self.closing_accel_mps2, 0.0, 50.0)
+        in_range("closing_accel_mps2", self.closing_accel_mps2, 0.0, 50.0)?;
+        if let Some(b) = self.b_safe_mps2 {
+            crate::checks::in_range_above("b_safe_mps2", b, 0.0, 9.0)?;
+        }
+        Ok(())
     }
 }
 
@@ -58,6 +71,7 @@ impl Default for GapAcceptanceParams {
             stop_margin_m: 15.0,
             closing_speed_mps: 0.3,
             closing_accel_mps2: 0.3,
+            b_safe_mps2: None,
         }
     }
 }
@@ -70,6 +84,10 @@ struct FreeStretch {
     speed_mps: f64,
     follower_speed_mps: f64,
     follower_accel_mps2: f64,
+    /// The follower's front bumper `s`, m.
+    follower_front_s_m: f64,
+    /// The follower's own leader (the gap's leader).
+    leader: Leader,
 }
 
 impl FreeStretch {
@@ -84,16 +102,49 @@ pub struct GapAcceptance {
     params: GapAcceptanceParams,
     bike: BicycleParams,
     gains: TrackingGains,
+    follower_model: IdmParams,
 }
 
+/// The hardest braking gap acceptance counts a follower's model as asking, m/s².
+const FOLLOWER_MAX_DECEL_MPS2: f64 = 9.0;
+
 impl GapAcceptance {
-    /// A policy for an ego with bicycle limits `bike`.
+    /// A policy for an ego with bicycle limits `bike`; followers are judged
+    /// with the default IDM (see [`GapAcceptance::judging_followers_with`]).
     pub fn new(params: GapAcceptanceParams, bike: BicycleParams) -> Self {
         Self {
             params,
             bike,
             gains: TrackingGains::default(),
+            follower_model: IdmParams::default(),
         }
+    }
+
+    /// The same policy judging a gap's follower (`b_safe_mps2`) with `model`
+    /// (its desired speed raised above the follower's speed where lower).
+    pub fn judging_followers_with(self, model: IdmParams) -> Self {
+        Self {
+            follower_model: model,
+            ..self
+        }
+    }
+
+    /// Whether merging into `g` now asks of its follower no more braking than
+    /// `b_safe_mps2` (always, with it off).
+    fn considerate(&self, g: &FreeStretch, ego: &crate::world::EgoState, ego_length_m: f64) -> bool {
+        let Some(b_safe) = self.params.b_safe_mps2 else {
+            return true;
+        };
+        let v = g.follower_speed_mps;
+        let model = IdmParams {
+            desired_speed_mps: self.follower_model.desired_speed_mps.max(v * 1.2 + 0.1),
+            ..self.follower_model
+        };
+        let own = idm::acceleration_mps2(&model, v, Some(g.leader));
+        let behind_ego =
+            EgoAhead::new(ego.s_m, ego_length_m, ego.speed_mps, ego.heading_rad).leader_of(g.follower_front_s_m);
+        let demand = idm::acceleration_mps2(&model, v, Some(behind_ego));
+        idm::imposed_braking_mps2(own, demand, FOLLOWER_MAX_DECEL_MPS2) <= b_safe
     }
 
     fn stretches(&self, cars: &[CarState], ego_length_m: f64) -> Vec<FreeStretch> {
@@ -104,6 +155,8 @@ impl GapAcceptance {
                 speed_mps: (w[0].speed_mps + w[1].speed_mps) / 2.0,
                 follower_speed_mps: w[0].speed_mps,
                 follower_accel_mps2: w[0].accel_mps2,
+                follower_front_s_m: w[0].front_s_m(),
+                leader: Leader::car(&w[1], w[0].front_s_m()),
             })
             .filter(|g| g.front_s_m - g.rear_s_m >= ego_length_m)
             .collect()
@@ -122,6 +175,7 @@ impl EgoPolicy for GapAcceptance {
                 && ego.s_m + half <= g.front_s_m
                 && g.follower_speed_mps - ego.speed_mps <= self.params.closing_speed_mps
                 && g.follower_accel_mps2 <= self.params.closing_accel_mps2
+                && self.considerate(g, &ego, view.ego_length_m)
         });
         let nearest = stretches.iter().min_by(|a, b| {
             (a.centre_s_m() - ego.s_m)
@@ -259,6 +313,27 @@ mod tests {
             "keeps behind the car ahead, got {}",
             cmd.accel_mps2
         );
+    }
+
+    #[test]
+    fn with_b_safe_a_gap_whose_follower_would_brake_hard_is_refused_mobil_like() {
+        // The open gap above: the follower's front 2.4 m behind the ego's rear
+        // at the ego's speed. Its IDM (T = 1 s, s0 = 1 m) asks s* = 6 m and
+        // brakes 1.5 (1 − 0.5⁴ − (6/2.4)²) ≈ −8 m/s² for the ego; ACC about −2.
+        let open = [car(1, 40.0), car(0, 54.4)];
+        let considerate = GapAcceptanceParams {
+            b_safe_mps2: Some(4.0),
+            ..GapAcceptanceParams::default()
+        };
+        let mut idm = GapAcceptance::new(considerate, BicycleParams::default());
+        assert!(idm.act(&view(&open, 47.2)).steer_rad <= 0.0, "IDM follower: refused");
+        let mut acc = GapAcceptance::new(considerate, BicycleParams::default()).judging_followers_with(IdmParams {
+            coolness: idm::ACC_COOLNESS,
+            ..IdmParams::default()
+        });
+        assert!(acc.act(&view(&open, 47.2)).steer_rad > 0.0, "ACC follower: accepted");
+        let mut off = GapAcceptance::new(GapAcceptanceParams::default(), BicycleParams::default());
+        assert!(off.act(&view(&open, 47.2)).steer_rad > 0.0, "off: accepted");
     }
 
     #[test]

@@ -2,10 +2,12 @@
 //! chosen columns (scenario, policy, depth, interaction, gap, speed) or
 //! `[[vary]]` axes (the `label` of `label=name` in the row's case): episodes,
 //! merged share, collisions (the own check and SUMO's), timeouts and those in
-//! which no car yielded to the ego, errors, the longest stall and how many
-//! stalls passed [`STALL_LIMIT_S`].
+//! which no car yielded to the ego, errors, the longest stall, how many
+//! stalls passed [`STALL_LIMIT_S`], and the shares of episodes in which the ego
+//! imposed braking above 4, above 4.5 and at least 8 m/s² on another car.
 
 use super::row::EpisodeRow;
+use super::table::{share_above, IMPOSED_THRESHOLDS};
 use crate::episode::Outcome;
 use std::collections::BTreeMap;
 use std::fmt::Write;
@@ -107,6 +109,9 @@ pub struct Group {
     pub stalls_over_limit: usize,
     /// Merge times of the merged episodes, s.
     pub merge_times_s: Vec<f64>,
+    /// The braking the ego imposed (`imposed_max_decel_mps2`) of every
+    /// episode that measured it, m/s².
+    pub imposed_mps2: Vec<f64>,
 }
 
 /// The groups of `rows` under `keys`, in key order.
@@ -136,6 +141,7 @@ pub fn groups(rows: &[EpisodeRow], keys: &[GroupKey]) -> Vec<Group> {
         if let (Outcome::Merged, Some(t)) = (r.outcome, r.merge_time_s) {
             g.merge_times_s.push(t);
         }
+        g.imposed_mps2.extend(r.imposed_max_decel_mps2);
     }
     by.into_values().collect()
 }
@@ -147,12 +153,13 @@ pub fn markdown(keys: &[GroupKey], groups: &[Group]) -> String {
     let _ = writeln!(out, "\n### Outcomes by {}\n", names.join(", "));
     let _ = writeln!(
         out,
-        "| {} | Episodes | Merged | Collisions (episodes / own / SUMO) | Timeouts | Timeouts, no car yielded | Errors | Max stall (s) | Stalls > {STALL_LIMIT_S} s | Mean merge (s) |",
-        names.join(" | ")
+        "| {} | Episodes | Merged | Collisions (episodes / own / SUMO) | Timeouts | Timeouts, no car yielded | Errors | Max stall (s) | Stalls > {STALL_LIMIT_S} s | Mean merge (s) | Imposed braking {} m/s² |",
+        names.join(" | "),
+        IMPOSED_THRESHOLDS.map(|(label, _, _)| label).join(" / ")
     );
     let _ = writeln!(
         out,
-        "|{}---|---|---|---|---|---|---|---|---|",
+        "|{}---|---|---|---|---|---|---|---|---|---|",
         "---|".repeat(keys.len())
     );
     for g in groups {
@@ -164,9 +171,19 @@ pub fn markdown(keys: &[GroupKey], groups: &[Group]) -> String {
                 g.merge_times_s.iter().sum::<f64>() / g.merge_times_s.len() as f64
             )
         };
+        let imposed = if g.imposed_mps2.is_empty() {
+            "–".to_string()
+        } else {
+            let shares: Vec<String> = IMPOSED_THRESHOLDS
+                .iter()
+                .filter_map(|&(_, threshold, inclusive)| share_above(&g.imposed_mps2, threshold, inclusive))
+                .map(|p| format!("{p:.1}"))
+                .collect();
+            format!("{} %", shares.join(" / "))
+        };
         let _ = writeln!(
             out,
-            "| {} | {} | {:.1} % | {} / {} / {} | {} | {} | {} | {:.1} | {} | {mean} |",
+            "| {} | {} | {:.1} % | {} / {} / {} | {} | {} | {} | {:.1} | {} | {mean} | {imposed} |",
             g.key.join(" | "),
             g.episodes,
             100.0 * g.merged as f64 / g.episodes.max(1) as f64,
@@ -202,13 +219,16 @@ mod tests {
 
     #[test]
     fn rows_group_by_a_vary_axis_and_count_outcomes_and_stalls() {
-        let rows = [
+        let mut rows = [
             row("env", "regime=paper speed=1", Outcome::Merged, 0.0),
             row("env", "regime=paper speed=2", Outcome::Timeout, 3.5),
             row("env", "regime=paper speed=3", Outcome::Timeout, 0.0),
             row("env", "regime=none speed=1", Outcome::Collision, 1.0),
             row("other", "", Outcome::Merged, 0.0),
         ];
+        for (r, imposed) in rows.iter_mut().zip([4.5, 4.0, 8.0]) {
+            r.imposed_max_decel_mps2 = Some(imposed);
+        }
         let g = groups(&rows, &[GroupKey::parse("regime")]);
         let keys: Vec<&str> = g.iter().map(|g| g.key[0].as_str()).collect();
         assert_eq!(keys, ["none", "paper", "–"]);
@@ -218,8 +238,12 @@ mod tests {
         assert_eq!((g[0].collisions, g[0].collisions_own), (1, 1));
         let md = markdown(&[GroupKey::parse("regime")], &g);
         assert!(
-            md.contains("| paper | 3 | 33.3 % | 0 / 0 / 0 | 2 | 1 | 0 | 3.5 | 1 | 10.0 |"),
+            md.contains("| paper | 3 | 33.3 % | 0 / 0 / 0 | 2 | 1 | 0 | 3.5 | 1 | 10.0 | 66.7 / 33.3 / 33.3 % |"),
             "{md}"
+        );
+        assert!(
+            md.contains("| none | 1 |") && md.contains("| – |\n"),
+            "not measured: {md}"
         );
         // "speed" is the row's traffic speed column, not the axis.
         assert_eq!(GroupKey::parse("speed"), GroupKey::Speed);

@@ -8,6 +8,7 @@ use super::atomic::AtomicFile;
 use super::box_stats::box_stats;
 use super::cell_labels::cell_labels;
 use super::summary::Cell;
+use super::title::draw_title;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -51,11 +52,12 @@ fn upper_limit(cells: &[Cell]) -> f64 {
 fn draw_boxes<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, cells: &[Cell]) -> anyhow::Result<()> {
     let n = cells.len().max(1);
     let y_max = upper_limit(cells);
-    let mut chart = ChartBuilder::on(area)
-        .caption(
-            "Merge time per cell — box: quartiles and median; whiskers: the furthest merge within 1.5 IQR; dots: beyond",
-            ("sans-serif", 17),
-        )
+    let area = draw_title(
+        area,
+        "Merge time per cell — box: quartiles and median; whiskers: the furthest merge within 1.5 IQR; dots: beyond",
+        17,
+    )?;
+    let mut chart = ChartBuilder::on(&area)
         .margin(12)
         .x_label_area_size(8)
         .y_label_area_size(60)
@@ -174,11 +176,12 @@ fn draw_cdf<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, cells: &[Cell]) -
     root.fill(&WHITE).map_err(err)?;
     let labels = cell_labels(cells);
     let x_max = upper_limit(cells);
-    let mut chart = ChartBuilder::on(root)
-        .caption(
-            "Merged by time t (share of all episodes of the cell; it ends at the cell's success rate)",
-            ("sans-serif", 17),
-        )
+    let area = draw_title(
+        root,
+        "Merged by time t (share of all episodes of the cell; it ends at the cell's success rate)",
+        17,
+    )?;
+    let mut chart = ChartBuilder::on(&area)
         .margin(12)
         .x_label_area_size(45)
         .y_label_area_size(60)

@@ -1,6 +1,7 @@
 //! Outputs: the per-episode CSV row, traces, decision records, batch
 //! summaries with confidence intervals, Markdown tables, plots (merge times
-//! per cell; an episode's time-space diagram), and writing files atomically.
+//! per cell; an episode's time-space diagram; titles wrapped to the picture),
+//! and writing files atomically.
 
 pub mod atomic;
 pub mod box_stats;
@@ -13,4 +14,5 @@ pub mod plots;
 pub mod row;
 pub mod summary;
 pub mod table;
+pub mod title;
 pub mod trace;

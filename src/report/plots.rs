@@ -69,8 +69,8 @@ fn extent(d: &SpaceTime) -> (f64, f64, f64) {
 fn draw_space_time<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, d: &SpaceTime) -> anyhow::Result<()> {
     root.fill(&WHITE).map_err(err)?;
     let (t1, s0, s1) = extent(d);
-    let mut chart = ChartBuilder::on(root)
-        .caption(&d.title, ("sans-serif", 20))
+    let area = super::title::draw_title(root, &d.title, 20)?;
+    let mut chart = ChartBuilder::on(&area)
         .margin(12)
         .x_label_area_size(40)
         .y_label_area_size(55)

@@ -74,12 +74,21 @@ pub struct EpisodeRow {
     /// Minimum time headway over the same cars and steps (gap / follower's speed), s.
     #[serde(with = "decimals_3", default)]
     pub min_headway_s: Option<f64>,
+    /// Smallest time headway between the ego and the cars ahead and behind it
+    /// once its whole body is in the target lane, s.
+    #[serde(with = "decimals_3", default)]
+    pub merged_headway_s: Option<f64>,
     /// Strongest deceleration of the rear car while the ego merges, m/s².
     #[serde(with = "decimals_3", default)]
     pub rear_max_decel_mps2: Option<f64>,
     /// Strongest deceleration of any target-lane car within the sensing range while the ego merges, m/s².
     #[serde(with = "decimals_3", default)]
     pub traffic_max_decel_mps2: Option<f64>,
+    /// Strongest braking the ego imposed on a target-lane car over the episode,
+    /// m/s²: its deceleration minus the deceleration its own car-following
+    /// model commands in the same state without the ego (0: no car braked for it).
+    #[serde(with = "decimals_3", default)]
+    pub imposed_max_decel_mps2: Option<f64>,
     /// Seconds the target-lane cars within the sensing range lost against the
     /// traffic's speed without the ego, summed, s (empty where that speed is not
     /// known: a varying queue leader, SUMO's own demand).
@@ -175,8 +184,10 @@ impl EpisodeRow {
             straddle_stand_s: Some(r.straddle_stand_s),
             min_ttc_s: r.metrics.min_ttc_s,
             min_headway_s: r.metrics.min_headway_s,
+            merged_headway_s: r.metrics.merged_headway_s,
             rear_max_decel_mps2: r.metrics.rear_max_decel_mps2,
             traffic_max_decel_mps2: r.metrics.traffic_max_decel_mps2,
+            imposed_max_decel_mps2: r.metrics.imposed_max_decel_mps2,
             traffic_delay_s: r.metrics.traffic_delay_s,
             cars_yielded: r.metrics.cars_yielded,
             ego_max_jerk_mps3: r.metrics.ego_max_jerk_mps3,
@@ -228,12 +239,14 @@ impl EpisodeRow {
     }
 
     /// The per-episode metrics, by column name (the report summarises each).
-    pub fn metrics(&self) -> [(&'static str, Option<f64>); 8] {
+    pub fn metrics(&self) -> [(&'static str, Option<f64>); 10] {
         [
             ("min_ttc_s", self.min_ttc_s),
             ("min_headway_s", self.min_headway_s),
+            ("merged_headway_s", self.merged_headway_s),
             ("rear_max_decel_mps2", self.rear_max_decel_mps2),
             ("traffic_max_decel_mps2", self.traffic_max_decel_mps2),
+            ("imposed_max_decel_mps2", self.imposed_max_decel_mps2),
             ("traffic_delay_s", self.traffic_delay_s),
             (
                 "cars_yielded",

@@ -8,7 +8,7 @@ use crate::scenario::PolicyVariant;
 use std::collections::BTreeMap;
 
 /// A cell of the report.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct Cell {
     /// Scenario name, with its `[[vary]]` case ([`EpisodeRow::cell_name`]).
     pub scenario: String,

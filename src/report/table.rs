@@ -70,8 +70,59 @@ pub fn markdown(rows: &[EpisodeRow], cells: &[Cell]) -> String {
     mean_times(&mut out, cells, &cols, &keys, single_policy, &label);
     paired_changes(&mut out, rows, &cols, &keys, &label);
     outcomes(&mut out, cells);
+    imposed_braking(&mut out, cells);
     criticality(&mut out, cells);
     out
+}
+
+/// Thresholds of the imposed-braking table, m/s², and how each is compared:
+/// MOBIL's `b_safe` (4), the threshold model's yield cap (4.5) and SUMO's
+/// emergency braking (8).
+pub(super) const IMPOSED_THRESHOLDS: [(&str, f64, bool); 3] =
+    [("> 4", 4.0, false), ("> 4.5", 4.5, false), ("≥ 8", 8.0, true)];
+
+/// Share of the measured episodes of `values` whose value is above
+/// `threshold` (or at least it, when `inclusive`), in %.
+pub(super) fn share_above(values: &[f64], threshold: f64, inclusive: bool) -> Option<f64> {
+    let above = values
+        .iter()
+        .filter(|&&v| if inclusive { v >= threshold } else { v > threshold })
+        .count();
+    (!values.is_empty()).then(|| 100.0 * above as f64 / values.len() as f64)
+}
+
+/// Per cell, the share of episodes whose ego imposed braking above MOBIL's
+/// `b_safe` and above emergency braking on some car (`imposed_max_decel_mps2`).
+fn imposed_braking(out: &mut String, cells: &[Cell]) {
+    let _ = writeln!(
+        out,
+        "\n### Braking the ego imposed on others: share of episodes (imposed_max_decel_mps2)\n"
+    );
+    let _ = write!(out, "| Scenario | Policy | Depth | Measured |");
+    for (label, _, _) in IMPOSED_THRESHOLDS {
+        let _ = write!(out, " {label} m/s² |");
+    }
+    let _ = writeln!(out, "\n|---|---|---|---|---|---|---|");
+    for c in cells {
+        let values = c
+            .metrics
+            .iter()
+            .find(|(name, _)| *name == "imposed_max_decel_mps2")
+            .map_or(&[][..], |(_, v)| v.as_slice());
+        let _ = write!(
+            out,
+            "| {} | {} | {} | {} |",
+            c.scenario,
+            c.policy,
+            c.depth,
+            values.len()
+        );
+        for (_, threshold, inclusive) in IMPOSED_THRESHOLDS {
+            let text = share_above(values, threshold, inclusive).map_or("–".to_string(), |p| format!("{p:.1} %"));
+            let _ = write!(out, " {text} |");
+        }
+        out.push('\n');
+    }
 }
 
 /// Every cell's per-episode metrics: mean [p5, p95].
@@ -203,5 +254,44 @@ fn outcomes(out: &mut String, cells: &[Cell]) {
             },
             c.mean_min_distance_m.map_or("–".into(), |d| format!("{d:.2}")),
         );
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn cell_with_imposed(values: Vec<f64>) -> Cell {
+        Cell {
+            scenario: "s".into(),
+            depth: 2,
+            episodes: values.len(),
+            merged: values.len(),
+            metrics: vec![("imposed_max_decel_mps2", values)],
+            ..Cell::default()
+        }
+    }
+
+    #[test]
+    fn the_imposed_braking_table_counts_shares_above_4_and_at_least_8() {
+        let mut out = String::new();
+        imposed_braking(
+            &mut out,
+            &[cell_with_imposed(vec![0.0, 4.0, 4.2, 4.6, 8.0, 9.0, 1.0, 2.0])],
+        );
+        let row = out.lines().last().unwrap();
+        let policy = PolicyVariant::default();
+        assert_eq!(
+            row,
+            format!("| s | {policy} | 2 | 8 | 50.0 % | 37.5 % | 25.0 % |"),
+            "{out}"
+        );
+    }
+
+    #[test]
+    fn a_cell_without_the_column_shows_dashes() {
+        let mut out = String::new();
+        imposed_braking(&mut out, &[cell_with_imposed(vec![])]);
+        assert!(out.lines().last().unwrap().ends_with("| 0 | – | – | – |"), "{out}");
     }
 }

@@ -7,6 +7,8 @@
 use super::{RawScenario, Scenario, ScenarioError};
 use crate::checks::{in_range, in_range_above, positive, ParamError};
 use crate::network::{net_file_of_config, MergeNetwork};
+use crate::planner::params::PlannerParams;
+use crate::vehicle::idm::CarFollowing;
 use std::path::Path;
 
 /// Ranges, paths relative to `file`, and the network.
@@ -84,7 +86,7 @@ fn on_network(
         ego: raw.ego.clone(),
         gap_acceptance: raw.gap_acceptance,
         threshold: raw.threshold.clone(),
-        planner: raw.planner.clone(),
+        planner: predicting_with(&raw.planner, raw.traffic.car_following),
         sumo_lc: raw.sumo_lc,
         cidm: raw.cidm,
         raw,
@@ -275,4 +277,12 @@ fn check_network_fit(raw: &RawScenario, network: &MergeNetwork) -> Result<(), Pa
         }
     }
     Ok(())
+}
+
+/// The planner's parameters, predicting traffic with its car-following model
+/// (`traffic.car_following` sets the prediction's coolness).
+fn predicting_with(p: &PlannerParams, model: CarFollowing) -> PlannerParams {
+    let mut p = p.clone();
+    p.prediction_idm.coolness = model.coolness();
+    p
 }

@@ -11,7 +11,7 @@ use super::launch::{blame_route_files, check_display, cmd_err, prepare_episode, 
 use super::python::check_installation;
 use crate::simulator::{CarSnapshot, Commands, SimError, Simulator, WorldSnapshot};
 use crate::traffic::CarKind;
-use crate::vehicle::idm::IdmParams;
+use crate::vehicle::idm::{CarFollowing, IdmParams};
 use crate::world::CarId;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -56,14 +56,14 @@ struct CarType {
 }
 
 /// Car `car`'s type as its SUMO vehicle `sumo_id` has it, asked once: its
-/// size, its type id, and IDM with SUMO's desired speed (its speed factor times the
+/// size, its type id, and IDM (or ACC, by `model`) with SUMO's desired speed (its speed factor times the
 /// lane's limit, at most its maximum), `tau`, `minGap`, `accel` and `decel`.
 fn type_of(
     py: Python<'_>,
     api: &Api,
     types: &mut BTreeMap<CarId, CarType>,
-    car: CarId,
-    sumo_id: &str,
+    (car, sumo_id): (CarId, &str),
+    model: CarFollowing,
 ) -> PyResult<CarType> {
     if let Some(t) = types.get(&car) {
         return Ok(t.clone());
@@ -82,6 +82,7 @@ fn type_of(
                 min_gap_m: ask(&api.get_min_gap)?,
                 max_accel_mps2: ask(&api.get_accel)?,
                 comfort_decel_mps2: ask(&api.get_decel)?,
+                coolness: model.coolness(),
                 ..IdmParams::default()
             },
             vtype: Some(api.get_type_id.call1(py, (sumo_id,))?.extract(py)?),
@@ -220,6 +221,7 @@ impl Simulator for LibsumoSimulator {
     fn car(&mut self, id: CarId) -> Result<Option<CarSnapshot>, SimError> {
         let api = &self.api;
         let sizes = &mut self.sizes;
+        let model = self.opts.car_following;
         let sumo_id = vehicle_id(id);
         Python::attach(|py| -> PyResult<Option<CarSnapshot>> {
             // SUMO raises for a vehicle it does not know (not yet in, or gone).
@@ -228,7 +230,7 @@ impl Simulator for LibsumoSimulator {
             };
             let (x, y): (f64, f64) = p.extract(py)?;
             let angle: f64 = api.get_angle.call1(py, (sumo_id.as_str(),))?.extract(py)?;
-            let t = type_of(py, api, sizes, id, &sumo_id)?;
+            let t = type_of(py, api, sizes, (id, &sumo_id), model)?;
             Ok(Some(CarSnapshot {
                 id,
                 pose: frame::from_sumo(x, y, angle, t.length_m),
@@ -283,6 +285,7 @@ impl LibsumoSimulator {
     fn observe_sumo(&mut self) -> Result<WorldSnapshot, SimError> {
         let api = &self.api;
         let sizes = &mut self.sizes;
+        let model = self.opts.car_following;
         Python::attach(|py| -> PyResult<WorldSnapshot> {
             let time_s: f64 = api.get_time.call0(py)?.extract(py)?;
             let (ego, ego_speed_mps) = match api.get_position.call1(py, (EGO_ID,)) {
@@ -307,7 +310,7 @@ impl LibsumoSimulator {
                 let Some(car) = car_of(&id) else {
                     continue;
                 };
-                let t = type_of(py, api, sizes, car, &id)?;
+                let t = type_of(py, api, sizes, (car, &id), model)?;
                 let vars = vars.cast::<PyDict>()?;
                 let var = |k: i32| -> PyResult<Bound<PyAny>> {
                     vars.get_item(k)?

@@ -38,6 +38,10 @@ pub struct SumoOptions {
     pub ego_driven_by_sumo: bool,
     /// `--lateral-resolution` (the sublane model), m; `None`: off.
     pub lateral_resolution_m: Option<f64>,
+    /// The car-following model Rust drives SUMO's own cars with when it takes
+    /// one over (the guard, the rear car, the hand-back): their IDM parameters
+    /// come from their vType, this sets IDM or ACC.
+    pub car_following: crate::vehicle::idm::CarFollowing,
     /// Run in sumo-gui through `traci` (the same API) instead of headless libsumo.
     pub gui: Option<GuiOptions>,
 }
@@ -351,6 +355,7 @@ mod tests {
             ego_length_m: 4.8,
             ego_driven_by_sumo: false,
             lateral_resolution_m: None,
+            car_following: Default::default(),
             gui: None,
         }
     }
@@ -388,6 +393,7 @@ mod tests {
             tripinfo_output: Some(PathBuf::from("out/trips.xml")),
             collision_output: Some(PathBuf::from("out/col.xml")),
             lateral_resolution_m: Some(0.8),
+            car_following: Default::default(),
             ..options()
         };
         let route = std::path::Path::new("ep.rou.xml");

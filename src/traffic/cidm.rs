@@ -104,21 +104,14 @@ pub fn cooperating_accel_mps2(
     ego: &EgoState,
     ego_length_m: f64,
 ) -> f64 {
-    let on_leader = idm::acceleration_mps2(
-        own,
-        car.speed_mps,
-        leader.map(|l| Leader {
-            gap_m: l.rear_s_m() - car.front_s_m(),
-            speed_mps: l.speed_mps,
-        }),
-    );
+    let on_leader = idm::acceleration_mps2(own, car.speed_mps, leader.map(|l| Leader::car(l, car.front_s_m())));
     let on_ego = idm::acceleration_mps2(
         own,
         car.speed_mps,
-        Some(Leader {
-            gap_m: ego.s_m - ego_length_m / 2.0 - car.front_s_m(),
-            speed_mps: ego.speed_mps,
-        }),
+        Some(Leader::at(
+            ego.s_m - ego_length_m / 2.0 - car.front_s_m(),
+            ego.speed_mps,
+        )),
     );
     on_leader.min(on_ego).max(-p.max_decel_mps2)
 }
@@ -250,26 +243,9 @@ mod tests {
         let c = car(90.0, 5.0);
         let leader = car(130.0, 5.0);
         let a = cooperating_accel_mps2(&p, &own, &c, Some(&leader), &e, 4.8);
-        let on_ego = idm::acceleration_mps2(
-            &own,
-            5.0,
-            Some(Leader {
-                gap_m: 5.2,
-                speed_mps: 5.0,
-            }),
-        );
+        let on_ego = idm::acceleration_mps2(&own, 5.0, Some(Leader::at(5.2, 5.0)));
         assert!((a - on_ego.max(-2.0)).abs() < 1e-9, "{a} {on_ego}");
-        assert!(
-            on_ego
-                < idm::acceleration_mps2(
-                    &own,
-                    5.0,
-                    Some(Leader {
-                        gap_m: 40.0 - 4.8,
-                        speed_mps: 5.0
-                    })
-                )
-        );
+        assert!(on_ego < idm::acceleration_mps2(&own, 5.0, Some(Leader::at(40.0 - 4.8, 5.0))));
         // An ego beside the car (negative gap) brakes it at the limit only.
         assert_eq!(cooperating_accel_mps2(&p, &own, &car(99.0, 5.0), None, &e, 4.8), -2.0);
     }

@@ -52,10 +52,7 @@ fn guard_terms(
     i: usize,
 ) -> (f64, f64) {
     let c = &cars[i];
-    let leader = cars.get(i + 1).map(|l| Leader {
-        gap_m: l.rear_s_m() - c.front_s_m(),
-        speed_mps: l.speed_mps,
-    });
+    let leader = cars.get(i + 1).map(|l| Leader::car(l, c.front_s_m()));
     let behind_ego = IdmParams {
         min_gap_m: p.yield_min_gap_m.min(own.min_gap_m),
         ..*own

@@ -6,7 +6,7 @@
 use super::leader::{self, LeaderSpeed, LeaderWave};
 use super::TrafficModelKind;
 use crate::checks::{in_range, in_range_above, positive, ParamError};
-use crate::vehicle::idm::{equilibrium_headway_s, IdmParams};
+use crate::vehicle::idm::{equilibrium_headway_s, CarFollowing, IdmParams};
 use crate::world::CarId;
 use rand::Rng;
 use serde::{Deserialize, Serialize};
@@ -79,6 +79,12 @@ pub struct TrafficSpec {
     pub idm_decel_mps2: f64,
     /// IDM acceleration exponent δ.
     pub idm_delta: f64,
+    /// The car-following model of every car Rust drives (the rear car in every
+    /// mode, C-IDM's cars, the guard, the hand-back) and that the planner
+    /// predicts with: `"idm"` (the paper) or `"acc"` (IDM with the
+    /// constant-acceleration heuristic). SUMO drives its own cars by their vType.
+    #[serde(skip_serializing_if = "CarFollowing::is_idm")]
+    pub car_following: CarFollowing,
 }
 
 impl Default for TrafficSpec {
@@ -100,6 +106,7 @@ impl Default for TrafficSpec {
             idm_accel_mps2: 1.5,
             idm_decel_mps2: 2.0,
             idm_delta: 4.0,
+            car_following: CarFollowing::Idm,
         }
     }
 }
@@ -223,6 +230,7 @@ pub fn traffic_idm(t: &TrafficSpec, desired_mps: f64, headway_s: f64) -> IdmPara
         max_accel_mps2: t.idm_accel_mps2,
         comfort_decel_mps2: t.idm_decel_mps2,
         delta: t.idm_delta,
+        coolness: t.car_following.coolness(),
     }
 }
 

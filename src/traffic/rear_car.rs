@@ -1,5 +1,5 @@
 //! Applying the threshold model each step: find the rear car (the target-lane
-//! car behind the ego while the ego is aligned between it and its leader), give
+//! car behind the ego, whether or not a car ahead of the ego is in view), give
 //! it the acceleration of its mode, and hand a car that stops being the rear car
 //! back to SUMO's own IDM. Every other car is left to SUMO.
 
@@ -17,8 +17,8 @@ use std::collections::{BTreeMap, BTreeSet};
 pub struct RearDecision {
     /// The rear car.
     pub car: CarId,
-    /// Its leader.
-    pub leader: CarId,
+    /// Its leader (`None`: no car ahead of the ego in view, a free road).
+    pub leader: Option<CarId>,
     /// Its mode.
     pub mode: Mode,
     /// Its thresholds.
@@ -105,10 +105,12 @@ pub fn ego_reach_towards_target_m(ego: &EgoState, length_m: f64, width_m: f64) -
 }
 
 /// Indices `(rear, leader)` in `cars` (sorted by `s`) of the car behind the ego
-/// and the car ahead of it, when the ego is aligned between two cars.
-pub fn rear_pair(cars: &[CarState], ego_s_m: f64) -> Option<(usize, usize)> {
-    let ahead = cars.iter().position(|c| c.s_m > ego_s_m)?;
-    (ahead > 0).then(|| (ahead - 1, ahead))
+/// and the car ahead of it (`None` when no car ahead is in view: the rear car
+/// stays the rear car, on a free road, and is not handed to SUMO, which does not
+/// see an ego beside it).
+pub fn rear_pair(cars: &[CarState], ego_s_m: f64) -> Option<(usize, Option<usize>)> {
+    let rear = cars.iter().rposition(|c| c.s_m <= ego_s_m)?;
+    Some((rear, (rear + 1 < cars.len()).then_some(rear + 1)))
 }
 
 /// Acceleration, m/s², of the car at `i` of `cars` (sorted by `s`) settling on
@@ -124,14 +126,8 @@ pub fn settling_accel_mps2(
     let (f, leader) = (cars[i], cars.get(i + 1)?);
     let sit = RearSituation {
         speed_mps: f.speed_mps,
-        leader: Leader {
-            gap_m: leader.rear_s_m() - f.front_s_m(),
-            speed_mps: leader.speed_mps,
-        },
-        ego_as_leader: Leader {
-            gap_m: f64::INFINITY,
-            speed_mps: 0.0,
-        },
+        leader: Leader::car(leader, f.front_s_m()),
+        ego_as_leader: Leader::at(f64::INFINITY, 0.0),
         ego_in_path: false,
     };
     Some(threshold::acceleration_mps2(p, own, Mode::Ignore, &sit, dt_s))
@@ -228,16 +224,13 @@ impl TrafficModel for ThresholdTraffic {
         let mut step = TrafficStep::default();
         let pair = rear_pair(cars, ego.s_m);
         if let Some((fi, li)) = pair {
-            let (f, l) = (cars[fi], cars[li]);
+            let (f, l) = (cars[fi], li.map(|li| cars[li]));
             let thresholds = self.thresholds_of(f.id);
             let mode = threshold::mode(&thresholds, ego.d_m);
             let own = self.own_idm.get(&f.id).copied().unwrap_or_default();
             let sit = RearSituation {
                 speed_mps: f.speed_mps,
-                leader: Leader {
-                    gap_m: l.rear_s_m() - f.front_s_m(),
-                    speed_mps: l.speed_mps,
-                },
+                leader: l.map_or(Leader::at(f64::INFINITY, 0.0), |l| Leader::car(&l, f.front_s_m())),
                 ego_as_leader: EgoAhead::new(ego.s_m, ego_length_m, ego.speed_mps, ego.heading_rad)
                     .leader_of(f.front_s_m()),
                 ego_in_path: ego_reach_towards_target_m(ego, ego_length_m, ego_width_m) > f.d_m - f.width_m / 2.0,
@@ -246,7 +239,7 @@ impl TrafficModel for ThresholdTraffic {
             step.accelerations.push((f.id, accel));
             step.rear = Some(RearDecision {
                 car: f.id,
-                leader: l.id,
+                leader: l.map(|l| l.id),
                 mode,
                 thresholds,
                 accel_mps2: accel,
@@ -276,9 +269,13 @@ mod tests {
     #[test]
     fn rear_car_is_the_one_behind_an_aligned_ego() {
         let cars = [car(3, 10.0), car(2, 17.2), car(1, 24.4)];
-        assert_eq!(rear_pair(&cars, 20.0), Some((1, 2)));
+        assert_eq!(rear_pair(&cars, 20.0), Some((1, Some(2))));
         assert_eq!(rear_pair(&cars, 5.0), None, "nobody behind");
-        assert_eq!(rear_pair(&cars, 30.0), None, "nobody ahead");
+        assert_eq!(
+            rear_pair(&cars, 30.0),
+            Some((2, None)),
+            "nobody ahead: still the rear car"
+        );
     }
 
     #[test]
@@ -309,11 +306,18 @@ mod tests {
             vec![CarId(3)],
             "settled at equilibrium: straight back to SUMO"
         );
+        // Ahead of every car in view: the last one is the rear car, on a free
+        // road (SUMO would not see the ego beside it).
         ego.s_m = 60.0;
         let s3 = m.control(&ego, 4.8, 1.9, &cars, 0.1);
-        assert_eq!((s3.rear, s3.releases.clone()), (None, vec![CarId(2)]));
+        assert_eq!(s3.rear.map(|r| (r.car, r.leader)), Some((CarId(1), None)));
+        assert_eq!(s3.releases, vec![CarId(2)]);
+        // Behind every car: no rear car, and the last rear car goes back.
+        ego.s_m = 0.0;
         let s4 = m.control(&ego, 4.8, 1.9, &cars, 0.1);
-        assert!(s4.releases.is_empty() && s4.accelerations.is_empty());
+        assert_eq!((s4.rear, s4.releases.clone()), (None, vec![CarId(1)]));
+        let s5 = m.control(&ego, 4.8, 1.9, &cars, 0.1);
+        assert!(s5.releases.is_empty() && s5.accelerations.is_empty());
     }
 
     #[test]

@@ -364,15 +364,10 @@ mod tests {
             max_accel_mps2: 1.5,
             comfort_decel_mps2: 2.0,
             delta: 4.0,
+            coolness: 0.0,
         };
-        let leader = Leader {
-            gap_m: 6.0,
-            speed_mps: 5.0,
-        };
-        let ego = Leader {
-            gap_m: 4.0,
-            speed_mps: 5.0,
-        };
+        let leader = Leader::at(6.0, 5.0);
+        let ego = Leader::at(4.0, 5.0);
         let sit = |in_path| RearSituation {
             speed_mps: 5.0,
             leader,
@@ -526,14 +521,8 @@ mod tests {
         };
         let sit = RearSituation {
             speed_mps: v,
-            leader: Leader {
-                gap_m: 4.8,
-                speed_mps: v,
-            },
-            ego_as_leader: Leader {
-                gap_m: 0.5,
-                speed_mps: v,
-            },
+            leader: Leader::at(4.8, v),
+            ego_as_leader: Leader::at(0.5, v),
             ego_in_path: false,
         };
         let a = |m| acceleration_mps2(&p, &own, m, &sit, 0.1);
