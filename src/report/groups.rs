@@ -163,14 +163,7 @@ pub fn markdown(keys: &[GroupKey], groups: &[Group]) -> String {
         "---|".repeat(keys.len())
     );
     for g in groups {
-        let mean = if g.merge_times_s.is_empty() {
-            "–".to_string()
-        } else {
-            format!(
-                "{:.1}",
-                g.merge_times_s.iter().sum::<f64>() / g.merge_times_s.len() as f64
-            )
-        };
+        let mean = super::summary::mean(&g.merge_times_s).map_or("–".to_string(), |m| format!("{m:.1}"));
         let imposed = if g.imposed_mps2.is_empty() {
             "–".to_string()
         } else {

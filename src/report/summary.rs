@@ -44,8 +44,7 @@ pub struct Cell {
 /// Mean, 5th and 95th percentile of `v` (`None` when empty).
 pub fn spread(v: &[f64]) -> Option<(f64, f64, f64)> {
     let m = mean(v)?;
-    let mut s = v.to_vec();
-    s.sort_by(f64::total_cmp);
+    let s = ascending(v);
     Some((m, crate::stats::quantile(&s, 0.05), crate::stats::quantile(&s, 0.95)))
 }
 
@@ -63,13 +62,24 @@ impl Cell {
 /// Identifies a cell: (scenario, policy, depth).
 pub type CellKey = (String, PolicyVariant, u32);
 
-fn mean(v: &[f64]) -> Option<f64> {
-    (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+/// `v` in ascending order: sums over it do not depend on the order of the
+/// rows (a batch's shards, its workers), so neither do the report's figures.
+fn ascending(v: &[f64]) -> Vec<f64> {
+    let mut s = v.to_vec();
+    s.sort_by(f64::total_cmp);
+    s
+}
+
+/// Mean of `v`, the same for every order of its values (`None` when empty).
+pub(super) fn mean(v: &[f64]) -> Option<f64> {
+    let s = ascending(v);
+    (!s.is_empty()).then(|| s.iter().sum::<f64>() / s.len() as f64)
 }
 
 fn sd(v: &[f64]) -> Option<f64> {
     let m = mean(v)?;
-    (v.len() > 1).then(|| (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (v.len() - 1) as f64).sqrt())
+    let s = ascending(v);
+    (s.len() > 1).then(|| (s.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (s.len() - 1) as f64).sqrt())
 }
 
 /// Rows with duplicate (scenario, policy, depth, seed) removed, the first kept.
@@ -217,6 +227,16 @@ pub fn paired_change(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_mean_and_sd_do_not_depend_on_the_order_of_the_rows() {
+        // Summed in row order these give 0 and 1: a report of a batch's shards
+        // read in another order than the whole printed other figures.
+        let (a, b) = ([1e16, 1.0, -1e16], [-1e16, 1e16, 1.0]);
+        assert_eq!(mean(&a).map(f64::to_bits), mean(&b).map(f64::to_bits));
+        assert_eq!(sd(&a).map(f64::to_bits), sd(&b).map(f64::to_bits));
+        assert_eq!(spread(&a), spread(&b));
+    }
 
     fn row(seed_set: u32, seed: u64, depth: u32, t: f64) -> EpisodeRow {
         EpisodeRow {
