@@ -427,13 +427,9 @@ mod tests {
         assert_eq!(lanes(&MergeNetParams::default()), ("merge_0".into(), "merge_1".into()));
         let sc = scenario_toml(&MergeNetParams::default(), "x", "x.sumocfg");
         assert!(sc.contains("lateral_d_m = -0.200"), "probe at the bundled offset: {sc}");
-        let raw = crate::scenario::parse(std::path::Path::new("x.toml"), &sc).expect("the written scenario parses");
-        assert_eq!(
-            raw.planner.b_safe_mps2,
-            Some(4.0),
-            "a generated scenario merges considerately"
-        );
-        assert_eq!(raw.gap_acceptance.b_safe_mps2, Some(4.0));
+        // MOBIL's 4 m/s² for the planner and for gap acceptance (that it loads
+        // as such: tests/networks.rs).
+        assert_eq!(sc.matches("b_safe_mps2 = 4.0").count(), 2, "{sc}");
     }
 
     #[test]

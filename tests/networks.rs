@@ -41,6 +41,9 @@ fn three_generated_geometries_run_an_episode_with_the_planner() {
     for (name, params) in sets {
         let file = generate(dir.path(), name, params);
         let sc = scenario::load(&file).unwrap_or_else(|e| panic!("{e}"));
+        // A generated scenario merges considerately (MOBIL's 4 m/s²).
+        assert_eq!(sc.planner().b_safe_mps2, Some(4.0), "{name}");
+        assert_eq!(sc.gap_acceptance().b_safe_mps2, Some(4.0), "{name}");
         let r = run_scenario(&sc, 3, &RunOptions::default(), Box::new(()), &mut ())
             .expect("runs")
             .result;
