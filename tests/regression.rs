@@ -192,7 +192,7 @@ fn slow_queue_1_mps_without_the_distance_horizon_and_in_path_prediction_merges_l
 /// planner merges without contact or a stall across the marking.
 #[test]
 fn stop_and_go_the_queue_stands_still_and_the_planner_merges() {
-    let sc = common::bundled("stop-and-go.toml");
+    let sc = common::with(&common::bundled("stop-and-go.toml"), criterion_off);
     let mut slowest = f64::INFINITY;
     let opts = RunOptions {
         observe_range_m: Some(400.0),
@@ -427,6 +427,20 @@ fn envelope_env1_yield_8_mps_2_4_m_seed_40002_the_rear_car_is_not_released_when_
     assert!(r.metrics.min_headway_s.is_some_and(|h| h > 0.3), "{r:?}");
 }
 
+/// The planner without MOBIL's criterion (`b_safe_mps2` unset), as when the
+/// rule a test guards was found: with the criterion on (the envelope's and
+/// `stop-and-go.toml`'s default since issue #38) the ego rightly waits in these
+/// episodes rather than make the car behind it brake harder than 4 m/s², and
+/// the rule under test is never reached.
+fn criterion_off(raw: &mut densemerge::scenario::RawScenario) {
+    raw.planner.b_safe_mps2 = None;
+}
+
+/// `sc` without MOBIL's criterion ([`criterion_off`]).
+fn off(sc: &densemerge::scenario::Scenario) -> densemerge::scenario::Scenario {
+    common::with(sc, criterion_off)
+}
+
 /// The envelope's "every car blocks" regime: every car reacts at −1.5 m and
 /// never yields.
 fn every_car_blocks(raw: &mut densemerge::scenario::RawScenario) {
@@ -508,6 +522,7 @@ fn envelope_env1_paper_2_mps_1_5_m_wave_depth_2_seed_80000_probes_instead_of_nud
     // merges at 215.6 s in the envelope's 240 s, and the old scale at 138.5 s).
     let sc = common::with(&envelope_wave("env1", 2.0, 1.5, 0.25, 2), |raw| {
         raw.planner.observe_leader_explained = false;
+        criterion_off(raw);
     });
     let r = episode(&sc, 80000);
     assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
@@ -663,11 +678,11 @@ fn envelope_env1_nobody_reacts_2_mps_1_5_m_wave_depth_3_seed_40002_keeps_behind_
 /// before, merges at 91 s.
 #[test]
 fn envelope_env3_paper_2_mps_1_5_m_wave_seed_60000_merges_at_depth_3_and_waits_safely_at_depth_1() {
-    let depth_1 = episode(&envelope_wave("env3", 2.0, 1.5, 0.25, 1), 60000);
+    let depth_1 = episode(&off(&envelope_wave("env3", 2.0, 1.5, 0.25, 1)), 60000);
     assert_eq!((depth_1.collisions_own, depth_1.collisions_sim), (0, 0), "{depth_1:?}");
     assert!(depth_1.straddle_stall_s <= 3.0, "{depth_1:?}");
     assert!(depth_1.straddle_stand_s <= 3.0, "stood across the marking: {depth_1:?}");
-    merges_cleanly(&envelope_wave("env3", 2.0, 1.5, 0.25, 3), 60000);
+    merges_cleanly(&off(&envelope_wave("env3", 2.0, 1.5, 0.25, 3)), 60000);
 }
 
 /// Envelope, network 2, paper thresholds, 1 m/s, 1.5 m gaps, stop-and-go, depth 2
@@ -683,7 +698,7 @@ fn envelope_env3_paper_2_mps_1_5_m_wave_seed_60000_merges_at_depth_3_and_waits_s
 /// ablation its significant depth-2 gain (`docs/readings.md`).
 #[test]
 fn envelope_env2_paper_1_mps_1_5_m_wave_depth_2_joint_seed_120002_merges_with_the_slow_traffic_options() {
-    let sc = joint(&envelope_wave("env2", 1.0, 1.5, 0.25, 2));
+    let sc = joint(&off(&envelope_wave("env2", 1.0, 1.5, 0.25, 2)));
     let old = episode(&sc, 120002);
     assert_eq!(old.outcome, Outcome::Timeout, "the default 6 m look-ahead: {old:?}");
     let both = common::with(&sc, |raw| {
@@ -721,7 +736,7 @@ fn envelope_env3_paper_5_mps_3_6_m_wave_depth_3_joint_seed_40001_pulls_ahead_of_
 /// Before (df022d5): a timeout.
 #[test]
 fn envelope_env3_paper_1_mps_9_6_m_depth_2_seed_80002_creeps_on_across_the_marking_and_merges() {
-    merges_cleanly(&envelope_steady("env3", 1.0, 9.6, 1.6, 2), 80002);
+    merges_cleanly(&off(&envelope_steady("env3", 1.0, 9.6, 1.6, 2)), 80002);
 }
 
 /// Envelope, network 1, paper thresholds, 5 m/s, 3.6 m gaps, stop-and-go, depth 2,
@@ -766,7 +781,7 @@ fn envelope_env2_paper_8_mps_2_4_m_wave_depth_1_seed_80002_a_nose_in_its_gap_kee
 /// What a car's own leader explains is no longer read as a response to the ego.
 #[test]
 fn envelope_env3_paper_2_mps_1_5_m_wave_depth_1_seed_160000_does_not_read_following_its_leader_as_yielding() {
-    let r = episode(&envelope_wave("env3", 2.0, 1.5, 0.25, 1), 160000);
+    let r = episode(&off(&envelope_wave("env3", 2.0, 1.5, 0.25, 1)), 160000);
     assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
     assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
 }
