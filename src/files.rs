@@ -35,6 +35,22 @@ pub fn fnv1a64(bytes: &[u8]) -> u64 {
     })
 }
 
+/// The output path that means standard output.
+pub const STDOUT: &str = "-";
+
+/// Whether `path` is a stream rather than a file: `-` or a character device.
+pub fn is_stream(path: &Path) -> bool {
+    #[cfg(unix)]
+    use std::os::unix::fs::FileTypeExt;
+    if path.as_os_str() == STDOUT {
+        return true;
+    }
+    #[cfg(unix)]
+    return std::fs::metadata(path).is_ok_and(|m| m.file_type().is_char_device());
+    #[cfg(not(unix))]
+    false
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

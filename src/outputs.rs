@@ -36,8 +36,13 @@ fn writable_folder(flag: &str, path: &Path, dir: &Path) -> anyhow::Result<()> {
 }
 
 /// `path` can be written as a file: it is not a folder or anything but a
-/// regular file, and its folder exists and takes new files.
+/// regular file, and its folder exists and takes new files; or it is a
+/// stream (`-` for standard output, a character device such as `/dev/null`).
 pub fn check_file(flag: &str, path: &Path) -> anyhow::Result<()> {
+    if crate::files::is_stream(path) {
+        // `-` (standard output) or a character device such as /dev/null: written as it goes.
+        return Ok(());
+    }
     if let Ok(meta) = std::fs::symlink_metadata(path) {
         if meta.is_dir() {
             return Err(bad_input(format!(

@@ -319,6 +319,16 @@ fn resume_keeps_only_rows_made_with_the_same_configuration() {
     assert_eq!(a.len(), 2);
     assert!(a.iter().all(|c| c.len() == 16) && a[0] == a[1]);
     assert_ne!(a, b, "the rows were made again under the new configuration");
+    // A row whose own columns contradict its fingerprint (here its gap, edited
+    // by hand) is no row of the job: it runs again, the other is kept.
+    let original = mark_first_row(&out, "gap_mean_m", "9.9");
+    let edited = ok(&batch(&spec, &out, &["--jobs", "1", "--resume"], &[]));
+    assert!(edited.contains("(1 already done, 1 to run)"), "{edited}");
+    let healed = std::fs::read_to_string(&out).expect("csv");
+    assert!(
+        !healed.contains(",9.9,") && healed.contains(&format!(",{original},")),
+        "{healed}"
+    );
 }
 
 #[test]

@@ -163,12 +163,15 @@ fn broken_networks_are_refused_naming_the_file() {
     let err = check_error(&file);
     assert!(err.contains("n.net.xml") && err.contains("lane drop"), "{err}");
 
-    let wide = original.replacen("width=\"3.70\"", "width=\"6.00\"", 1);
+    let wide = original.replacen("width=\"3.70\"", "width=\"6.00\"", 2);
     std::fs::write(&net, wide).expect("write");
     let err = check_error(&file);
     assert!(
-        err.contains("n.net.xml") && err.contains("6.00 m wide") && err.contains("2.5"),
-        "{err}"
+        err.contains("n.net.xml")
+            && err.contains("2 are not")
+            && err.matches("(6.00 m)").count() == 2
+            && err.contains("2.5"),
+        "every offending lane named: {err}"
     );
 
     std::fs::write(&net, original).expect("write");
@@ -264,4 +267,48 @@ fn net_lane_width_3_08_ramp_20_seed_33000_a_probe_below_the_unresponsive_line_st
         .result;
     assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
     assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
+}
+
+/// An uncut import through netconvert's OSM importer (footways, cycleways,
+/// sidewalks and bike lanes beside the motorway junction; issue 37: the width
+/// check refused any such network for its first footway) passes `check`,
+/// which says what it skipped; a problem on the route is still refused,
+/// naming every offending lane.
+#[test]
+fn an_uncut_osm_import_passes_check_and_a_narrow_lane_on_the_route_is_refused() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    for name in ["osm-straight", "osm-loop"] {
+        let o = densemerge(&[
+            "check",
+            root.join(format!("scenarios/{name}.toml")).to_str().expect("utf8"),
+        ]);
+        let out = String::from_utf8_lossy(&o.stdout);
+        assert!(o.status.success(), "{name}: {}", String::from_utf8_lossy(&o.stderr));
+        assert!(out.contains("other lanes (other edges, footways"), "{out}");
+    }
+    let net_text = std::fs::read_to_string(root.join("sumo_nets/osm-junction/junction.net.xml")).expect("net");
+    assert!(net_text.contains("highway.footway") && net_text.contains("allow=\"pedestrian\""));
+    let dir = tempfile::tempdir().expect("dir");
+    for f in ["junction.sumocfg", "junction.rou.xml"] {
+        std::fs::copy(root.join("sumo_nets/osm-junction").join(f), dir.path().join(f)).expect("copy");
+    }
+    // The loop ramp's lane and the acceleration lane made 2 m wide.
+    let narrow = ["8_0", "3-AddedOnRampEdge_0"].iter().fold(net_text, |t, id| {
+        let at = t.find(&format!("<lane id=\"{id}\"")).expect("lane");
+        let end = at + t[at..].find(['/', '>']).expect("tag end");
+        format!("{} width=\"2.00\"{}", &t[..end], &t[end..])
+    });
+    std::fs::write(dir.path().join("junction.net.xml"), narrow).expect("write");
+    let scenario = std::fs::read_to_string(root.join("scenarios/osm-loop.toml"))
+        .expect("scenario")
+        .replace("../sumo_nets/osm-junction/", "");
+    let file = dir.path().join("osm-loop.toml");
+    std::fs::write(&file, scenario).expect("write");
+    let err = check_error(&file);
+    assert!(
+        err.contains("junction.net.xml")
+            && err.contains("'8_0' (2.00 m)")
+            && err.contains("'3-AddedOnRampEdge_0' (2.00 m)"),
+        "{err}"
+    );
 }

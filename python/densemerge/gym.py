@@ -147,7 +147,7 @@ class MergeEnv(gymnasium.Env):
             if outcome == "merged":
                 reward += MERGE_BONUS
                 terminated = True
-            elif outcome == "collision":
+            elif outcome in ("collision", "off_road"):
                 reward -= COLLISION_PENALTY
                 terminated = True
             else:

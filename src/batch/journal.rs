@@ -134,6 +134,7 @@ mod tests {
             sim_steps: 1257,
             straddle_stall_s: Some(0.9),
             straddle_stand_s: Some(12.8),
+            approach_max_dev_m: Some(0.321),
             min_ttc_s: Some(1.234),
             min_headway_s: Some(0.044),
             merged_headway_s: Some(0.512),

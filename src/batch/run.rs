@@ -56,6 +56,12 @@ impl BatchRun {
             .cloned()
             .collect();
         let out = output_path(opts, &spec.name)?;
+        if crate::files::is_stream(&out) {
+            return Err(crate::bad_input::bad_input(format!(
+                "{}: --out: expected a file (a batch keeps its journal beside it and can resume), got a stream",
+                out.display()
+            )));
+        }
         let journal_file = journal_path(&out);
         outputs::check_file("--out", &journal_file)?;
         let mut inputs: Vec<(&str, &Path)> = vec![("the batch spec", opts.spec.as_path())];
@@ -71,7 +77,7 @@ impl BatchRun {
                 probe_sumo(sc).map_err(|e| crate::bad_input::sim_error_in(sc.file(), e))?;
             }
         }
-        let done = finished_rows(opts.resume, &jobs, &out, &journal_file)?;
+        let done = finished_rows(opts.resume, &jobs, &spec.scenarios, &out, &journal_file)?;
         Ok(Self {
             resumed: done.len(),
             spec,
@@ -179,6 +185,7 @@ fn output_path(opts: &BatchOptions, name: &str) -> anyhow::Result<PathBuf> {
 fn finished_rows(
     resume: bool,
     jobs: &[Job],
+    scenarios: &std::collections::BTreeMap<(PathBuf, String), crate::scenario::Scenario>,
     out: &Path,
     journal_file: &Path,
 ) -> anyhow::Result<BTreeMap<usize, EpisodeRow>> {
@@ -202,8 +209,12 @@ fn finished_rows(
                 ))
             })?;
             for row in rows {
+                // A row is kept only if the columns that describe its job are
+                // the job's: one edited by hand, or by another build, runs again.
                 if let Some(&i) = order.get(&row_key(&row)) {
-                    done.insert(i, row);
+                    if row.describes_the_same(&jobs[i].failed_row(scenarios, "")) {
+                        done.insert(i, row);
+                    }
                 }
             }
         }

@@ -47,7 +47,13 @@ pub struct BatchArgs {
     #[arg(long, value_name = "DIR")]
     fcd_dir: Option<PathBuf>,
     /// With --fcd-dir: only the episodes of these seeds (comma-separated).
-    #[arg(long, value_name = "SEEDS", value_delimiter = ',', requires = "fcd_dir")]
+    #[arg(
+        long,
+        value_name = "SEEDS",
+        value_delimiter = ',',
+        requires = "fcd_dir",
+        allow_negative_numbers = true
+    )]
     fcd_seeds: Vec<u64>,
     /// With --fcd-dir: the files' format, as SUMO writes it (xml, csv or parquet).
     #[arg(long, value_enum, default_value_t = FcdFormat::Xml, requires = "fcd_dir")]
@@ -131,12 +137,13 @@ pub(super) fn run(args: BatchArgs) -> anyhow::Result<ExitCode> {
     let rows = batch.finish()?;
     let count = |o: Outcome| rows.iter().filter(|r| r.outcome == o).count();
     eprintln!(
-        "batch {name}: {} episodes in {:.1} s ({resumed} resumed): merged {}, timeout {}, collision {}, error {} → {}",
+        "batch {name}: {} episodes in {:.1} s ({resumed} resumed): merged {}, timeout {}, collision {}, off road {}, error {} → {}",
         rows.len(),
         progress.started.elapsed().as_secs_f64(),
         count(Outcome::Merged),
         count(Outcome::Timeout),
         count(Outcome::Collision),
+        count(Outcome::OffRoad),
         count(Outcome::Error),
         out.display()
     );

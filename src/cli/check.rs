@@ -10,7 +10,9 @@ use std::process::ExitCode;
 /// Validate a scenario file and the network it names, without running an episode.
 ///
 /// Checks every key's range, that the network's ego lane ends and the target lane
-/// beside it continues, lane widths, the merge-zone length and that the network is
+/// beside it continues, the widths of the car lanes the episode uses (its route's
+/// edges, the ego lane's and the target chain's: footways and lanes elsewhere
+/// are skipped and counted), the merge-zone length and that the network is
 /// long enough to hold traffic for the whole episode; then asks SUMO itself
 /// whether it takes the scenario's configuration, network and options (SUMO is
 /// started and closed, no episode runs). With traffic from route files
@@ -58,6 +60,12 @@ pub(super) fn run(args: CheckArgs) -> anyhow::Result<ExitCode> {
         -net.frame.start_s_m(),
         net.frame.end_s_m() - net.ego_lane_end_s_m,
     );
+    println!(
+        "{}: ok — lane widths: {} car lanes on the episode's edges checked; {} other lanes (other edges, footways, cycleways, sidewalks) not checked",
+        sc.file().display(),
+        net.lanes_checked,
+        net.lanes_skipped
+    );
     if !net.route.is_empty() {
         let e = sc.ego();
         let first = net.approach.first().unwrap_or(&net.ego_lane);
@@ -76,13 +84,14 @@ pub(super) fn run(args: CheckArgs) -> anyhow::Result<ExitCode> {
                 .join(", ")
         };
         println!(
-            "{file}: ok — ego route {route}: departs on lane '{first}' with its front at {pos} m, at {speed} m/s; its approach ({approach}) starts {back:.0} m before the zone; the merge {found}: ego lane '{ego}' ends beside '{target}', which continues",
+            "{file}: ok — ego route {route}: departs on lane '{first}' with its front at {pos} m, at {speed} m/s; its approach ({approach}) is {back:.0} m long along its lanes, {left:.0} m of them ahead of the ego; the merge {found}: ego lane '{ego}' ends beside '{target}', which continues",
             file = sc.file().display(),
             route = net.route.join(" → "),
             first = first.id,
             pos = e.depart_pos_m.unwrap_or(e.length_m),
             speed = e.depart_speed_mps.unwrap_or(sc.traffic().speed_mps),
-            back = net.ego_lane_start_s_m - net.ego_start_bound_s_m(),
+            back = net.approach_length_m(),
+            left = (net.approach_length_m() - e.depart_pos_m.unwrap_or(e.length_m)).max(0.0),
             ego = net.ego_lane.id,
             target = net.target_lane().id,
         );

@@ -22,8 +22,8 @@ use std::process::ExitCode;
 pub struct PlotEpisodeArgs {
     /// Scenario file (TOML).
     scenario: PathBuf,
-    /// Seed (overrides the scenario's `seed`).
-    #[arg(long)]
+    /// Seed (overrides the scenario's `seed`): a whole number, 0 or more.
+    #[arg(long, allow_negative_numbers = true)]
     seed: Option<u64>,
     /// Output path without extension; `.svg` and `.png` are added (a given
     /// `.svg` or `.png` is dropped first). Default: out/<scenario>-seed<N>-spacetime.

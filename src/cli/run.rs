@@ -20,8 +20,8 @@ use std::process::ExitCode;
 pub struct RunArgs {
     /// Scenario file (TOML).
     scenario: PathBuf,
-    /// Seed (overrides the scenario's `seed`).
-    #[arg(long)]
+    /// Seed (overrides the scenario's `seed`): a whole number, 0 or more.
+    #[arg(long, allow_negative_numbers = true)]
     seed: Option<u64>,
     /// CSV file for the episode's row (header + one row); printed to stdout if omitted.
     #[arg(long, value_name = "FILE")]

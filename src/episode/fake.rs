@@ -164,7 +164,12 @@ pub fn setup(ego_s_m: f64, timeout_s: f64) -> EpisodeSetup {
         feed: None,
         reference_speed_mps: Some(r.traffic_speed_mps),
         approach: None,
-        zone_start_s_m: 0.0,
+        road_area: super::RoadArea {
+            ego_lane_s_m: (-1000.0, r.ego_lane_end_s_m),
+            ego_lane_width_m: 3.7,
+            target_s_m: (-1000.0, 1000.0),
+            target_lane_width_m: 3.7,
+        },
     }
 }
 

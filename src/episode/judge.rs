@@ -15,6 +15,9 @@ pub struct Verdict {
     pub min_distance_m: f64,
     /// The ego's whole body is beyond the marking.
     pub merged: bool,
+    /// A corner of the ego's body is outside every lane it may use (set by the
+    /// episode, which knows its approach: `RoadArea::off_road`).
+    pub off_road: bool,
 }
 
 /// Judges the ego's `body` against the observed `cars` and the ego lane's end at `lane_end_s_m`.
@@ -35,14 +38,18 @@ pub fn judge(body: &EgoBody, cars: &[CarState], lane_end_s_m: f64) -> Verdict {
         contacts,
         min_distance_m,
         merged: body.beyond_marking(),
+        off_road: false,
     }
 }
 
 /// How the episode ends after `steps` of `max_steps` steps at `time_s`, if it
-/// does: contact first, then merging, then the timeout. The merge time is `time_s`.
+/// does: contact first, then leaving the road, then merging, then the
+/// timeout. The merge time is `time_s`.
 pub fn ending(verdict: &Verdict, steps: u64, max_steps: u64, time_s: f64) -> Option<(Outcome, Option<f64>)> {
     if verdict.contacts > 0 {
         Some((Outcome::Collision, None))
+    } else if verdict.off_road {
+        Some((Outcome::OffRoad, None))
     } else if verdict.merged {
         Some((Outcome::Merged, Some(time_s)))
     } else if steps >= max_steps {
@@ -80,6 +87,7 @@ mod tests {
             contacts: 0,
             min_distance_m: 1.0,
             merged: true,
+            off_road: false,
         };
         let hit = Verdict { contacts: 1, ..merged };
         let waiting = Verdict {
@@ -87,6 +95,15 @@ mod tests {
             ..merged
         };
         assert_eq!(ending(&hit, 10, 10, 1.0), Some((Outcome::Collision, None)));
+        let off = Verdict {
+            off_road: true,
+            ..merged
+        };
+        assert_eq!(ending(&off, 10, 10, 1.0), Some((Outcome::OffRoad, None)));
+        assert_eq!(
+            ending(&Verdict { contacts: 1, ..off }, 10, 10, 1.0),
+            Some((Outcome::Collision, None))
+        );
         assert_eq!(ending(&merged, 10, 10, 1.0), Some((Outcome::Merged, Some(1.0))));
         assert_eq!(ending(&waiting, 10, 10, 1.0), Some((Outcome::Timeout, None)));
         assert_eq!(ending(&waiting, 9, 10, 0.9), None);

@@ -170,7 +170,7 @@ impl MetricsAccumulator {
         if let Some((speed, heading, accel)) = self.last {
             let a = (e.speed_mps - speed) / s.dt_s;
             keep_max(&mut self.m.ego_max_jerk_mps3, ((a - accel) / s.dt_s).abs());
-            let yaw_rate = (e.heading_rad - heading) / s.dt_s;
+            let yaw_rate = crate::vehicle::bicycle::wrap_pi(e.heading_rad - heading) / s.dt_s;
             keep_max(&mut self.m.ego_max_lat_accel_mps2, (e.speed_mps * yaw_rate).abs());
             self.last = Some((e.speed_mps, e.heading_rad, a));
         } else {

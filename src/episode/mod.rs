@@ -21,6 +21,7 @@ mod lane_change_hold;
 mod metrics;
 mod observer;
 mod outcome;
+mod road_area;
 mod setup;
 mod unseen_ahead;
 
@@ -29,6 +30,7 @@ pub use lane_change_hold::cars_to_hold;
 pub use metrics::{EpisodeMetrics, MetricStep, MetricsAccumulator};
 pub use observer::{DecisionRecord, FnDecisionObserver, FnObserver, StepObserver, StepRecord};
 pub use outcome::Outcome;
+pub use road_area::{Approach, RoadArea, OFF_ROAD_TOLERANCE_M};
 pub use setup::EpisodeSetup;
 pub use unseen_ahead::{keep_behind_unseen_car_ahead, KEEP_BEHIND_M};
 
@@ -102,6 +104,9 @@ pub struct EpisodeResult {
     /// intention that stands there counts too; a probe waiting short of their
     /// path does not).
     pub straddle_stand_s: f64,
+    /// The largest distance of the ego's centre from its approach's lanes'
+    /// centre line while it followed its approach, m (`None`: no approach).
+    pub approach_max_dev_m: Option<f64>,
     /// What the merge cost the traffic and how critical it was.
     pub metrics: EpisodeMetrics,
     /// Where the time went.
@@ -158,6 +163,10 @@ pub struct Episode<'a, 'd> {
     /// The rear car and its mode as last decided.
     rear: Option<(CarId, Mode)>,
     metrics: MetricsAccumulator,
+    /// How far along its approach the ego is, m of arc length.
+    approach_along_m: f64,
+    /// The largest distance from the approach's centre line while on it, m.
+    approach_max_dev_m: Option<f64>,
 }
 
 impl<'a, 'd> Episode<'a, 'd> {
@@ -196,6 +205,8 @@ impl<'a, 'd> Episode<'a, 'd> {
             met: BTreeSet::new(),
             rear: None,
             metrics: MetricsAccumulator::new(),
+            approach_along_m: setup.approach_start_m(),
+            approach_max_dev_m: setup.approach.as_ref().map(|_| 0.0),
         };
         episode.meet_new_cars();
         episode.visible = episode.sense();
@@ -236,6 +247,7 @@ impl<'a, 'd> Episode<'a, 'd> {
                 sim_steps: self.steps,
                 straddle_stall_s: self.stall_steps.1 as f64 * self.setup.step_s,
                 straddle_stand_s: self.stand_steps.1 as f64 * self.setup.step_s,
+                approach_max_dev_m: self.approach_max_dev_m,
                 metrics: std::mem::take(&mut self.metrics).finish(),
                 timings: std::mem::take(&mut self.timings),
             }),
@@ -259,11 +271,13 @@ impl<'a, 'd> Episode<'a, 'd> {
             cars: visible,
             road: setup.road,
         };
+        let along = self.approach_along_m;
         let (input, binding) = match &mut self.driver {
-            EgoDriver::Rust(_) if setup.approaching(&self.ego) => (
-                setup.approach.as_ref().map(|path| {
+            EgoDriver::Rust(_) if setup.approaching(&self.ego, along) => (
+                setup.approach.as_ref().map(|a| {
                     let gains = crate::vehicle::tracking::TrackingGains::default();
-                    path.input(&setup.bike, &gains, &self.ego, setup.road.traffic_speed_mps)
+                    a.path
+                        .input(&setup.bike, &gains, &self.ego, along, setup.road.traffic_speed_mps)
                 }),
                 Some(APPROACH),
             ),
@@ -398,7 +412,12 @@ impl<'a, 'd> Episode<'a, 'd> {
         self.cars = setup.cars_in_road_frame(&self.snapshot);
         let e = &self.ego;
         let body = EgoBody::new(e.x_m, e.y_m, e.heading_rad, setup.ego_length_m, setup.ego_width_m);
-        let verdict = judge(&body, &self.cars, setup.road.ego_lane_end_s_m);
+        let mut verdict = judge(&body, &self.cars, setup.road.ego_lane_end_s_m);
+        verdict.off_road = self.track_approach(&body);
+        if !setup.near_zone(self.approach_along_m) {
+            // Beyond the marking on its approach is not in the target lane (a ramp over the road).
+            verdict.merged = false;
+        }
         self.count_stall(&body);
         self.visible = self.sense();
         self.metrics.step(&MetricStep {
@@ -425,6 +444,27 @@ impl<'a, 'd> Episode<'a, 'd> {
             snapshot: &self.snapshot,
         });
         verdict
+    }
+
+    /// Advances the ego's progress along its approach (and the largest
+    /// distance from it while the ego is before the zone); whether its body
+    /// has left the lanes it may use.
+    fn track_approach(&mut self, body: &EgoBody) -> bool {
+        let (e, setup) = (&self.ego, self.setup);
+        let reach = setup.ego_length_m;
+        if let Some(a) = &setup.approach {
+            let (along, dev) = a
+                .path
+                .project_near(e.x_m, e.y_m, self.approach_along_m, e.speed_mps * setup.step_s);
+            self.approach_along_m = along;
+            if along < a.zone_arc_m {
+                self.approach_max_dev_m = self.approach_max_dev_m.map(|m| m.max(dev));
+            }
+        }
+        let approach = setup.approach.as_ref();
+        setup
+            .road_area
+            .off_road(&body.corners(), approach, self.approach_along_m, reach)
     }
 
     /// Extends or ends the current stall and stand across the marking (see
@@ -504,7 +544,7 @@ mod tests {
             speed_mps: 5.0,
             steer_rad: 0.0,
         };
-        setup.approach = Some(path);
+        setup.approach = Some(Approach::new(path, (0.0, lane)));
         let mut first: Option<(f64, f64, f64)> = None;
         let mut policy = Scripted(|v: &WorldView| {
             first.get_or_insert((v.ego.s_m, v.ego.d_m, v.ego.heading_rad));
@@ -518,6 +558,80 @@ mod tests {
             (d - lane).abs() < 0.3 && heading.abs() < 0.05,
             "settled on the ego lane: d {d}, heading {heading}"
         );
+    }
+
+    /// A cloverleaf's loop ramp as the approach of `setup`: the ego comes
+    /// down a crossing road over the motorway (s = 10 m), turns off it into a
+    /// 270° loop of 30 m radius and joins the ego lane 30 m upstream of where
+    /// it crossed, its exit straight passing under the crossing road.
+    fn on_a_loop_ramp(setup: &mut EpisodeSetup, speed_mps: f64) {
+        use crate::vehicle::path_follow::{PathFollower, PathVertex};
+        let lane = setup.road.ego_lane_d_m;
+        let (cx, cy, r) = (-20.0, lane - 30.0, 30.0);
+        let mut vertices = vec![PathVertex {
+            at: (cx + r, lane + 25.0),
+            limit_mps: 20.0,
+            half_width_m: 1.6,
+        }];
+        vertices.extend((0..=54).map(|k| {
+            let a = -(k as f64 * 5.0).to_radians();
+            PathVertex {
+                at: (cx + r * a.cos(), cy + r * a.sin()),
+                limit_mps: 20.0,
+                half_width_m: 1.6,
+            }
+        }));
+        vertices.extend([(0.0, lane), (200.0, lane)].map(|at| PathVertex {
+            at,
+            limit_mps: 20.0,
+            half_width_m: 1.85,
+        }));
+        let path = PathFollower::with_lanes(vertices).expect("path");
+        let start = path.point_at(3.0);
+        setup.ego_start = BicycleState {
+            x_m: start.x_m,
+            y_m: start.y_m,
+            heading_rad: start.heading_rad,
+            speed_mps,
+            steer_rad: 0.0,
+        };
+        setup.approach = Some(Approach::new(path, (0.0, lane)));
+        setup.road.traffic_speed_mps = 14.0;
+    }
+
+    /// On a tight loop the approach slows for the bend (lateral acceleration
+    /// at most 2 m/s² in the plan) and keeps to the ramp's lane, and the row
+    /// says how far it strayed; an ego that cannot steer round it (a broken
+    /// approach) leaves the road, and the episode says so instead of running on.
+    #[test]
+    fn a_loop_ramp_is_followed_and_an_ego_that_leaves_it_is_off_road() {
+        let mut setup = setup(0.0, 40.0);
+        on_a_loop_ramp(&mut setup, 6.0);
+        let mut sim = FakeSimulator::new(&setup, Vec::new());
+        // From the zone on: keep to the ego lane and stop.
+        let mut policy = Scripted(|v: &WorldView| BicycleInput {
+            accel_mps2: -v.ego.speed_mps,
+            steer_rad: (0.4 * (v.road.ego_lane_d_m - v.ego.d_m) - 1.5 * v.ego.heading_rad).clamp(-0.3, 0.3),
+        });
+        let wheelbase = setup.bike.lf_m + setup.bike.lr_m;
+        let mut lat: f64 = 0.0;
+        let mut on_approach = FnDecisionObserver(|d: &DecisionRecord| {
+            if d.binding_limit == Some(APPROACH) {
+                lat = lat.max(d.ego.speed_mps.powi(2) * d.ego.steer_rad.tan().abs() / wheelbase);
+            }
+        });
+        let r = run(&setup, &mut sim, &mut policy, &mut on_approach);
+        assert_eq!(r.outcome, Outcome::Timeout, "{:?}", (r.outcome, r.sim_steps));
+        let dev = r.approach_max_dev_m.expect("an approach");
+        assert!(dev < 1.0, "within 1 m of the ramp's centre line: {dev}");
+        assert!((1.0..2.6).contains(&lat), "slowed for the bend: {lat} m/s²");
+
+        let mut broken = setup.clone();
+        broken.bike.max_steer_rad = 0.02;
+        let mut sim = FakeSimulator::new(&broken, Vec::new());
+        let r = run(&broken, &mut sim, &mut policy, &mut ());
+        assert_eq!(r.outcome, Outcome::OffRoad, "{:?}", (r.outcome, r.sim_steps));
+        assert!(r.sim_steps < 100, "ended where it left the road: {}", r.sim_steps);
     }
 
     /// Steers towards the target lane's centre.

@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-/// How an episode ended. The episode loop produces the first three; `Error`
+/// How an episode ended. The episode loop produces the first four; `Error`
 /// is a batch row whose episode could not run (its text says why).
 #[derive(
     Debug,
@@ -28,6 +28,11 @@ pub enum Outcome {
     Merged,
     /// The ego's box overlapped a car (or the end of its lane).
     Collision,
+    /// A corner of the ego's body left the lanes it may use (its route's,
+    /// the ego lane, the target lane) by more than `OFF_ROAD_TOLERANCE_M`.
+    #[serde(rename = "off_road")]
+    #[strum(serialize = "off_road")]
+    OffRoad,
     /// Not merged before the timeout.
     Timeout,
     /// The episode failed to run (SUMO error, panic, a worker that died).

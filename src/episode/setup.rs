@@ -1,6 +1,8 @@
 //! What an episode needs from its scenario, and the conversions between the
 //! simulator's world frame and the road frame the policies and checks work in.
 
+use super::road_area::{keep_off_the_marking, Approach, RoadArea, ALONG_THE_ROAD_RAD};
+use crate::geom::contact::reach_d_m;
 use crate::geom::RoadFrame;
 use crate::scenario::Scenario;
 use crate::simulator::{Pose, WorldSnapshot};
@@ -51,16 +53,22 @@ pub struct EpisodeSetup {
     /// an on-ramp), in the road frame, continuing along the ego lane: until the
     /// ego's centre reaches the zone the ego follows it, and its policy drives
     /// it from there (`None`: it starts in the zone).
-    pub approach: Option<PathFollower>,
-    /// Where the merge zone starts (the ego lane's start), m along the road.
-    pub zone_start_s_m: f64,
+    pub approach: Option<Approach>,
+    /// The lanes the ego may drive on besides its approach's.
+    pub road_area: RoadArea,
 }
 
 impl EpisodeSetup {
     /// The setup of `scenario`'s episode.
     pub fn from_scenario(sc: &Scenario) -> Self {
         let net = &sc.network;
-        let approach = PathFollower::new(net.approach_path());
+        let mut vertices = net.approach_vertices();
+        keep_off_the_marking(
+            &mut vertices,
+            sc.ego.width_m / 2.0,
+            (net.frame.start_s_m(), net.ego_lane_start_s_m),
+        );
+        let approach = PathFollower::with_lanes(vertices).map(|p| Approach::new(p, net.ego_lane_start()));
         let half_ego_lane = net.ego_lane.width_m / 2.0;
         let half_target = net.target_lane().width_m / 2.0;
         Self {
@@ -77,7 +85,12 @@ impl EpisodeSetup {
             ego_width_m: sc.ego.width_m,
             ego_start: Self::ego_start_of(sc, approach.as_ref()),
             approach,
-            zone_start_s_m: net.ego_lane_start_s_m,
+            road_area: RoadArea {
+                ego_lane_s_m: (net.ego_lane_start_s_m, net.ego_lane_end_s_m),
+                ego_lane_width_m: net.ego_lane.width_m,
+                target_s_m: (net.frame.start_s_m(), net.frame.end_s_m()),
+                target_lane_width_m: net.target_lane().width_m,
+            },
             car_length_m: sc.traffic.car_length_m,
             road: RoadInfo {
                 ego_lane_d_m: -half_ego_lane,
@@ -91,11 +104,11 @@ impl EpisodeSetup {
     /// The ego at t = 0: `ego.depart_pos_m` along its approach (front bumper;
     /// default: its length) at `ego.depart_speed_mps`, else `ego.start_offset_m`
     /// into the zone in the middle of the ego lane at the traffic's speed.
-    fn ego_start_of(sc: &Scenario, approach: Option<&PathFollower>) -> BicycleState {
+    fn ego_start_of(sc: &Scenario, approach: Option<&Approach>) -> BicycleState {
         let e = &sc.ego;
         match approach {
-            Some(path) => {
-                let at = path.point_at(e.depart_pos_m.unwrap_or(e.length_m) - e.length_m / 2.0);
+            Some(a) => {
+                let at = a.path.point_at(Self::approach_start_arc_m(sc));
                 BicycleState {
                     x_m: at.x_m,
                     y_m: at.y_m,
@@ -114,16 +127,48 @@ impl EpisodeSetup {
         }
     }
 
-    /// Whether the ego is still on its approach: before the zone, or in it but
-    /// not yet settled on the ego lane (within [`SETTLED_D_M`] of its centre and
-    /// [`SETTLED_HEADING_RAD`] of its direction), for at most two ego lengths.
-    pub fn approaching(&self, ego: &BicycleState) -> bool {
-        if self.approach.is_none() || ego.x_m >= self.zone_start_s_m + 2.0 * self.ego_length_m {
+    /// Where the ego's centre departs along its approach, m of arc length.
+    fn approach_start_arc_m(sc: &Scenario) -> f64 {
+        let e = &sc.ego;
+        e.depart_pos_m.unwrap_or(e.length_m) - e.length_m / 2.0
+    }
+
+    /// Where the ego's centre starts along its approach, m of arc length (0 without one).
+    pub fn approach_start_m(&self) -> f64 {
+        self.approach
+            .as_ref()
+            .map_or(0.0, |a| a.path.project(self.ego_start.x_m, self.ego_start.y_m))
+    }
+
+    /// Whether the ego, `along_m` along its approach, is within two ego
+    /// lengths of the zone or past it (always, without an approach): where
+    /// its body over the marking is over the target lane.
+    pub fn near_zone(&self, along_m: f64) -> bool {
+        self.approach
+            .as_ref()
+            .is_none_or(|a| along_m >= a.zone_arc_m - 2.0 * self.ego_length_m)
+    }
+
+    /// Whether the ego, `along_m` along its approach, is still on it: before
+    /// the zone, or in it but not yet settled on the ego lane (within
+    /// [`SETTLED_D_M`] of its centre and [`SETTLED_HEADING_RAD`] of its
+    /// direction), for at most two ego lengths; and never once a corner of its
+    /// body reaches over the marking while it drives along the road or near
+    /// the zone (the policy drives from there; a ramp may cross the road on a
+    /// bridge elsewhere).
+    pub fn approaching(&self, ego: &BicycleState, along_m: f64) -> bool {
+        let Some(a) = &self.approach else {
+            return false;
+        };
+        let along_the_road = self.near_zone(along_m) || ego.heading_rad.abs() < ALONG_THE_ROAD_RAD;
+        if along_m >= a.zone_arc_m + 2.0 * self.ego_length_m
+            || (along_the_road && reach_d_m(ego.y_m, ego.heading_rad, self.ego_length_m, self.ego_width_m) > 0.0)
+        {
             return false;
         }
         let settled =
             (ego.y_m - self.road.ego_lane_d_m).abs() < SETTLED_D_M && ego.heading_rad.abs() < SETTLED_HEADING_RAD;
-        ego.x_m < self.zone_start_s_m || !settled
+        along_m < a.zone_arc_m || !settled
     }
 
     /// World pose of a road-frame bicycle state.

@@ -9,6 +9,7 @@ mod route;
 
 use crate::geom::RoadFrame;
 use crate::traffic::feed::{ChainLane, LaneChain};
+use crate::vehicle::path_follow::PathVertex;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -30,6 +31,11 @@ pub struct Lane {
     pub width_m: f64,
     /// Centre line, m.
     pub shape: Vec<(f64, f64)>,
+    /// Speed limit, m/s (SUMO's `speed`; ∞ when the file gives none).
+    pub speed_mps: f64,
+    /// Passenger cars may drive on it (SUMO's `allow`/`disallow`): a footway,
+    /// a cycleway or a sidewalk lane may not, and is no lane of the episode.
+    pub allows_cars: bool,
 }
 
 /// A validated merge network.
@@ -58,6 +64,11 @@ pub struct MergeNetwork {
     pub approach: Vec<Lane>,
     /// The ego and target lanes were found on the route (not named).
     pub merge_found_on_route: bool,
+    /// How many car lanes of the episode's edges were checked for their width.
+    pub lanes_checked: usize,
+    /// How many lanes of the network were not checked: lanes of other edges,
+    /// and lanes no car may use (footways, cycleways, sidewalks).
+    pub lanes_skipped: usize,
 }
 
 /// Where a point of the chain lies in SUMO terms.
@@ -139,6 +150,8 @@ struct NetFile {
     /// from lane id → to lane ids
     successors: BTreeMap<String, Vec<String>>,
     predecessors: BTreeMap<String, Vec<String>>,
+    /// `(from lane, to lane)` of the connections SUMO marks as straight on (`dir="s"`).
+    straight: std::collections::BTreeSet<(String, String)>,
 }
 
 impl NetFile {
@@ -182,6 +195,10 @@ fn read_net(file: &Path) -> Result<NetFile, NetworkError> {
                         .attribute("width")
                         .map_or(Ok(3.2), |_| num(file, lane, "width", &what))?,
                     edge: edge_id.clone(),
+                    allows_cars: allows_cars(lane),
+                    speed_mps: lane
+                        .attribute("speed")
+                        .map_or(Ok(f64::INFINITY), |_| num(file, lane, "speed", &what))?,
                     id,
                     shape,
                 },
@@ -190,6 +207,7 @@ fn read_net(file: &Path) -> Result<NetFile, NetworkError> {
     }
     let mut successors: BTreeMap<String, Vec<String>> = BTreeMap::new();
     let mut predecessors: BTreeMap<String, Vec<String>> = BTreeMap::new();
+    let mut straight = std::collections::BTreeSet::new();
     for c in doc.root_element().children().filter(|n| n.has_tag_name("connection")) {
         let (Some(from), Some(to), Some(fl), Some(tl)) = (
             c.attribute("from"),
@@ -204,6 +222,9 @@ fn read_net(file: &Path) -> Result<NetFile, NetworkError> {
         }
         let a = format!("{from}_{fl}");
         let b = format!("{to}_{tl}");
+        if c.attribute("dir") == Some("s") {
+            straight.insert((a.clone(), b.clone()));
+        }
         successors.entry(a.clone()).or_default().push(b.clone());
         predecessors.entry(b).or_default().push(a);
     }
@@ -212,20 +233,64 @@ fn read_net(file: &Path) -> Result<NetFile, NetworkError> {
         lanes,
         successors,
         predecessors,
+        straight,
     })
 }
 
-/// Every lane is of a usable width; the target lane lies beside the ego lane
+/// Whether SUMO lets a passenger car drive on `lane` (its `allow` list names
+/// `passenger` or `all`, or its `disallow` list does not name `passenger`).
+fn allows_cars(lane: roxmltree::Node) -> bool {
+    let names = |attr: &str| {
+        lane.attribute(attr)
+            .map(|v| v.split_whitespace().any(|c| c == "passenger" || c == "all"))
+    };
+    match (names("allow"), names("disallow")) {
+        (Some(allowed), _) => allowed,
+        (None, Some(disallowed)) => !disallowed,
+        (None, None) => true,
+    }
+}
+
+/// Every car lane of `edges` (the episode's: the ego's route, the merge, the
+/// target lane's chain, and so the lanes beside them) is of a usable width;
+/// every offending lane is named. Returns `(checked, skipped)`: the car lanes
+/// checked, and the network's other lanes (other edges, footways, cycleways).
+fn check_widths(net_file: &Path, net: &NetFile, edges: &[&str]) -> Result<(usize, usize), NetworkError> {
+    let (lo, hi) = LANE_WIDTH_RANGE_M;
+    let used: Vec<&Lane> = net
+        .lanes
+        .values()
+        .filter(|l| l.allows_cars && edges.contains(&l.edge.as_str()))
+        .collect();
+    let bad: Vec<String> = used
+        .iter()
+        .filter(|l| !(lo..=hi).contains(&l.width_m))
+        .map(|l| format!("'{}' ({:.2} m)", l.id, l.width_m))
+        .collect();
+    if !bad.is_empty() {
+        return Err(err(
+            net_file,
+            format!(
+                "expected every car lane the episode uses to be {lo}–{hi} m wide; {} {} not: {}",
+                bad.len(),
+                if bad.len() == 1 { "is" } else { "are" },
+                bad.join(", ")
+            ),
+        ));
+    }
+    Ok((used.len(), net.lanes.len() - used.len()))
+}
+
+/// Both lanes allow cars; the target lane lies beside the ego lane
 /// on the same edge; the ego lane ends and the target lane continues.
 fn check_merge(net_file: &Path, net: &NetFile, ego: &Lane, target: &Lane) -> Result<(), NetworkError> {
-    for l in net.lanes.values() {
-        let (lo, hi) = LANE_WIDTH_RANGE_M;
-        if !(lo..=hi).contains(&l.width_m) {
+    for (l, role) in [(ego, "ego"), (target, "target")] {
+        if !l.allows_cars {
             return Err(err(
                 net_file,
                 format!(
-                    "lane '{}' is {:.2} m wide; expected a width in {lo}–{hi} m",
-                    l.id, l.width_m
+                    "expected the {role} lane '{}' to allow passenger cars (SUMO's allow/disallow)",
+                    l.id
                 ),
             ));
         }
@@ -254,17 +319,14 @@ fn check_merge(net_file: &Path, net: &NetFile, ego: &Lane, target: &Lane) -> Res
 
 /// The target lane's chain, upstream to downstream, and the target lane's place in it.
 fn target_chain(net_file: &Path, net: &NetFile, target: &Lane) -> Result<(Vec<Lane>, usize), NetworkError> {
-    let walk = |links: &BTreeMap<String, Vec<String>>| -> Result<Vec<Lane>, NetworkError> {
+    let walk = |links: &BTreeMap<String, Vec<String>>, downstream: bool| -> Result<Vec<Lane>, NetworkError> {
         let mut out = Vec::new();
         let mut cur = target.id.clone();
         while let Some(next) = links.get(&cur) {
-            if next.len() != 1 {
-                return Err(err(
-                    net_file,
-                    format!("lane '{cur}' branches; expected one lane chain for the target traffic"),
-                ));
-            }
-            cur = next[0].clone();
+            let Some(next) = chain_link(net_file, net, &cur, next, downstream)? else {
+                break;
+            };
+            cur = next;
             if out.iter().any(|l: &Lane| l.id == cur) || cur == target.id {
                 return Err(err(net_file, format!("lane chain loops at '{cur}'")));
             }
@@ -272,12 +334,54 @@ fn target_chain(net_file: &Path, net: &NetFile, target: &Lane) -> Result<(Vec<La
         }
         Ok(out)
     };
-    let mut chain = walk(&net.predecessors)?;
+    let mut chain = walk(&net.predecessors, false)?;
     chain.reverse();
     let target_index = chain.len();
     chain.push(target.clone());
-    chain.extend(walk(&net.successors)?);
+    chain.extend(walk(&net.successors, true)?);
     Ok((chain, target_index))
+}
+
+/// The lane the target chain goes on to from `cur` (downstream, else
+/// upstream) among the lanes `links` names: the one car lane, else the one
+/// SUMO connects straight on (a lane that also leads to an exit, or is joined
+/// by a lane from the side); `None` where no car lane goes on.
+fn chain_link(
+    net_file: &Path,
+    net: &NetFile,
+    cur: &str,
+    links: &[String],
+    downstream: bool,
+) -> Result<Option<String>, NetworkError> {
+    let cars: Vec<&String> = links
+        .iter()
+        .filter(|l| net.lanes.get(*l).is_none_or(|l| l.allows_cars))
+        .collect();
+    if cars.len() <= 1 {
+        return Ok(cars.first().map(|l| l.to_string()));
+    }
+    let straight: Vec<&&String> = cars
+        .iter()
+        .filter(|l| {
+            let pair = if downstream {
+                (cur.to_string(), l.to_string())
+            } else {
+                (l.to_string(), cur.to_string())
+            };
+            net.straight.contains(&pair)
+        })
+        .collect();
+    match straight.as_slice() {
+        [one] => Ok(Some(one.to_string())),
+        _ => Err(err(
+            net_file,
+            format!(
+                "lane '{cur}' {} {}, none of them (or more than one) straight on; expected one lane chain for the target traffic",
+                if downstream { "leads to" } else { "is entered from" },
+                cars.iter().map(|l| format!("'{l}'")).collect::<Vec<_>>().join(", ")
+            ),
+        )),
+    }
 }
 
 impl MergeNetwork {
@@ -286,7 +390,9 @@ impl MergeNetwork {
         let net = read_net(net_file)?;
         let ego = net.lane(net_file, ego_lane, "ego")?;
         let target = net.lane(net_file, target_lane, "target")?;
-        Self::build(net_file, &net, ego, target)
+        let mut merge = Self::build(net_file, &net, ego, target)?;
+        merge.check_lane_widths(&net)?;
+        Ok(merge)
     }
 
     /// Loads `net_file` for an ego driving `route` (edge ids): the merge is
@@ -307,7 +413,20 @@ impl MergeNetwork {
         merge.route = route.to_vec();
         merge.approach = approach;
         merge.merge_found_on_route = lanes.is_none();
+        merge.check_lane_widths(&net)?;
         Ok(merge)
+    }
+
+    /// The width check on the edges the episode uses (its route, the ego
+    /// lane's and the chain's), counting what was checked and skipped.
+    fn check_lane_widths(&mut self, net: &NetFile) -> Result<(), NetworkError> {
+        let mut edges: Vec<&str> = self.route.iter().map(String::as_str).collect();
+        edges.extend(self.chain.iter().chain([&self.ego_lane]).map(|l| l.edge.as_str()));
+        edges.extend(self.approach.iter().map(|l| l.edge.as_str()));
+        let (checked, skipped) = check_widths(&self.net_file, net, &edges)?;
+        self.lanes_checked = checked;
+        self.lanes_skipped = skipped;
+        Ok(())
     }
 
     fn build(net_file: &Path, net: &NetFile, ego: Lane, target: Lane) -> Result<Self, NetworkError> {
@@ -337,6 +456,8 @@ impl MergeNetwork {
             route: Vec::new(),
             approach: Vec::new(),
             merge_found_on_route: false,
+            lanes_checked: 0,
+            lanes_skipped: 0,
         })
     }
 
@@ -352,14 +473,51 @@ impl MergeNetwork {
     /// The ego's approach as a road-frame polyline `(s, d)`, m: the approach
     /// lanes' centre lines, then the ego lane's to its end (empty without `ego.route`).
     pub fn approach_path(&self) -> Vec<(f64, f64)> {
+        self.approach_vertices().into_iter().map(|v| v.at).collect()
+    }
+
+    /// [`Self::approach_path`] with the speed limit and half-width of the lane
+    /// each point starts a segment of (the junction between two lanes takes
+    /// the next lane's limit and the wider half-width).
+    pub fn approach_vertices(&self) -> Vec<PathVertex> {
         if self.route.is_empty() {
             return Vec::new();
         }
-        self.approach
+        let lanes: Vec<&Lane> = self.approach.iter().chain([&self.ego_lane]).collect();
+        let mut out = Vec::new();
+        for (i, l) in lanes.iter().enumerate() {
+            let next = lanes.get(i + 1).copied().unwrap_or(l);
+            for (k, &(x, y)) in l.shape.iter().enumerate() {
+                let last = k + 1 == l.shape.len();
+                out.push(PathVertex {
+                    at: self.frame.to_road(x, y),
+                    limit_mps: if last { next.speed_mps } else { l.speed_mps },
+                    half_width_m: if last {
+                        l.width_m.max(next.width_m) / 2.0
+                    } else {
+                        l.width_m / 2.0
+                    },
+                });
+            }
+        }
+        out
+    }
+
+    /// The length of the ego's approach along its lanes, from the route's
+    /// first lane's start to the ego lane's, m (0 without a route).
+    pub fn approach_length_m(&self) -> f64 {
+        let points = self
+            .approach
             .iter()
-            .chain([&self.ego_lane])
-            .flat_map(|l| l.shape.iter().map(|&(x, y)| self.frame.to_road(x, y)))
-            .collect()
+            .flat_map(|l| l.shape.iter().copied())
+            .chain(self.ego_lane.shape.first().copied());
+        shape_length(&points.collect::<Vec<_>>())
+    }
+
+    /// The ego lane's first point in the road frame `(s, d)`, m: where its approach ends.
+    pub fn ego_lane_start(&self) -> (f64, f64) {
+        let (x, y) = self.ego_lane.shape[0];
+        self.frame.to_road(x, y)
     }
 
     /// Length of the merge zone (the ego lane), m.

@@ -54,8 +54,10 @@ pub(super) fn check_route(file: &Path, net: &NetFile, route: &[String]) -> Resul
 /// route that ends beside a lane of its edge that continues.
 pub(super) fn find_merge(file: &Path, net: &NetFile, route: &[String]) -> Result<(Lane, Lane), NetworkError> {
     let continues = |l: &Lane| net.successors.get(&l.id).is_some_and(|s| !s.is_empty());
+    // Only car lanes: a sidewalk or a bike lane that ends is no merge.
+    let car_lanes = |edge| -> Vec<&Lane> { lanes_of(net, edge).into_iter().filter(|l| l.allows_cars).collect() };
     for edge in route {
-        let lanes = lanes_of(net, edge);
+        let lanes = car_lanes(edge);
         for ego in lanes.iter().filter(|l| !continues(l)) {
             let beside = lanes
                 .iter()

@@ -1,5 +1,7 @@
 //! Files appear whole or not at all: written to a temporary file in the target's
-//! folder, then renamed over the target.
+//! folder, then renamed over the target. A stream is written as it goes: a
+//! character device (`/dev/null`, a terminal) and `-` (standard output) have
+//! nothing to rename over.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -8,12 +10,36 @@ use std::path::{Path, PathBuf};
 /// Dropped without commit, nothing is left behind.
 pub struct AtomicFile {
     target: PathBuf,
-    temp: tempfile::NamedTempFile,
+    sink: Sink,
 }
+
+/// Where the bytes go until the commit.
+enum Sink {
+    /// A temporary file beside the target.
+    Temp(tempfile::NamedTempFile),
+    /// The target itself, a character device.
+    Device(std::fs::File),
+    /// Standard output (`-`).
+    Stdout(std::io::Stdout),
+}
+
+pub use crate::files::{is_stream, STDOUT};
 
 impl AtomicFile {
     /// Starts writing `target` (its folder must exist).
     pub fn create(target: &Path) -> std::io::Result<Self> {
+        if target.as_os_str() == STDOUT {
+            return Ok(Self {
+                target: target.to_path_buf(),
+                sink: Sink::Stdout(std::io::stdout()),
+            });
+        }
+        if is_stream(target) {
+            return Ok(Self {
+                target: target.to_path_buf(),
+                sink: Sink::Device(std::fs::OpenOptions::new().write(true).open(target)?),
+            });
+        }
         let dir = match target.parent() {
             Some(p) if !p.as_os_str().is_empty() => p,
             _ => Path::new("."),
@@ -37,19 +63,29 @@ impl AtomicFile {
         let temp = builder.tempfile_in(dir)?;
         Ok(Self {
             target: target.to_path_buf(),
-            temp,
+            sink: Sink::Temp(temp),
         })
     }
 
-    /// The temporary file's path (for writers that want a path, such as SUMO).
+    /// The temporary file's path (for writers that want a path, such as SUMO;
+    /// a stream's own path, `/dev/stdout` for `-`).
     pub fn temp_path(&self) -> &Path {
-        self.temp.path()
+        match &self.sink {
+            Sink::Temp(t) => t.path(),
+            Sink::Device(_) => &self.target,
+            Sink::Stdout(_) => Path::new("/dev/stdout"),
+        }
     }
 
-    /// Renames the temporary file over the target.
-    pub fn commit(self) -> std::io::Result<()> {
-        self.temp.as_file().sync_all()?;
-        self.temp.persist(&self.target).map(|_| ()).map_err(|e| e.error)
+    /// Renames the temporary file over the target (a stream: flushes it).
+    pub fn commit(mut self) -> std::io::Result<()> {
+        match self.sink {
+            Sink::Temp(temp) => {
+                temp.as_file().sync_all()?;
+                temp.persist(&self.target).map(|_| ()).map_err(|e| e.error)
+            }
+            _ => self.flush(),
+        }
     }
 }
 
@@ -91,10 +127,18 @@ impl OutputSet {
 
 impl Write for AtomicFile {
     fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
-        self.temp.write(buf)
+        match &mut self.sink {
+            Sink::Temp(t) => t.write(buf),
+            Sink::Device(f) => f.write(buf),
+            Sink::Stdout(o) => o.write(buf),
+        }
     }
     fn flush(&mut self) -> std::io::Result<()> {
-        self.temp.flush()
+        match &mut self.sink {
+            Sink::Temp(t) => t.flush(),
+            Sink::Device(f) => f.flush(),
+            Sink::Stdout(o) => o.flush(),
+        }
     }
 }
 
@@ -116,6 +160,23 @@ mod tests {
         f.write_all(b"whole").expect("write");
         f.commit().expect("commit");
         assert_eq!(std::fs::read_to_string(&target).expect("read"), "whole");
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_character_device_is_written_in_place_and_never_renamed_over() {
+        let null = Path::new("/dev/null");
+        assert!(is_stream(null) && is_stream(Path::new("-")));
+        let mut f = AtomicFile::create(null).expect("create");
+        assert_eq!(f.temp_path(), null);
+        f.write_all(b"row\n").expect("write");
+        f.commit().expect("commit");
+        use std::os::unix::fs::FileTypeExt;
+        assert!(
+            std::fs::metadata(null).expect("meta").file_type().is_char_device(),
+            "still the device"
+        );
+        assert!(!is_stream(&std::env::temp_dir()), "a folder is no stream");
     }
 
     /// The process's umask as Linux reports it (`Umask:` in /proc/self/status).

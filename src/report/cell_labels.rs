@@ -78,6 +78,7 @@ mod tests {
             merged: 1,
             timeouts: 0,
             collisions: 0,
+            off_road: 0,
             errors: 0,
             mean_merge_s: None,
             sd_merge_s: None,

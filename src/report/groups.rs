@@ -97,6 +97,8 @@ pub struct Group {
     pub timeouts_unyielded: usize,
     /// Episodes that ended in a collision.
     pub collisions: usize,
+    /// Episodes in which the ego left the road.
+    pub off_road: usize,
     /// Contacts the own check counted, summed.
     pub collisions_own: u64,
     /// Collisions SUMO reported, summed.
@@ -131,6 +133,7 @@ pub fn groups(rows: &[EpisodeRow], keys: &[GroupKey]) -> Vec<Group> {
                 g.timeouts_unyielded += usize::from(r.cars_yielded == 0);
             }
             Outcome::Collision => g.collisions += 1,
+            Outcome::OffRoad => g.off_road += 1,
             Outcome::Error => g.errors += 1,
         }
         g.collisions_own += u64::from(r.collisions_own);
@@ -153,13 +156,13 @@ pub fn markdown(keys: &[GroupKey], groups: &[Group]) -> String {
     let _ = writeln!(out, "\n### Outcomes by {}\n", names.join(", "));
     let _ = writeln!(
         out,
-        "| {} | Episodes | Merged | Collisions (episodes / own / SUMO) | Timeouts | Timeouts, no car yielded | Errors | Max stall (s) | Stalls > {STALL_LIMIT_S} s | Mean merge (s) | Imposed braking {} m/s² |",
+        "| {} | Episodes | Merged | Collisions (episodes / own / SUMO) | Off road | Timeouts | Timeouts, no car yielded | Errors | Max stall (s) | Stalls > {STALL_LIMIT_S} s | Mean merge (s) | Imposed braking {} m/s² |",
         names.join(" | "),
         IMPOSED_THRESHOLDS.map(|(label, _, _)| label).join(" / ")
     );
     let _ = writeln!(
         out,
-        "|{}---|---|---|---|---|---|---|---|---|---|",
+        "|{}---|---|---|---|---|---|---|---|---|---|---|",
         "---|".repeat(keys.len())
     );
     for g in groups {
@@ -176,13 +179,14 @@ pub fn markdown(keys: &[GroupKey], groups: &[Group]) -> String {
         };
         let _ = writeln!(
             out,
-            "| {} | {} | {:.1} % | {} / {} / {} | {} | {} | {} | {:.1} | {} | {mean} | {imposed} |",
+            "| {} | {} | {:.1} % | {} / {} / {} | {} | {} | {} | {} | {:.1} | {} | {mean} | {imposed} |",
             g.key.join(" | "),
             g.episodes,
             100.0 * g.merged as f64 / g.episodes.max(1) as f64,
             g.collisions,
             g.collisions_own,
             g.collisions_sumo,
+            g.off_road,
             g.timeouts,
             g.timeouts_unyielded,
             g.errors,
@@ -231,7 +235,7 @@ mod tests {
         assert_eq!((g[0].collisions, g[0].collisions_own), (1, 1));
         let md = markdown(&[GroupKey::parse("regime")], &g);
         assert!(
-            md.contains("| paper | 3 | 33.3 % | 0 / 0 / 0 | 2 | 1 | 0 | 3.5 | 1 | 10.0 | 66.7 / 33.3 / 33.3 % |"),
+            md.contains("| paper | 3 | 33.3 % | 0 / 0 / 0 | 0 | 2 | 1 | 0 | 3.5 | 1 | 10.0 | 66.7 / 33.3 / 33.3 % |"),
             "{md}"
         );
         assert!(

@@ -44,7 +44,7 @@ pub struct EpisodeRow {
     pub yield_range_m: String,
     /// Block-mode IDM `s0`, m / `T`, s / `a_max`, m/s² (`s0:T:a`).
     pub block_idm: String,
-    /// merged | collision | timeout | error.
+    /// merged | collision | off_road | timeout | error.
     pub outcome: Outcome,
     /// Merge time, s (empty unless merged; written to 0.1 s, the step).
     #[serde(with = "decimals_1")]
@@ -66,6 +66,10 @@ pub struct EpisodeRow {
     /// body over the marking whatever its policy is doing (written to 0.1 s).
     #[serde(with = "decimals_1", default)]
     pub straddle_stand_s: Option<f64>,
+    /// The largest distance of the ego's centre from its route's lanes while
+    /// it followed its approach (`ego.route`), m (empty without one; written to 1 mm).
+    #[serde(with = "decimals_3", default)]
+    pub approach_max_dev_m: Option<f64>,
     /// Minimum time-to-collision between the ego and the nearest target-lane car
     /// ahead or behind once the ego's body reaches over the marking, s (closing
     /// only; empty if never closing). Written to 1 ms like the metrics below.
@@ -182,6 +186,7 @@ impl EpisodeRow {
             sim_steps: r.sim_steps,
             straddle_stall_s: Some(r.straddle_stall_s),
             straddle_stand_s: Some(r.straddle_stand_s),
+            approach_max_dev_m: r.approach_max_dev_m,
             min_ttc_s: r.metrics.min_ttc_s,
             min_headway_s: r.metrics.min_headway_s,
             merged_headway_s: r.metrics.merged_headway_s,
@@ -212,6 +217,43 @@ impl EpisodeRow {
         }
     }
 
+    /// Whether `other` describes the same job: scenario, case, seed and seed
+    /// set, policy, depth, interaction, the traffic's and the threshold
+    /// model's configured values, the version and the configuration's
+    /// fingerprint (the result columns aside).
+    pub fn describes_the_same(&self, other: &EpisodeRow) -> bool {
+        fn describe(r: &EpisodeRow) -> String {
+            format!(
+                "{:?}",
+                (
+                    (
+                        &r.scenario,
+                        &r.case,
+                        r.seed,
+                        &r.seed_set,
+                        r.policy,
+                        r.depth,
+                        r.interaction
+                    ),
+                    (
+                        r.gap_mean_m.to_bits(),
+                        r.gap_noise_m.to_bits(),
+                        r.traffic_speed_mps.to_bits(),
+                        r.traffic_model
+                    ),
+                    (
+                        &r.reaction_range_m,
+                        &r.yield_range_m,
+                        &r.block_idm,
+                        &r.densemerge_version,
+                        &r.config
+                    ),
+                )
+            )
+        }
+        describe(self) == describe(other)
+    }
+
     /// The first number column that is not finite (NaN or infinite), with its value.
     pub fn first_non_finite(&self) -> Option<(&'static str, f64)> {
         [
@@ -226,6 +268,7 @@ impl EpisodeRow {
             ("wall_control_us", self.wall_control_us),
             ("wall_replan_p50_us", self.wall_replan_p50_us),
             ("wall_replan_p99_us", self.wall_replan_p99_us),
+            ("approach_max_dev_m", self.approach_max_dev_m),
             ("min_ttc_s", self.min_ttc_s),
             ("min_headway_s", self.min_headway_s),
             ("rear_max_decel_mps2", self.rear_max_decel_mps2),

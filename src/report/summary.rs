@@ -26,6 +26,8 @@ pub struct Cell {
     pub timeouts: usize,
     /// Collisions.
     pub collisions: usize,
+    /// Episodes in which the ego left the road.
+    pub off_road: usize,
     /// Errors.
     pub errors: usize,
     /// Mean merge time of the merged episodes, s.
@@ -121,6 +123,7 @@ pub fn cells(rows: &[EpisodeRow]) -> Vec<Cell> {
                 merged: count(Outcome::Merged),
                 timeouts: count(Outcome::Timeout),
                 collisions: count(Outcome::Collision),
+                off_road: count(Outcome::OffRoad),
                 errors: count(Outcome::Error),
                 mean_merge_s: mean(&times),
                 sd_merge_s: sd(&times),

@@ -231,13 +231,13 @@ fn outcomes(out: &mut String, cells: &[Cell]) {
     let _ = writeln!(out, "\n### Outcomes\n");
     let _ = writeln!(
         out,
-        "| Scenario | Policy | Depth | Gap | Episodes | Success | Timeouts | Collisions | Errors | Merge time (s) | Min distance (m) |"
+        "| Scenario | Policy | Depth | Gap | Episodes | Success | Timeouts | Collisions | Off road | Errors | Merge time (s) | Min distance (m) |"
     );
-    let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|---|---|---|");
     for c in cells {
         let _ = writeln!(
             out,
-            "| {} | {} | {} | {} | {} | {:.0} % | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {:.0} % | {} | {} | {} | {} | {} | {} |",
             c.scenario,
             c.policy,
             c.depth,
@@ -246,6 +246,7 @@ fn outcomes(out: &mut String, cells: &[Cell]) {
             100.0 * c.success_rate(),
             c.timeouts,
             c.collisions,
+            c.off_road,
             c.errors,
             match (c.mean_merge_s, c.sd_merge_s) {
                 (Some(m), Some(s)) => format!("{m:.1} ± {s:.1} sd"),

@@ -35,8 +35,9 @@ pub struct RawScenario {
     pub step_s: f64,
     /// Range within which the ego sees target-lane cars, m (centre to centre along s).
     pub sensing_range_m: f64,
-    /// Length of the merge zone the network must have, m.
-    pub merge_zone_m: f64,
+    /// Length of the merge zone the network must have, m (absent: the
+    /// network's, to 0.1 m).
+    pub merge_zone_m: Option<f64>,
     /// `[network]`: the SUMO files and lanes.
     pub network: NetworkSpec,
     /// `[traffic]`: the target-lane queue.
@@ -67,7 +68,7 @@ impl Default for RawScenario {
             timeout_s: 120.0,
             step_s: 0.1,
             sensing_range_m: 50.0,
-            merge_zone_m: 200.0,
+            merge_zone_m: None,
             network: NetworkSpec::default(),
             traffic: TrafficSpec::default(),
             ego: EgoSpec::default(),

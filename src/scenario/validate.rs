@@ -57,11 +57,13 @@ pub(super) fn validate_on(
 /// `raw`, its sections already checked, fitted to `network` and made a `Scenario`.
 fn on_network(
     file: &Path,
-    raw: RawScenario,
+    mut raw: RawScenario,
     network: &MergeNetwork,
     sumocfg_fnv: u64,
 ) -> Result<Scenario, ScenarioError> {
+    fill_from_network(&mut raw, network);
     check_network_fit(&raw, network).map_err(|e| invalid(file, e))?;
+    let merge_zone_m = raw.merge_zone_m.unwrap_or_else(|| network.merge_zone_m());
     let sumocfg = file.parent().unwrap_or(Path::new(".")).join(&raw.network.sumocfg);
     let route_files = route_files(file, &raw.traffic.route_files).map_err(|e| invalid(file, e))?;
     let name = raw.name.clone().unwrap_or_else(|| {
@@ -78,7 +80,7 @@ fn on_network(
         timeout_s: raw.timeout_s,
         step_s: raw.step_s,
         sensing_range_m: raw.sensing_range_m,
-        merge_zone_m: raw.merge_zone_m,
+        merge_zone_m,
         sumocfg,
         route_files,
         network: network.clone(),
@@ -167,21 +169,78 @@ fn check_top_level(raw: &RawScenario) -> Result<(), ParamError> {
         ));
     }
     in_range("sensing_range_m", raw.sensing_range_m, 5.0, 500.0)?;
-    positive("merge_zone_m", raw.merge_zone_m)
+    raw.merge_zone_m.map_or(Ok(()), |z| positive("merge_zone_m", z))
+}
+
+/// What a scenario leaves to its network, filled in from it (so that the
+/// fingerprint names it): the merge zone's length, to 0.1 m; with SUMO's own
+/// demand, an ego top speed left at its default raised to
+/// [`ROUTE_EGO_SPEED_FACTOR`] × its lanes' fastest limit; and ego
+/// intentions left at their defaults (made for 3.7 m lanes) fitted to other
+/// lane widths ([`fitted_intentions`]).
+fn fill_from_network(raw: &mut RawScenario, network: &MergeNetwork) {
+    if raw.merge_zone_m.is_none() {
+        raw.merge_zone_m = Some((network.merge_zone_m() * 10.0).round() / 10.0);
+    }
+    let default_speed = crate::vehicle::bicycle::BicycleParams::default().max_speed_mps;
+    if raw.traffic.from_routes() && raw.ego.bicycle.max_speed_mps == default_speed {
+        let fastest = network
+            .approach
+            .iter()
+            .chain([&network.ego_lane, network.target_lane()])
+            .map(|l| l.speed_mps)
+            .filter(|v| v.is_finite())
+            .fold(0.0, f64::max);
+        let v = (fastest * ROUTE_EGO_SPEED_FACTOR * 100.0).round() / 100.0;
+        raw.ego.bicycle.max_speed_mps = v.max(default_speed);
+    }
+    let (ego_w, target_w) = (network.ego_lane.width_m, network.target_lane().width_m);
+    let default_lanes =
+        (ego_w - DEFAULT_INTENTION_LANE_M).abs() < 1e-9 && (target_w - DEFAULT_INTENTION_LANE_M).abs() < 1e-9;
+    if !default_lanes && raw.planner.intentions == PlannerParams::default().intentions {
+        raw.planner.intentions = fitted_intentions(ego_w, target_w, raw.ego.width_m, raw.traffic.car_width_m);
+    }
+}
+
+/// With SUMO's own demand, an ego whose top speed is left at its default may
+/// drive this much above the fastest speed limit of its lanes (SUMO's cars
+/// drive by their speed factor, up to about this much above the limit).
+const ROUTE_EGO_SPEED_FACTOR: f64 = 1.2;
+
+/// The lane width the default intentions are made for, m (the bundled networks').
+const DEFAULT_INTENTION_LANE_M: f64 = 3.7;
+
+/// The default intentions' lateral targets fitted to the lanes, to the
+/// millimetre (offsets from the marking, m; the gains are the defaults'):
+/// hold and commit on the ego and target lane centres, nudge with the ego's
+/// side 0.95 m into its lane's outer half, probe with its side 0.15 m short of
+/// a centred target-lane car (`ego_width_m`, `car_width_m`). At 3.7 m lanes
+/// and 1.9 m cars these are the defaults.
+pub fn fitted_intentions(
+    ego_lane_m: f64,
+    target_lane_m: f64,
+    ego_width_m: f64,
+    car_width_m: f64,
+) -> Vec<crate::planner::params::IntentionSpec> {
+    let mm = |x: f64| (x * 1000.0).round() / 1000.0;
+    let targets = [
+        -ego_lane_m / 2.0,
+        -ego_lane_m / 2.0 + 0.95,
+        target_lane_m / 2.0 - car_width_m / 2.0 - ego_width_m / 2.0 - 0.15,
+        target_lane_m / 2.0,
+    ];
+    PlannerParams::default()
+        .intentions
+        .into_iter()
+        .zip(targets)
+        .map(|(mut i, d)| {
+            i.lateral_d_m = mm(d);
+            i
+        })
+        .collect()
 }
 
 fn check_ego_against_traffic(raw: &RawScenario) -> Result<(), ParamError> {
-    let (e, t) = (&raw.ego, &raw.traffic);
-    if e.bicycle.max_speed_mps < t.speed_mps {
-        return Err(ParamError::new(
-            "ego.max_speed_mps",
-            format!(
-                "expected at least traffic.speed_mps = {}, got {}",
-                t.speed_mps, e.bicycle.max_speed_mps
-            ),
-        ));
-    }
-    in_range("ego.start_offset_m", e.start_offset_m, 0.0, raw.merge_zone_m / 2.0)?;
     check_ego_route(raw)
 }
 
@@ -220,9 +279,6 @@ fn check_ego_route(raw: &RawScenario) -> Result<(), ParamError> {
             "expected none with ego.route: the ego departs at ego.depart_pos_m on the route's first edge",
         ));
     }
-    if let Some(v) = e.depart_speed_mps {
-        in_range("ego.depart_speed_mps", v, 0.0, e.bicycle.max_speed_mps)?;
-    }
     Ok(())
 }
 
@@ -231,6 +287,22 @@ fn check_ego_route(raw: &RawScenario) -> Result<(), ParamError> {
 /// concern only: route-file demand enters where SUMO's routes start).
 fn check_network_fit(raw: &RawScenario, network: &MergeNetwork) -> Result<(), ParamError> {
     let net_file = network.net_file.display();
+    let (e, t) = (&raw.ego, &raw.traffic);
+    // The ego starts at traffic.speed_mps unless it departs on a route (then
+    // at ego.depart_speed_mps); SUMO's own demand has no queue speed to keep up with.
+    let starts_at_traffic_speed = e.route.is_empty() || !t.from_routes();
+    if starts_at_traffic_speed && e.bicycle.max_speed_mps < t.speed_mps {
+        return Err(ParamError::new(
+            "ego.max_speed_mps",
+            format!(
+                "expected at least traffic.speed_mps = {}, got {}",
+                t.speed_mps, e.bicycle.max_speed_mps
+            ),
+        ));
+    }
+    if let Some(v) = e.depart_speed_mps {
+        in_range("ego.depart_speed_mps", v, 0.0, e.bicycle.max_speed_mps)?;
+    }
     if !raw.ego.route.is_empty() {
         let first = network.approach.first().unwrap_or(&network.ego_lane);
         let pos = raw.ego.depart_pos_m.unwrap_or(raw.ego.length_m);
@@ -244,16 +316,17 @@ fn check_network_fit(raw: &RawScenario, network: &MergeNetwork) -> Result<(), Pa
             ));
         }
     }
-    if (network.merge_zone_m() - raw.merge_zone_m).abs() > 0.5 {
+    let zone = raw.merge_zone_m.unwrap_or_else(|| network.merge_zone_m());
+    if (network.merge_zone_m() - zone).abs() > 0.5 {
         return Err(ParamError::new(
             "merge_zone_m",
             format!(
-                "expected the network's merge zone of {:.1} m ({net_file}), got {}",
+                "expected the network's merge zone of {:.1} m ({net_file}; or leave the key out to take it), got {zone}",
                 network.merge_zone_m(),
-                raw.merge_zone_m
             ),
         ));
     }
+    in_range("ego.start_offset_m", raw.ego.start_offset_m, 0.0, zone / 2.0)?;
     let t = &raw.traffic;
     if t.from_routes() {
         // SUMO's own demand enters where its routes start; nothing to hold.

@@ -202,6 +202,15 @@ pub fn command_line(opts: &SumoOptions, route_file: &std::path::Path) -> Result<
     Ok(args)
 }
 
+/// SUMO options every episode runs with, passed on the command line so that a
+/// user's own `.sumocfg` cannot leave them out (docs/reference.md#sumo-configuration).
+pub const REQUIRED_OPTIONS: [(&str, &str); 4] = [
+    ("collision.action", "warn"),
+    ("collision.mingap-factor", "0"),
+    ("collision.check-junctions", "true"),
+    ("time-to-teleport", "-1"),
+];
+
 pub(super) fn sumo_args(
     opts: &SumoOptions,
     route_file: &std::path::Path,
@@ -231,6 +240,14 @@ pub(super) fn sumo_args(
         "--no-step-log".into(),
         "true".into(),
     ];
+    // What the episode relies on, whatever the user's .sumocfg says (the
+    // command line overrides it): collisions detected and kept (warned, not
+    // teleported away; on junctions too, at zero gap), no vehicle teleported.
+    args.extend(
+        REQUIRED_OPTIONS
+            .iter()
+            .flat_map(|(k, v)| [format!("--{k}"), v.to_string()]),
+    );
     if let Some(g) = &opts.gui {
         let delay_ms = g.delay_ms.unwrap_or(opts.step_s * 1000.0);
         args.extend(["--start".to_string(), "--window-size".into(), "1280,800".into()]);
@@ -255,6 +272,10 @@ pub(super) fn sumo_args(
     if let Some(fcd) = &opts.fcd_output {
         args.push("--fcd-output".into());
         args.push(fcd.to_string_lossy().into_owned());
+        if opts.ego_depart_s > 0.0 {
+            // The warm-up is no part of the episode.
+            args.extend(["--device.fcd.begin".to_string(), format!("{}", opts.ego_depart_s)]);
+        }
     }
     if let Some(trips) = &opts.tripinfo_output {
         // The episode ends before the traffic arrives: unfinished trips too.
@@ -374,6 +395,13 @@ mod tests {
         assert_eq!(value_of(&args, "--route-files"), Some("/tmp/ep/routes.rou.xml"));
         assert_eq!(value_of(&args, "--step-length"), Some("0.1"));
         assert_eq!(value_of(&args, "--seed"), Some("7"));
+        for (option, value) in REQUIRED_OPTIONS {
+            assert_eq!(
+                value_of(&args, &format!("--{option}")),
+                Some(value),
+                "whatever the .sumocfg says"
+            );
+        }
         for absent in [
             "--route-steps",
             "--lateral-resolution",
@@ -394,6 +422,7 @@ mod tests {
             collision_output: Some(PathBuf::from("out/col.xml")),
             lateral_resolution_m: Some(0.8),
             car_following: Default::default(),
+            ego_depart_s: 157.0,
             ..options()
         };
         let route = std::path::Path::new("ep.rou.xml");
@@ -410,6 +439,11 @@ mod tests {
         );
         assert_eq!(value_of(&args, "--lateral-resolution"), Some("0.8"));
         assert_eq!(value_of(&args, "--fcd-output"), Some("out/fcd.xml"));
+        assert_eq!(
+            value_of(&args, "--device.fcd.begin"),
+            Some("157"),
+            "no warm-up in the FCD"
+        );
         assert_eq!(value_of(&args, "--tripinfo-output"), Some("out/trips.xml"));
         assert_eq!(value_of(&args, "--tripinfo-output.write-unfinished"), Some("true"));
         assert_eq!(value_of(&args, "--collision-output"), Some("out/col.xml"));

@@ -129,6 +129,22 @@ impl TrafficSpec {
         // SUMO rounds speeds to 0.01 m/s in its inputs; a queue must move.
         in_range("speed_mps", self.speed_mps, 0.1, 70.0)?;
         leader::validate(self.speed_mps, &self.leader_profile, self.leader_wave)?;
+        in_range("car_length_m", self.car_length_m, 1.0, 20.0)?;
+        in_range("car_width_m", self.car_width_m, 0.5, 3.5)?;
+        in_range("idm_min_gap_m", self.idm_min_gap_m, 0.0, 10.0)?;
+        positive("idm_accel_mps2", self.idm_accel_mps2)?;
+        positive("idm_decel_mps2", self.idm_decel_mps2)?;
+        in_range("idm_delta", self.idm_delta, 1.0, 10.0)?;
+        if self.from_routes() {
+            // No queue: its speeds and gaps are not held against each other.
+            return positive("desired_speed_mps", self.desired_speed_mps);
+        }
+        self.validate_queue()
+    }
+
+    /// The checks that only the built-in queue needs: its desired speed above
+    /// its fastest speed, its smallest gap holdable at its speed.
+    fn validate_queue(&self) -> Result<(), ParamError> {
         let fastest = self.leader_speed().max_speed_mps();
         if !(self.desired_speed_mps.is_finite() && self.desired_speed_mps > fastest) {
             return Err(ParamError::new(
@@ -139,12 +155,6 @@ impl TrafficSpec {
                 ),
             ));
         }
-        in_range("car_length_m", self.car_length_m, 1.0, 20.0)?;
-        in_range("car_width_m", self.car_width_m, 0.5, 3.5)?;
-        in_range("idm_min_gap_m", self.idm_min_gap_m, 0.0, 10.0)?;
-        positive("idm_accel_mps2", self.idm_accel_mps2)?;
-        positive("idm_decel_mps2", self.idm_decel_mps2)?;
-        in_range("idm_delta", self.idm_delta, 1.0, 10.0)?;
         let smallest_gap = self.gap_mean_m - self.gap_noise_m;
         let idm = traffic_idm(self, self.desired_speed_mps, 1.0);
         if equilibrium_headway_s(&idm, self.speed_mps, smallest_gap).is_none() {

@@ -121,15 +121,45 @@ impl BicycleParams {
         BicycleState {
             x_m: pose.x,
             y_m: pose.y,
-            heading_rad: pose.z,
+            heading_rad: wrap_pi(pose.z),
             speed_mps: speed_at(h),
             steer_rad: applied.steer_rad,
         }
     }
 }
 
+/// `heading_rad` within (−π, π], rad (a car round a loop ramp turns more
+/// than a half turn; policies read its heading relative to the road). Left
+/// as it is when already there.
+pub fn wrap_pi(heading_rad: f64) -> f64 {
+    use std::f64::consts::{PI, TAU};
+    if heading_rad > PI {
+        heading_rad - TAU * ((heading_rad - PI) / TAU).ceil()
+    } else if heading_rad <= -PI {
+        heading_rad + TAU * ((-PI - heading_rad) / TAU).floor().max(0.0) + TAU
+    } else {
+        heading_rad
+    }
+}
+
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn headings_are_kept_within_a_half_turn_either_way() {
+        use std::f64::consts::PI;
+        for (h, want) in [
+            (0.1, 0.1),
+            (PI, PI),
+            (-PI, PI),
+            (-6.26, -6.26 + 2.0 * PI),
+            (7.0, 7.0 - 2.0 * PI),
+            (-10.0, -10.0 + 4.0 * PI),
+        ] {
+            assert!((super::wrap_pi(h) - want).abs() < 1e-12, "{h} -> {}", super::wrap_pi(h));
+        }
+        assert_eq!(super::wrap_pi(0.3), 0.3, "unchanged within the half turn");
+    }
+
     use super::*;
 
     #[test]
@@ -217,7 +247,10 @@ mod tests {
             assert!((r - radius).abs() < 1e-4, "r = {r}, R = {radius}");
         }
         let expected_heading = 4.0 * 20.0 / p.lr_m * beta.sin();
-        assert!((s.heading_rad - expected_heading).abs() < 1e-9);
+        assert!(
+            wrap_pi(s.heading_rad - expected_heading).abs() < 1e-9,
+            "the heading, within a half turn"
+        );
     }
 
     #[test]
