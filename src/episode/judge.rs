@@ -20,14 +20,26 @@ pub struct Verdict {
     pub off_road: bool,
 }
 
-/// Judges the ego's `body` against the observed `cars` and the ego lane's end at `lane_end_s_m`.
-pub fn judge(body: &EgoBody, cars: &[CarState], lane_end_s_m: f64) -> Verdict {
+/// A car whose heading differs from the road's by less than this is judged as
+/// its box along the road, rad (the target lane's cars; a car on a ramp or
+/// a curve's chord is judged at its own heading).
+pub const ALIGNED_RAD: f64 = 0.01;
+
+/// Judges the ego's `body` against the observed `cars` (`headings[i]`: the
+/// road-frame heading of `cars[i]`, rad; missing: along the road) and the ego
+/// lane's end at `lane_end_s_m`.
+pub fn judge(body: &EgoBody, cars: &[CarState], headings: &[f64], lane_end_s_m: f64) -> Verdict {
     let mut contacts = 0u32;
     let mut min_distance_m = f64::INFINITY;
-    for c in cars {
-        let dist = body.distance_to(&car_box(c.s_m, c.d_m, c.length_m, c.width_m));
+    for (i, c) in cars.iter().enumerate() {
+        let mut b = car_box(c.s_m, c.d_m, c.length_m, c.width_m);
+        if let Some(&h) = headings.get(i).filter(|h| h.abs() >= ALIGNED_RAD) {
+            b.heading_rad = h;
+        }
+        let dist = body.distance_to(&b);
         min_distance_m = min_distance_m.min(dist);
         if dist == 0.0 {
+            eprintln!("DBGCONTACT {:?} box {:?} ego {:?}", c, b, body.corners());
             contacts += 1;
         }
     }
@@ -71,14 +83,31 @@ mod tests {
     #[test]
     fn a_car_in_contact_and_the_lane_end_each_count_once() {
         let cars = [car_at(1, 50.0), car_at(2, 70.0)];
-        let v = judge(&ego(51.0, 0.5), &cars, 200.0);
+        let v = judge(&ego(51.0, 0.5), &cars, &[], 200.0);
         assert_eq!((v.contacts, v.min_distance_m, v.merged), (1, 0.0, false));
-        let wall = judge(&ego(198.5, -1.85), &[], 200.0);
+        let wall = judge(&ego(198.5, -1.85), &[], &[], 200.0);
         assert_eq!((wall.contacts, wall.min_distance_m), (1, f64::INFINITY));
-        let clear = judge(&ego(60.0, -1.85), &cars, 200.0);
+        let clear = judge(&ego(60.0, -1.85), &cars, &[], 200.0);
         assert_eq!(clear.contacts, 0);
         // 5.2 m between bumpers, 1.8 m between the sides: the corners' distance.
         assert!((clear.min_distance_m - 5.2f64.hypot(1.8)).abs() < 1e-9);
+    }
+
+    /// Two cars side by side on a two-lane ramp at 30°, 0.3 m apart: at its
+    /// own heading the other car is 0.3 m away; drawn along the road its box
+    /// would overlap the ego's.
+    #[test]
+    fn a_car_on_a_ramp_is_judged_at_its_own_heading() {
+        let h = 30f64.to_radians();
+        let body = EgoBody::new(0.0, -20.0, h, 4.8, 1.9);
+        let beside = CarState {
+            d_m: -20.0 + 2.2 * h.cos(),
+            ..car_at(1, -2.2 * h.sin())
+        };
+        let yawed = judge(&body, &[beside], &[h], 200.0);
+        assert_eq!(yawed.contacts, 0);
+        assert!((yawed.min_distance_m - 0.3).abs() < 1e-9, "{}", yawed.min_distance_m);
+        assert_eq!(judge(&body, &[beside], &[], 200.0).contacts, 1, "drawn along the road");
     }
 
     #[test]

@@ -72,6 +72,11 @@ pub struct MetricStep<'a> {
     pub rear: Option<(CarId, Mode)>,
     /// The traffic's own speed now, m/s (`None`: not known).
     pub reference_speed_mps: Option<f64>,
+    /// The ego's turn over the step, rad, where the episode knows it better
+    /// than the road frame's headings do (on its approach, in world
+    /// coordinates: far from a curved road the road frame's heading jumps at
+    /// the road's polyline corners); `None`: from the road-frame headings.
+    pub turn_rad: Option<f64>,
 }
 
 /// The hardest braking a car's own model is taken to command without the
@@ -170,7 +175,10 @@ impl MetricsAccumulator {
         if let Some((speed, heading, accel)) = self.last {
             let a = (e.speed_mps - speed) / s.dt_s;
             keep_max(&mut self.m.ego_max_jerk_mps3, ((a - accel) / s.dt_s).abs());
-            let yaw_rate = crate::vehicle::bicycle::wrap_pi(e.heading_rad - heading) / s.dt_s;
+            let turn = s
+                .turn_rad
+                .unwrap_or_else(|| crate::vehicle::bicycle::wrap_pi(e.heading_rad - heading));
+            let yaw_rate = turn / s.dt_s;
             keep_max(&mut self.m.ego_max_lat_accel_mps2, (e.speed_mps * yaw_rate).abs());
             self.last = Some((e.speed_mps, e.heading_rad, a));
         } else {
@@ -278,6 +286,7 @@ mod tests {
             cars,
             rear,
             reference_speed_mps: Some(5.0),
+            turn_rad: None,
         });
     }
 
@@ -340,6 +349,7 @@ mod tests {
             cars: &cars,
             rear: None,
             reference_speed_mps: None,
+            turn_rad: None,
         });
         assert_eq!(unknown.finish().traffic_delay_s, None);
     }

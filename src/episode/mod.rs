@@ -30,7 +30,7 @@ pub use lane_change_hold::cars_to_hold;
 pub use metrics::{EpisodeMetrics, MetricStep, MetricsAccumulator};
 pub use observer::{DecisionRecord, FnDecisionObserver, FnObserver, StepObserver, StepRecord};
 pub use outcome::Outcome;
-pub use road_area::{Approach, RoadArea, OFF_ROAD_TOLERANCE_M};
+pub use road_area::{Approach, CarOnPath, RoadArea, OFF_ROAD_TOLERANCE_M};
 pub use setup::EpisodeSetup;
 pub use unseen_ahead::{keep_behind_unseen_car_ahead, KEEP_BEHIND_M};
 
@@ -165,6 +165,13 @@ pub struct Episode<'a, 'd> {
     metrics: MetricsAccumulator,
     /// How far along its approach the ego is, m of arc length.
     approach_along_m: f64,
+    /// The ego in world coordinates while it follows its approach (the
+    /// approach is driven there: a ramp far from a curved road is not
+    /// distorted by the road frame), and whether this step does.
+    approach_world: Option<BicycleState>,
+    on_approach: bool,
+    /// The ego's turn over this step in world coordinates, rad, on the approach.
+    approach_turn_rad: Option<f64>,
     /// The largest distance from the approach's centre line while on it, m.
     approach_max_dev_m: Option<f64>,
 }
@@ -206,6 +213,9 @@ impl<'a, 'd> Episode<'a, 'd> {
             rear: None,
             metrics: MetricsAccumulator::new(),
             approach_along_m: setup.approach_start_m(),
+            approach_world: None,
+            on_approach: false,
+            approach_turn_rad: None,
             approach_max_dev_m: setup.approach.as_ref().map(|_| 0.0),
         };
         episode.meet_new_cars();
@@ -271,16 +281,13 @@ impl<'a, 'd> Episode<'a, 'd> {
             cars: visible,
             road: setup.road,
         };
-        let along = self.approach_along_m;
+        self.on_approach =
+            matches!(self.driver, EgoDriver::Rust(_)) && setup.approaching(&self.ego, self.approach_along_m);
         let (input, binding) = match &mut self.driver {
-            EgoDriver::Rust(_) if setup.approaching(&self.ego, along) => (
-                setup.approach.as_ref().map(|a| {
-                    let gains = crate::vehicle::tracking::TrackingGains::default();
-                    a.path
-                        .input(&setup.bike, &gains, &self.ego, along, setup.road.traffic_speed_mps)
-                }),
-                Some(APPROACH),
-            ),
+            EgoDriver::Rust(_) if self.on_approach => {
+                let world = *self.approach_world.get_or_insert_with(|| setup.world_state(&self.ego));
+                (self.approach_input(&world), Some(APPROACH))
+            }
             EgoDriver::Rust(policy) => {
                 let started = Instant::now();
                 let input = policy.act(&view);
@@ -324,14 +331,59 @@ impl<'a, 'd> Episode<'a, 'd> {
         (input, decided)
     }
 
-    /// Actuate: integrate a Rust-driven ego over the step and hand the simulator
-    /// its placement and the traffic overrides.
+    /// The approach follower's input for the ego at `world` (world
+    /// coordinates): its path at its speed law, behind any car ahead on it.
+    fn approach_input(&self, world: &BicycleState) -> Option<BicycleInput> {
+        let setup = self.setup;
+        let a = setup.approach.as_ref()?;
+        let along = self.approach_along_m;
+        let gains = crate::vehicle::tracking::TrackingGains::default();
+        let cap = setup.road.traffic_speed_mps;
+        let mut input = a.path.input(&setup.bike, &gains, world, along, cap);
+        let cars: Vec<CarOnPath> = self
+            .snapshot
+            .cars
+            .iter()
+            .map(|c| CarOnPath {
+                x_m: c.pose.x_m,
+                y_m: c.pose.y_m,
+                length_m: c.length_m,
+                speed_mps: c.speed_mps,
+            })
+            .collect();
+        let ego = (setup.ego_length_m, world.speed_mps);
+        input.accel_mps2 = a.follow(along, ego, a.path.speed_at(along, cap), &cars, input.accel_mps2);
+        Some(input)
+    }
+
+    /// Actuate: integrate a Rust-driven ego over the step (on its approach in
+    /// world coordinates) and hand the simulator its placement and the traffic overrides.
     fn actuate(&mut self, input: Option<BicycleInput>, decided: TrafficStep) -> Result<Option<EgoPlacement>, SimError> {
         let setup = self.setup;
+        let on_approach = self.on_approach;
         let placement = input.map(|input| {
-            self.ego = setup.bike.step(&self.ego, input, setup.step_s);
+            let pose = match self.approach_world.as_mut().filter(|_| on_approach) {
+                Some(world) => {
+                    let before = world.heading_rad;
+                    *world = setup.bike.step(world, input, setup.step_s);
+                    self.approach_turn_rad = Some(crate::vehicle::bicycle::wrap_pi(world.heading_rad - before));
+                    self.ego = setup.road_state(world);
+                    crate::simulator::Pose {
+                        x_m: world.x_m,
+                        y_m: world.y_m,
+                        heading_rad: world.heading_rad,
+                    }
+                }
+                None => {
+                    self.ego = setup.bike.step(&self.ego, input, setup.step_s);
+                    setup.world_pose(&self.ego)
+                }
+            };
+            if !on_approach {
+                self.approach_world = None;
+            }
             EgoPlacement {
-                pose: setup.world_pose(&self.ego),
+                pose,
                 speed_mps: self.ego.speed_mps,
             }
         });
@@ -412,7 +464,8 @@ impl<'a, 'd> Episode<'a, 'd> {
         self.cars = setup.cars_in_road_frame(&self.snapshot);
         let e = &self.ego;
         let body = EgoBody::new(e.x_m, e.y_m, e.heading_rad, setup.ego_length_m, setup.ego_width_m);
-        let mut verdict = judge(&body, &self.cars, setup.road.ego_lane_end_s_m);
+        let headings = setup.car_headings(&self.snapshot, &self.cars);
+        let mut verdict = judge(&body, &self.cars, &headings, setup.road.ego_lane_end_s_m);
         verdict.off_road = self.track_approach(&body);
         if !setup.near_zone(self.approach_along_m) {
             // Beyond the marking on its approach is not in the target lane (a ramp over the road).
@@ -428,6 +481,7 @@ impl<'a, 'd> Episode<'a, 'd> {
             cars: &self.visible,
             rear: self.rear,
             reference_speed_mps: setup.reference_speed_mps,
+            turn_rad: self.approach_turn_rad.take(),
         });
         self.min_distance_m = self.min_distance_m.min(verdict.min_distance_m);
         for (a, b) in &self.snapshot.reported_collisions {
@@ -452,19 +506,32 @@ impl<'a, 'd> Episode<'a, 'd> {
     fn track_approach(&mut self, body: &EgoBody) -> bool {
         let (e, setup) = (&self.ego, self.setup);
         let reach = setup.ego_length_m;
+        let at = match self.approach_world.filter(|_| self.on_approach) {
+            Some(w) => (w.x_m, w.y_m),
+            None => setup.frame.to_world(e.x_m, e.y_m),
+        };
         if let Some(a) = &setup.approach {
-            let (along, dev) = a
-                .path
-                .project_near(e.x_m, e.y_m, self.approach_along_m, e.speed_mps * setup.step_s);
+            let step_m = e.speed_mps * setup.step_s;
+            let (along, dev) = a.path.project_near(at.0, at.1, self.approach_along_m, step_m);
             self.approach_along_m = along;
             if along < a.zone_arc_m {
                 self.approach_max_dev_m = self.approach_max_dev_m.map(|m| m.max(dev));
             }
         }
         let approach = setup.approach.as_ref();
+        // The world corners from the world state where the approach drives
+        // there (the road frame distorts far from a curved road).
+        let world = match self.approach_world.filter(|_| self.on_approach) {
+            Some(w) => EgoBody::new(w.x_m, w.y_m, w.heading_rad, setup.ego_length_m, setup.ego_width_m).corners(),
+            None => body.corners().map(|(s, d)| setup.frame.to_world(s, d)),
+        };
+        let mut corners = [((0.0, 0.0), (0.0, 0.0)); 4];
+        for (c, (road, world)) in corners.iter_mut().zip(body.corners().into_iter().zip(world)) {
+            *c = (road, world);
+        }
         setup
             .road_area
-            .off_road(&body.corners(), approach, self.approach_along_m, reach)
+            .off_road(&corners, approach, self.approach_along_m, reach)
     }
 
     /// Extends or ends the current stall and stand across the marking (see

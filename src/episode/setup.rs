@@ -63,11 +63,8 @@ impl EpisodeSetup {
     pub fn from_scenario(sc: &Scenario) -> Self {
         let net = &sc.network;
         let mut vertices = net.approach_vertices();
-        keep_off_the_marking(
-            &mut vertices,
-            sc.ego.width_m / 2.0,
-            (net.frame.start_s_m(), net.ego_lane_start_s_m),
-        );
+        let before_zone = (net.frame.start_s_m(), net.ego_lane_start_s_m);
+        keep_off_the_marking(&mut vertices, &net.frame, sc.ego.width_m / 2.0, before_zone);
         let approach = PathFollower::with_lanes(vertices).map(|p| Approach::new(p, net.ego_lane_start()));
         let half_ego_lane = net.ego_lane.width_m / 2.0;
         let half_target = net.target_lane().width_m / 2.0;
@@ -83,7 +80,7 @@ impl EpisodeSetup {
             bike: sc.ego.bicycle,
             ego_length_m: sc.ego.length_m,
             ego_width_m: sc.ego.width_m,
-            ego_start: Self::ego_start_of(sc, approach.as_ref()),
+            ego_start: Self::ego_start_of(sc, &net.frame, approach.as_ref()),
             approach,
             road_area: RoadArea {
                 ego_lane_s_m: (net.ego_lane_start_s_m, net.ego_lane_end_s_m),
@@ -104,15 +101,16 @@ impl EpisodeSetup {
     /// The ego at t = 0: `ego.depart_pos_m` along its approach (front bumper;
     /// default: its length) at `ego.depart_speed_mps`, else `ego.start_offset_m`
     /// into the zone in the middle of the ego lane at the traffic's speed.
-    fn ego_start_of(sc: &Scenario, approach: Option<&Approach>) -> BicycleState {
+    fn ego_start_of(sc: &Scenario, frame: &RoadFrame, approach: Option<&Approach>) -> BicycleState {
         let e = &sc.ego;
         match approach {
             Some(a) => {
                 let at = a.path.point_at(Self::approach_start_arc_m(sc));
+                let (s, d) = frame.to_road(at.x_m, at.y_m);
                 BicycleState {
-                    x_m: at.x_m,
-                    y_m: at.y_m,
-                    heading_rad: at.heading_rad,
+                    x_m: s,
+                    y_m: d,
+                    heading_rad: frame.heading_to_road(s, at.heading_rad),
                     speed_mps: e.depart_speed_mps.unwrap_or(sc.traffic.speed_mps),
                     steer_rad: 0.0,
                 }
@@ -135,9 +133,8 @@ impl EpisodeSetup {
 
     /// Where the ego's centre starts along its approach, m of arc length (0 without one).
     pub fn approach_start_m(&self) -> f64 {
-        self.approach
-            .as_ref()
-            .map_or(0.0, |a| a.path.project(self.ego_start.x_m, self.ego_start.y_m))
+        let at = self.world_pose(&self.ego_start);
+        self.approach.as_ref().map_or(0.0, |a| a.path.project(at.x_m, at.y_m))
     }
 
     /// Whether the ego, `along_m` along its approach, is within two ego
@@ -169,6 +166,30 @@ impl EpisodeSetup {
         let settled =
             (ego.y_m - self.road.ego_lane_d_m).abs() < SETTLED_D_M && ego.heading_rad.abs() < SETTLED_HEADING_RAD;
         along_m < a.zone_arc_m || !settled
+    }
+
+    /// A road-frame bicycle state in world coordinates (the approach drives there).
+    pub fn world_state(&self, st: &BicycleState) -> BicycleState {
+        let pose = self.world_pose(st);
+        BicycleState {
+            x_m: pose.x_m,
+            y_m: pose.y_m,
+            heading_rad: pose.heading_rad,
+            steer_rad: st.steer_rad * self.frame.steer_sign(),
+            ..*st
+        }
+    }
+
+    /// A world-coordinate bicycle state in the road frame.
+    pub fn road_state(&self, w: &BicycleState) -> BicycleState {
+        let (s, d) = self.frame.to_road(w.x_m, w.y_m);
+        BicycleState {
+            x_m: s,
+            y_m: d,
+            heading_rad: self.frame.heading_to_road(s, w.heading_rad),
+            steer_rad: w.steer_rad * self.frame.steer_sign(),
+            ..*w
+        }
     }
 
     /// World pose of a road-frame bicycle state.
@@ -230,6 +251,15 @@ impl EpisodeSetup {
     /// lanes are still checked for contact.
     pub fn on_target_lane(&self, car: &CarState) -> bool {
         car.d_m > 0.0 && car.d_m < 2.0 * self.road.target_lane_d_m
+    }
+
+    /// The road-frame heading of each of `cars` (as [`Self::cars_in_road_frame`]
+    /// made them from `snap`), rad.
+    pub fn car_headings(&self, snap: &WorldSnapshot, cars: &[CarState]) -> Vec<f64> {
+        let by_id: std::collections::BTreeMap<_, _> = snap.cars.iter().map(|c| (c.id, c.pose.heading_rad)).collect();
+        cars.iter()
+            .map(|c| by_id.get(&c.id).map_or(0.0, |&h| self.frame.heading_to_road(c.s_m, h)))
+            .collect()
     }
 
     /// Every reported car in the road frame, sorted by `s`.

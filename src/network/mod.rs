@@ -473,12 +473,16 @@ impl MergeNetwork {
     /// The ego's approach as a road-frame polyline `(s, d)`, m: the approach
     /// lanes' centre lines, then the ego lane's to its end (empty without `ego.route`).
     pub fn approach_path(&self) -> Vec<(f64, f64)> {
-        self.approach_vertices().into_iter().map(|v| v.at).collect()
+        self.approach_vertices()
+            .into_iter()
+            .map(|v| self.frame.to_road(v.at.0, v.at.1))
+            .collect()
     }
 
-    /// [`Self::approach_path`] with the speed limit and half-width of the lane
-    /// each point starts a segment of (the junction between two lanes takes
-    /// the next lane's limit and the wider half-width).
+    /// The approach's lanes' centre line in world coordinates, m, with the
+    /// speed limit and half-width of the lane each point starts a segment of
+    /// (the junction between two lanes takes the next lane's limit and the
+    /// wider half-width); empty without `ego.route`.
     pub fn approach_vertices(&self) -> Vec<PathVertex> {
         if self.route.is_empty() {
             return Vec::new();
@@ -490,7 +494,7 @@ impl MergeNetwork {
             for (k, &(x, y)) in l.shape.iter().enumerate() {
                 let last = k + 1 == l.shape.len();
                 out.push(PathVertex {
-                    at: self.frame.to_road(x, y),
+                    at: (x, y),
                     limit_mps: if last { next.speed_mps } else { l.speed_mps },
                     half_width_m: if last {
                         l.width_m.max(next.width_m) / 2.0
@@ -514,10 +518,9 @@ impl MergeNetwork {
         shape_length(&points.collect::<Vec<_>>())
     }
 
-    /// The ego lane's first point in the road frame `(s, d)`, m: where its approach ends.
+    /// The ego lane's first point in world coordinates, m: where its approach ends.
     pub fn ego_lane_start(&self) -> (f64, f64) {
-        let (x, y) = self.ego_lane.shape[0];
-        self.frame.to_road(x, y)
+        self.ego_lane.shape[0]
     }
 
     /// Length of the merge zone (the ego lane), m.
