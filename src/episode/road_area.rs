@@ -127,6 +127,9 @@ impl Approach {
     }
 }
 
+/// A corner of the ego's body in the road frame `(s, d)` and in world coordinates `(x, y)`, m.
+pub type Corner = ((f64, f64), (f64, f64));
+
 /// The ego and target lanes as strips of the road frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RoadArea {
@@ -153,13 +156,7 @@ impl RoadArea {
     /// world coordinates, m) lies more than [`OFF_ROAD_TOLERANCE_M`] outside
     /// the ego and target lanes and the lanes of `approach` near `along_m`
     /// (within `reach_m` of arc length).
-    pub fn off_road(
-        &self,
-        corners: &[((f64, f64), (f64, f64))],
-        approach: Option<&Approach>,
-        along_m: f64,
-        reach_m: f64,
-    ) -> bool {
+    pub fn off_road(&self, corners: &[Corner], approach: Option<&Approach>, along_m: f64, reach_m: f64) -> bool {
         corners.iter().any(|&((s, d), (x, y))| {
             let mut out = self.outside_lanes_m(s, d);
             if let Some(a) = approach.filter(|_| out > OFF_ROAD_TOLERANCE_M) {
@@ -175,7 +172,7 @@ mod tests {
     use super::*;
 
     /// Points of a world whose road frame is the world's own (`s = x`, `d = y`).
-    fn both(points: &[(f64, f64)]) -> Vec<((f64, f64), (f64, f64))> {
+    fn both(points: &[(f64, f64)]) -> Vec<Corner> {
         points.iter().map(|&p| (p, p)).collect()
     }
 
