@@ -806,3 +806,73 @@ fn envelope_env4_paper_8_mps_4_8_m_wave_depth_3_joint_seed_300000_steers_on_past
     assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
     assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
 }
+
+/// The OSM junction's loop ramp, seed 4: the ramp's OSM way runs its last
+/// 60 m on the motorway's right lane; followed as drawn, the ego's body
+/// crossed the marking 40–60 m before the zone, the rear car braked at
+/// 9 m/s² and the own check counted a collision. The approach now keeps the
+/// ego's side off the marking before the zone, and hands over to the policy
+/// before any of its body crosses it.
+#[test]
+fn osm_loop_seed_4_the_approach_keeps_the_body_off_the_marking_before_the_zone() {
+    use densemerge::episode::{DecisionRecord, FnDecisionObserver, APPROACH};
+    let sc = common::bundled("osm-loop.toml");
+    let mut crossed: Vec<(f64, f64)> = Vec::new();
+    let mut handed_over_at: Option<f64> = None;
+    let mut observer = FnDecisionObserver(|d: &DecisionRecord| {
+        if d.binding_limit != Some(APPROACH) {
+            handed_over_at.get_or_insert(d.ego.s_m);
+        } else if d.ego.heading_rad.abs() < std::f64::consts::FRAC_PI_4 {
+            let reach = densemerge::geom::contact::reach_d_m(d.ego.d_m, d.ego.heading_rad, 4.8, 1.9);
+            if reach > 0.0 {
+                crossed.push((d.time_s, reach));
+            }
+        }
+    });
+    let r = run_scenario(&sc, 4, &RunOptions::default(), Box::new(()), &mut observer)
+        .expect("runs")
+        .result;
+    assert_eq!(
+        (r.collisions_own, r.collisions_sim),
+        (0, 0),
+        "{:?}",
+        (r.outcome, r.sim_steps)
+    );
+    assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
+    assert!(crossed.is_empty(), "over the marking on the approach: {crossed:?}");
+    let zone = sc.network().ego_lane_start_s_m;
+    let at = handed_over_at.expect("the policy drove");
+    assert!(
+        at >= zone - 2.0 * 4.8,
+        "handed over at s = {at:.1} m, the zone starts at {zone:.1} m"
+    );
+    let dev = r.approach_max_dev_m.expect("an approach");
+    assert!(dev < 1.0, "within 1 m of its lanes: {dev}");
+}
+
+/// The OSM junction's straight ramp in dense 5 m/s traffic with SUMO's IDM,
+/// seed 70006 (the real-network envelope): SUMO's own ramp cars drive the
+/// ego's approach too, and the approach followed its path at its speed law
+/// alone; the ego ran into a ramp car (own check and SUMO). The approach now
+/// follows the car ahead on its lanes.
+#[test]
+fn osm_straight_dense_5_seed_70006_the_approach_follows_the_ramp_car_ahead() {
+    let sc = common::with(&common::bundled("osm-straight.toml"), |raw| {
+        raw.traffic.route_files = vec!["../sumo_nets/osm-junction/demand/dense-5.rou.xml".into()];
+        raw.traffic.speed_mps = 5.0;
+        raw.traffic.warmup_s = 560.0;
+        raw.traffic.model = TrafficModelKind::Idm;
+        raw.timeout_s = 260.0;
+        raw.depth = 1;
+    });
+    let r = run_scenario(&sc, 70006, &RunOptions::default(), Box::new(()), &mut ())
+        .expect("runs")
+        .result;
+    assert!(
+        !matches!(r.outcome, Outcome::Collision | Outcome::OffRoad),
+        "{:?}",
+        (r.outcome, r.sim_steps)
+    );
+    assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
+    assert!(r.min_distance_m > 0.05, "kept behind: {}", r.min_distance_m);
+}

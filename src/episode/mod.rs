@@ -506,10 +506,23 @@ impl<'a, 'd> Episode<'a, 'd> {
     fn track_approach(&mut self, body: &EgoBody) -> bool {
         let (e, setup) = (&self.ego, self.setup);
         let reach = setup.ego_length_m;
-        let at = match self.approach_world.filter(|_| self.on_approach) {
-            Some(w) => (w.x_m, w.y_m),
-            None => setup.frame.to_world(e.x_m, e.y_m),
+        // The ego in world coordinates as driven: its approach's world state,
+        // SUMO's own report of an ego SUMO drives (the road frame distorts
+        // far from a curved road), else its road-frame state.
+        let world_pose = match (
+            self.approach_world.filter(|_| self.on_approach),
+            &self.driver,
+            self.snapshot.ego,
+        ) {
+            (Some(w), _, _) => Some(crate::simulator::Pose {
+                x_m: w.x_m,
+                y_m: w.y_m,
+                heading_rad: w.heading_rad,
+            }),
+            (None, EgoDriver::Simulator, Some(p)) => Some(p),
+            _ => None,
         };
+        let at = world_pose.map_or_else(|| setup.frame.to_world(e.x_m, e.y_m), |p| (p.x_m, p.y_m));
         if let Some(a) = &setup.approach {
             let step_m = e.speed_mps * setup.step_s;
             let (along, dev) = a.path.project_near(at.0, at.1, self.approach_along_m, step_m);
@@ -519,10 +532,8 @@ impl<'a, 'd> Episode<'a, 'd> {
             }
         }
         let approach = setup.approach.as_ref();
-        // The world corners from the world state where the approach drives
-        // there (the road frame distorts far from a curved road).
-        let world = match self.approach_world.filter(|_| self.on_approach) {
-            Some(w) => EgoBody::new(w.x_m, w.y_m, w.heading_rad, setup.ego_length_m, setup.ego_width_m).corners(),
+        let world = match world_pose {
+            Some(p) => EgoBody::new(p.x_m, p.y_m, p.heading_rad, setup.ego_length_m, setup.ego_width_m).corners(),
             None => body.corners().map(|(s, d)| setup.frame.to_world(s, d)),
         };
         let mut corners = [((0.0, 0.0), (0.0, 0.0)); 4];
