@@ -124,6 +124,12 @@ pub enum EgoDriver<'a> {
 /// The queue's leader, whose speed follows `traffic.leader_profile`/`leader_wave`.
 pub const QUEUE_LEADER: CarId = CarId(0);
 
+/// How far past its lane's end (as the road frame has it) an ego SUMO drives
+/// may reach without counting as contact with the end, m: SUMO never drives a
+/// vehicle off its lane's end, and the road frame's projection of a curved
+/// road's lane end is exact only to a few centimetres per metre of width.
+pub const SUMO_LANE_END_TOLERANCE_M: f64 = 0.5;
+
 /// Below this speed the ego counts as standing still, m/s.
 pub const STALL_SPEED_MPS: f64 = 0.1;
 
@@ -191,6 +197,7 @@ impl<'a, 'd> Episode<'a, 'd> {
             EgoDriver::Rust(_) => setup.ego_start,
             EgoDriver::Simulator => setup.ego_from_snapshot(&snapshot).ok_or_else(lost_ego)?,
         };
+        let rust_driven = matches!(driver, EgoDriver::Rust(_));
         let mut episode = Self {
             sim,
             driver,
@@ -216,7 +223,8 @@ impl<'a, 'd> Episode<'a, 'd> {
             approach_world: None,
             on_approach: false,
             approach_turn_rad: None,
-            approach_max_dev_m: setup.approach.as_ref().map(|_| 0.0),
+            // Only an ego Rust drives follows the approach (SUMO drives its own ego's route).
+            approach_max_dev_m: setup.approach.as_ref().filter(|_| rust_driven).map(|_| 0.0),
         };
         episode.meet_new_cars();
         episode.visible = episode.sense();
@@ -465,7 +473,13 @@ impl<'a, 'd> Episode<'a, 'd> {
         let e = &self.ego;
         let body = EgoBody::new(e.x_m, e.y_m, e.heading_rad, setup.ego_length_m, setup.ego_width_m);
         let headings = setup.car_headings(&self.snapshot, &self.cars);
-        let mut verdict = judge(&body, &self.cars, &headings, setup.road.ego_lane_end_s_m);
+        // SUMO stops an ego it drives at its lane's end, which the road frame
+        // may place a little beyond: that is no contact with the end.
+        let lane_end = match self.driver {
+            EgoDriver::Rust(_) => setup.road.ego_lane_end_s_m,
+            EgoDriver::Simulator => setup.road.ego_lane_end_s_m + SUMO_LANE_END_TOLERANCE_M,
+        };
+        let mut verdict = judge(&body, &self.cars, &headings, lane_end);
         verdict.off_road = self.track_approach(&body);
         if !setup.near_zone(self.approach_along_m) {
             // Beyond the marking on its approach is not in the target lane (a ramp over the road).

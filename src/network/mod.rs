@@ -173,12 +173,26 @@ fn read_net(file: &Path) -> Result<NetFile, NetworkError> {
     if !doc.root_element().has_tag_name("net") {
         return Err(err(file, "not a SUMO network: expected a <net> root element"));
     }
+    let junctions: std::collections::BTreeSet<&str> = doc
+        .root_element()
+        .children()
+        .filter(|n| n.has_tag_name("junction"))
+        .filter_map(|n| n.attribute("id"))
+        .collect();
     let mut lanes = BTreeMap::new();
     for edge in doc.root_element().children().filter(|n| n.has_tag_name("edge")) {
         if edge.attribute("function") == Some("internal") {
             continue;
         }
         let edge_id = edge.attribute("id").unwrap_or_default().to_string();
+        for end in ["from", "to"] {
+            if let Some(node) = edge.attribute(end).filter(|n| !junctions.contains(n)) {
+                return Err(err(
+                    file,
+                    format!("edge '{edge_id}': its '{end}' node '{node}' is not in the network (expected a <junction id=\"{node}\">)"),
+                ));
+            }
+        }
         for lane in edge.children().filter(|n| n.has_tag_name("lane")) {
             let id = lane
                 .attribute("id")
@@ -581,6 +595,27 @@ mod tests {
         let cfg = Path::new(env!("CARGO_MANIFEST_DIR")).join("sumo_nets/merge/merge.sumocfg");
         let net = net_file_of_config(&cfg).expect("net file");
         MergeNetwork::load(&net, "merge_0", "merge_1").expect("valid merge")
+    }
+
+    /// A network whose edge names a node it lacks is the network's fault, said
+    /// of the `.net.xml` (SUMO's refusal would be blamed on the configuration).
+    #[test]
+    fn an_edge_naming_a_missing_node_is_refused_naming_the_network() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let text = std::fs::read_to_string(root.join("sumo_nets/merge/merge.net.xml")).expect("net");
+        let at = text.find("<junction id=\"").expect("a junction");
+        let id_end = at + 14 + text[at + 14..].find('"').expect("id");
+        let broken = format!("{}<junction id=\"gone{}", &text[..at], &text[at + 14..]);
+        let node = &text[at + 14..id_end];
+        let dir = tempfile::tempdir().expect("dir");
+        let net = dir.path().join("m.net.xml");
+        std::fs::write(&net, broken).expect("write");
+        let e = MergeNetwork::load(&net, "merge_0", "merge_1").expect_err("refused");
+        let msg = e.to_string();
+        assert!(
+            msg.contains("m.net.xml") && msg.contains(&format!("node '{node}'")),
+            "{msg}"
+        );
     }
 
     #[test]
