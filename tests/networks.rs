@@ -312,3 +312,35 @@ fn an_uncut_osm_import_passes_check_and_a_narrow_lane_on_the_route_is_refused() 
         "{err}"
     );
 }
+
+/// With SUMO's own demand the queue's keys are not demanded (the code before
+/// refused a 25 m/s scenario: "traffic.desired_speed_mps: expected more than
+/// the queue's fastest speed"); what a scenario leaves out is taken from the
+/// network: the zone's length, intentions fitted to its 3.2 m lanes, and a top
+/// speed for its 100 km/h motorway.
+#[test]
+fn route_traffic_takes_the_zone_the_intentions_and_the_top_speed_from_the_network() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let sc = scenario::load(&root.join("scenarios/osm-straight.toml")).unwrap_or_else(|e| panic!("{e}"));
+    assert!(
+        sc.traffic().speed_mps > sc.traffic().desired_speed_mps,
+        "no queue to keep above"
+    );
+    assert!((sc.merge_zone_m() - sc.network().merge_zone_m()).abs() < 0.05);
+    assert!((sc.network().ego_lane.width_m - 3.2).abs() < 1e-9);
+    let d: Vec<f64> = sc.planner().intentions.iter().map(|i| i.lateral_d_m).collect();
+    assert_eq!(
+        d,
+        [-1.6, -0.65, -0.45, 1.6],
+        "hold and commit on the lane centres, nudge and probe fitted"
+    );
+    let limit = sc.network().target_lane().speed_mps;
+    assert!((limit - 100.0 / 3.6).abs() < 0.01, "the 100 km/h motorway: {limit}");
+    assert!((sc.ego().bicycle.max_speed_mps - (1.2 * limit * 100.0).round() / 100.0).abs() < 1e-9);
+    let paper = scenario::load(&root.join("scenarios/gap-4.8.toml")).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(
+        paper.planner().intentions,
+        densemerge::planner::params::PlannerParams::default().intentions
+    );
+    assert_eq!(paper.merge_zone_m(), 200.0);
+}
