@@ -482,8 +482,14 @@ impl<'a, 'd> Episode<'a, 'd> {
         let mut verdict = judge(&body, &self.cars, &headings, lane_end);
         verdict.off_road = self.track_approach(&body);
         if !setup.near_zone(self.approach_along_m) {
-            // Beyond the marking on its approach is not in the target lane (a ramp over the road).
+            // Beyond the marking on its approach is not in the target lane (a
+            // ramp over the road); and away from the target lane contact is
+            // judged in world coordinates (far from a curved road the road
+            // frame moves two nearby cars apart or together).
             verdict.merged = false;
+            let pose = self.ego_world_pose().unwrap_or_else(|| setup.world_pose(&self.ego));
+            let world = self.world_verdict(&pose);
+            (verdict.contacts, verdict.min_distance_m) = (world.contacts, world.min_distance_m);
         }
         self.count_stall(&body);
         self.visible = self.sense();
@@ -514,16 +520,10 @@ impl<'a, 'd> Episode<'a, 'd> {
         verdict
     }
 
-    /// Advances the ego's progress along its approach (and the largest
-    /// distance from it while the ego is before the zone); whether its body
-    /// has left the lanes it may use.
-    fn track_approach(&mut self, body: &EgoBody) -> bool {
-        let (e, setup) = (&self.ego, self.setup);
-        let reach = setup.ego_length_m;
-        // The ego in world coordinates as driven: its approach's world state,
-        // SUMO's own report of an ego SUMO drives (the road frame distorts
-        // far from a curved road), else its road-frame state.
-        let world_pose = match (
+    /// The ego's world pose as driven, where the road frame is not its
+    /// source: its approach's world state, or SUMO's report of an ego SUMO drives.
+    fn ego_world_pose(&self) -> Option<crate::simulator::Pose> {
+        match (
             self.approach_world.filter(|_| self.on_approach),
             &self.driver,
             self.snapshot.ego,
@@ -535,7 +535,47 @@ impl<'a, 'd> Episode<'a, 'd> {
             }),
             (None, EgoDriver::Simulator, Some(p)) => Some(p),
             _ => None,
-        };
+        }
+    }
+
+    /// Contact and the smallest distance between the ego at `pose` and every
+    /// car, in world coordinates (no lane end: the ego is on its approach).
+    fn world_verdict(&self, pose: &crate::simulator::Pose) -> Verdict {
+        let setup = self.setup;
+        let body = EgoBody::new(
+            pose.x_m,
+            pose.y_m,
+            pose.heading_rad,
+            setup.ego_length_m,
+            setup.ego_width_m,
+        );
+        let cars: Vec<CarState> = self
+            .snapshot
+            .cars
+            .iter()
+            .map(|c| CarState {
+                id: c.id,
+                s_m: c.pose.x_m,
+                d_m: c.pose.y_m,
+                speed_mps: c.speed_mps,
+                accel_mps2: c.accel_mps2,
+                length_m: c.length_m,
+                width_m: c.width_m,
+            })
+            .collect();
+        let headings: Vec<f64> = self.snapshot.cars.iter().map(|c| c.pose.heading_rad).collect();
+        judge(&body, &cars, &headings, f64::INFINITY)
+    }
+
+    /// Advances the ego's progress along its approach (and the largest
+    /// distance from it while the ego is before the zone); whether its body
+    /// has left the lanes it may use.
+    fn track_approach(&mut self, body: &EgoBody) -> bool {
+        let (e, setup) = (&self.ego, self.setup);
+        let reach = setup.ego_length_m;
+        // The ego in world coordinates as driven (the road frame distorts far
+        // from a curved road), else from its road-frame state.
+        let world_pose = self.ego_world_pose();
         let at = world_pose.map_or_else(|| setup.frame.to_world(e.x_m, e.y_m), |p| (p.x_m, p.y_m));
         if let Some(a) = &setup.approach {
             let step_m = e.speed_mps * setup.step_s;
