@@ -173,6 +173,42 @@ fn read_net(file: &Path) -> Result<NetFile, NetworkError> {
     if !doc.root_element().has_tag_name("net") {
         return Err(err(file, "not a SUMO network: expected a <net> root element"));
     }
+    let lanes = read_lanes(file, &doc)?;
+    let mut successors: BTreeMap<String, Vec<String>> = BTreeMap::new();
+    let mut predecessors: BTreeMap<String, Vec<String>> = BTreeMap::new();
+    let mut straight = std::collections::BTreeSet::new();
+    for c in doc.root_element().children().filter(|n| n.has_tag_name("connection")) {
+        let (Some(from), Some(to), Some(fl), Some(tl)) = (
+            c.attribute("from"),
+            c.attribute("to"),
+            c.attribute("fromLane"),
+            c.attribute("toLane"),
+        ) else {
+            continue;
+        };
+        if from.starts_with(':') || to.starts_with(':') {
+            continue;
+        }
+        let a = format!("{from}_{fl}");
+        let b = format!("{to}_{tl}");
+        if c.attribute("dir") == Some("s") {
+            straight.insert((a.clone(), b.clone()));
+        }
+        successors.entry(a.clone()).or_default().push(b.clone());
+        predecessors.entry(b).or_default().push(a);
+    }
+    Ok(NetFile {
+        text_fnv: crate::files::fnv1a64(text.as_bytes()),
+        lanes,
+        successors,
+        predecessors,
+        straight,
+    })
+}
+
+/// The lanes of the network's edges (internal ones aside), by id; an edge
+/// whose `from` or `to` node the network lacks is refused naming both.
+fn read_lanes(file: &Path, doc: &roxmltree::Document) -> Result<BTreeMap<String, Lane>, NetworkError> {
     let junctions: std::collections::BTreeSet<&str> = doc
         .root_element()
         .children()
@@ -219,36 +255,7 @@ fn read_net(file: &Path) -> Result<NetFile, NetworkError> {
             );
         }
     }
-    let mut successors: BTreeMap<String, Vec<String>> = BTreeMap::new();
-    let mut predecessors: BTreeMap<String, Vec<String>> = BTreeMap::new();
-    let mut straight = std::collections::BTreeSet::new();
-    for c in doc.root_element().children().filter(|n| n.has_tag_name("connection")) {
-        let (Some(from), Some(to), Some(fl), Some(tl)) = (
-            c.attribute("from"),
-            c.attribute("to"),
-            c.attribute("fromLane"),
-            c.attribute("toLane"),
-        ) else {
-            continue;
-        };
-        if from.starts_with(':') || to.starts_with(':') {
-            continue;
-        }
-        let a = format!("{from}_{fl}");
-        let b = format!("{to}_{tl}");
-        if c.attribute("dir") == Some("s") {
-            straight.insert((a.clone(), b.clone()));
-        }
-        successors.entry(a.clone()).or_default().push(b.clone());
-        predecessors.entry(b).or_default().push(a);
-    }
-    Ok(NetFile {
-        text_fnv: crate::files::fnv1a64(text.as_bytes()),
-        lanes,
-        successors,
-        predecessors,
-        straight,
-    })
+    Ok(lanes)
 }
 
 /// Whether SUMO lets a passenger car drive on `lane` (its `allow` list names
