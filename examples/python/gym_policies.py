@@ -44,7 +44,7 @@ def main() -> None:
     def random(obs, info):
         return env.action_space.sample()
 
-    print(f"{'policy':8} {'merged':>7} {'collision':>9} {'timeout':>7} {'mean return':>11} {'mean merge time s':>17}")
+    print(f"{'policy':8} {'merged':>7} {'collision':>9} {'off_road':>8} {'timeout':>7} {'mean return':>11} {'mean merge time s':>17}")
     for name, policy in [("random", random), ("planner", planner)]:
         outcomes, returns, times = Counter(), [], []
         for seed in range(args.base_seed, args.base_seed + args.seeds):
@@ -56,7 +56,7 @@ def main() -> None:
                 times.append(merge_time)
         mean_time = f"{np.mean(times):.1f}" if times else "-"
         print(
-            f"{name:8} {outcomes['merged']:>7} {outcomes['collision']:>9} {outcomes['timeout']:>7} "
+            f"{name:8} {outcomes['merged']:>7} {outcomes['collision']:>9} {outcomes['off_road']:>8} {outcomes['timeout']:>7} "
             f"{np.mean(returns):>11.2f} {mean_time:>17}"
         )
     env.close()

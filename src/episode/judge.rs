@@ -39,7 +39,6 @@ pub fn judge(body: &EgoBody, cars: &[CarState], headings: &[f64], lane_end_s_m: 
         let dist = body.distance_to(&b);
         min_distance_m = min_distance_m.min(dist);
         if dist == 0.0 {
-            eprintln!("DBGCONTACT {:?} box {:?} ego {:?}", c, b, body.corners());
             contacts += 1;
         }
     }

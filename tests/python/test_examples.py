@@ -22,11 +22,11 @@ def run_example(script: str, *args: str) -> list[str]:
 
 def test_the_gym_example_prints_the_random_and_planner_table() -> None:
     lines = run_example("gym_policies.py", str(SCENARIOS / "gap-9.6.toml"), "--seeds", "3")
-    assert lines[0].split()[:4] == ["policy", "merged", "collision", "timeout"]
+    assert lines[0].split()[:5] == ["policy", "merged", "collision", "off_road", "timeout"]
     table = {line.split()[0]: line.split()[1:] for line in lines[1:]}
     assert set(table) == {"random", "planner"}
-    assert table["planner"][:3] == ["3", "0", "0"], lines
-    assert sum(int(n) for n in table["random"][:3]) == 3
+    assert table["planner"][:4] == ["3", "0", "0", "0"], lines
+    assert sum(int(n) for n in table["random"][:4]) == 3
 
 
 def test_the_traci_example_prints_both_merges() -> None:

@@ -96,7 +96,7 @@ def test_run_returns_the_cli_row_as_a_dict(tmp_path: Path, scenario_path: Path) 
             assert float(v) == pytest.approx(row[k], rel=1e-12, abs=1e-12), k
         else:
             assert as_text[k] == v, k
-    assert row["outcome"] in ("merged", "timeout", "collision")
+    assert row["outcome"] in ("merged", "timeout", "collision", "off_road")
     assert row["seed"] == 7
 
 
