@@ -5,7 +5,8 @@
 # under a virtual display (installing Debian's xvfb first when run as root;
 # without xvfb-run it fails, unless DENSEMERGE_SKIP_GUI_TEST=1 says to skip them),
 # then the Python package's pytest suite (scripts/ensure-python.sh builds the
-# package into .venv first). Extra arguments go to cargo test. Idempotent.
+# package into .venv first; the report page's test drives Debian's chromium
+# through chromedriver, installed first when run as root). Extra arguments go to cargo test. Idempotent.
 #
 # scripts/test.sh --fast: the edit-test loop's tier, a few minutes here: the
 # unit tests, the integration tests that need no SUMO, and a small smoke set
@@ -44,6 +45,10 @@ elif [ "${DENSEMERGE_SKIP_GUI_TEST:-}" = 1 ]; then
 else
     echo "test.sh: FAILED: the sumo-gui tests need xvfb-run (apt-get install xvfb), or set DENSEMERGE_SKIP_GUI_TEST=1 to skip them knowingly" >&2
     exit 1
+fi
+if { [ ! -x /usr/bin/chromium ] || [ ! -x /usr/bin/chromedriver ]; } && [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
+    echo "test.sh: installing chromium and chromium-driver (a real browser for the report page's test)"
+    (apt-get install -y -qq chromium chromium-driver >/dev/null 2>&1 || { apt-get update -qq >/dev/null && apt-get install -y -qq chromium chromium-driver >/dev/null; })
 fi
 "$root/scripts/ensure-python.sh"
 echo "test.sh: the Python package's tests (pytest tests/python)"

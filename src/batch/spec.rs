@@ -108,24 +108,7 @@ impl Job {
     /// A file name for this episode's outputs: scenario, case, policy, depth
     /// and seed, with anything but letters, digits, '.', '-' and '=' made '_'.
     pub fn file_stem(&self) -> String {
-        let case = if self.case.is_empty() {
-            String::new()
-        } else {
-            format!("-{}", self.case)
-        };
-        let raw = format!(
-            "{}{case}-{}-d{}-seed{}",
-            self.scenario_name, self.policy, self.depth, self.seed
-        );
-        raw.chars()
-            .map(|c| {
-                if c.is_ascii_alphanumeric() || ".-=".contains(c) {
-                    c
-                } else {
-                    '_'
-                }
-            })
-            .collect()
+        crate::report::row::episode_stem(&self.scenario_name, &self.case, self.policy, self.depth, self.seed)
     }
 
     /// The error row of this job, which gave none (`message`: why), from its

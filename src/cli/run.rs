@@ -4,6 +4,7 @@ use super::{bad_input, outputs};
 use anyhow::Context;
 use clap::Args;
 use densemerge::report::episode_outputs::{run_episode_with_files, EpisodeFiles};
+use densemerge::report::row::BatchLabel;
 use densemerge::scenario;
 use densemerge::sumo::gui::GuiOptions;
 use std::io::Write;
@@ -12,14 +13,22 @@ use std::process::ExitCode;
 
 /// Run one headless SUMO episode of a scenario and write its CSV row.
 ///
+/// The file is a scenario, or a batch spec with --job naming one of its
+/// episodes (the replay commands of `densemerge report` are of this form).
+///
 /// SUMO simulates the network and the target-lane traffic; the ego is integrated
 /// in Rust (kinematic bicycle model) and placed into SUMO every step. Prints a
 /// one-line summary. Output files are written atomically: they appear complete
 /// or not at all.
 #[derive(Debug, Args)]
 pub struct RunArgs {
-    /// Scenario file (TOML).
+    /// Scenario file (TOML), or a batch spec with --job.
     scenario: PathBuf,
+    /// With a batch spec as the file: the episode to run, by its name
+    /// (scenario-case-policy-dDEPTH-seedSEED, as `report` prints it and
+    /// `batch --fcd-dir` names its files); its row is the batch's row.
+    #[arg(long, value_name = "NAME")]
+    job: Option<String>,
     /// Seed (overrides the scenario's `seed`): a whole number, 0 or more.
     #[arg(long, allow_negative_numbers = true)]
     seed: Option<u64>,
@@ -99,9 +108,58 @@ fn gui_options(args: &RunArgs) -> anyhow::Result<Option<GuiOptions>> {
     }))
 }
 
+/// Whether `path` is a batch spec (it lists `scenarios`) rather than a scenario.
+fn is_batch_spec(path: &std::path::Path) -> bool {
+    densemerge::files::read_text(path)
+        .ok()
+        .and_then(|text| text.parse::<toml::Table>().ok())
+        .is_some_and(|t| t.contains_key("scenarios"))
+}
+
+/// The scenario, seed and batch label of `args`: the file's scenario, or the
+/// spec's episode named by `--job`.
+fn episode_of(args: &RunArgs) -> anyhow::Result<(scenario::Scenario, u64, Option<BatchLabel>)> {
+    let file = &args.scenario;
+    if !is_batch_spec(file) {
+        if args.job.is_some() {
+            return Err(bad_input(format!(
+                "{}: --job: expected a batch spec (a file that lists `scenarios`), got a scenario",
+                file.display()
+            )));
+        }
+        let sc = scenario::load(file).map_err(bad_input)?;
+        let seed = args.seed.unwrap_or(sc.seed());
+        return Ok((sc, seed, None));
+    }
+    let spec = densemerge::batch::spec::load(file).map_err(bad_input)?;
+    let example = spec.jobs.first().map(|j| j.file_stem()).unwrap_or_default();
+    let Some(name) = &args.job else {
+        return Err(bad_input(format!(
+            "{}: a batch spec: expected --job NAME naming one of its {} episodes, e.g. --job {example}",
+            file.display(),
+            spec.jobs.len()
+        )));
+    };
+    let job = spec.jobs.iter().find(|j| j.file_stem() == *name).ok_or_else(|| {
+        bad_input(format!(
+            "{}: --job {name}: expected the name of one of the spec's {} episodes, e.g. {example}",
+            file.display(),
+            spec.jobs.len()
+        ))
+    })?;
+    let sc = spec.scenarios[&(job.scenario.clone(), job.case.clone())]
+        .with_variant(job.policy, job.depth)
+        .map_err(bad_input)?;
+    let label = BatchLabel {
+        case: job.case.clone(),
+        seed_set: job.seed_set.to_string(),
+        config: job.config.clone(),
+    };
+    Ok((sc, args.seed.unwrap_or(job.seed), Some(label)))
+}
+
 pub(super) fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
-    let sc = scenario::load(&args.scenario).map_err(bad_input)?;
-    let seed = args.seed.unwrap_or(sc.seed());
+    let (sc, seed, label) = episode_of(&args)?;
     let files = EpisodeFiles {
         out: args.out.clone(),
         fcd: args.fcd.clone(),
@@ -110,7 +168,7 @@ pub(super) fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         trace: args.trace.clone(),
         decisions: args.decisions.clone(),
     };
-    let (row, bytes) = run_episode_with_files(&sc, seed, &files, gui_options(&args)?)?;
+    let (row, bytes) = run_episode_with_files(&sc, seed, &files, gui_options(&args)?, label.as_ref())?;
     eprintln!("{}", row.summary());
     if args.out.is_none() {
         std::io::stdout().write_all(&bytes)?;

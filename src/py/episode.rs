@@ -121,7 +121,7 @@ pub fn run(
     };
     let ran = py.detach(|| {
         std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-            run_episode_with_files(sc, seed, &files, None)
+            run_episode_with_files(sc, seed, &files, None, None)
         }))
     });
     let (row, _) = ran.map_err(|_| panic_err("run"))?.map_err(to_py_err)?;

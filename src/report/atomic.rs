@@ -67,6 +67,11 @@ impl AtomicFile {
         })
     }
 
+    /// The path the file appears at.
+    pub fn target(&self) -> &Path {
+        &self.target
+    }
+
     /// The temporary file's path (for writers that want a path, such as SUMO;
     /// a stream's own path, `/dev/stdout` for `-`).
     pub fn temp_path(&self) -> &Path {

@@ -5,7 +5,7 @@
 
 use super::atomic::{AtomicFile, OutputSet};
 use super::decisions::{write_decisions, SharedRows};
-use super::row::{to_csv, EpisodeRow};
+use super::row::{to_csv, BatchLabel, EpisodeRow};
 use super::trace::TraceWriter;
 use crate::bad_input::{bad_input, sim_error_in};
 use crate::outputs;
@@ -51,7 +51,7 @@ impl EpisodeFiles {
 }
 
 /// Runs one episode of `sc` under `seed` (in sumo-gui with `gui`), writing
-/// `files`; returns its row and the row's CSV bytes. Bad input (an output path
+/// `files` (the row labelled as the batch `job` labels it, if given); returns its row and the row's CSV bytes. Bad input (an output path
 /// that cannot be written, decisions asked of a policy that makes none) is
 /// refused before SUMO starts.
 pub fn run_episode_with_files(
@@ -59,6 +59,7 @@ pub fn run_episode_with_files(
     seed: u64,
     files: &EpisodeFiles,
     gui: Option<GuiOptions>,
+    job: Option<&BatchLabel>,
 ) -> anyhow::Result<(EpisodeRow, Vec<u8>)> {
     if files.decisions.is_some() && sc.policy() != PolicyKind::GameTree {
         return Err(bad_input(format!(
@@ -114,7 +115,10 @@ pub fn run_episode_with_files(
     if let Some(path) = &files.decisions {
         set.add(write_decisions(path, &rows.0.borrow()).context("cannot write the decisions file")?);
     }
-    let row = EpisodeRow::new(sc, &report);
+    let mut row = EpisodeRow::new(sc, &report);
+    if let Some(label) = job {
+        row.label_as(label);
+    }
     let bytes = to_csv(std::slice::from_ref(&row)).context("cannot format the CSV row")?;
     for f in [fcd, tripinfo, collisions].into_iter().flatten() {
         set.add(f);

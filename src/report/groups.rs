@@ -197,6 +197,45 @@ pub fn markdown(keys: &[GroupKey], groups: &[Group]) -> String {
     out
 }
 
+/// The groups as a narrow Markdown table for a terminal (under 160 columns
+/// for short key values): at most `max_rows` groups, then how many more there are.
+pub fn compact(keys: &[GroupKey], groups: &[Group], max_rows: usize) -> String {
+    let mut out = String::new();
+    let names: Vec<&str> = keys.iter().map(GroupKey::name).collect();
+    let _ = writeln!(out, "\n### Outcomes by {}\n", names.join(", "));
+    let _ = writeln!(
+        out,
+        "| {} | Episodes | Merged | Timeouts | Collisions | Off road | Errors | Stalls > {STALL_LIMIT_S} s | Merge (s) | Imposed ≥ 8 m/s² |",
+        names.join(" | ")
+    );
+    let _ = writeln!(
+        out,
+        "|{}---|---|---|---|---|---|---|---|---|",
+        "---|".repeat(keys.len())
+    );
+    for g in groups.iter().take(max_rows) {
+        let mean = super::summary::mean(&g.merge_times_s).map_or("–".to_string(), |m| format!("{m:.1}"));
+        let hard = share_above(&g.imposed_mps2, 8.0, true).map_or("–".to_string(), |p| format!("{p:.1} %"));
+        let key: Vec<String> = g.key.iter().map(|k| super::digest::shorten(k, 60)).collect();
+        let _ = writeln!(
+            out,
+            "| {} | {} | {:.1} % | {} | {} | {} | {} | {} | {mean} | {hard} |",
+            key.join(" | "),
+            g.episodes,
+            100.0 * g.merged as f64 / g.episodes.max(1) as f64,
+            g.timeouts,
+            g.collisions,
+            g.off_road,
+            g.errors,
+            g.stalls_over_limit,
+        );
+    }
+    if groups.len() > max_rows {
+        let _ = writeln!(out, "| … {} more groups in report.md |", groups.len() - max_rows);
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

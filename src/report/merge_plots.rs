@@ -19,7 +19,7 @@ fn err<E: std::fmt::Display>(e: E) -> anyhow::Error {
 }
 
 /// The colour of series `i`.
-fn colour(i: usize) -> RGBColor {
+pub(super) fn colour(i: usize) -> RGBColor {
     const P: [RGBColor; 10] = [
         RGBColor(31, 119, 180),
         RGBColor(255, 127, 14),
@@ -172,16 +172,16 @@ fn draw_merge_times<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, cells: &[
     Ok(())
 }
 
-fn draw_cdf<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, cells: &[Cell]) -> anyhow::Result<()> {
-    root.fill(&WHITE).map_err(err)?;
-    let labels = cell_labels(cells);
-    let x_max = upper_limit(cells);
-    let area = draw_title(
-        root,
-        "Merged by time t (share of all episodes of the cell; it ends at the cell's success rate)",
-        17,
-    )?;
-    let mut chart = ChartBuilder::on(&area)
+/// A chart with real numbers along both axes.
+pub(super) type Chart<'a, DB> =
+    ChartContext<'a, DB, Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>>;
+
+/// The axes of a merge-time CDF on `area`.
+pub(super) fn cdf_chart<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    x_max: f64,
+) -> anyhow::Result<Chart<'a, DB>> {
+    let mut chart = ChartBuilder::on(area)
         .margin(12)
         .x_label_area_size(45)
         .y_label_area_size(60)
@@ -193,16 +193,35 @@ fn draw_cdf<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, cells: &[Cell]) -
         .y_desc("merged by t (% of episodes)")
         .draw()
         .map_err(err)?;
+    Ok(chart)
+}
+
+/// The staircase of merged share, %, by time for `sorted` merge times of `episodes`, to `x_max` s.
+pub(super) fn cdf_steps(sorted: &[f64], episodes: usize, x_max: f64) -> Vec<(f64, f64)> {
+    let per = 100.0 / episodes.max(1) as f64;
+    let mut steps = vec![(0.0, 0.0)];
+    for (k, &x) in sorted.iter().enumerate() {
+        steps.push((x, k as f64 * per));
+        steps.push((x, (k + 1) as f64 * per));
+    }
+    steps.push((x_max, sorted.len() as f64 * per));
+    steps
+}
+
+fn draw_cdf<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, cells: &[Cell]) -> anyhow::Result<()> {
+    root.fill(&WHITE).map_err(err)?;
+    let labels = cell_labels(cells);
+    let x_max = upper_limit(cells);
+    let area = draw_title(
+        root,
+        "Merged by time t (share of all episodes of the cell; it ends at the cell's success rate)",
+        17,
+    )?;
+    let mut chart = cdf_chart(&area, x_max)?;
     for (i, c) in cells.iter().enumerate() {
         let mut t = c.merge_times_s.clone();
         t.sort_by(f64::total_cmp);
-        let per = 100.0 / c.episodes.max(1) as f64;
-        let mut steps = vec![(0.0, 0.0)];
-        for (k, &x) in t.iter().enumerate() {
-            steps.push((x, k as f64 * per));
-            steps.push((x, (k + 1) as f64 * per));
-        }
-        steps.push((x_max, t.len() as f64 * per));
+        let steps = cdf_steps(&t, c.episodes, x_max);
         let col = colour(i);
         chart
             .draw_series(LineSeries::new(steps, col.stroke_width(2)))

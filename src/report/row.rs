@@ -11,6 +11,39 @@ use crate::stats::percentile;
 use crate::traffic::TrafficModelKind;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
+/// An episode's name in file names: scenario, case, policy, depth and seed,
+/// with anything but letters, digits, '.', '-' and '=' made '_'
+/// (`env1-regime=paper_speed=1.0-game-tree_joint-d2-seed40001`).
+pub fn episode_stem(scenario: &str, case: &str, policy: PolicyVariant, depth: u32, seed: u64) -> String {
+    let case = if case.is_empty() {
+        String::new()
+    } else {
+        format!("-{case}")
+    };
+    format!("{scenario}{case}-{policy}-d{depth}-seed{seed}")
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || ".-=".contains(c) {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
+/// What a batch writes into an episode's row beside what the episode gives:
+/// its `[[vary]]` case, seed set and configuration fingerprint.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct BatchLabel {
+    /// The case label (`regime=paper speed=1`).
+    pub case: String,
+    /// The seed set.
+    pub seed_set: String,
+    /// The job's configuration fingerprint.
+    pub config: String,
+}
+
 /// A row of the episode CSV.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct EpisodeRow {
@@ -138,6 +171,19 @@ pub struct EpisodeRow {
 }
 
 impl EpisodeRow {
+    /// Writes the batch's `label` into the row.
+    pub fn label_as(&mut self, label: &BatchLabel) {
+        self.case = label.case.clone();
+        self.seed_set = label.seed_set.clone();
+        self.config = label.config.clone();
+    }
+
+    /// The episode's name in file names and in `run SPEC --job`: scenario, case,
+    /// policy, depth and seed ([`episode_stem`]).
+    pub fn stem(&self) -> String {
+        episode_stem(&self.scenario, &self.case, self.variant(), self.depth, self.seed)
+    }
+
     /// The name of the cell the row belongs to: the scenario, then its
     /// `[[vary]]` case in brackets if it has one.
     pub fn cell_name(&self) -> String {

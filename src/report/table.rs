@@ -52,8 +52,16 @@ fn header(out: &mut String, first: &str, cols: &[(String, f64)]) {
     out.push('\n');
 }
 
-/// The whole Markdown report.
+/// The whole Markdown report: [`table_one`], then [`per_cell`].
 pub fn markdown(rows: &[EpisodeRow], cells: &[Cell]) -> String {
+    let mut out = table_one(rows, cells);
+    out.push_str(&per_cell(cells));
+    out
+}
+
+/// The paper's Table I (mean merge time per policy and depth × scenario) and
+/// the paired changes between depths with their 95 % CIs.
+pub fn table_one(rows: &[EpisodeRow], cells: &[Cell]) -> String {
     let cols = columns(cells);
     let keys = row_keys(cells);
     let single_policy = keys.iter().map(|k| &k.0).collect::<BTreeSet<_>>().len() == 1;
@@ -69,6 +77,18 @@ pub fn markdown(rows: &[EpisodeRow], cells: &[Cell]) -> String {
     let mut out = String::new();
     mean_times(&mut out, cells, &cols, &keys, single_policy, &label);
     paired_changes(&mut out, rows, &cols, &keys, &label);
+    out
+}
+
+/// Whether [`table_one`]'s text fits a terminal: at most 60 lines of at most
+/// 160 characters (the paper's small grid, not a sweep of hundreds of cells).
+pub fn fits_a_terminal(text: &str) -> bool {
+    text.lines().count() <= 60 && text.lines().all(|l| l.chars().count() <= 160)
+}
+
+/// The per-cell tables: outcomes, imposed braking, criticality.
+pub fn per_cell(cells: &[Cell]) -> String {
+    let mut out = String::new();
     outcomes(&mut out, cells);
     imposed_braking(&mut out, cells);
     criticality(&mut out, cells);
@@ -78,12 +98,11 @@ pub fn markdown(rows: &[EpisodeRow], cells: &[Cell]) -> String {
 /// Thresholds of the imposed-braking table, m/s², and how each is compared:
 /// MOBIL's `b_safe` (4), the threshold model's yield cap (4.5) and SUMO's
 /// emergency braking (8).
-pub(super) const IMPOSED_THRESHOLDS: [(&str, f64, bool); 3] =
-    [("> 4", 4.0, false), ("> 4.5", 4.5, false), ("≥ 8", 8.0, true)];
+pub const IMPOSED_THRESHOLDS: [(&str, f64, bool); 3] = [("> 4", 4.0, false), ("> 4.5", 4.5, false), ("≥ 8", 8.0, true)];
 
 /// Share of the measured episodes of `values` whose value is above
 /// `threshold` (or at least it, when `inclusive`), in %.
-pub(super) fn share_above(values: &[f64], threshold: f64, inclusive: bool) -> Option<f64> {
+pub fn share_above(values: &[f64], threshold: f64, inclusive: bool) -> Option<f64> {
     let above = values
         .iter()
         .filter(|&&v| if inclusive { v >= threshold } else { v > threshold })
@@ -209,10 +228,16 @@ fn paired_changes(
             "\n### Paired change of mean merge time (s), 95 % CI across seed sets\n"
         );
         header(out, "Change", cols);
+        // Each scenario's rows, gathered once (a sweep has thousands of columns).
+        let mut by_cell: std::collections::BTreeMap<String, Vec<EpisodeRow>> = Default::default();
+        for r in rows {
+            by_cell.entry(r.cell_name()).or_default().push(r.clone());
+        }
         for (a, b) in &changes {
             let _ = write!(out, "| {} → {} |", label(a), label(b));
             for (sc, _) in cols {
-                let text = match paired_change(rows, sc, *a, *b) {
+                let own = by_cell.get(sc).map_or(&[][..], Vec::as_slice);
+                let text = match paired_change(own, sc, *a, *b) {
                     Some(ch) => match ch.ci95_s {
                         Some(h) => format!("{:+.2} ± {:.2} ({} sets)", ch.mean_s, h, ch.seed_sets),
                         None => format!("{:+.2} (1 set)", ch.mean_s),
