@@ -151,6 +151,10 @@ fn worst_by_success(out: &mut String, cells: &[Cell]) {
             .total_cmp(&b.success_rate())
             .then(b.episodes.cmp(&a.episodes))
     });
+    if order.first().is_some_and(|c| c.merged == c.episodes) {
+        let _ = writeln!(out, "\nEvery one of the {} cells merged every episode.", cells.len());
+        return;
+    }
     let _ = writeln!(out, "\nLowest success, of {} cells:\n", cells.len());
     let _ = writeln!(out, "| Cell | Episodes | Merged | Timeouts | Failures |");
     let _ = writeln!(out, "|---|---|---|---|---|");
@@ -263,6 +267,19 @@ mod tests {
         assert!(lines < 80, "{lines} lines");
         assert!(text.contains("and 4980 more"), "{text}");
         assert!(text.lines().all(|l| l.chars().count() <= 160), "{text}");
+    }
+
+    #[test]
+    fn where_every_cell_merged_every_episode_no_lowest_cells_are_listed() {
+        let rows: Vec<EpisodeRow> = (0..4)
+            .map(|s| row(&format!("regime=r{}", s % 2), s, Outcome::Merged))
+            .collect();
+        let text = digest(&rows, &cells(&rows), ReplaySource::default(), FAILURES_SHOWN);
+        assert!(
+            text.contains("Every one of the 2 cells merged every episode."),
+            "{text}"
+        );
+        assert!(!text.contains("Lowest success"), "{text}");
     }
 
     #[test]
