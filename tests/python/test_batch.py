@@ -1,9 +1,15 @@
 """densemerge.batch and densemerge.ray.batch: byte-identical to densemerge
-batch, resumable, and a killed actor costs only its episode."""
+batch, resumable, a killed actor costs only its episode, and a Ray cluster of
+two nodes (``ray start --head`` and ``ray start --address``, both on this
+machine) gives the rows of ``densemerge batch``."""
 
 from __future__ import annotations
 
 import shutil
+import socket
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -71,6 +77,51 @@ def test_ray_batch_is_byte_identical_and_a_killed_actor_costs_one_episode(tmp_pa
     # Seed 501 runs once per scenario and depth; the other rows are untouched.
     assert len(errors) == 4 and all(",501," in r and "ray actor died" in r for r in errors), errors
     assert [r for r in faulty_rows if ",error," not in r] == [r for r in ref_rows if ",501," not in r]
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_ray_batch_on_a_two_node_cluster_equals_the_cli(tmp_path: Path) -> None:
+    import ray
+
+    spec = mini_spec(tmp_path)
+    done = cli("batch", str(spec), "--jobs", "2", "--out", str(tmp_path / "cli.csv"))
+    assert done.returncode == 0, done.stderr
+    ray_cli = str(Path(sys.executable).parent / "ray")
+    port = free_port()
+    address = f"127.0.0.1:{port}"
+    # --block: each node's processes live as long as its `ray start`, and end with it.
+    common = ["--num-cpus=1", "--disable-usage-stats", "--block"]
+    quiet = {"stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL}
+    head = subprocess.Popen([ray_cli, "start", "--head", f"--port={port}", "--include-dashboard=false", *common], **quiet)
+    nodes = [head]
+    try:
+        for _ in range(120):
+            try:
+                ray.init(address=address, log_to_driver=False)
+                break
+            except (ConnectionError, RuntimeError, ValueError):
+                time.sleep(0.5)
+        assert ray.is_initialized(), "the head node never answered"
+        nodes.append(subprocess.Popen([ray_cli, "start", f"--address={address}", *common], **quiet))
+        for _ in range(120):
+            if len([n for n in ray.nodes() if n["Alive"]]) == 2:
+                break
+            time.sleep(0.5)
+        alive = [n for n in ray.nodes() if n["Alive"]]
+        assert len(alive) == 2 and ray.cluster_resources().get("CPU") == 2.0, alive
+        # Two actors of one CPU each: one on either node.
+        out = densemerge.ray.batch(spec, out=tmp_path / "cluster.csv")
+    finally:
+        ray.shutdown()
+        for node in reversed(nodes):
+            node.terminate()
+            node.wait(timeout=60)
+    assert out.read_bytes() == (tmp_path / "cli.csv").read_bytes()
 
 
 def test_bad_batch_input_raises_scenario_error(tmp_path: Path) -> None:
