@@ -6,6 +6,8 @@
 //! intentions; play the matrix game of ego intentions against them with safety
 //! pruning; drive the chosen intention's controller until the next replan.
 
+#[cfg(test)]
+mod admissibility_check;
 pub mod belief;
 pub mod decisions;
 pub mod game;
