@@ -104,6 +104,63 @@ fn world(ego: (f64, f64, f64), gaps: &[f64], speeds: &[f64]) -> (SimWorld, Vec<C
     (SimWorld::new(&p, ego, &cars), cars)
 }
 
+/// The check on one world (the property's arguments): the chosen intention,
+/// or its fallback from the time-to-reaction, stays clear of every car.
+fn chosen_stays_clear(
+    d: f64,
+    (traffic_mps, ego_mps): (f64, f64),
+    heading: f64,
+    gaps: &[f64],
+    spread: &[f64],
+    p_yield: f64,
+) -> Result<(), TestCaseError> {
+    let p = PlannerParams::default();
+    let model = ego_model();
+    // Dense traffic at one speed, each car a little off it; the ego near that speed.
+    let speeds: Vec<f64> = spread.iter().map(|x| (traffic_mps + x).max(0.0)).collect();
+    let v = (traffic_mps + ego_mps).max(0.0);
+    let (start, cars) = world((d, v, heading), gaps, &speeds);
+    // The gap the ego is beside: its follower is the last car behind the ego's centre.
+    let follower = cars
+        .iter()
+        .rposition(|c| c.s_m < 100.0)
+        .unwrap_or(0)
+        .min(cars.len() - 2);
+    // No car may overlap the ego at the start (the world would be a collision
+    // already). Starts with the ego's front point in the target lane beside a
+    // car are kept: there SUMO's lane view overlaps already, and the game
+    // judges physical contact (found by this test).
+    prop_assume!(plain_clearance(&start) > 0.05);
+    let probabilities = [1.0 - p_yield, p_yield];
+    let game = play(&p, &model, &start, follower, follower + 1, probabilities, DT_S);
+    let Controller::Intention(_) = game.chosen else {
+        return Ok(()); // Nothing admissible: the fallback, judged elsewhere.
+    };
+    let speed = start.ego.speed_mps.max(start.cars[follower + 1].car.speed_mps);
+    let steps = CellSteps::of(&p, DT_S, speed);
+    for (response, probability) in AgentIntention::ALL.iter().zip(probabilities) {
+        if probability < p.min_intention_probability {
+            continue;
+        }
+        let it = Interaction::single(follower, follower + 1, *response);
+        let mut w = start.clone();
+        let before = drive(&p, &mut w, game.chosen, it, 0..steps.to_reaction);
+        prop_assert!(before > 0.0, "contact before the time to react: {response:?} {game:?}");
+        let mut on = w.clone();
+        let own = drive(&p, &mut on, game.chosen, it, steps.to_reaction..steps.horizon());
+        if own > 0.0 {
+            continue;
+        }
+        let fallback = drive(&p, &mut w, Controller::Fallback, it, steps.to_reaction..steps.horizon());
+        prop_assert!(
+            fallback > 0.0,
+            "{:?} against {response:?} (P = {probability:.2}) touches a car, and so does its fallback ({fallback:.3} m)",
+            game.chosen
+        );
+    }
+    Ok(())
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(1000))]
 
@@ -117,47 +174,18 @@ proptest! {
         spread in proptest::collection::vec(-0.5f64..0.5, 12),
         p_yield in 0.0f64..1.0,
     ) {
-        let p = PlannerParams::default();
-        let model = ego_model();
-        // Dense traffic at one speed, each car a little off it; the ego near that speed.
-        let speeds: Vec<f64> = spread.iter().map(|x| (traffic_mps + x).max(0.0)).collect();
-        let v = (traffic_mps + ego_mps).max(0.0);
-        let (start, cars) = world((d, v, heading), &gaps, &speeds);
-        // The gap the ego is beside: its follower is the last car behind the ego's centre.
-        let follower = cars.iter().rposition(|c| c.s_m < 100.0).unwrap_or(0).min(cars.len() - 2);
-        // No car may overlap the ego at the start (the world would be a collision already),
-        // and the ego's front point starts in its own lane: where it starts in the
-        // target lane beside a car SUMO already sees the two overlap on that lane,
-        // the game's contact threshold starts at 0 and it sees no contact at all
-        // (found by this test; left open, docs/readings.md).
-        prop_assume!(plain_clearance(&start) > 0.05);
-        prop_assume!(d + ego_model().length_m / 2.0 * heading.sin() <= 0.0);
-        let probabilities = [1.0 - p_yield, p_yield];
-        let game = play(&p, &model, &start, follower, follower + 1, probabilities, DT_S);
-        let Controller::Intention(_) = game.chosen else {
-            return Ok(()); // Nothing admissible: the fallback, judged elsewhere.
-        };
-        let speed = start.ego.speed_mps.max(start.cars[follower + 1].car.speed_mps);
-        let steps = CellSteps::of(&p, DT_S, speed);
-        for (response, probability) in AgentIntention::ALL.iter().zip(probabilities) {
-            if probability < p.min_intention_probability {
-                continue;
-            }
-            let it = Interaction::single(follower, follower + 1, *response);
-            let mut w = start.clone();
-            let before = drive(&p, &mut w, game.chosen, it, 0..steps.to_reaction);
-            prop_assert!(before > 0.0, "contact before the time to react: {response:?} {game:?}");
-            let mut on = w.clone();
-            let own = drive(&p, &mut on, game.chosen, it, steps.to_reaction..steps.horizon());
-            if own > 0.0 {
-                continue;
-            }
-            let fallback = drive(&p, &mut w, Controller::Fallback, it, steps.to_reaction..steps.horizon());
-            prop_assert!(
-                fallback > 0.0,
-                "{:?} against {response:?} (P = {probability:.2}) touches a car, and so does its fallback ({fallback:.3} m)",
-                game.chosen
-            );
-        }
+        chosen_stays_clear(d, (traffic_mps, ego_mps), heading, &gaps, &spread, p_yield)?;
     }
+}
+
+/// Found by the property: standing, yawed 0.15 rad with its front point just
+/// past the marking, beside a car that SUMO's lane view already overlaps. The
+/// game's contact threshold started at 0 and it drove into the car within the
+/// time-to-reaction (the build before counted no contact there at all).
+#[test]
+fn an_ego_whose_front_point_is_in_the_target_lane_beside_a_car_does_not_drive_into_it() {
+    let gaps = [6.294, 3.168, 6.719, 0.8, 7.5, 0.8, 0.8, 0.8, 0.8, 0.8, 0.8, 0.8];
+    let (start, _) = world((-0.3, 0.0, 0.1497), &gaps, &[5.29; 12]);
+    assert!(plain_clearance(&start) > 0.05, "apart at the start");
+    chosen_stays_clear(-0.3, (5.29, -5.29), 0.1497, &gaps, &[0.0; 12], 0.0).expect("clear");
 }

@@ -327,6 +327,20 @@ fn clearance(world: &SimWorld, model: &EgoModel, within_m: f64) -> f64 {
     best
 }
 
+/// Whether the ego's body touches a car of `world` (the plain box distance,
+/// without SUMO's lane view). Where a run starts at zero clearance — SUMO's
+/// lane view of an ego whose front point is already in the target lane
+/// overlaps a car beside it — no distance is below its threshold, and this is
+/// what still counts as contact.
+fn touches_a_car(world: &SimWorld, model: &EgoModel) -> bool {
+    let e = &world.ego;
+    let body = EgoBody::new(e.x_m, e.y_m, e.heading_rad, model.length_m, model.width_m);
+    world
+        .cars
+        .iter()
+        .any(|c| body.distance_to(&car_box(c.car.s_m, c.car.d_m, c.car.length_m, c.car.width_m)) <= 0.0)
+}
+
 /// Starting inside the safety margin, getting closer by more than this counts as contact, m.
 const CLOSER_TOLERANCE_M: f64 = 0.01;
 
@@ -434,7 +448,8 @@ pub fn simulate(
         out.steer_effort += applied.steer_rad.abs();
         let dist = clearance(world, model, out.min_distance_m);
         out.min_distance_m = out.min_distance_m.min(dist);
-        if dist < contact_below && out.first_contact.is_none() {
+        let contact = dist < contact_below || (contact_below <= 0.0 && touches_a_car(world, model));
+        if contact && out.first_contact.is_none() {
             out.first_contact = Some(k);
         }
     }
