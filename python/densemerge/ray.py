@@ -49,6 +49,10 @@ def batch(
     plan = _BatchRun(str(spec), None if out is None else str(out), resume, shard)
     todo = plan.todo()
     if not ray.is_initialized():
+        # With num_cpus and no address, a Ray of this process's own ("local"):
+        # without it, ray.init joins whatever cluster /tmp/ray names, and refuses num_cpus.
+        if address is None and num_cpus is not None:
+            address = "local"
         ray.init(address=address, num_cpus=num_cpus, include_dashboard=False, log_to_driver=False)
     runner = _runner_class(ray)
     cpus = int(ray.available_resources().get("CPU", 1)) or 1

@@ -9,6 +9,7 @@ import shutil
 import socket
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -50,7 +51,9 @@ def test_ray_batch_is_byte_identical_and_a_killed_actor_costs_one_episode(tmp_pa
 
     spec = mini_spec(tmp_path)
     reference = densemerge.batch(spec, jobs=2, out=tmp_path / "local.csv")
+    # address="local": a Ray of the test's own, whatever cluster /tmp/ray names.
     ray.init(
+        address="local",
         num_cpus=2,
         include_dashboard=False,
         log_to_driver=False,
@@ -60,7 +63,7 @@ def test_ray_batch_is_byte_identical_and_a_killed_actor_costs_one_episode(tmp_pa
         faulty = densemerge.ray.batch(spec, out=tmp_path / "faulty.csv")
     finally:
         ray.shutdown()
-    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+    ray.init(address="local", num_cpus=2, include_dashboard=False, log_to_driver=False)
     try:
         out = densemerge.ray.batch(spec, out=tmp_path / "ray.csv")
         # Resume: a journal of the first rows, the rest run on Ray.
@@ -97,7 +100,13 @@ def test_ray_batch_on_a_two_node_cluster_equals_the_cli(tmp_path: Path) -> None:
     # --block: each node's processes live as long as its `ray start`, and end with it.
     common = ["--num-cpus=1", "--disable-usage-stats", "--block"]
     quiet = {"stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL}
-    head = subprocess.Popen([ray_cli, "start", "--head", f"--port={port}", "--include-dashboard=false", *common], **quiet)
+    # The cluster's files in a folder of its own (short: Ray's socket paths must fit
+    # in 107 bytes), so that no later ray.init finds this cluster named in /tmp/ray.
+    temp = tempfile.mkdtemp(prefix="dmray", dir="/tmp")
+    head = subprocess.Popen(
+        [ray_cli, "start", "--head", f"--port={port}", f"--temp-dir={temp}", "--include-dashboard=false", *common],
+        **quiet,
+    )
     nodes = [head]
     try:
         for _ in range(120):
@@ -121,6 +130,7 @@ def test_ray_batch_on_a_two_node_cluster_equals_the_cli(tmp_path: Path) -> None:
         for node in reversed(nodes):
             node.terminate()
             node.wait(timeout=60)
+        shutil.rmtree(temp, ignore_errors=True)
     assert out.read_bytes() == (tmp_path / "cli.csv").read_bytes()
 
 
