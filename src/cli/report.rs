@@ -245,7 +245,8 @@ fn texts(rows: &[EpisodeRow], cells: &[Cell], keys: &[GroupKey], axes: &[Axis], 
     if let Some(g) = &by {
         markdown.push_str(&groups::markdown(keys, g));
     }
-    markdown.push_str(&along_axes(rows, axes, false));
+    let axis_tables = along_axes(rows, axes, false);
+    markdown.push_str(&axis_tables);
     markdown.push_str(&digest(rows, cells, source, FAILURES_IN_MARKDOWN));
     let mut page = short_digest;
     if let Some(g) = &by {
@@ -254,7 +255,7 @@ fn texts(rows: &[EpisodeRow], cells: &[Cell], keys: &[GroupKey], axes: &[Axis], 
     if t1_fits {
         page.push_str(&t1);
     }
-    page.push_str(&along_axes(rows, axes, false));
+    page.push_str(&axis_tables);
     Texts { screen, markdown, page }
 }
 

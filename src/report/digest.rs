@@ -138,10 +138,7 @@ fn failures(out: &mut String, rows: &[EpisodeRow], source: ReplaySource, shown: 
 }
 
 fn imposed_of(c: &Cell) -> &[f64] {
-    c.metrics
-        .iter()
-        .find(|(name, _)| *name == "imposed_max_decel_mps2")
-        .map_or(&[][..], |(_, v)| v.as_slice())
+    c.metric("imposed_max_decel_mps2")
 }
 
 fn worst_by_success(out: &mut String, cells: &[Cell]) {

@@ -81,8 +81,7 @@ pub fn markdown_to_html(md: &str) -> String {
 }
 
 fn imposed_hard(c: &Cell) -> Option<f64> {
-    let v = c.metrics.iter().find(|(n, _)| *n == "imposed_max_decel_mps2")?;
-    share_above(&v.1, 8.0, true)
+    share_above(c.metric("imposed_max_decel_mps2"), 8.0, true)
 }
 
 fn num_cell(out: &mut String, v: Option<f64>, decimals: usize, unit: &str) {

@@ -51,6 +51,14 @@ pub fn spread(v: &[f64]) -> Option<(f64, f64, f64)> {
 }
 
 impl Cell {
+    /// The episodes' values of the per-episode metric `name` (empty when none measured it).
+    pub fn metric(&self, name: &str) -> &[f64] {
+        self.metrics
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map_or(&[][..], |(_, v)| v.as_slice())
+    }
+
     /// Merged / episodes.
     pub fn success_rate(&self) -> f64 {
         if self.episodes == 0 {

@@ -123,11 +123,7 @@ fn imposed_braking(out: &mut String, cells: &[Cell]) {
     }
     let _ = writeln!(out, "\n|---|---|---|---|---|---|---|");
     for c in cells {
-        let values = c
-            .metrics
-            .iter()
-            .find(|(name, _)| *name == "imposed_max_decel_mps2")
-            .map_or(&[][..], |(_, v)| v.as_slice());
+        let values = c.metric("imposed_max_decel_mps2");
         let _ = write!(
             out,
             "| {} | {} | {} | {} |",
