@@ -35,6 +35,9 @@ pub struct RunOptions {
     pub observe_range_m: Option<f64>,
     /// Watch the episode in sumo-gui (through traci) instead of headless libsumo, shown so.
     pub gui: Option<GuiOptions>,
+    /// A folder of warm-up states (`sumo::warmup_cache`): an episode of SUMO's
+    /// own demand loads the state its warm-up would reach, or saves it there.
+    pub warmup_cache: Option<PathBuf>,
 }
 
 /// What an episode produced.
@@ -235,6 +238,7 @@ pub fn sumo_options(scenario: &Scenario, seed: u64, opts: &RunOptions) -> SumoOp
         ego_length_m: scenario.ego.length_m,
         ego_driven_by_sumo: scenario.policy.sumo_lane_change_model().is_some(),
         gui: opts.gui.clone(),
+        warmup_cache: opts.warmup_cache.clone(),
         lateral_resolution_m: (scenario.policy == PolicyKind::SumoSl2015)
             .then_some(scenario.sumo_lc.lateral_resolution_m),
         car_following: scenario.traffic.car_following,

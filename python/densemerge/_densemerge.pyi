@@ -117,7 +117,12 @@ class _Episode:
 
 class _BatchRun:
     def __init__(
-        self, spec: StrPath, out: StrPath | None = None, resume: bool = False, shard: tuple[int, int] | None = None
+        self,
+        spec: StrPath,
+        out: StrPath | None = None,
+        resume: bool = False,
+        shard: tuple[int, int] | None = None,
+        warmup_cache: bool | StrPath | None = None,
     ) -> None: ...
     name: str
     out: Path
@@ -143,6 +148,7 @@ def batch(
     resume: bool = False,
     shard: tuple[int, int] | None = None,
     timings: bool = False,
+    warmup_cache: bool | StrPath | None = None,
 ) -> Path: ...
 def _run_job(job_json: str, timings: bool = False) -> str: ...
 def _serve_worker(timings: bool) -> None: ...

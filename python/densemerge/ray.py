@@ -39,14 +39,19 @@ def batch(
     num_cpus: int | None = None,
     resume: bool = False,
     shard: tuple[int, int] | None = None,
+    warmup_cache: bool | str | Path | None = None,
 ) -> Path:
     """Runs the batch spec ``spec`` on Ray and writes the final CSV ``out``
     (default as ``densemerge batch``); returns its path. Joins the running Ray
     (or ``address``; ``ray.init`` is called when Ray is not yet initialised,
-    with ``num_cpus`` for a local one). One actor per CPU Ray has."""
+    with ``num_cpus`` for a local one). One actor per CPU Ray has.
+    ``warmup_cache`` is as for ``densemerge.batch``: True (default) keeps the
+    warm-up states beside ``out``, a folder keeps them there (every node must
+    see it), False keeps none."""
     import ray
 
-    plan = _BatchRun(str(spec), None if out is None else str(out), resume, shard)
+    cache = warmup_cache if isinstance(warmup_cache, bool) or warmup_cache is None else str(warmup_cache)
+    plan = _BatchRun(str(spec), None if out is None else str(out), resume, shard, cache)
     todo = plan.todo()
     if not ray.is_initialized():
         # With num_cpus and no address, a Ray of this process's own ("local"):

@@ -27,6 +27,29 @@ pub struct BatchOptions {
     pub resume: bool,
     /// The part of the spec to run.
     pub shard: Shard,
+    /// Where the episodes keep their warm-up states.
+    pub warmup_cache: WarmupCache,
+}
+
+/// Where a batch's episodes of SUMO's own demand keep the state their warm-up
+/// reaches (`sumo::warmup_cache`), so that each warm-up runs once per seed
+/// and not once per policy, depth and case.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub enum WarmupCache {
+    /// In `OUT.warmup/` beside the final CSV, removed when the batch finishes.
+    #[default]
+    BesideOutput,
+    /// In this folder, kept (for other batches of the same seeds).
+    Folder(PathBuf),
+    /// No cache: every episode runs its warm-up.
+    Off,
+}
+
+/// The default warm-up cache folder of the batch whose final CSV is `out`.
+pub fn warmup_cache_path(out: &Path) -> PathBuf {
+    let mut name = out.file_name().unwrap_or_default().to_os_string();
+    name.push(".warmup");
+    out.with_file_name(name)
 }
 
 /// A batch in progress.
@@ -41,6 +64,8 @@ pub struct BatchRun {
     journal: Option<Journal>,
     done: BTreeMap<usize, EpisodeRow>,
     resumed: usize,
+    /// The warm-up cache folder to remove at the end (the default one).
+    own_warmup_cache: Option<PathBuf>,
 }
 
 impl BatchRun {
@@ -78,7 +103,9 @@ impl BatchRun {
             }
         }
         let done = finished_rows(opts.resume, &jobs, &spec.scenarios, &out, &journal_file)?;
+        let (jobs, own_warmup_cache) = with_warmup_cache(jobs, &opts.warmup_cache, &out)?;
         Ok(Self {
+            own_warmup_cache,
             resumed: done.len(),
             spec,
             jobs,
@@ -154,8 +181,32 @@ impl BatchRun {
                 .remove()
                 .with_context(|| format!("cannot remove {}", self.journal_file.display()))?;
         }
+        if let Some(dir) = self.own_warmup_cache.take().filter(|d| d.exists()) {
+            std::fs::remove_dir_all(&dir).with_context(|| format!("cannot remove {}", dir.display()))?;
+        }
         Ok(rows)
     }
+}
+
+/// `jobs` with the warm-up cache folder of `choice` (absolute: workers may
+/// run elsewhere), checked; and the folder to remove at the end, if the
+/// batch owns it.
+fn with_warmup_cache(
+    mut jobs: Vec<Job>,
+    choice: &WarmupCache,
+    out: &Path,
+) -> anyhow::Result<(Vec<Job>, Option<PathBuf>)> {
+    let (dir, owned) = match choice {
+        WarmupCache::Off => return Ok((jobs, None)),
+        WarmupCache::BesideOutput => (warmup_cache_path(out), true),
+        WarmupCache::Folder(dir) => (dir.clone(), false),
+    };
+    outputs::check_folder("--warmup-cache", &dir)?;
+    let dir = std::path::absolute(&dir).with_context(|| format!("cannot resolve {}", dir.display()))?;
+    for job in jobs.iter_mut() {
+        job.warmup_cache = Some(dir.clone());
+    }
+    Ok((jobs, owned.then_some(dir)))
 }
 
 /// `out`, or `out/<name>.csv` (`out/<name>.shard-K-of-N.csv` for a shard),

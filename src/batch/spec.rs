@@ -99,6 +99,10 @@ pub struct Job {
     /// --fcd-dir`); not part of the job's identity.
     #[serde(default)]
     pub fcd_output: Option<PathBuf>,
+    /// The folder of warm-up states the episode loads from and saves to
+    /// (`sumo::warmup_cache`); not part of the job's identity.
+    #[serde(default)]
+    pub warmup_cache: Option<PathBuf>,
 }
 
 /// What identifies a finished row: scenario, case, policy, depth, seed, configuration fingerprint.
@@ -337,6 +341,7 @@ fn add_jobs(raw: &RawSpec, path: &Path, sc: &Scenario, case: &Case, jobs: &mut V
                         seed: raw.base_seed + u64::from(set) * u64::from(raw.episodes_per_set) + u64::from(k),
                         config: config.clone(),
                         fcd_output: None,
+                        warmup_cache: None,
                     });
                 }
             }

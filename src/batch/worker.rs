@@ -74,6 +74,7 @@ fn run_job(sc: &Scenario, job: &Job, timings: bool) -> EpisodeRow {
             .map_err(|e| format!("cannot create the FCD file: {e}"))?;
         let opts = RunOptions {
             fcd_output: fcd.as_ref().map(|f| f.temp_path().to_path_buf()),
+            warmup_cache: job.warmup_cache.clone(),
             ..RunOptions::default()
         };
         let report = run_scenario(sc, job.seed, &opts, Box::new(()), &mut ())

@@ -5,7 +5,7 @@ use super::{bad_input, outputs};
 use anyhow::Context;
 use clap::Args;
 use densemerge::batch::pool::{self, PoolOptions};
-use densemerge::batch::run::{BatchOptions, BatchRun};
+use densemerge::batch::run::{BatchOptions, BatchRun, WarmupCache};
 use densemerge::batch::spec::{Job, Shard};
 use densemerge::episode::Outcome;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -58,6 +58,16 @@ pub struct BatchArgs {
     /// With --fcd-dir: the files' format, as SUMO writes it (xml, csv or parquet).
     #[arg(long, value_enum, default_value_t = FcdFormat::Xml, requires = "fcd_dir")]
     fcd_format: FcdFormat,
+    /// Keep the warm-up states of SUMO's own demand in DIR, and keep DIR after
+    /// the batch (for other batches of the same seeds). Without it they are kept
+    /// in OUT.warmup/ and removed at the end. Each (scenario, seed) warms up once,
+    /// and every policy, depth and case of it starts from the saved state; the
+    /// rows are those of a batch without the cache (docs/reference.md#warm-up-cache).
+    #[arg(long, value_name = "DIR", conflicts_with = "no_warmup_cache")]
+    warmup_cache: Option<PathBuf>,
+    /// Run every episode's warm-up, saving no state.
+    #[arg(long)]
+    no_warmup_cache: bool,
 }
 
 /// `--fcd-format`: the extension SUMO picks its FCD format by.
@@ -105,6 +115,11 @@ pub(super) fn run(args: BatchArgs) -> anyhow::Result<ExitCode> {
         out: args.out.clone(),
         resume: args.resume,
         shard,
+        warmup_cache: match (&args.warmup_cache, args.no_warmup_cache) {
+            (_, true) => WarmupCache::Off,
+            (Some(dir), false) => WarmupCache::Folder(dir.clone()),
+            (None, false) => WarmupCache::BesideOutput,
+        },
     })?;
     with_fcd_files(&args, &mut batch.jobs)?;
     let todo = batch.todo()?;

@@ -56,6 +56,12 @@ pub struct RunArgs {
     /// and its intention probabilities, admissibility, rewards, frontier, choice.
     #[arg(long, value_name = "FILE")]
     decisions: Option<PathBuf>,
+    /// Keep SUMO's state at the end of the warm-up of SUMO's own demand in DIR
+    /// (made if missing), and start from it instead of warming up again when an
+    /// episode would repeat that warm-up: same network, demand, seed, SUMO and
+    /// options. The row is the one without DIR (docs/reference.md#warm-up-cache).
+    #[arg(long, value_name = "DIR")]
+    warmup_cache: Option<PathBuf>,
     /// Watch the episode in sumo-gui (through traci, the same API as libsumo):
     /// the view tracks the ego, cars are coloured by role (ego red; rear car by
     /// mode: ignore blue, block orange, yield green, hand-back purple; target
@@ -167,6 +173,7 @@ pub(super) fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         collision_output: args.collision_output.clone(),
         trace: args.trace.clone(),
         decisions: args.decisions.clone(),
+        warmup_cache: args.warmup_cache.clone(),
     };
     let (row, bytes) = run_episode_with_files(&sc, seed, &files, gui_options(&args)?, label.as_ref())?;
     eprintln!("{}", row.summary());

@@ -6,7 +6,7 @@
 
 use super::{panic_err, to_py_err};
 use crate::batch::pool::{self, PoolOptions};
-use crate::batch::run::{BatchOptions, BatchRun};
+use crate::batch::run::{BatchOptions, BatchRun, WarmupCache};
 use crate::batch::spec::{Job, Shard};
 use crate::batch::worker::{answer, serve, ScenarioCache};
 use crate::report::row::EpisodeRow;
@@ -25,12 +25,36 @@ fn shard_of(shard: Option<(usize, usize)>) -> PyResult<Shard> {
     Ok(Shard { k, n })
 }
 
+/// `warmup_cache` as Python gives it: None or True, the default folder beside
+/// the output; False, none; a path, that folder (kept).
+fn warmup_cache_of(value: Option<&Bound<'_, PyAny>>) -> PyResult<WarmupCache> {
+    let Some(v) = value.filter(|v| !v.is_none()) else {
+        return Ok(WarmupCache::BesideOutput);
+    };
+    if let Ok(on) = v.extract::<bool>() {
+        return Ok(if on {
+            WarmupCache::BesideOutput
+        } else {
+            WarmupCache::Off
+        });
+    }
+    v.extract::<PathBuf>().map(WarmupCache::Folder).map_err(|_| {
+        PyValueError::new_err(format!(
+            "warmup_cache: expected True, False or a folder's path, got {}",
+            v.repr().map(|r| r.to_string()).unwrap_or_default()
+        ))
+    })
+}
+
 /// Runs the batch spec `spec` on `jobs` local worker processes (default: the
 /// number of cores), as `densemerge batch` does: rows journaled as they finish,
-/// `resume` continues an interrupted batch, `shard=(K, N)` runs part K of N.
+/// `resume` continues an interrupted batch, `shard=(K, N)` runs part K of N;
+/// `warmup_cache` (True: beside the output, removed at the end; a folder:
+/// kept there; False: none) keeps the warm-up states of SUMO's own demand.
 /// Returns the final CSV's path.
 #[pyfunction]
-#[pyo3(signature = (spec, jobs = None, out = None, resume = false, shard = None, timings = false))]
+#[pyo3(signature = (spec, jobs = None, out = None, resume = false, shard = None, timings = false, warmup_cache = None))]
+#[allow(clippy::too_many_arguments)]
 pub fn batch(
     py: Python<'_>,
     spec: PathBuf,
@@ -39,6 +63,7 @@ pub fn batch(
     resume: bool,
     shard: Option<(usize, usize)>,
     timings: bool,
+    warmup_cache: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<PathBuf> {
     super::episode::sumo_is_free("batch")?;
     let shard = shard_of(shard)?;
@@ -49,6 +74,7 @@ pub fn batch(
         out,
         resume,
         shard,
+        warmup_cache: warmup_cache_of(warmup_cache)?,
     };
     py.detach(move || -> anyhow::Result<PathBuf> {
         let mut run = BatchRun::open(&opts)?;
@@ -123,13 +149,14 @@ impl PyBatchRun {
     /// Opens the batch of `spec` (checks, SUMO's consent to every scenario, the
     /// finished rows when `resume`).
     #[new]
-    #[pyo3(signature = (spec, out = None, resume = false, shard = None))]
+    #[pyo3(signature = (spec, out = None, resume = false, shard = None, warmup_cache = None))]
     fn new(
         py: Python<'_>,
         spec: PathBuf,
         out: Option<PathBuf>,
         resume: bool,
         shard: Option<(usize, usize)>,
+        warmup_cache: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         super::episode::sumo_is_free("_BatchRun")?;
         let opts = BatchOptions {
@@ -137,6 +164,7 @@ impl PyBatchRun {
             out,
             resume,
             shard: shard_of(shard)?,
+            warmup_cache: warmup_cache_of(warmup_cache)?,
         };
         let run = py
             .detach(|| std::panic::catch_unwind(|| BatchRun::open(&opts)))

@@ -31,9 +31,19 @@ pub struct EpisodeFiles {
     pub trace: Option<PathBuf>,
     /// The planner's decision record (CSV; policy "game-tree" only).
     pub decisions: Option<PathBuf>,
+    /// A folder of warm-up states the episode reads and adds to (`sumo::warmup_cache`).
+    pub warmup_cache: Option<PathBuf>,
 }
 
 impl EpisodeFiles {
+    /// The warm-up cache folder, if given, is one the episode can write to.
+    fn check_warmup_cache(&self) -> anyhow::Result<()> {
+        match &self.warmup_cache {
+            Some(dir) => outputs::check_folder("--warmup-cache", dir),
+            None => Ok(()),
+        }
+    }
+
     /// Each file with the option that names it.
     fn named(&self) -> Vec<(&'static str, &Path)> {
         [
@@ -74,6 +84,7 @@ pub fn run_episode_with_files(
     }
     outputs::check_distinct(&named)?;
     outputs::check_not_inputs(&named, &sc.input_files())?;
+    files.check_warmup_cache()?;
     let sumo_file = |path: &Option<PathBuf>, what: &str| -> anyhow::Result<Option<AtomicFile>> {
         path.as_deref()
             .map(AtomicFile::create)
@@ -90,6 +101,7 @@ pub fn run_episode_with_files(
         collision_output: temp(&collisions),
         observe_range_m: None,
         gui,
+        warmup_cache: files.warmup_cache.clone(),
     };
     let rows = SharedRows::default();
     let thresholds = match sc.traffic().model {

@@ -7,8 +7,9 @@ use super::api::Api;
 use super::frame;
 use super::gui::GuiView;
 use super::ids::{car_of, reset_foreign_names, vehicle_id, vehicle_of, EGO_ID};
-use super::launch::{blame_route_files, check_display, cmd_err, prepare_episode, start_sumo, sumo_args, SumoOptions};
+use super::launch::{check_display, cmd_err, prepare_episode, sumo_args, SumoOptions};
 use super::python::check_installation;
+use super::warmup::Warmup;
 use crate::simulator::{CarSnapshot, Commands, SimError, Simulator, WorldSnapshot};
 use crate::traffic::CarKind;
 use crate::vehicle::idm::{CarFollowing, IdmParams};
@@ -96,7 +97,7 @@ impl LibsumoSimulator {
     /// Starts SUMO with `opts` and the route file `routes_xml`, performs the
     /// insertion step (t = 0 → one step) and subscribes to the ego's surroundings.
     pub fn start(opts: SumoOptions, routes_xml: &str) -> Result<Self, SimError> {
-        check_installation()?;
+        let sumo_version = check_installation()?;
         if opts.gui.is_some() {
             check_display()?;
         }
@@ -115,14 +116,13 @@ impl LibsumoSimulator {
                 .map_err(|e| SimError::setup(format!("cannot write {}: {e}", settings_file.display())))?;
         }
         let args = sumo_args(&opts, &route_file, &settings_file)?;
+        let mut warmup = Warmup::prepare(&opts, (&route_file, routes_xml), &sumo_version, route_dir.path())?;
         let (api, version, view) = Python::attach(|py| -> Result<(Api, String, Option<GuiView>), SimError> {
             let module = if opts.gui.is_some() { "traci" } else { "libsumo" };
             let ls = py.import(module).map_err(cmd_err("import libsumo / traci"))?;
-            if let Err(e) = start_sumo(py, &ls, args, &opts) {
-                return Err(blame_route_files(py, &ls, e, &opts, &route_file, &settings_file));
-            }
+            let counts = warmup.start_episode((py, &ls), &opts, &args, (&route_file, &settings_file))?;
             let api = Api::load(&ls).map_err(cmd_err("libsumo API"))?;
-            let version = prepare_episode(&ls, &api, &opts).map_err(|e| {
+            let version = prepare_episode(&ls, &api, &opts, counts).map_err(|e| {
                 let _ = api.close.call0(py);
                 if opts.route_files.is_empty() {
                     SimError::command("episode setup", Some(Box::new(e)))

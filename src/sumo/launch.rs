@@ -6,6 +6,7 @@
 use super::api::Api;
 use super::gui::GuiOptions;
 use super::ids::EGO_ID;
+use super::warmup_cache::WarmupCounts;
 use crate::simulator::SimError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -44,6 +45,9 @@ pub struct SumoOptions {
     pub car_following: crate::vehicle::idm::CarFollowing,
     /// Run in sumo-gui through `traci` (the same API) instead of headless libsumo.
     pub gui: Option<GuiOptions>,
+    /// A folder of warm-up states ([`super::warmup_cache`]): the episode loads
+    /// the state of a warm-up it would repeat, or saves its own there.
+    pub warmup_cache: Option<PathBuf>,
 }
 
 /// sumo-gui needs an X display: `DISPLAY` set, and for a local one (`:N`) its
@@ -293,10 +297,47 @@ pub(super) fn sumo_args(
 
 /// Steps SUMO until the ego is in (its departure step, after any warm-up, or
 /// later while the user's own vehicles hold its place, at most
-/// [`MAX_DEPARTURE_WAIT_S`]).
+/// [`MAX_DEPARTURE_WAIT_S`]), from where `warmed` leaves it: the counts of the
+/// warm-up whose state SUMO started from (`super::warmup`).
 /// A warm-up of the user's demand in which SUMO inserted none of the vehicles
 /// it loaded is an error: the demand cannot enter the network.
-fn step_until_ego_departs(ls: &Bound<'_, PyModule>, api: &Api, opts: &SumoOptions) -> PyResult<()> {
+fn step_until_ego_departs(
+    ls: &Bound<'_, PyModule>,
+    api: &Api,
+    opts: &SumoOptions,
+    warmed: Option<WarmupCounts>,
+) -> PyResult<()> {
+    let wait_s = MAX_DEPARTURE_WAIT_S;
+    let steps = ((opts.ego_depart_s + wait_s) / opts.step_s).ceil() as u64 + 1;
+    let warmed = warmed.unwrap_or_default();
+    let (counts, ego_in) = step_counting(ls, api, warmed, steps)?;
+    let (loaded, departed) = (counts.loaded, counts.departed);
+    if !ego_in {
+        return Err(pyo3::exceptions::PyRuntimeError::new_err(format!(
+            "SUMO did not insert the ego within {wait_s} s of its departure ({} s): its place on the ego lane stayed occupied (by the route files' vehicles?)",
+            opts.ego_depart_s
+        )));
+    }
+    // The ego itself is one of the loaded and departed.
+    if loaded > 1 && departed <= 1 && opts.ego_depart_s >= MIN_WARMUP_TO_JUDGE_S {
+        return Err(pyo3::exceptions::PyValueError::new_err(format!(
+            "SUMO inserted none of the {} vehicles the route files loaded in the {} s warm-up (is their depart lane, position or speed possible?)",
+            loaded - 1,
+            opts.ego_depart_s
+        )));
+    }
+    Ok(())
+}
+
+/// Steps SUMO from `counts` until `until_steps` steps are done or the ego is
+/// in, counting the vehicles loaded and inserted; returns the counts and
+/// whether the ego is in.
+pub(super) fn step_counting(
+    ls: &Bound<'_, PyModule>,
+    api: &Api,
+    mut counts: WarmupCounts,
+    until_steps: u64,
+) -> PyResult<(WarmupCounts, bool)> {
     let py = ls.py();
     let id_list = ls.getattr("vehicle")?.getattr("getIDList")?;
     let simulation = ls.getattr("simulation")?;
@@ -304,30 +345,17 @@ fn step_until_ego_departs(ls: &Bound<'_, PyModule>, api: &Api, opts: &SumoOption
         simulation.getattr("getLoadedNumber")?,
         simulation.getattr("getDepartedNumber")?,
     );
-    let (mut loaded, mut departed) = (0i64, 0i64);
-    let wait_s = MAX_DEPARTURE_WAIT_S;
-    let steps = ((opts.ego_depart_s + wait_s) / opts.step_s).ceil() as u64 + 1;
-    for _ in 0..steps {
+    while counts.steps < until_steps {
         api.step.call0(py)?;
-        loaded += loaded_now.call0()?.extract::<i64>()?;
-        departed += departed_now.call0()?.extract::<i64>()?;
+        counts.steps += 1;
+        counts.loaded += loaded_now.call0()?.extract::<i64>()?;
+        counts.departed += departed_now.call0()?.extract::<i64>()?;
         let ids: Vec<String> = id_list.call0()?.extract()?;
         if ids.iter().any(|id| id == EGO_ID) {
-            // The ego itself is one of the loaded and departed.
-            if loaded > 1 && departed <= 1 && opts.ego_depart_s >= MIN_WARMUP_TO_JUDGE_S {
-                return Err(pyo3::exceptions::PyValueError::new_err(format!(
-                    "SUMO inserted none of the {} vehicles the route files loaded in the {} s warm-up (is their depart lane, position or speed possible?)",
-                    loaded - 1,
-                    opts.ego_depart_s
-                )));
-            }
-            return Ok(());
+            return Ok((counts, true));
         }
     }
-    Err(pyo3::exceptions::PyRuntimeError::new_err(format!(
-        "SUMO did not insert the ego within {wait_s} s of its departure ({} s): its place on the ego lane stayed occupied (by the route files' vehicles?)",
-        opts.ego_depart_s
-    )))
+    Ok((counts, false))
 }
 
 /// How long after its departure time SUMO may hold the ego back while its
@@ -339,8 +367,13 @@ const MIN_WARMUP_TO_JUDGE_S: f64 = 10.0;
 
 /// The insertion step, the ego's modes (Rust drives it unless SUMO does), the
 /// context subscription around the ego; returns SUMO's version.
-pub(super) fn prepare_episode(ls: &Bound<'_, PyModule>, api: &Api, opts: &SumoOptions) -> PyResult<String> {
-    step_until_ego_departs(ls, api, opts)?;
+pub(super) fn prepare_episode(
+    ls: &Bound<'_, PyModule>,
+    api: &Api,
+    opts: &SumoOptions,
+    warmed: Option<WarmupCounts>,
+) -> PyResult<String> {
+    step_until_ego_departs(ls, api, opts, warmed)?;
     let vehicle = ls.getattr("vehicle")?;
     if !opts.ego_driven_by_sumo {
         vehicle.getattr("setSpeedMode")?.call1((EGO_ID, 0))?;
@@ -378,6 +411,7 @@ mod tests {
             lateral_resolution_m: None,
             car_following: Default::default(),
             gui: None,
+            warmup_cache: None,
         }
     }
 

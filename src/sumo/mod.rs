@@ -11,6 +11,8 @@ mod launch;
 pub mod netconvert;
 mod python;
 pub(crate) mod routes;
+mod warmup;
+pub mod warmup_cache;
 
 pub(crate) use bridge::LibsumoSimulator;
 pub use launch::{command_line, SumoOptions};
