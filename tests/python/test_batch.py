@@ -146,3 +146,37 @@ def test_bad_batch_input_raises_scenario_error(tmp_path: Path) -> None:
         densemerge.batch(spec, jobs=0, out=tmp_path / "x.csv")
     with pytest.raises(ValueError, match="MiB each"):
         densemerge.batch(spec, jobs=10**6, out=tmp_path / "x.csv")
+
+
+def routes_spec(folder: Path) -> Path:
+    """Two seeds of the planner in SUMO's own demand (scenarios/routes.toml, 30 s episodes)."""
+    root = Path(__file__).resolve().parents[2]
+    text = (root / "scenarios" / "routes.toml").read_text()
+    text = text.replace('"../sumo_nets/', f'"{root / "sumo_nets"}/').replace("timeout_s = 120.0", "timeout_s = 30.0")
+    assert "timeout_s = 30.0" in text and str(root / "sumo_nets") in text
+    scenario = folder / "routes.toml"
+    scenario.write_text(text)
+    spec = folder / "cache.toml"
+    spec.write_text(
+        f'name = "cache"\nscenarios = ["{scenario}"]\npolicies = ["game-tree"]\ndepths = [1]\n'
+        "seed_sets = 1\nepisodes_per_set = 2\nbase_seed = 50000\n"
+    )
+    return spec
+
+
+def test_batch_warmup_cache_choices_give_the_rows_of_the_cli_without_it(tmp_path: Path) -> None:
+    spec = routes_spec(tmp_path)
+    done = cli("batch", str(spec), "--jobs", "2", "--no-warmup-cache", "--out", str(tmp_path / "cli.csv"))
+    assert done.returncode == 0, done.stderr
+    reference = (tmp_path / "cli.csv").read_bytes()
+    states = tmp_path / "states"
+    kept = densemerge.batch(spec, jobs=2, out=tmp_path / "kept.csv", warmup_cache=states)
+    assert kept.read_bytes() == reference
+    assert len(list(states.glob("*.state.xml"))) == 2, "one warm-up per seed, kept"
+    off = densemerge.batch(spec, jobs=2, out=tmp_path / "off.csv", warmup_cache=False)
+    assert off.read_bytes() == reference
+    beside = densemerge.batch(spec, jobs=2, out=tmp_path / "beside.csv")
+    assert beside.read_bytes() == reference
+    assert not (tmp_path / "beside.csv.warmup").exists(), "the batch's own cache is removed at the end"
+    with pytest.raises(ValueError, match="warmup_cache"):
+        densemerge.batch(spec, jobs=2, out=tmp_path / "bad.csv", warmup_cache=3)
