@@ -3,6 +3,7 @@
 //! the wall at the end of the ego lane. The episode judges contact and merging
 //! with it; the planner's rollout predicts clearances with it.
 
+pub use super::obb::HeadingTrig;
 use super::obb::{OrientedBox, PreparedBox};
 
 /// A traffic car's box: centred at (`s_m`, `d_m`), aligned with the road, m.
@@ -22,8 +23,13 @@ pub const IN_PATH_MARGIN_M: f64 = 0.05;
 /// How far towards the target lane a box centred at offset `d_m` with heading
 /// `heading_rad` reaches: the largest `d` of its corners, m.
 pub fn reach_d_m(d_m: f64, heading_rad: f64, length_m: f64, width_m: f64) -> f64 {
-    let (s, c) = heading_rad.sin_cos();
-    d_m + (length_m / 2.0) * s.abs() + (width_m / 2.0) * c.abs()
+    reach_d_m_at(d_m, HeadingTrig::of(heading_rad), length_m, width_m)
+}
+
+/// [`reach_d_m`] with the heading's sine and cosine already taken, m.
+#[inline]
+pub fn reach_d_m_at(d_m: f64, trig: HeadingTrig, length_m: f64, width_m: f64) -> f64 {
+    d_m + (length_m / 2.0) * trig.sin.abs() + (width_m / 2.0) * trig.cos.abs()
 }
 
 /// How far towards the ego lane a box centred at offset `d_m` reaches, given
@@ -50,14 +56,22 @@ impl EgoBody {
     /// The ego centred at (`s_m`, `d_m`) with heading `heading_rad` relative to
     /// the road, `length_m` × `width_m`.
     pub fn new(s_m: f64, d_m: f64, heading_rad: f64, length_m: f64, width_m: f64) -> Self {
+        Self::at(s_m, d_m, heading_rad, HeadingTrig::of(heading_rad), length_m, width_m)
+    }
+
+    /// [`EgoBody::new`] with the heading's sine and cosine already taken
+    /// (`trig` = `HeadingTrig::of(heading_rad)`).
+    #[inline]
+    pub fn at(s_m: f64, d_m: f64, heading_rad: f64, trig: HeadingTrig, length_m: f64, width_m: f64) -> Self {
+        let b = OrientedBox {
+            x_m: s_m,
+            y_m: d_m,
+            heading_rad,
+            length_m,
+            width_m,
+        };
         Self {
-            prepared: PreparedBox::new(&OrientedBox {
-                x_m: s_m,
-                y_m: d_m,
-                heading_rad,
-                length_m,
-                width_m,
-            }),
+            prepared: PreparedBox::with_trig(&b, trig),
         }
     }
 
@@ -131,6 +145,12 @@ impl EgoBody {
     /// The exact distance to `car`, m; 0 in contact.
     pub fn distance_to(&self, car: &OrientedBox) -> f64 {
         self.prepared.distance(&PreparedBox::new(car))
+    }
+
+    /// [`EgoBody::distance_to`] a car whose [`EgoBody::bounds_gap`] is above
+    /// zero (so the boxes cannot overlap), m.
+    pub fn distance_to_apart(&self, car: &OrientedBox) -> f64 {
+        self.prepared.distance_apart(&PreparedBox::new(car))
     }
 }
 

@@ -20,6 +20,28 @@ pub struct OrientedBox {
 
 type P = (f64, f64);
 
+/// The sine and cosine of a heading, taken once for every test of one pose
+/// (the rollout asks several per step).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HeadingTrig {
+    /// `sin(heading)`.
+    pub sin: f64,
+    /// `cos(heading)`.
+    pub cos: f64,
+}
+
+impl HeadingTrig {
+    /// Heading 0: along the x axis.
+    pub const ALONG: Self = Self { sin: 0.0, cos: 1.0 };
+
+    /// The sine and cosine of `heading_rad`.
+    #[inline]
+    pub fn of(heading_rad: f64) -> Self {
+        let (sin, cos) = heading_rad.sin_cos();
+        Self { sin, cos }
+    }
+}
+
 /// A box with its axes and corners worked out once, for many queries.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PreparedBox {
@@ -36,10 +58,21 @@ pub struct PreparedBox {
 impl PreparedBox {
     /// Prepares `b`.
     pub fn new(b: &OrientedBox) -> Self {
+        if b.heading_rad == 0.0 {
+            Self::with_trig(b, HeadingTrig::ALONG)
+        } else {
+            Self::with_trig(b, HeadingTrig::of(b.heading_rad))
+        }
+    }
+
+    /// [`PreparedBox::new`] with the heading's sine and cosine already taken
+    /// (`trig` = `HeadingTrig::of(b.heading_rad)`).
+    #[inline]
+    pub fn with_trig(b: &OrientedBox, trig: HeadingTrig) -> Self {
         let (s, c) = if b.heading_rad == 0.0 {
             (0.0, 1.0)
         } else {
-            b.heading_rad.sin_cos()
+            (trig.sin, trig.cos)
         };
         let (hl, hw) = (b.length_m / 2.0, b.width_m / 2.0);
         let centre = Point2::new(b.x_m, b.y_m);
@@ -98,6 +131,12 @@ impl PreparedBox {
         if self.overlaps(other) {
             return 0.0;
         }
+        self.distance_apart(other)
+    }
+
+    /// [`PreparedBox::distance`] of two boxes known not to overlap (their
+    /// axis-aligned bounds are apart, say), m.
+    pub fn distance_apart(&self, other: &PreparedBox) -> f64 {
         let mut best = f64::INFINITY;
         for q in &other.corners {
             best = best.min(self.point_distance_sq(q));

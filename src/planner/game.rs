@@ -36,7 +36,8 @@ pub struct Cell {
     pub rerouted: bool,
     /// (risk, success, comfort) of the trajectory driven.
     pub reward: [f64; 3],
-    /// Smallest box distance on that trajectory, m.
+    /// Smallest box distance on that trajectory, m, resolved up to
+    /// `risk_scale_m` (where the risk reward saturates; [`Stretch::min_distance_m`]).
     pub min_distance_m: f64,
     /// Strongest braking that trajectory imposes on a car whose path the
     /// ego's body enters, m/s² (0 with `b_safe_mps2` off).
@@ -161,11 +162,43 @@ pub fn play(
     probabilities: [f64; 2],
     dt_s: f64,
 ) -> GameResult {
-    play_with(p, model, world, (follower, leader), probabilities, dt_s, true)
+    play_with(p, model, world, (follower, leader), probabilities, dt_s, Shortcuts::ALL)
 }
 
-/// [`play`], the maintaining traffic recorded once (`use_tape`) or simulated
-/// live in every cell (the brute-force reference; the results are identical).
+/// Which exact shortcuts a game takes. Each gives the results of the plain
+/// computation (tests compare them).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shortcuts {
+    /// The maintaining traffic recorded once ([`TrafficTape`]) instead of
+    /// simulated live in every cell.
+    pub tape: bool,
+    /// A Yield cell is the Maintain cell when nothing in that cell would have
+    /// changed had the agent yielded ([`CellRun::binding`]).
+    pub shared_response: bool,
+    /// An intention whose Maintain cell already rules it out (unsafe, and
+    /// Maintain likely) is not played against Yield: it is inadmissible
+    /// whatever the yield, so no choice depends on that cell. Its eval keeps
+    /// the one cell and has no expected vector ([`IntentionEval::ruled_out`]).
+    pub decided: bool,
+}
+
+impl Shortcuts {
+    /// Every shortcut (what the planner plays).
+    pub const ALL: Self = Self {
+        tape: true,
+        shared_response: true,
+        decided: true,
+    };
+    /// None: the brute-force reference.
+    pub const NONE: Self = Self {
+        tape: false,
+        shared_response: false,
+        decided: false,
+    };
+}
+
+/// [`play`] with the chosen [`Shortcuts`] (the same choice, admissibility
+/// and frontier; the same evals but for those [`Shortcuts::decided`] rules out).
 pub fn play_with(
     p: &PlannerParams,
     model: &EgoModel,
@@ -173,43 +206,54 @@ pub fn play_with(
     (follower, leader): (usize, usize),
     probabilities: [f64; 2],
     dt_s: f64,
-    use_tape: bool,
+    shortcuts: Shortcuts,
 ) -> GameResult {
     let base = Interaction::single(follower, leader, AgentIntention::Maintain);
     let steps = CellSteps::of(p, dt_s, reference_speed_mps(world, &base));
     let mut scratch = Vec::with_capacity(world.cars.len());
-    let tape = use_tape.then(|| TrafficTape::record(p, world, model, &base, steps.horizon(), dt_s));
+    let tape = shortcuts
+        .tape
+        .then(|| TrafficTape::record(p, world, model, &base, steps.horizon(), dt_s));
     let reachable = reachable_progress(p, model, world, &base, steps.horizon(), dt_s);
     let limit = braking_limit_mps2(p, model, world, &base, dt_s);
+    // The agent's bit, tracked on the Maintain cell when its Yield cell may be shared.
+    let agent_bit = if shortcuts.shared_response && follower < 64 {
+        1u64 << follower
+    } else {
+        0
+    };
     let evals: Vec<IntentionEval> = (0..p.intentions.len())
         .map(|i| {
             let controller = Controller::Intention(i);
-            let cells: Vec<Cell> = AgentIntention::ALL
-                .iter()
-                .zip(probabilities)
-                .map(|(&response, probability)| {
-                    let it = Interaction::single(follower, leader, response);
-                    let c = run_cell(
-                        p,
-                        model,
-                        world,
-                        controller,
-                        it,
-                        (tape.as_ref(), limit),
-                        steps,
-                        &mut scratch,
-                    );
-                    Cell {
-                        response,
-                        probability,
-                        safe: c.safe,
-                        rerouted: c.rerouted,
-                        reward: reward(p, model, &c.end, &it, &c.run, reachable),
-                        min_distance_m: c.run.min_distance_m,
-                        imposed_mps2: c.run.imposed_mps2,
-                    }
-                })
-                .collect();
+            let mut run = |it: Interaction| {
+                let cells = (tape.as_ref(), limit);
+                run_cell(p, model, world, controller, it, cells, steps, &mut scratch)
+            };
+            let cell = |response, probability, it: &Interaction, c: &CellRun| Cell {
+                response,
+                probability,
+                safe: c.safe,
+                rerouted: c.rerouted,
+                reward: reward(p, model, &c.end, it, &c.run, reachable),
+                min_distance_m: c.run.min_distance_m,
+                imposed_mps2: c.run.imposed_mps2,
+            };
+            let [p_maintain, p_yield] = probabilities;
+            let maintain = run(Interaction {
+                track_binding: agent_bit,
+                ..base
+            });
+            let maintain_cell = cell(AgentIntention::Maintain, p_maintain, &base, &maintain);
+            if shortcuts.decided && !maintain.safe && p_maintain >= p.min_intention_probability {
+                return IntentionEval::ruled_out(controller, vec![maintain_cell]);
+            }
+            let yielding = Interaction::single(follower, leader, AgentIntention::Yield);
+            let yields = if agent_bit != 0 && maintain.binding & agent_bit == 0 {
+                maintain.clone()
+            } else {
+                run(yielding)
+            };
+            let cells = vec![maintain_cell, cell(AgentIntention::Yield, p_yield, &yielding, &yields)];
             let admissible = cells
                 .iter()
                 .all(|c| c.safe || c.probability < p.min_intention_probability);
@@ -296,6 +340,10 @@ pub struct CellRun {
     pub rerouted: bool,
     /// The stretch driven makes no contact and imposes no more braking than the limit.
     pub safe: bool,
+    /// [`Stretch::binding`] over everything simulated: the intention to the
+    /// horizon and, when rerouted, the fallback. A car without its bit would
+    /// have given this very cell had it yielded.
+    pub binding: u64,
 }
 
 /// Simulates `controller` against the interaction `it` from `world`: to the
@@ -335,6 +383,7 @@ pub fn run_cell(
     ));
     if safe(&own) {
         return CellRun {
+            binding: own.binding,
             run: own,
             end: w,
             rerouted: false,
@@ -351,6 +400,7 @@ pub fn run_cell(
     let run = first.then(&fb);
     CellRun {
         safe: safe(&run),
+        binding: own.binding | fb.binding,
         run,
         end: exit,
         rerouted: true,
@@ -358,6 +408,24 @@ pub fn run_cell(
 }
 
 impl IntentionEval {
+    /// An intention ruled out before all its cells were played (`cells`: those
+    /// that were): inadmissible, with no expected vector or L1 norm (NaN).
+    pub fn ruled_out(controller: Controller, cells: Vec<Cell>) -> Self {
+        Self {
+            controller,
+            cells,
+            admissible: false,
+            expected: [f64::NAN; 3],
+            l1: f64::NAN,
+            on_frontier: false,
+        }
+    }
+
+    /// Whether it was ruled out before all its cells were played ([`IntentionEval::ruled_out`]).
+    pub fn is_ruled_out(&self) -> bool {
+        self.l1.is_nan()
+    }
+
     /// An evaluated intention, its L1 norm taken with `p.weights`; not yet on the frontier.
     pub fn new(
         p: &PlannerParams,
@@ -634,7 +702,7 @@ mod tests {
         let cars = [car(2, leader_rear - 4.8 - 2.4, 5.0), car(1, leader_rear + 2.4, 5.0)];
         let e = ego(leader_rear - 0.3 - 2.4, -0.6, 5.0);
         let world = SimWorld::new(&p, e, &cars);
-        let g = play(&p, &m, &world, 0, 1, [0.5, 0.5], 0.1);
+        let g = play_every_cell(&p, &m, &world, [0.5, 0.5]);
         let commit = g
             .evals
             .iter()
@@ -684,7 +752,7 @@ mod tests {
         let cars = [car(2, leader_rear - 4.8 - 2.4, 5.0), car(1, leader_rear + 2.4, 5.0)];
         let world = SimWorld::new(&p, ego(leader_rear - 0.3 - 2.4, -0.6, 5.0), &cars);
         let commit = p.intentions.iter().position(|i| i.name == "commit").expect("commit");
-        let g = play(&p, &m, &world, 0, 1, [0.3, 0.7], 0.1);
+        let g = play_every_cell(&p, &m, &world, [0.3, 0.7]);
         for e in &g.evals {
             let [ma, yi] = [AgentIntention::Maintain, AgentIntention::Yield].map(|r| {
                 e.cells
@@ -705,6 +773,16 @@ mod tests {
         assert!(below.evals[commit].admissible, "a less likely one does not");
     }
 
+    /// The game between the first two cars of `world` with every cell played
+    /// (none ruled out early: [`Shortcuts::decided`] off).
+    fn play_every_cell(p: &PlannerParams, m: &EgoModel, world: &SimWorld, probabilities: [f64; 2]) -> GameResult {
+        let shortcuts = Shortcuts {
+            decided: false,
+            ..Shortcuts::ALL
+        };
+        play_with(p, m, world, (0, 1), probabilities, 0.1, shortcuts)
+    }
+
     fn index_of(e: &IntentionEval) -> usize {
         match e.controller {
             Controller::Intention(i) => i,
@@ -713,9 +791,10 @@ mod tests {
     }
 
     #[test]
-    fn the_recorded_traffic_gives_exactly_the_live_results() {
+    fn every_shortcut_gives_exactly_the_plain_results() {
         let m = model();
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let mut ruled_out = 0;
         for k in 0..200 {
             let p = PlannerParams {
                 b_safe_mps2: (k % 2 == 1).then_some(4.0),
@@ -734,11 +813,28 @@ mod tests {
             );
             let world = SimWorld::new(&p, e, &cars);
             let f = rng.random_range(0..7);
-            let probs = [0.4, 0.6];
-            let taped = play_with(&p, &m, &world, (f, f + 1), probs, 0.1, true);
-            let live = play_with(&p, &m, &world, (f, f + 1), probs, 0.1, false);
-            assert_eq!(taped, live);
+            let probs = [[0.4, 0.6], [0.8, 0.2], [0.99, 0.01]][k % 3];
+            let live = play_with(&p, &m, &world, (f, f + 1), probs, 0.1, Shortcuts::NONE);
+            for bits in 1..8 {
+                let shortcuts = Shortcuts {
+                    tape: bits & 1 != 0,
+                    shared_response: bits & 2 != 0,
+                    decided: bits & 4 != 0,
+                };
+                let fast = play_with(&p, &m, &world, (f, f + 1), probs, 0.1, shortcuts);
+                assert_eq!(fast.chosen, live.chosen, "{shortcuts:?}");
+                for (a, b) in fast.evals.iter().zip(&live.evals) {
+                    if a.is_ruled_out() {
+                        assert!(!b.admissible && !a.admissible, "{shortcuts:?}: {b:?}");
+                        assert_eq!(a.cells[..], b.cells[..a.cells.len()], "{shortcuts:?}");
+                        ruled_out += 1;
+                    } else {
+                        assert_eq!(a, b, "{shortcuts:?}");
+                    }
+                }
+            }
         }
+        assert!(ruled_out > 0, "some intention was ruled out by its Maintain cell");
     }
 
     #[test]

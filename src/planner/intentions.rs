@@ -126,7 +126,13 @@ pub fn command_limited(
     ego: &BicycleState,
     gap: Option<GapTrack>,
 ) -> Command {
-    let s = Situation::new(p, model, ego, gap);
+    command_in(controller, Situation::new(p, model, ego, gap))
+}
+
+/// [`command_limited`] in a situation already read off the ego (the rollout
+/// has the body's reach at hand).
+pub fn command_in(controller: Controller, s: Situation) -> Command {
+    let (p, model, ego, gap) = (s.p, s.model, s.ego, s.gap);
     let (target_d, overshot, accel) = match controller {
         Controller::Fallback => {
             let rolling = limits::fallback_roll(&s);

@@ -14,6 +14,8 @@
 //! Safety over joint outcomes: an intention is admissible iff the probability
 //! of the outcomes in which it is unsafe is below `min_intention_probability`
 //! (with the single agent's two outcomes this is the matrix game's rule).
+//! Once the unsafe mass reaches it, the intention is ruled out and its other
+//! outcomes are not simulated (no choice depends on them).
 
 use super::game::{
     braking_limit_mps2, reachable_progress, reference_speed_mps, reward, run_cell, select, CellRun, CellSteps,
@@ -36,6 +38,8 @@ pub struct JointWork {
 struct Accumulator {
     expected: [f64; 3],
     unsafe_mass: f64,
+    /// Exploration stopped once the unsafe mass ruled the intention out.
+    stopped: bool,
 }
 
 struct Ctx<'a> {
@@ -52,6 +56,9 @@ struct Ctx<'a> {
     reachable: f64,
     /// The braking a cell may impose (`game::braking_limit_mps2`), m/s².
     braking_limit: Option<f64>,
+    /// Stop exploring an intention once its unsafe mass rules it out
+    /// (`game::Shortcuts::decided`).
+    rule_out_early: bool,
 }
 
 impl Ctx<'_> {
@@ -61,7 +68,7 @@ impl Ctx<'_> {
             leader: self.leader,
             intention: AgentIntention::Maintain,
             also_yielding: yielding,
-            track_binding: true,
+            track_binding: self.all,
         }
     }
 
@@ -107,6 +114,10 @@ impl Ctx<'_> {
         work: &mut JointWork,
         scratch: &mut Vec<f64>,
     ) {
+        if self.rule_out_early && acc.unsafe_mass >= self.p.min_intention_probability {
+            acc.stopped = true;
+            return;
+        }
         let open = cell.run.binding & self.all & !decided;
         if open == 0 {
             self.add(acc, yielding, probability, &cell);
@@ -115,7 +126,6 @@ impl Ctx<'_> {
         let k = open.trailing_zeros() as usize;
         let [p_maintain, p_yield] = self.probabilities[k];
         let bit = 1u64 << k;
-        let yield_cell = self.simulate(yielding | bit, work, scratch);
         self.explore(
             decided | bit,
             yielding,
@@ -125,6 +135,10 @@ impl Ctx<'_> {
             work,
             scratch,
         );
+        if acc.stopped {
+            return;
+        }
+        let yield_cell = self.simulate(yielding | bit, work, scratch);
         self.explore(
             decided | bit,
             yielding | bit,
@@ -138,6 +152,9 @@ impl Ctx<'_> {
 }
 
 fn finish(p: &PlannerParams, controller: Controller, acc: Accumulator) -> IntentionEval {
+    if acc.stopped {
+        return IntentionEval::ruled_out(controller, Vec::new());
+    }
     IntentionEval::new(
         p,
         controller,
@@ -156,7 +173,7 @@ fn evaluate(
     (follower, leader): (usize, usize),
     probabilities: &[[f64; 2]],
     dt_s: f64,
-    n: usize,
+    (n, rule_out_early): (usize, bool),
     mut explore: impl FnMut(&Ctx, &mut Accumulator, &mut Vec<f64>),
 ) -> GameResult {
     let mut scratch = Vec::with_capacity(n);
@@ -178,10 +195,12 @@ fn evaluate(
                 all: (1u64 << n) - 1,
                 reachable,
                 braking_limit,
+                rule_out_early,
             };
             let mut acc = Accumulator {
                 expected: [0.0; 3],
                 unsafe_mass: 0.0,
+                stopped: false,
             };
             explore(&ctx, &mut acc, &mut scratch);
             finish(p, ctx.controller, acc)
@@ -202,11 +221,20 @@ pub fn play(
 ) -> (GameResult, JointWork) {
     let n = world.cars.len().min(63);
     let mut work = JointWork::default();
-    let result = evaluate(p, model, world, gap, probabilities, dt_s, n, |ctx, acc, scratch| {
-        let first = ctx.simulate(0, &mut work, scratch);
-        ctx.explore(0, 0, 1.0, first, acc, &mut work, scratch);
-        work.outcomes += 1u128 << n;
-    });
+    let result = evaluate(
+        p,
+        model,
+        world,
+        gap,
+        probabilities,
+        dt_s,
+        (n, true),
+        |ctx, acc, scratch| {
+            let first = ctx.simulate(0, &mut work, scratch);
+            ctx.explore(0, 0, 1.0, first, acc, &mut work, scratch);
+            work.outcomes += 1u128 << n;
+        },
+    );
     (result, work)
 }
 
@@ -221,15 +249,24 @@ pub fn play_brute(
 ) -> GameResult {
     let n = world.cars.len().min(16);
     let mut work = JointWork::default();
-    evaluate(p, model, world, gap, probabilities, dt_s, n, |ctx, acc, scratch| {
-        for mask in 0..(1u64 << n) {
-            let probability: f64 = (0..n)
-                .map(|k| probabilities[k][usize::from(mask & (1 << k) != 0)])
-                .product();
-            let cell = ctx.simulate(mask, &mut work, scratch);
-            ctx.add(acc, mask, probability, &cell);
-        }
-    })
+    evaluate(
+        p,
+        model,
+        world,
+        gap,
+        probabilities,
+        dt_s,
+        (n, false),
+        |ctx, acc, scratch| {
+            for mask in 0..(1u64 << n) {
+                let probability: f64 = (0..n)
+                    .map(|k| probabilities[k][usize::from(mask & (1 << k) != 0)])
+                    .product();
+                let cell = ctx.simulate(mask, &mut work, scratch);
+                ctx.add(acc, mask, probability, &cell);
+            }
+        },
+    )
 }
 
 #[cfg(test)]
@@ -246,6 +283,7 @@ mod tests {
                 Accumulator {
                     expected: [0.0; 3],
                     unsafe_mass: mass,
+                    stopped: false,
                 },
             )
             .admissible
@@ -300,6 +338,9 @@ mod tests {
             for (a, b) in fast.evals.iter().zip(&brute.evals) {
                 assert_eq!(a.admissible, b.admissible);
                 assert_eq!(a.on_frontier, b.on_frontier);
+                if a.is_ruled_out() {
+                    continue;
+                }
                 for (x, y) in a.expected.iter().zip(b.expected) {
                     assert!((x - y).abs() < 1e-9, "{:?} vs {:?}", a.expected, b.expected);
                 }

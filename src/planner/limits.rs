@@ -163,6 +163,18 @@ impl<'a> Situation<'a> {
     #[inline]
     pub fn new(p: &'a PlannerParams, model: &'a EgoModel, ego: &'a BicycleState, gap: Option<GapTrack>) -> Self {
         let reach_m = reach_d_m(ego.y_m, ego.heading_rad, model.length_m, model.width_m);
+        Self::with_reach(p, model, ego, gap, reach_m)
+    }
+
+    /// [`Situation::new`] given the body's [`reach_d_m`], m.
+    #[inline]
+    pub fn with_reach(
+        p: &'a PlannerParams,
+        model: &'a EgoModel,
+        ego: &'a BicycleState,
+        gap: Option<GapTrack>,
+        reach_m: f64,
+    ) -> Self {
         Self {
             p,
             model,

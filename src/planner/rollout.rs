@@ -3,12 +3,13 @@
 //! per its intention, every other car level-0 IDM on its leader, stepping at the
 //! control step and recording the smallest box distance and the first contact.
 
-use super::intentions::{command, Controller, EgoModel, GapTrack};
+use super::intentions::{command_in, Controller, EgoModel, GapTrack};
+use super::limits::Situation;
 use super::params::PlannerParams;
 use super::prediction::{fitted_idm, AgentIntention};
-use crate::geom::contact::{car_box, in_path, reach_d_m, EgoBody};
+use crate::geom::contact::{car_box, in_path, reach_d_m_at, EgoBody, HeadingTrig};
 use crate::vehicle::bicycle::BicycleState;
-use crate::vehicle::idm::{acceleration_mps2, imposed_braking_mps2, EgoAhead, IdmParams, Leader};
+use crate::vehicle::idm::{imposed_braking_mps2, EgoAhead, Leader, PreparedIdm};
 use crate::world::CarState;
 
 /// A predicted traffic car: its state as seen at the replan, advanced by the
@@ -18,7 +19,7 @@ pub struct SimCar {
     /// The car's state (position and speed change as the rollout steps).
     pub car: CarState,
     /// Its prediction IDM.
-    pub idm: IdmParams,
+    pub idm: PreparedIdm,
 }
 
 /// The predicted world: ego plus cars sorted by `s` (rear first).
@@ -50,7 +51,7 @@ impl SimWorld {
                 let gap = cars.get(i + 1).map(|l| l.rear_s_m() - c.front_s_m());
                 SimCar {
                     car: *c,
-                    idm: fitted_idm(p, c.speed_mps, gap),
+                    idm: PreparedIdm::new(fitted_idm(p, c.speed_mps, gap)),
                 }
             })
             .collect();
@@ -83,8 +84,9 @@ pub struct Interaction {
     /// Other cars (bit `i`: position `i` of `SimWorld::cars`) that yield too —
     /// the joint game; 0 when only the agent interacts.
     pub also_yielding: u64,
-    /// Record which cars a yield would change (`Stretch::binding`).
-    pub track_binding: bool,
+    /// Cars (bit `i`: position `i` of `SimWorld::cars`) for which to record
+    /// whether a yield would change them (`Stretch::binding`); 0: none.
+    pub track_binding: u64,
 }
 
 impl Interaction {
@@ -95,20 +97,30 @@ impl Interaction {
             leader,
             intention,
             also_yielding: 0,
-            track_binding: false,
+            track_binding: 0,
         }
     }
 
     fn yields(&self, i: usize) -> bool {
-        (i == self.follower && self.intention == AgentIntention::Yield)
-            || (i < 64 && self.also_yielding & (1 << i) != 0)
+        (i == self.follower && self.intention == AgentIntention::Yield) || has_bit(self.also_yielding, i)
     }
+
+    fn tracks_binding(&self, i: usize) -> bool {
+        has_bit(self.track_binding, i)
+    }
+}
+
+/// Whether bit `i` of `mask` is set (positions from 64 on have none).
+fn has_bit(mask: u64, i: usize) -> bool {
+    i < 64 && mask & (1 << i) != 0
 }
 
 /// What a stretch of simulation produced.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Stretch {
-    /// Smallest ego–car box distance, m.
+    /// Smallest ego–car box distance, m, resolved up to where nothing depends
+    /// on it (the larger of `risk_scale_m`, where the risk reward saturates,
+    /// and the contact threshold): a larger distance reads as that.
     pub min_distance_m: f64,
     /// Step (from the stretch's start, 1-based) of the first contact, if any.
     pub first_contact: Option<usize>,
@@ -174,6 +186,10 @@ pub struct StepFacts {
     /// The strongest braking imposed on a car whose path the ego's body is in
     /// (`vehicle::idm::imposed_braking_mps2`; only with `b_safe_mps2` on), m/s².
     pub imposed_mps2: f64,
+    /// Cars (bit per position) that make the tape's step: where the tape has
+    /// them, behind a leader where it has it, and no rule about the ego
+    /// concerns them, so their IDM is the tape's (their acceleration is not computed).
+    pub from_tape: u64,
 }
 
 /// Accelerations of the `live` rearmost cars (all when `live` is the car count)
@@ -187,37 +203,126 @@ pub fn accelerations(
     (live, step, dt_s): (usize, usize, f64),
     out: &mut Vec<f64>,
 ) -> StepFacts {
-    let persisting = (step as f64) * dt_s < p.braking_persists_s - 1e-9;
+    let pose = EgoPose::of(&world.ego, model);
+    let traffic = StepTraffic {
+        live,
+        step,
+        dt_s,
+        ego: Some(&pose),
+        tape_now: None,
+    };
+    accelerations_at(p, world, model, it, &traffic, out)
+}
+
+/// What a rollout step reads off the ego's pose more than once: its heading's
+/// sine and cosine and how far towards the target lane its body reaches.
+#[derive(Debug, Clone, Copy)]
+struct EgoPose {
+    trig: HeadingTrig,
+    reach_m: f64,
+}
+
+impl EgoPose {
+    fn of(ego: &BicycleState, model: &EgoModel) -> Self {
+        let trig = HeadingTrig::of(ego.heading_rad);
+        Self {
+            trig,
+            reach_m: reach_d_m_at(ego.y_m, trig, model.length_m, model.width_m),
+        }
+    }
+}
+
+/// One step of the traffic as [`accelerations_at`] takes it.
+struct StepTraffic<'a> {
+    /// The rearmost cars simulated.
+    live: usize,
+    /// Steps from the replan.
+    step: usize,
+    /// Step, s.
+    dt_s: f64,
+    /// The ego's pose (None: the cars ignore the ego, as on the tape).
+    ego: Option<&'a EgoPose>,
+    /// The tape's states at this step: a car that is where the tape has it,
+    /// behind a leader where the tape has it, and that no rule about the ego
+    /// concerns, makes the tape's step ([`StepFacts::from_tape`]).
+    tape_now: Option<&'a [(f64, f64)]>,
+}
+
+/// Whether `car` is exactly at the tape's `(s, v)`.
+fn on_tape(car: &CarState, taped: (f64, f64)) -> bool {
+    car.s_m.to_bits() == taped.0.to_bits() && car.speed_mps.to_bits() == taped.1.to_bits()
+}
+
+/// Whether `sim` with the ego as its leader is sure to ask for no less than
+/// with its own `leader` (then no rule about the ego changes anything: a
+/// yield does not bind, the in-path braking is not lower, nothing is
+/// imposed). Plain IDM (coolness 0) asks for no less behind a leader that is
+/// no nearer and no slower, and so does each of its rounded operations: the
+/// ego's rear no nearer than the leader's, its speed along the road no lower.
+fn ego_asks_no_less(sim: &SimCar, leader: Option<&CarState>, ego: &EgoAhead) -> bool {
+    sim.idm.params.coolness == 0.0
+        && leader.is_some_and(|l| ego.rear_s_m >= l.rear_s_m() && ego.speed_mps >= l.speed_mps)
+}
+
+/// [`accelerations`] for one [`StepTraffic`]; a car that makes the tape's
+/// step gets NaN in `out` and its bit in [`StepFacts::from_tape`].
+fn accelerations_at(
+    p: &PlannerParams,
+    world: &SimWorld,
+    model: &EgoModel,
+    it: &Interaction,
+    traffic: &StepTraffic,
+    out: &mut Vec<f64>,
+) -> StepFacts {
+    let persisting = (traffic.step as f64) * traffic.dt_s < p.braking_persists_s - 1e-9;
     let reacting = world.reacting_to_ego(it);
     out.clear();
-    let mut binding = 0u64;
-    let mut imposed = 0.0f64;
+    let mut facts = StepFacts::default();
     let ego = &world.ego;
-    let ahead = EgoAhead::new(ego.x_m, model.length_m, ego.speed_mps, ego.heading_rad);
-    let reach = reach_d_m(ego.y_m, ego.heading_rad, model.length_m, model.width_m);
-    for (i, sim) in world.cars.iter().enumerate().take(live) {
+    let (ahead, reach) = match traffic.ego {
+        Some(pose) => (
+            EgoAhead::with_cos(ego.x_m, model.length_m, ego.speed_mps, pose.trig.cos),
+            pose.reach_m,
+        ),
+        None => (EgoAhead::with_cos(ego.x_m, model.length_m, 0.0, 1.0), f64::NEG_INFINITY),
+    };
+    let sees_ego = traffic.ego.is_some();
+    for (i, sim) in world.cars.iter().enumerate().take(traffic.live) {
         let c = &sim.car;
-        let leader = world.cars.get(i + 1).map(|l| Leader::car(&l.car, c.front_s_m()));
-        let mut a = acceleration_mps2(&sim.idm, c.speed_mps, leader);
-        let ego_ahead = ego.x_m > c.s_m;
+        let ego_ahead = sees_ego && ego.x_m > c.s_m;
         let yields = it.yields(i);
-        let tracks_yield = ego_ahead && (yields || it.track_binding);
+        let tracks_yield = ego_ahead && (yields || it.tracks_binding(i));
         let ego_in_path = ego_ahead && i < reacting && in_path(reach, c.d_m, c.width_m);
         let in_its_path = ego_in_path && p.in_path_decel_mps2 > 0.0;
         let judges_braking = ego_in_path && p.b_safe_mps2.is_some();
+        let leader_car = world.cars.get(i + 1).map(|l| &l.car);
+        let ego_rules = (tracks_yield || in_its_path || judges_braking) && !ego_asks_no_less(sim, leader_car, &ahead);
+        if let Some(now) = traffic.tape_now {
+            let taped = |k: usize| world.cars.get(k).is_none_or(|l| on_tape(&l.car, now[k]));
+            if !ego_rules && i < 64 && taped(i) && taped(i + 1) {
+                facts.from_tape |= 1 << i;
+                out.push(f64::NAN);
+                continue;
+            }
+        }
+        let leader = leader_car.map(|l| Leader::car(l, c.front_s_m()));
+        let mut a = sim.idm.acceleration_mps2(c.speed_mps, leader);
         // IDM with the ego as its leader, when a rule asks for it.
-        let behind_ego = if tracks_yield || in_its_path || judges_braking {
-            acceleration_mps2(&sim.idm, c.speed_mps, Some(ahead.leader_of(c.front_s_m())))
+        let behind_ego = if ego_rules {
+            sim.idm
+                .acceleration_mps2(c.speed_mps, Some(ahead.leader_of(c.front_s_m())))
         } else {
             f64::INFINITY
         };
         if judges_braking {
-            imposed = imposed.max(imposed_braking_mps2(a, behind_ego, MAX_DECEL_MPS2));
+            facts.imposed_mps2 = facts
+                .imposed_mps2
+                .max(imposed_braking_mps2(a, behind_ego, MAX_DECEL_MPS2));
         }
         // PredictionRule::YieldBehindEgo (and which cars it binds, when tracked).
         if tracks_yield && behind_ego < a {
             if i < 64 {
-                binding |= 1 << i;
+                facts.binding |= 1 << i;
             }
             if yields {
                 // A considerate planner does not count on a yield harder than
@@ -234,12 +339,9 @@ pub fn accelerations(
         if persisting && i > it.follower && c.accel_mps2 < 0.0 {
             a = a.min(c.accel_mps2);
         }
-        out.push(a.clamp(-MAX_DECEL_MPS2, sim.idm.max_accel_mps2.max(0.0)));
+        out.push(a.clamp(-MAX_DECEL_MPS2, sim.idm.params.max_accel_mps2.max(0.0)));
     }
-    StepFacts {
-        binding,
-        imposed_mps2: imposed,
-    }
+    facts
 }
 
 /// The hardest braking a predicted car applies, m/s².
@@ -254,10 +356,45 @@ fn advance_cars(cars: &mut [SimCar], accel: &[f64], dt_s: f64) {
     }
 }
 
-/// The traffic over the horizon with the agent maintaining: every car level-0,
-/// none reacting to the ego, so one recording serves every ego intention.
-/// Under Yield only the agent and the cars behind it differ from it (cars
-/// ahead of the agent never look back), so those alone are simulated live.
+/// [`advance_cars`], except that a car with its bit in `from_tape` takes the
+/// tape's `next` state (what its taped acceleration gives).
+fn advance_cars_or_replay(cars: &mut [SimCar], accel: &[f64], from_tape: u64, next: &[(f64, f64)], dt_s: f64) {
+    for (i, (c, &a)) in cars.iter_mut().map(|sim| &mut sim.car).zip(accel).enumerate() {
+        if has_bit(from_tape, i) {
+            (c.s_m, c.speed_mps) = next[i];
+        } else {
+            let v = (c.speed_mps + a * dt_s).max(0.0);
+            c.s_m += 0.5 * (c.speed_mps + v) * dt_s;
+            c.speed_mps = v;
+        }
+    }
+}
+
+/// One step of the traffic: the `live` rearmost cars with their accelerations
+/// (or the tape's step, for the cars in `from_tape`), the others to the tape's
+/// `next` states (without a tape every car is live).
+fn advance_traffic(
+    cars: &mut [SimCar],
+    (live, accel, from_tape): (usize, &[f64], u64),
+    next: Option<&[(f64, f64)]>,
+    dt_s: f64,
+) {
+    let Some(next) = next else {
+        return advance_cars(&mut cars[..live], accel, dt_s);
+    };
+    advance_cars_or_replay(&mut cars[..live], accel, from_tape, next, dt_s);
+    for (c, &(s, v)) in cars[live..].iter_mut().zip(&next[live..]) {
+        c.car.s_m = s;
+        c.car.speed_mps = v;
+    }
+}
+
+/// The traffic over the horizon ignoring the ego: every car level-0 IDM on its
+/// leader, so one recording serves every ego intention. Only the agent, the
+/// cars behind it and the cars behind the ego can react to the ego (cars ahead
+/// of the agent and the ego never look back): those alone are simulated live,
+/// and even they make the tape's step while nothing about the ego concerns
+/// them ([`StepFacts::from_tape`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrafficTape {
     /// `states[k][i]`: (s, v) of car `i` after `k` steps.
@@ -283,8 +420,15 @@ impl TrafficTape {
         let mut scratch = Vec::with_capacity(w.cars.len());
         let snapshot = |w: &SimWorld| w.cars.iter().map(|c| (c.car.s_m, c.car.speed_mps)).collect::<Vec<_>>();
         let mut states = vec![snapshot(&w)];
-        for k in 0..steps {
-            accelerations(p, &w, model, &maintain, (w.cars.len(), k, dt_s), &mut scratch);
+        for step in 0..steps {
+            let traffic = StepTraffic {
+                live: w.cars.len(),
+                step,
+                dt_s,
+                ego: None,
+                tape_now: None,
+            };
+            accelerations_at(p, &w, model, &maintain, &traffic, &mut scratch);
             advance_cars(&mut w.cars, &scratch, dt_s);
             states.push(snapshot(&w));
         }
@@ -296,9 +440,9 @@ impl TrafficTape {
 /// overlap, when the ego has run past the end of its lane while still partly
 /// in it, or when SUMO's lane view of the ego overlaps a car). Cars whose axis-aligned separation already exceeds `within_m` are
 /// skipped without an exact test.
-fn clearance(world: &SimWorld, model: &EgoModel, within_m: f64) -> f64 {
+fn clearance(world: &SimWorld, model: &EgoModel, within_m: f64, trig: HeadingTrig) -> f64 {
     let e = &world.ego;
-    let body = EgoBody::new(e.x_m, e.y_m, e.heading_rad, model.length_m, model.width_m);
+    let body = EgoBody::at(e.x_m, e.y_m, e.heading_rad, trig, model.length_m, model.width_m);
     if body.past_lane_end(model.road.ego_lane_end_s_m) {
         return 0.0;
     }
@@ -307,10 +451,22 @@ fn clearance(world: &SimWorld, model: &EgoModel, within_m: f64) -> f64 {
     // on that lane as the stretch [front − length, front], and its cars (and its
     // collision check) see it there. Keep that stretch clear of every car too.
     let (front_s, front_d) = (
-        e.x_m + model.length_m / 2.0 * e.heading_rad.cos(),
-        e.y_m + model.length_m / 2.0 * e.heading_rad.sin(),
+        e.x_m + model.length_m / 2.0 * trig.cos,
+        e.y_m + model.length_m / 2.0 * trig.sin,
     );
     let in_target_lane = front_d > 0.0;
+    // The exact distance below the best so far, if the bounds allow it.
+    let closer = |c: &CarState, best: f64| {
+        let car = car_box(c.s_m, c.d_m, c.length_m, c.width_m);
+        let lower = body.bounds_gap(bounds, &car);
+        if lower >= best {
+            None
+        } else if lower > 0.0 {
+            Some(body.distance_to_apart(&car))
+        } else {
+            Some(body.distance_to(&car))
+        }
+    };
     let mut best = within_m;
     for c in world.cars.iter().map(|sim| &sim.car) {
         if in_target_lane {
@@ -318,11 +474,9 @@ fn clearance(world: &SimWorld, model: &EgoModel, within_m: f64) -> f64 {
             let lane_gap = (c.s_m - hl - front_s).max(front_s - model.length_m - (c.s_m + hl));
             best = best.min(lane_gap.max(0.0));
         }
-        let car = car_box(c.s_m, c.d_m, c.length_m, c.width_m);
-        if body.bounds_gap(bounds, &car) >= best {
-            continue;
+        if let Some(d) = closer(c, best) {
+            best = best.min(d);
         }
-        best = best.min(body.distance_to(&car));
     }
     best
 }
@@ -332,9 +486,9 @@ fn clearance(world: &SimWorld, model: &EgoModel, within_m: f64) -> f64 {
 /// lane view of an ego whose front point is already in the target lane
 /// overlaps a car beside it — no distance is below its threshold, and this is
 /// what still counts as contact.
-fn touches_a_car(world: &SimWorld, model: &EgoModel) -> bool {
+fn touches_a_car(world: &SimWorld, model: &EgoModel, trig: HeadingTrig) -> bool {
     let e = &world.ego;
-    let body = EgoBody::new(e.x_m, e.y_m, e.heading_rad, model.length_m, model.width_m);
+    let body = EgoBody::at(e.x_m, e.y_m, e.heading_rad, trig, model.length_m, model.width_m);
     world
         .cars
         .iter()
@@ -398,21 +552,24 @@ pub fn simulate(
         start_step,
     } = *run;
     let it = &it;
-    let n = world.cars.len();
-    let live = match (tape, it.intention) {
-        (None, _) => n,
-        // The agent, the cars behind it and those behind the ego may brake
-        // for the ego in their path.
-        (Some(_), _) => world.reacting_to_ego(it).min(n),
+    // With a tape, only the agent, the cars behind it and those behind the
+    // ego are simulated (they may brake for the ego in their path).
+    let live = match tape {
+        None => world.cars.len(),
+        Some(_) => world.reacting_to_ego(it).min(world.cars.len()),
     };
+    let mut pose = EgoPose::of(&world.ego, model);
     let contact_below = match world.contact_below_m {
         Some(c) => c,
         None => {
-            let c = contact_threshold_m(p.safety_margin_m, clearance(world, model, FAR_M));
+            let c = contact_threshold_m(p.safety_margin_m, clearance(world, model, FAR_M, pose.trig));
             world.contact_below_m = Some(c);
             c
         }
     };
+    // Nothing depends on a distance beyond this: risk saturates at
+    // `risk_scale_m`, contact is below the threshold (at most the margin).
+    let resolved_m = p.risk_scale_m.max(p.safety_margin_m).max(contact_below);
     let mut out = Stretch {
         min_distance_m: FAR_M,
         first_contact: None,
@@ -425,30 +582,33 @@ pub fn simulate(
     for k in 1..=steps {
         // The fallback, and an intention with the body over the marking (or
         // yawed towards it), keep behind the car ahead.
-        let reach = reach_d_m(world.ego.y_m, world.ego.heading_rad, model.length_m, model.width_m);
-        let gap = if controller == Controller::Fallback || reach > 0.0 {
+        let gap = if controller == Controller::Fallback || pose.reach_m > 0.0 {
             gap_track(world, it).with_car_ahead_of(world.ego.x_m, world.cars.iter().map(|c| &c.car))
         } else {
             gap_track(world, it)
         };
-        let input = command(p, model, controller, &world.ego, Some(gap));
-        let facts = accelerations(p, world, model, it, (live, start_step + k - 1, dt_s), scratch);
+        let situation = Situation::with_reach(p, model, &world.ego, Some(gap), pose.reach_m);
+        let input = command_in(controller, situation).input;
+        let traffic = StepTraffic {
+            live,
+            step: start_step + k - 1,
+            dt_s,
+            ego: Some(&pose),
+            tape_now: tape.map(|t| t.states[start_step + k - 1].as_slice()),
+        };
+        let facts = accelerations_at(p, world, model, it, &traffic, scratch);
         out.binding |= facts.binding;
         out.imposed_mps2 = out.imposed_mps2.max(facts.imposed_mps2);
         let applied = model.bike.limit(world.ego.steer_rad, input, dt_s);
-        world.ego = model.bike.step(&world.ego, input, dt_s);
-        advance_cars(&mut world.cars[..live], scratch, dt_s);
-        if let Some(t) = tape {
-            for (c, &(s, v)) in world.cars[live..].iter_mut().zip(&t.states[start_step + k][live..]) {
-                c.car.s_m = s;
-                c.car.speed_mps = v;
-            }
-        }
+        world.ego = model.bike.step_applied(&world.ego, applied, dt_s);
+        pose = EgoPose::of(&world.ego, model);
+        let next = tape.map(|t| t.states[start_step + k].as_slice());
+        advance_traffic(&mut world.cars, (live, scratch, facts.from_tape), next, dt_s);
         out.accel_effort += applied.accel_mps2.abs();
         out.steer_effort += applied.steer_rad.abs();
-        let dist = clearance(world, model, out.min_distance_m);
+        let dist = clearance(world, model, out.min_distance_m.min(resolved_m), pose.trig);
         out.min_distance_m = out.min_distance_m.min(dist);
-        let contact = dist < contact_below || (contact_below <= 0.0 && touches_a_car(world, model));
+        let contact = dist < contact_below || (contact_below <= 0.0 && touches_a_car(world, model, pose.trig));
         if contact && out.first_contact.is_none() {
             out.first_contact = Some(k);
         }
@@ -548,6 +708,96 @@ mod tests {
         );
     }
 
+    /// Three cars 12 m apart behind an ego at 100 m (all live with a tape):
+    /// the tape's step for each car that no rule about the ego concerns or
+    /// whose own leader is nearer and no faster than the ego; IDM for the rest.
+    #[test]
+    fn cars_where_the_tape_has_them_and_unconcerned_by_the_ego_make_the_tapes_step() {
+        let p = PlannerParams::default();
+        let model = ego_model();
+        let cars = [car_at(0, 70.0), car_at(1, 82.0), car_at(2, 94.0), car_at(3, 130.0)];
+        let from_tape_with_ego_at = |(d_m, speed_mps): (f64, f64), intention| {
+            let ego = BicycleState {
+                x_m: 100.0,
+                y_m: d_m,
+                speed_mps,
+                ..Default::default()
+            };
+            let world = SimWorld::new(&p, ego, &cars);
+            let it = Interaction::single(2, 3, intention);
+            let tape = TrafficTape::record(&p, &world, &model, &it, 3, 0.1);
+            let pose = EgoPose::of(&world.ego, &model);
+            let traffic = StepTraffic {
+                live: world.reacting_to_ego(&it),
+                step: 0,
+                dt_s: 0.1,
+                ego: Some(&pose),
+                tape_now: Some(&tape.states[0]),
+            };
+            let mut out = Vec::new();
+            let facts = accelerations_at(&p, &world, &model, &it, &traffic, &mut out);
+            assert_eq!(out.len(), 3);
+            facts.from_tape
+        };
+        assert_eq!(
+            from_tape_with_ego_at((-1.85, 5.0), AgentIntention::Maintain),
+            0b111,
+            "ego in its own lane"
+        );
+        assert_eq!(
+            from_tape_with_ego_at((-1.85, 5.0), AgentIntention::Yield),
+            0b011,
+            "the agent yields to the ego ahead of it"
+        );
+        assert_eq!(
+            from_tape_with_ego_at((0.0, 5.0), AgentIntention::Maintain),
+            0b011,
+            "the body in every car's path: behind a leader no nearer and no slower than the ego, nothing changes"
+        );
+        assert_eq!(
+            from_tape_with_ego_at((0.0, 4.0), AgentIntention::Maintain),
+            0b000,
+            "an ego slower than their leaders may make every car brake"
+        );
+    }
+
+    /// What `ego_asks_no_less` claims, on random cars, leaders and egos: IDM
+    /// with the ego as leader is never below IDM on the car's own leader.
+    #[test]
+    fn behind_a_nearer_no_faster_leader_the_ego_asks_for_no_less() {
+        let p = PlannerParams::default();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(41);
+        let mut checked = 0;
+        for _ in 0..20_000 {
+            let mut car = car_at(0, 0.0);
+            car.speed_mps = rng.random_range(0.0..15.0);
+            let mut leader = car_at(1, rng.random_range(4.0..40.0));
+            leader.speed_mps = rng.random_range(0.0..15.0);
+            leader.length_m = rng.random_range(3.0..6.0);
+            let gap = Some(leader.rear_s_m() - car.front_s_m());
+            let sim = SimCar {
+                car,
+                idm: PreparedIdm::new(fitted_idm(&p, rng.random_range(0.0..15.0), gap)),
+            };
+            let ego = EgoAhead {
+                rear_s_m: leader.rear_s_m() + rng.random_range(-1.0..30.0),
+                speed_mps: leader.speed_mps + rng.random_range(-1.0..5.0),
+            };
+            if !ego_asks_no_less(&sim, Some(&leader), &ego) {
+                continue;
+            }
+            checked += 1;
+            let own = sim
+                .idm
+                .acceleration_mps2(car.speed_mps, Some(Leader::car(&leader, car.front_s_m())));
+            let behind_ego = sim
+                .idm
+                .acceleration_mps2(car.speed_mps, Some(ego.leader_of(car.front_s_m())));
+            assert!(behind_ego >= own, "{sim:?} {leader:?} {ego:?}: {behind_ego} < {own}");
+        }
+        assert!(checked > 5_000, "{checked}");
+    }
+
     #[test]
     fn a_car_with_the_ego_in_its_path_is_predicted_to_keep_behind_it() {
         let p = PlannerParams::default();
@@ -635,7 +885,11 @@ mod tests {
                 .iter()
                 .map(|c| body.distance_to(&car_box(c.s_m, c.d_m, c.length_m, c.width_m)))
                 .fold(FAR_M, f64::min);
-            assert_eq!(clearance(&world, &model, FAR_M), exact, "{ego:?} {cars:?}");
+            assert_eq!(
+                clearance(&world, &model, FAR_M, HeadingTrig::of(ego.heading_rad)),
+                exact,
+                "{ego:?} {cars:?}"
+            );
         }
     }
 }

@@ -87,8 +87,14 @@ pub struct DecisionRow {
     pub binding_limit: String,
 }
 
+/// `v` to four decimals; empty for NaN (an intention ruled out before all
+/// its cells were played has no expected rewards).
 fn f(v: f64) -> String {
-    format!("{v:.4}")
+    if v.is_nan() {
+        String::new()
+    } else {
+        format!("{v:.4}")
+    }
 }
 
 impl DecisionRow {

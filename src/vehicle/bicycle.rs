@@ -93,23 +93,31 @@ impl BicycleParams {
 
     /// Slip angle β, rad, for front-wheel angle `steer_rad`.
     pub fn slip_rad(&self, steer_rad: f64) -> f64 {
+        if steer_rad == 0.0 {
+            // tan and atan keep a zero (and its sign) as it is.
+            return steer_rad;
+        }
         (self.lr_m / (self.lf_m + self.lr_m) * steer_rad.tan()).atan()
     }
 
     /// Advances `state` by `dt_s` seconds under `input` (limited first).
     pub fn step(&self, state: &BicycleState, input: BicycleInput, dt_s: f64) -> BicycleState {
-        let applied = self.limit(state.steer_rad, input, dt_s);
+        self.step_applied(state, self.limit(state.steer_rad, input, dt_s), dt_s)
+    }
+
+    /// Advances `state` by `dt_s` seconds under `applied`, an input already
+    /// limited from `state` ([`BicycleParams::limit`]).
+    #[inline]
+    pub fn step_applied(&self, state: &BicycleState, applied: BicycleInput, dt_s: f64) -> BicycleState {
         let beta = self.slip_rad(applied.steer_rad);
         // Speed is piecewise linear: integrate to the stop (or the speed cap) exactly.
         let a = applied.accel_mps2;
         let v0 = state.speed_mps;
+        let sin_beta = beta.sin();
         // d/dt of (x, y, heading): the velocity along heading + β, and the yaw rate.
         let deriv = |heading: f64, v: f64| -> Vector3<f64> {
-            Vector3::new(
-                v * (heading + beta).cos(),
-                v * (heading + beta).sin(),
-                v / self.lr_m * beta.sin(),
-            )
+            let (sin, cos) = (heading + beta).sin_cos();
+            Vector3::new(v * cos, v * sin, v / self.lr_m * sin_beta)
         };
         let speed_at = |t: f64| (v0 + a * t).clamp(0.0, self.max_speed_mps);
         let h = dt_s;

@@ -149,9 +149,15 @@ impl EgoAhead {
     /// The ego centred at `s_m`, `length_m` long, at `speed_mps` with heading
     /// `heading_rad` relative to the road.
     pub fn new(s_m: f64, length_m: f64, speed_mps: f64, heading_rad: f64) -> Self {
+        Self::with_cos(s_m, length_m, speed_mps, heading_rad.cos())
+    }
+
+    /// [`EgoAhead::new`] given the cosine of the heading.
+    #[inline]
+    pub fn with_cos(s_m: f64, length_m: f64, speed_mps: f64, cos_heading: f64) -> Self {
         Self {
             rear_s_m: s_m - length_m / 2.0,
-            speed_mps: speed_mps * heading_rad.cos(),
+            speed_mps: speed_mps * cos_heading,
         }
     }
 
@@ -176,8 +182,20 @@ fn pow_delta(x: f64, delta: f64) -> f64 {
 
 /// Desired gap `s*`, m, at speed `v` closing on a leader at `v_leader`.
 pub fn desired_gap_m(p: &IdmParams, v: f64, v_leader: f64) -> f64 {
+    desired_gap_scaled_m(p, closing_scale(p), v, v_leader)
+}
+
+/// `2 √(a_max b)`, the scale of the desired gap's closing term, m/s².
+#[inline]
+fn closing_scale(p: &IdmParams) -> f64 {
+    2.0 * (p.max_accel_mps2 * p.comfort_decel_mps2).sqrt()
+}
+
+/// [`desired_gap_m`] given `scale` = [`closing_scale`] of `p`.
+#[inline]
+fn desired_gap_scaled_m(p: &IdmParams, scale: f64, v: f64, v_leader: f64) -> f64 {
     let dv = v - v_leader;
-    p.min_gap_m + (v * p.time_headway_s + v * dv / (2.0 * (p.max_accel_mps2 * p.comfort_decel_mps2).sqrt())).max(0.0)
+    p.min_gap_m + (v * p.time_headway_s + v * dv / scale).max(0.0)
 }
 
 /// The smallest gap the formulas divide by, m: a gap at or below zero gives
@@ -188,25 +206,60 @@ const MIN_GAP_M: f64 = 0.1;
 /// when `None`): IDM, or with `p.coolness` > 0 the ACC model's blend of IDM
 /// and the constant-acceleration heuristic ([`cah_acceleration_mps2`]).
 pub fn acceleration_mps2(p: &IdmParams, v: f64, leader: Option<Leader>) -> f64 {
-    let a_idm = idm_acceleration_mps2(p, v, leader);
-    match leader {
-        Some(l) if p.coolness > 0.0 => acc_blend_mps2(p, a_idm, cah_acceleration_mps2(p, v, l)),
-        _ => a_idm,
-    }
+    PreparedIdm::new(*p).acceleration_mps2(v, leader)
 }
 
 /// Plain IDM acceleration, m/s², of a car at speed `v` m/s behind `leader`.
 pub fn idm_acceleration_mps2(p: &IdmParams, v: f64, leader: Option<Leader>) -> f64 {
-    let free = 1.0 - pow_delta(v.max(0.0) / p.desired_speed_mps, p.delta);
-    let interaction = match leader {
-        Some(l) => {
-            let s = l.gap_m.max(MIN_GAP_M);
-            let ratio = desired_gap_m(p, v, l.speed_mps) / s;
-            ratio * ratio
+    PreparedIdm::new(*p).idm_acceleration_mps2(v, leader)
+}
+
+/// IDM parameters with what every call would recompute taken once (a
+/// prediction asks thousands of accelerations of one car per replan); the
+/// same numbers as the plain functions.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PreparedIdm {
+    /// The parameters.
+    pub params: IdmParams,
+    /// `2 √(a_max b)`, m/s².
+    closing_scale: f64,
+}
+
+impl PreparedIdm {
+    /// `params` prepared.
+    pub fn new(params: IdmParams) -> Self {
+        Self {
+            closing_scale: closing_scale(&params),
+            params,
         }
-        None => 0.0,
-    };
-    p.max_accel_mps2 * (free - interaction)
+    }
+
+    /// [`acceleration_mps2`], m/s².
+    #[inline]
+    pub fn acceleration_mps2(&self, v: f64, leader: Option<Leader>) -> f64 {
+        let p = &self.params;
+        let a_idm = self.idm_acceleration_mps2(v, leader);
+        match leader {
+            Some(l) if p.coolness > 0.0 => acc_blend_mps2(p, a_idm, cah_acceleration_mps2(p, v, l)),
+            _ => a_idm,
+        }
+    }
+
+    /// [`idm_acceleration_mps2`], m/s².
+    #[inline]
+    pub fn idm_acceleration_mps2(&self, v: f64, leader: Option<Leader>) -> f64 {
+        let p = &self.params;
+        let free = 1.0 - pow_delta(v.max(0.0) / p.desired_speed_mps, p.delta);
+        let interaction = match leader {
+            Some(l) => {
+                let s = l.gap_m.max(MIN_GAP_M);
+                let ratio = desired_gap_scaled_m(p, self.closing_scale, v, l.speed_mps) / s;
+                ratio * ratio
+            }
+            None => 0.0,
+        };
+        p.max_accel_mps2 * (free - interaction)
+    }
 }
 
 /// The constant-acceleration heuristic, m/s²: the acceleration that just
