@@ -180,3 +180,25 @@ def test_batch_warmup_cache_choices_give_the_rows_of_the_cli_without_it(tmp_path
     assert not (tmp_path / "beside.csv.warmup").exists(), "the batch's own cache is removed at the end"
     with pytest.raises(ValueError, match="warmup_cache"):
         densemerge.batch(spec, jobs=2, out=tmp_path / "bad.csv", warmup_cache=3)
+
+
+def test_ray_batch_warmup_cache_choices_give_the_rows_of_the_cli_without_it(tmp_path: Path) -> None:
+    import ray
+
+    spec = routes_spec(tmp_path)
+    done = cli("batch", str(spec), "--jobs", "2", "--no-warmup-cache", "--out", str(tmp_path / "cli.csv"))
+    assert done.returncode == 0, done.stderr
+    reference = (tmp_path / "cli.csv").read_bytes()
+    states = tmp_path / "states"
+    ray.init(address="local", num_cpus=2, include_dashboard=False, log_to_driver=False)
+    try:
+        kept = densemerge.ray.batch(spec, out=tmp_path / "kept.csv", warmup_cache=states)
+        off = densemerge.ray.batch(spec, out=tmp_path / "off.csv", warmup_cache=False)
+        beside = densemerge.ray.batch(spec, out=tmp_path / "beside.csv")
+    finally:
+        ray.shutdown()
+    assert kept.read_bytes() == reference
+    assert len(list(states.glob("*.state.xml"))) == 2, "one warm-up per seed, kept in the folder given"
+    assert off.read_bytes() == reference and not (tmp_path / "off.csv.warmup").exists()
+    assert beside.read_bytes() == reference
+    assert not (tmp_path / "beside.csv.warmup").exists(), "the batch's own cache is removed at the end"
