@@ -83,6 +83,32 @@ fn assert_gaps_held(file: &str, sc: &densemerge::scenario::Scenario) {
 }
 
 #[test]
+fn a_headless_episode_runs_sumos_cpp_library_and_never_imports_pythons_libsumo() {
+    let sc = common::bundled_with_timeout("gap-9.6.toml", 3.0);
+    let mut steps = 0;
+    let mut obs = FnObserver(|_: &densemerge::episode::StepRecord| steps += 1);
+    run_scenario(&sc, 1, &RunOptions::default(), Box::new(()), &mut obs).expect("episode runs");
+    assert!(steps > 10, "{steps} steps");
+    let maps = std::fs::read_to_string("/proc/self/maps").expect("this process's mappings");
+    assert!(maps.contains("/libsumocpp.so"), "SUMO's C++ library is not mapped");
+    // The Python module is a second copy of SUMO; in this process its symbols
+    // would resolve to the C++ library's.
+    use pyo3::types::PyAnyMethods;
+    let imported: Vec<String> = pyo3::Python::attach(|py| -> pyo3::PyResult<Vec<String>> {
+        let modules = py.import("sys")?.getattr("modules")?;
+        let mut found = Vec::new();
+        for name in ["libsumo", "libsumo._libsumo", "traci"] {
+            if modules.contains(name)? {
+                found.push(name.to_string());
+            }
+        }
+        Ok(found)
+    })
+    .expect("sys.modules");
+    assert!(imported.is_empty(), "imported by a headless episode: {imported:?}");
+}
+
+#[test]
 fn the_ego_is_where_rust_put_it_every_step() {
     let sc = common::bundled_with_timeout("gap-9.6.toml", 20.0);
     let mut worst: f64 = 0.0;

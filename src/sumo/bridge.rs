@@ -1,13 +1,15 @@
-//! [`LibsumoSimulator`]: one SUMO simulation inside this process through the
-//! `libsumo` Python module. libsumo is a process-wide singleton, so a simulator
-//! holds a global lock for its whole life; a second one waits for the first.
-//! Function objects are looked up once and cached.
+//! [`LibsumoSimulator`]: one SUMO simulation, headless inside this process
+//! through libsumo's C++ library ([`super::cpp_api`]), or in sumo-gui through
+//! traci ([`super::py_api`]). libsumo is a process-wide singleton, so a
+//! simulator holds a global lock for its whole life; a second one waits for
+//! the first.
 
-use super::api::Api;
+use super::api::{NewVehicle, RawPose, SumoApi};
 use super::frame;
 use super::gui::GuiView;
 use super::ids::{car_of, reset_foreign_names, vehicle_id, vehicle_of, EGO_ID};
-use super::launch::{check_display, cmd_err, prepare_episode, sumo_args, SumoOptions};
+use super::launch::{check_display, cmd_err, prepare_episode, sumo_args, SumoOptions, GUI_CONNECT_RETRIES};
+use super::py_api::PyApi;
 use super::python::check_installation;
 use super::warmup::Warmup;
 use crate::simulator::{CarSnapshot, Commands, SimError, Simulator, WorldSnapshot};
@@ -15,7 +17,6 @@ use crate::traffic::CarKind;
 use crate::vehicle::idm::{CarFollowing, IdmParams};
 use crate::world::CarId;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
 use std::collections::{BTreeMap, BTreeSet};
 use std::sync::Arc;
 use std::sync::{Mutex, MutexGuard};
@@ -29,7 +30,7 @@ const SPEED_MODE_OVERRIDE: i32 = 0;
 
 /// A running SUMO episode.
 pub struct LibsumoSimulator {
-    api: Api,
+    api: Box<dyn SumoApi>,
     opts: SumoOptions,
     version: String,
     closed: bool,
@@ -59,38 +60,66 @@ struct CarType {
 /// Car `car`'s type as its SUMO vehicle `sumo_id` has it, asked once: its
 /// size, its type id, and IDM (or ACC, by `model`) with SUMO's desired speed (its speed factor times the
 /// lane's limit, at most its maximum), `tau`, `minGap`, `accel` and `decel`.
-fn type_of(
-    py: Python<'_>,
-    api: &Api,
-    types: &mut BTreeMap<CarId, CarType>,
+fn type_of<'t>(
+    api: &mut dyn SumoApi,
+    types: &'t mut BTreeMap<CarId, CarType>,
     (car, sumo_id): (CarId, &str),
     model: CarFollowing,
-) -> PyResult<CarType> {
-    if let Some(t) = types.get(&car) {
-        return Ok(t.clone());
-    }
-    let ask = |f: &Py<PyAny>| -> PyResult<f64> { f.call1(py, (sumo_id,))?.extract(py) };
+) -> super::api::CallResult<&'t CarType> {
+    let slot = match types.entry(car) {
+        std::collections::btree_map::Entry::Occupied(known) => return Ok(known.into_mut()),
+        std::collections::btree_map::Entry::Vacant(slot) => slot,
+    };
+    let raw = api.vehicle_type(sumo_id)?;
     // SUMO's allowed speed is the lane's limit times the car's own speed
     // factor already ("regarding speed factor"): the factor applies once.
-    let desired = ask(&api.get_max_speed)?.min(ask(&api.get_allowed_speed)?);
-    let t = CarType {
-        length_m: ask(&api.get_length)?,
-        width_m: ask(&api.get_width)?,
+    let desired = raw.max_speed_mps.min(raw.allowed_speed_mps);
+    Ok(slot.insert(CarType {
+        length_m: raw.length_m,
+        width_m: raw.width_m,
         kind: Arc::new(CarKind {
             idm: IdmParams {
                 desired_speed_mps: desired,
-                time_headway_s: ask(&api.get_tau)?,
-                min_gap_m: ask(&api.get_min_gap)?,
-                max_accel_mps2: ask(&api.get_accel)?,
-                comfort_decel_mps2: ask(&api.get_decel)?,
+                time_headway_s: raw.tau_s,
+                min_gap_m: raw.min_gap_m,
+                max_accel_mps2: raw.accel_mps2,
+                comfort_decel_mps2: raw.decel_mps2,
                 coolness: model.coolness(),
                 ..IdmParams::default()
             },
-            vtype: Some(api.get_type_id.call1(py, (sumo_id,))?.extract(py)?),
+            vtype: Some(raw.type_id),
         }),
-    };
-    types.insert(car, t.clone());
-    Ok(t)
+    }))
+}
+
+/// The headless simulator's calls: libsumo's C++ library.
+#[cfg(libsumo_cpp)]
+fn headless_api() -> Result<Box<dyn SumoApi>, SimError> {
+    Ok(Box::new(super::cpp_api::CppApi))
+}
+
+/// Without libsumo's C++ library at build time there is no headless simulator.
+#[cfg(not(libsumo_cpp))]
+fn headless_api() -> Result<Box<dyn SumoApi>, SimError> {
+    Err(SimError::setup(
+        "this densemerge was built without SUMO's C++ library (libsumocpp.so was not in the venv when it was built): run scripts/ensure-sumo.sh, then build it again",
+    ))
+}
+
+/// The calls of a simulator, and the traci module when they go through it.
+type OpenedApi = (Box<dyn SumoApi>, Option<Py<PyModule>>);
+
+/// The simulator's calls for `opts`: headless, libsumo's C++ library; in
+/// sumo-gui, traci through Python (with the traci module, for the view).
+fn open_api(opts: &SumoOptions) -> Result<OpenedApi, SimError> {
+    if opts.gui.is_none() {
+        return Ok((headless_api()?, None));
+    }
+    Python::attach(|py| -> Result<_, SimError> {
+        let traci = py.import("traci").map_err(cmd_err("import traci"))?;
+        let api = PyApi::load(&traci, GUI_CONNECT_RETRIES).map_err(cmd_err("traci API"))?;
+        Ok((Box::new(api) as Box<dyn SumoApi>, Some(traci.unbind())))
+    })
 }
 
 impl LibsumoSimulator {
@@ -117,30 +146,27 @@ impl LibsumoSimulator {
         }
         let args = sumo_args(&opts, &route_file, &settings_file)?;
         let mut warmup = Warmup::prepare(&opts, (&route_file, routes_xml), &sumo_version, route_dir.path())?;
-        let (api, version, view) = Python::attach(|py| -> Result<(Api, String, Option<GuiView>), SimError> {
-            let module = if opts.gui.is_some() { "traci" } else { "libsumo" };
-            let ls = py.import(module).map_err(cmd_err("import libsumo / traci"))?;
-            let counts = warmup.start_episode((py, &ls), &opts, &args, (&route_file, &settings_file))?;
-            let api = Api::load(&ls).map_err(cmd_err("libsumo API"))?;
-            let version = prepare_episode(&ls, &api, &opts, counts).map_err(|e| {
-                let _ = api.close.call0(py);
-                if opts.route_files.is_empty() {
-                    SimError::command("episode setup", Some(Box::new(e)))
-                } else {
-                    // Before the ego is in, what fails is the user's demand.
-                    SimError::rejected("the episode could not start with the route files' demand", e)
-                        .blaming("traffic.route_files")
-                }
-            })?;
-            let view = match &opts.gui {
-                Some(g) => Some(GuiView::start(&ls, g.clone()).map_err(|e| {
-                    let _ = api.close.call0(py);
-                    SimError::command("sumo-gui view", Some(Box::new(e)))
-                })?),
-                None => None,
-            };
-            Ok((api, version, view))
+        let (mut api, traci) = open_api(&opts)?;
+        let counts = warmup.start_episode(api.as_mut(), &opts, &args, (&route_file, &settings_file))?;
+        let version = prepare_episode(api.as_mut(), &opts, counts).map_err(|e| {
+            let _ = api.close();
+            if opts.route_files.is_empty() {
+                SimError::command("episode setup", Some(Box::new(e)))
+            } else {
+                // Before the ego is in, what fails is the user's demand.
+                SimError::rejected("the episode could not start with the route files' demand", e)
+                    .blaming("traffic.route_files")
+            }
         })?;
+        let view = match (&opts.gui, traci) {
+            (Some(g), Some(traci)) => Some(Python::attach(|py| GuiView::start(traci.bind(py), g.clone())).map_err(
+                |e| {
+                    let _ = api.close();
+                    SimError::command("sumo-gui view", Some(Box::new(e)))
+                },
+            )?),
+            _ => None,
+        };
         Ok(Self {
             api,
             opts,
@@ -181,11 +207,9 @@ impl LibsumoSimulator {
             return Ok(());
         }
         self.closed = true;
-        Python::attach(|py| {
-            let stepped = self.api.step.call0(py);
-            let closed = self.api.close.call0(py);
-            stepped.and(closed).map(|_| ()).map_err(cmd_err("close"))
-        })
+        let stepped = self.api.step();
+        let closed = self.api.close();
+        stepped.and(closed).map_err(cmd_err("close"))
     }
 }
 
@@ -219,40 +243,35 @@ impl Simulator for LibsumoSimulator {
     }
 
     fn car(&mut self, id: CarId) -> Result<Option<CarSnapshot>, SimError> {
-        let api = &self.api;
-        let sizes = &mut self.sizes;
-        let model = self.opts.car_following;
         let sumo_id = vehicle_id(id);
-        Python::attach(|py| -> PyResult<Option<CarSnapshot>> {
-            // SUMO raises for a vehicle it does not know (not yet in, or gone).
-            let Ok(p) = api.get_position.call1(py, (sumo_id.as_str(),)) else {
-                return Ok(None);
-            };
-            let (x, y): (f64, f64) = p.extract(py)?;
-            let angle: f64 = api.get_angle.call1(py, (sumo_id.as_str(),))?.extract(py)?;
-            let t = type_of(py, api, sizes, (id, &sumo_id), model)?;
-            Ok(Some(CarSnapshot {
-                id,
-                pose: frame::from_sumo(x, y, angle, t.length_m),
-                speed_mps: api.get_speed.call1(py, (sumo_id.as_str(),))?.extract(py)?,
-                accel_mps2: 0.0,
-                length_m: t.length_m,
-                width_m: t.width_m,
-                kind: Some(t.kind.clone()),
-            }))
-        })
-        .map_err(cmd_err("car state"))
+        // SUMO raises for a vehicle it does not know (not yet in, or gone).
+        let Ok(p) = self.api.pose(&sumo_id) else {
+            return Ok(None);
+        };
+        let t = type_of(
+            self.api.as_mut(),
+            &mut self.sizes,
+            (id, &sumo_id),
+            self.opts.car_following,
+        )
+        .map_err(cmd_err("car state"))?;
+        Ok(Some(CarSnapshot {
+            id,
+            pose: frame::from_sumo(p.x_m, p.y_m, p.angle_deg, t.length_m),
+            speed_mps: p.speed_mps,
+            accel_mps2: 0.0,
+            length_m: t.length_m,
+            width_m: t.width_m,
+            kind: Some(t.kind.clone()),
+        }))
     }
 
     fn step(&mut self) -> Result<(), SimError> {
-        Python::attach(|py| -> PyResult<()> {
-            self.api.step.call0(py)?;
-            if let Some(view) = self.view.as_mut() {
-                view.after_step(py)?;
-            }
-            Ok(())
-        })
-        .map_err(cmd_err("simulationStep"))
+        self.api.step().map_err(cmd_err("simulationStep"))?;
+        if let Some(view) = self.view.as_mut() {
+            Python::attach(|py| view.after_step(py)).map_err(cmd_err("sumo-gui view"))?;
+        }
+        Ok(())
     }
 }
 
@@ -261,20 +280,19 @@ const LANE_CHANGE_MODE_HOLD: i32 = 0;
 
 /// Keeps the cars of `hold` in their lanes and gives every other car of
 /// `held` its own lane-change mode back (a car that has left is forgotten).
-fn hold_lanes(py: Python<'_>, api: &Api, held: &mut BTreeMap<CarId, i32>, hold: &[CarId]) -> PyResult<()> {
+fn hold_lanes(api: &mut dyn SumoApi, held: &mut BTreeMap<CarId, i32>, hold: &[CarId]) -> super::api::CallResult<()> {
     let released: Vec<CarId> = held.keys().filter(|c| !hold.contains(c)).copied().collect();
     for car in released {
         if let Some(mode) = held.remove(&car) {
             // SUMO raises for a vehicle that has left; it needs nothing back.
-            let _ = api.set_lane_change_mode.call1(py, (vehicle_id(car).as_str(), mode));
+            let _ = api.set_lane_change_mode(&vehicle_id(car), mode);
         }
     }
     for &car in hold {
         if let std::collections::btree_map::Entry::Vacant(slot) = held.entry(car) {
             let id = vehicle_id(car);
-            let mode: i32 = api.get_lane_change_mode.call1(py, (id.as_str(),))?.extract(py)?;
-            api.set_lane_change_mode
-                .call1(py, (id.as_str(), LANE_CHANGE_MODE_HOLD))?;
+            let mode = api.lane_change_mode(&id)?;
+            api.set_lane_change_mode(&id, LANE_CHANGE_MODE_HOLD)?;
             slot.insert(mode);
         }
     }
@@ -283,116 +301,87 @@ fn hold_lanes(py: Python<'_>, api: &Api, held: &mut BTreeMap<CarId, i32>, hold: 
 
 impl LibsumoSimulator {
     fn observe_sumo(&mut self) -> Result<WorldSnapshot, SimError> {
-        let api = &self.api;
-        let sizes = &mut self.sizes;
         let model = self.opts.car_following;
-        Python::attach(|py| -> PyResult<WorldSnapshot> {
-            let time_s: f64 = api.get_time.call0(py)?.extract(py)?;
-            let (ego, ego_speed_mps) = match api.get_position.call1(py, (EGO_ID,)) {
-                Ok(p) => {
-                    let (x, y): (f64, f64) = p.extract(py)?;
-                    let angle: f64 = api.get_angle.call1(py, (EGO_ID,))?.extract(py)?;
-                    let speed: f64 = api.get_speed.call1(py, (EGO_ID,))?.extract(py)?;
-                    (Some(frame::from_sumo(x, y, angle, self.opts.ego_length_m)), speed)
-                }
-                Err(_) => (None, 0.0),
+        let view = self.api.observe(EGO_ID).map_err(cmd_err("observe"))?;
+        let ego = view
+            .ego
+            .map(|p: RawPose| frame::from_sumo(p.x_m, p.y_m, p.angle_deg, self.opts.ego_length_m));
+        let ego_speed_mps = view.ego.map_or(0.0, |p| p.speed_mps);
+        let mut raw = view.cars;
+        // In id order, so that foreign vehicles are numbered the same way every run.
+        raw.sort_by(|a, b| a.id.cmp(&b.id));
+        let mut cars = Vec::with_capacity(raw.len());
+        for c in raw {
+            let Some(car) = car_of(&c.id) else {
+                continue;
             };
-            let results = api.context_results.call1(py, (EGO_ID,))?;
-            let results = results.bind(py).cast::<PyDict>()?;
-            let mut cars = Vec::with_capacity(results.len());
-            // In id order, so that foreign vehicles are numbered the same way every run.
-            let mut entries: Vec<(String, Bound<PyAny>)> = Vec::with_capacity(results.len());
-            for (id, vars) in results.iter() {
-                entries.push((id.extract()?, vars));
-            }
-            entries.sort_by(|a, b| a.0.cmp(&b.0));
-            for (id, vars) in entries {
-                let Some(car) = car_of(&id) else {
-                    continue;
-                };
-                let t = type_of(py, api, sizes, (car, &id), model)?;
-                let vars = vars.cast::<PyDict>()?;
-                let var = |k: i32| -> PyResult<Bound<PyAny>> {
-                    vars.get_item(k)?
-                        .ok_or_else(|| pyo3::exceptions::PyKeyError::new_err(format!("{id}: variable {k}")))
-                };
-                let (x, y): (f64, f64) = var(api.var_position)?.extract()?;
-                let angle: f64 = var(api.var_angle)?.extract()?;
-                cars.push(CarSnapshot {
-                    id: car,
-                    pose: frame::from_sumo(x, y, angle, t.length_m),
-                    speed_mps: var(api.var_speed)?.extract()?,
-                    accel_mps2: var(api.var_accel)?.extract()?,
-                    length_m: t.length_m,
-                    width_m: t.width_m,
-                    kind: Some(t.kind.clone()),
-                });
-            }
-            cars.sort_by_key(|c| c.id);
-            let mut reported_collisions = Vec::new();
-            for c in api.get_collisions.call0(py)?.bind(py).try_iter()? {
-                let c = c?;
-                let (collider, victim): (String, String) =
-                    (c.getattr("collider")?.extract()?, c.getattr("victim")?.extract()?);
-                reported_collisions.push((vehicle_of(collider), vehicle_of(victim)));
-            }
-            Ok(WorldSnapshot {
-                time_s,
-                ego,
-                ego_speed_mps,
-                cars,
-                reported_collisions,
-            })
+            let t = type_of(self.api.as_mut(), &mut self.sizes, (car, &c.id), model).map_err(cmd_err("observe"))?;
+            cars.push(CarSnapshot {
+                id: car,
+                pose: frame::from_sumo(c.pose.x_m, c.pose.y_m, c.pose.angle_deg, t.length_m),
+                speed_mps: c.pose.speed_mps,
+                accel_mps2: c.accel_mps2,
+                length_m: t.length_m,
+                width_m: t.width_m,
+                kind: Some(t.kind.clone()),
+            });
+        }
+        cars.sort_by_key(|c| c.id);
+        let reported_collisions = view
+            .collisions
+            .into_iter()
+            .map(|(collider, victim)| (vehicle_of(collider), vehicle_of(victim)))
+            .collect();
+        Ok(WorldSnapshot {
+            time_s: view.time_s,
+            ego,
+            ego_speed_mps,
+            cars,
+            reported_collisions,
         })
-        .map_err(cmd_err("observe"))
     }
 
     fn apply_sumo(&mut self, cmd: &Commands) -> Result<(), SimError> {
-        let api = &self.api;
-        let placement = cmd
-            .ego
-            .map(|e| (frame::to_sumo(&e.pose, self.opts.ego_length_m), e.speed_mps));
-        let step_s = self.opts.step_s;
-        let overridden = &mut self.overridden;
-        let lane_held = &mut self.lane_held;
-        Python::attach(|py| -> PyResult<()> {
-            hold_lanes(py, api, lane_held, &cmd.lane_holds)?;
-            if let Some(((fx, fy, deg), speed)) = placement {
-                api.move_to_xy.call1(py, (EGO_ID, "", -1, fx, fy, deg, 2))?;
-                api.set_speed.call1(py, (EGO_ID, speed))?;
-            }
-            for &car in &cmd.car_releases {
-                if overridden.remove(&car) {
-                    let id = vehicle_id(car);
-                    api.set_speed_mode.call1(py, (id.as_str(), SPEED_MODE_DEFAULT))?;
-                    api.set_speed.call1(py, (id.as_str(), -1.0))?;
-                }
-            }
-            for ins in &cmd.insertions {
-                // `vehicle.add` alone would meet SUMO's insertion checks (a
-                // dense queue fails them); `moveTo` places the car as it is.
-                let id = vehicle_id(ins.id);
-                let kwargs = PyDict::new(py);
-                kwargs.set_item("typeID", format!("{id}_type"))?;
-                kwargs.set_item("departLane", ins.lane_index.to_string())?;
-                kwargs.set_item("departPos", format!("{:.6}", ins.pos_m))?;
-                kwargs.set_item("departSpeed", format!("{:.6}", ins.speed_mps))?;
-                api.add_vehicle
-                    .call(py, (id.as_str(), format!("chain{}", ins.chain_index)), Some(&kwargs))?;
-                api.move_to.call1(py, (id.as_str(), ins.lane_id.as_str(), ins.pos_m))?;
-            }
-            for &(car, speed) in &cmd.car_speeds {
-                api.set_speed.call1(py, (vehicle_id(car).as_str(), speed))?;
-            }
-            for &(car, accel) in &cmd.car_accelerations {
+        self.apply_calls(cmd).map_err(cmd_err("apply"))
+    }
+
+    fn apply_calls(&mut self, cmd: &Commands) -> super::api::CallResult<()> {
+        let api = self.api.as_mut();
+        hold_lanes(api, &mut self.lane_held, &cmd.lane_holds)?;
+        if let Some(e) = cmd.ego {
+            let (fx, fy, deg) = frame::to_sumo(&e.pose, self.opts.ego_length_m);
+            api.move_to_xy(EGO_ID, fx, fy, deg)?;
+            api.set_speed(EGO_ID, e.speed_mps)?;
+        }
+        for &car in &cmd.car_releases {
+            if self.overridden.remove(&car) {
                 let id = vehicle_id(car);
-                if overridden.insert(car) {
-                    api.set_speed_mode.call1(py, (id.as_str(), SPEED_MODE_OVERRIDE))?;
-                }
-                api.set_acceleration.call1(py, (id.as_str(), accel, step_s))?;
+                api.set_speed_mode(&id, SPEED_MODE_DEFAULT)?;
+                api.set_speed(&id, -1.0)?;
             }
-            Ok(())
-        })
-        .map_err(cmd_err("apply"))
+        }
+        for ins in &cmd.insertions {
+            let id = vehicle_id(ins.id);
+            api.add_vehicle(NewVehicle {
+                id: &id,
+                route: &format!("chain{}", ins.chain_index),
+                type_id: &format!("{id}_type"),
+                lane_index: &ins.lane_index.to_string(),
+                lane_id: &ins.lane_id,
+                pos_m: ins.pos_m,
+                speed_mps: ins.speed_mps,
+            })?;
+        }
+        for &(car, speed) in &cmd.car_speeds {
+            api.set_speed(&vehicle_id(car), speed)?;
+        }
+        for &(car, accel) in &cmd.car_accelerations {
+            let id = vehicle_id(car);
+            if self.overridden.insert(car) {
+                api.set_speed_mode(&id, SPEED_MODE_OVERRIDE)?;
+            }
+            api.set_acceleration(&id, accel, self.opts.step_s)?;
+        }
+        Ok(())
     }
 }

@@ -62,8 +62,13 @@ pub fn vehicle_id(car: CarId) -> String {
 /// digits, exactly as [`vehicle_id`] spells it).
 fn queue_car_of(id: &str) -> Option<CarId> {
     let digits = id.strip_prefix("car")?;
-    let n: u32 = digits.parse().ok()?;
-    (n < FOREIGN_BASE && format!("car{n:04}") == id).then_some(CarId(n))
+    // `{n:04}` spells n in ASCII digits, at least four, with no leading zero
+    // beyond the padding to four.
+    let spelled = digits.len() >= 4
+        && digits.bytes().all(|b| b.is_ascii_digit())
+        && (digits.len() == 4 || !digits.starts_with('0'));
+    let n: u32 = digits.parse().ok().filter(|_| spelled)?;
+    (n < FOREIGN_BASE).then_some(CarId(n))
 }
 
 /// The traffic car of a SUMO id: a queue car by its number, any other
@@ -104,6 +109,28 @@ mod tests {
         assert_eq!(car_of(EGO_ID), None);
         assert_eq!(vehicle_of("ego".into()), Vehicle::Ego);
         assert_eq!(vehicle_of("car0003".into()), Vehicle::Car(CarId(3)));
+    }
+
+    #[test]
+    fn a_queue_car_is_named_exactly_as_vehicle_id_spells_it() {
+        for n in [0, 7, 42, 999, 1000, 9999, 10_000, 123_456, FOREIGN_BASE - 1] {
+            assert_eq!(queue_car_of(&format!("car{n:04}")), Some(CarId(n)), "car{n:04}");
+        }
+        for id in [
+            "car",
+            "car1",
+            "car012",
+            "car00001",
+            "car01234",
+            "car+123",
+            "car 123",
+            "car12a4",
+            "cars0001",
+            "car١٢٣٤",
+            "car1000000",
+        ] {
+            assert_eq!(queue_car_of(id), None, "{id}");
+        }
     }
 
     #[test]

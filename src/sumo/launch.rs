@@ -3,13 +3,11 @@
 //! (its refusal reported in one line, blamed on the user's route files when
 //! they are the cause), and the warm-up until the ego is in.
 
-use super::api::Api;
+use super::api::{CallError, CallResult, SumoApi};
 use super::gui::GuiOptions;
 use super::ids::EGO_ID;
 use super::warmup_cache::WarmupCounts;
 use crate::simulator::SimError;
-use pyo3::prelude::*;
-use pyo3::types::PyDict;
 use std::path::PathBuf;
 
 /// How to start SUMO for an episode.
@@ -80,59 +78,48 @@ fn display_problem(display: &str, x11_dir: &std::path::Path) -> Option<String> {
 }
 
 /// Runs `f` with the process's standard error (file descriptor 2, where SUMO
-/// writes its complaints) sent to a temporary file, and Python's `sys.stdout`
-/// (where traci prints its retries) sent there too, so that nothing lands in a
-/// CSV on standard output; returns `f`'s result and what was written.
-fn with_stderr_captured<T>(py: Python<'_>, f: impl FnOnce() -> PyResult<T>) -> PyResult<(PyResult<T>, String)> {
-    let sys = py.import("sys")?;
-    let saved_stdout = sys.getattr("stdout")?;
-    sys.setattr("stdout", sys.getattr("stderr")?)?;
-    let captured = capture_fd2(py, f);
-    sys.getattr("stderr")?.getattr("flush")?.call0()?;
-    sys.setattr("stdout", saved_stdout)?;
-    captured
-}
-
-fn capture_fd2<T>(py: Python<'_>, f: impl FnOnce() -> PyResult<T>) -> PyResult<(PyResult<T>, String)> {
-    let os = py.import("os")?;
-    let sink = py.import("tempfile")?.getattr("TemporaryFile")?.call1(("w+b",))?;
-    let saved = os.getattr("dup")?.call1((2,))?;
-    os.getattr("dup2")?.call1((sink.getattr("fileno")?.call0()?, 2))?;
+/// writes its complaints) sent to a temporary file, so that nothing lands in a
+/// CSV on standard output or scrolls past; returns `f`'s result and what was written.
+fn with_stderr_captured<T>(f: impl FnOnce() -> T) -> std::io::Result<(T, String)> {
+    use std::io::{Read, Seek, Write};
+    use std::os::fd::AsRawFd;
+    let mut sink = tempfile::tempfile()?;
+    std::io::stderr().flush()?;
+    // SAFETY: dup of the process's own standard error; checked below.
+    let saved = unsafe { libc::dup(2) };
+    if saved < 0 {
+        return Err(std::io::Error::last_os_error());
+    }
+    // SAFETY: both descriptors are open (the sink's for the duration).
+    if unsafe { libc::dup2(sink.as_raw_fd(), 2) } < 0 {
+        let e = std::io::Error::last_os_error();
+        // SAFETY: `saved` is ours.
+        unsafe { libc::close(saved) };
+        return Err(e);
+    }
     let result = f();
-    py.import("sys")?.getattr("stderr")?.getattr("flush")?.call0()?;
-    os.getattr("dup2")?.call1((&saved, 2))?;
-    os.getattr("close")?.call1((saved,))?;
-    sink.getattr("seek")?.call1((0,))?;
-    let bytes: Vec<u8> = sink.getattr("read")?.call0()?.extract()?;
-    sink.getattr("close")?.call0()?;
+    // SAFETY: puts the saved standard error back and closes the copy.
+    unsafe {
+        libc::dup2(saved, 2);
+        libc::close(saved);
+    }
+    let mut bytes = Vec::new();
+    sink.rewind()?;
+    sink.read_to_end(&mut bytes)?;
     Ok((result, String::from_utf8_lossy(&bytes).into_owned()))
 }
 
-/// A Python error in a libsumo call as a simulator error naming `what` was done.
-pub(super) fn cmd_err(what: &str) -> impl Fn(PyErr) -> SimError + '_ {
+/// An error of a SUMO call (or of Python, for the sumo-gui view) as a
+/// simulator error naming `what` was done.
+pub(super) fn cmd_err<E: std::error::Error + Send + Sync + 'static>(what: &str) -> impl Fn(E) -> SimError + '_ {
     move |e| SimError::command(what, Some(Box::new(e)))
 }
 
-/// `start` of libsumo or traci with `args`; SUMO's complaints on standard error
-/// are kept in the error (one line), and repeated on standard error otherwise.
-pub(super) fn start_sumo(
-    py: Python<'_>,
-    ls: &Bound<'_, PyModule>,
-    args: Vec<String>,
-    opts: &SumoOptions,
-) -> Result<(), SimError> {
-    let (started, said) = with_stderr_captured(py, || {
-        if opts.gui.is_some() {
-            let kwargs = PyDict::new(py);
-            kwargs.set_item("numRetries", GUI_CONNECT_RETRIES)?;
-            ls.getattr("start")
-                .and_then(|f| f.call((args,), Some(&kwargs)))
-                .map(drop)
-        } else {
-            ls.getattr("start").and_then(|f| f.call1((args,))).map(drop)
-        }
-    })
-    .map_err(cmd_err("capturing SUMO's messages"))?;
+/// `start` of SUMO through `api` with `args`; SUMO's complaints on standard
+/// error are kept in the error (one line), and repeated on standard error otherwise.
+pub(super) fn start_sumo(api: &mut dyn SumoApi, args: Vec<String>, opts: &SumoOptions) -> Result<(), SimError> {
+    let (started, said) = with_stderr_captured(|| api.start(&args))
+        .map_err(|e| SimError::setup(format!("cannot capture SUMO's messages: {e}")))?;
     started.map_err(|e| {
         let reason = said
             .lines()
@@ -159,8 +146,7 @@ pub(super) fn start_sumo(
 /// A refusal with the user's route files blames them (`traffic.route_files`)
 /// when SUMO takes the same start without them.
 pub(super) fn blame_route_files(
-    py: Python<'_>,
-    ls: &Bound<'_, PyModule>,
+    api: &mut dyn SumoApi,
     refused: SimError,
     opts: &SumoOptions,
     route_file: &std::path::Path,
@@ -180,9 +166,9 @@ pub(super) fn blame_route_files(
     let Ok(args) = sumo_args(&without, route_file, settings_file) else {
         return refused;
     };
-    match start_sumo(py, ls, args, &without) {
+    match start_sumo(api, args, &without) {
         Ok(()) => {
-            let _ = ls.getattr("close").and_then(|c| c.call0());
+            let _ = api.close();
             refused.blaming("traffic.route_files")
         }
         Err(_) => refused,
@@ -190,7 +176,7 @@ pub(super) fn blame_route_files(
 }
 
 /// How often traci retries connecting to sumo-gui (waits 1 + 2 + … s).
-const GUI_CONNECT_RETRIES: u32 = 4;
+pub(super) const GUI_CONNECT_RETRIES: u32 = 4;
 
 /// SUMO's command line for `opts` with the episode's route file `route_file`
 /// (headless; what `libsumo.start` or `traci.start` take).
@@ -301,26 +287,21 @@ pub(super) fn sumo_args(
 /// warm-up whose state SUMO started from (`super::warmup`).
 /// A warm-up of the user's demand in which SUMO inserted none of the vehicles
 /// it loaded is an error: the demand cannot enter the network.
-fn step_until_ego_departs(
-    ls: &Bound<'_, PyModule>,
-    api: &Api,
-    opts: &SumoOptions,
-    warmed: Option<WarmupCounts>,
-) -> PyResult<()> {
+fn step_until_ego_departs(api: &mut dyn SumoApi, opts: &SumoOptions, warmed: Option<WarmupCounts>) -> CallResult<()> {
     let wait_s = MAX_DEPARTURE_WAIT_S;
     let steps = ((opts.ego_depart_s + wait_s) / opts.step_s).ceil() as u64 + 1;
     let warmed = warmed.unwrap_or_default();
-    let (counts, ego_in) = step_counting(ls, api, warmed, steps)?;
+    let (counts, ego_in) = step_counting(api, warmed, steps)?;
     let (loaded, departed) = (counts.loaded, counts.departed);
     if !ego_in {
-        return Err(pyo3::exceptions::PyRuntimeError::new_err(format!(
+        return Err(CallError(format!(
             "SUMO did not insert the ego within {wait_s} s of its departure ({} s): its place on the ego lane stayed occupied (by the route files' vehicles?)",
             opts.ego_depart_s
         )));
     }
     // The ego itself is one of the loaded and departed.
     if loaded > 1 && departed <= 1 && opts.ego_depart_s >= MIN_WARMUP_TO_JUDGE_S {
-        return Err(pyo3::exceptions::PyValueError::new_err(format!(
+        return Err(CallError(format!(
             "SUMO inserted none of the {} vehicles the route files loaded in the {} s warm-up (is their depart lane, position or speed possible?)",
             loaded - 1,
             opts.ego_depart_s
@@ -332,26 +313,18 @@ fn step_until_ego_departs(
 /// Steps SUMO from `counts` until `until_steps` steps are done or the ego is
 /// in, counting the vehicles loaded and inserted; returns the counts and
 /// whether the ego is in.
-pub(super) fn step_counting(
-    ls: &Bound<'_, PyModule>,
-    api: &Api,
+fn step_counting(
+    api: &mut dyn SumoApi,
     mut counts: WarmupCounts,
     until_steps: u64,
-) -> PyResult<(WarmupCounts, bool)> {
-    let py = ls.py();
-    let id_list = ls.getattr("vehicle")?.getattr("getIDList")?;
-    let simulation = ls.getattr("simulation")?;
-    let (loaded_now, departed_now) = (
-        simulation.getattr("getLoadedNumber")?,
-        simulation.getattr("getDepartedNumber")?,
-    );
+) -> CallResult<(WarmupCounts, bool)> {
     while counts.steps < until_steps {
-        api.step.call0(py)?;
+        api.step()?;
         counts.steps += 1;
-        counts.loaded += loaded_now.call0()?.extract::<i64>()?;
-        counts.departed += departed_now.call0()?.extract::<i64>()?;
-        let ids: Vec<String> = id_list.call0()?.extract()?;
-        if ids.iter().any(|id| id == EGO_ID) {
+        let (loaded, departed) = api.loaded_and_departed()?;
+        counts.loaded += loaded;
+        counts.departed += departed;
+        if api.has_vehicle(EGO_ID)? {
             return Ok((counts, true));
         }
     }
@@ -368,27 +341,17 @@ const MIN_WARMUP_TO_JUDGE_S: f64 = 10.0;
 /// The insertion step, the ego's modes (Rust drives it unless SUMO does), the
 /// context subscription around the ego; returns SUMO's version.
 pub(super) fn prepare_episode(
-    ls: &Bound<'_, PyModule>,
-    api: &Api,
+    api: &mut dyn SumoApi,
     opts: &SumoOptions,
     warmed: Option<WarmupCounts>,
-) -> PyResult<String> {
-    step_until_ego_departs(ls, api, opts, warmed)?;
-    let vehicle = ls.getattr("vehicle")?;
+) -> CallResult<String> {
+    step_until_ego_departs(api, opts, warmed)?;
     if !opts.ego_driven_by_sumo {
-        vehicle.getattr("setSpeedMode")?.call1((EGO_ID, 0))?;
-        vehicle.getattr("setLaneChangeMode")?.call1((EGO_ID, 0))?;
+        api.set_speed_mode(EGO_ID, 0)?;
+        api.set_lane_change_mode(EGO_ID, 0)?;
     }
-    let c = ls.getattr("constants")?;
-    let vars = vec![api.var_position, api.var_angle, api.var_speed, api.var_accel];
-    vehicle.getattr("subscribeContext")?.call1((
-        EGO_ID,
-        c.getattr("CMD_GET_VEHICLE_VARIABLE")?,
-        opts.observe_range_m,
-        vars,
-    ))?;
-    let (_, v): (i32, String) = ls.getattr("getVersion")?.call0()?.extract()?;
-    Ok(v.trim_start_matches("SUMO ").to_string())
+    api.subscribe_context(EGO_ID, opts.observe_range_m)?;
+    Ok(api.version()?.trim_start_matches("SUMO ").to_string())
 }
 
 #[cfg(test)]
@@ -507,21 +470,19 @@ mod tests {
 
     #[test]
     fn what_is_written_to_standard_error_is_captured_and_the_result_kept() {
-        let (result, said) = Python::attach(|py| {
-            with_stderr_captured(py, || {
-                let os = py.import("os")?;
-                os.getattr("write")?
-                    .call1((2, pyo3::types::PyBytes::new(py, b"Error: no such file\n")))?;
-                py.import("sys")?
-                    .getattr("stdout")?
-                    .getattr("write")?
-                    .call1(("a retry\n",))?;
-                Ok(42)
-            })
+        let (result, said) = with_stderr_captured(|| {
+            let text = b"Error: no such file\n";
+            // SAFETY: writes a buffer of its own length to standard error.
+            unsafe { libc::write(2, text.as_ptr().cast(), text.len()) };
+            42
         })
         .expect("capture");
-        assert_eq!(result.expect("f's result"), 42);
+        assert_eq!(result, 42);
         assert!(said.contains("Error: no such file"), "{said:?}");
-        assert!(said.contains("a retry"), "Python's stdout goes there too: {said:?}");
+        let (_, nothing) = with_stderr_captured(|| ()).expect("capture");
+        assert_eq!(
+            nothing, "",
+            "standard error is back: nothing from before is captured again"
+        );
     }
 }

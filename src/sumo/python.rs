@@ -1,6 +1,8 @@
-//! Embedded CPython: makes the pinned SUMO venv importable, points `SUMO_HOME`
-//! at it (libsumo keeps a stale value otherwise), imports `libsumo` and checks
-//! its version.
+//! Embedded CPython: makes the pinned SUMO venv importable (traci, for
+//! sumo-gui), points `SUMO_HOME` at it (SUMO keeps a stale value otherwise)
+//! and checks libsumo's version. The `libsumo` Python module itself is never
+//! imported: headless episodes use SUMO's C++ library, and a second copy of
+//! SUMO in the same process would share its symbols.
 
 use crate::simulator::SimError;
 use pyo3::prelude::*;
@@ -75,11 +77,10 @@ fn prepare(py: Python<'_>) -> Result<String, SimError> {
             site_dir.display()
         )));
     }
-    py.import("libsumo").map_err(py_err)?;
     Ok(version)
 }
 
-/// Makes libsumo importable (once per process) and returns its version, or why not.
+/// Checks the pinned SUMO (once per process) and returns its version, or why not.
 pub fn check_installation() -> Result<String, SimError> {
     static READY: OnceLock<Result<String, SimError>> = OnceLock::new();
     READY.get_or_init(|| Python::attach(prepare)).clone()

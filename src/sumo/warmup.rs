@@ -12,11 +12,11 @@
 //! across simulations). A fresh process per warm-up and the same file either
 //! way make the cache change no row, on any number of workers.
 
+use super::api::SumoApi;
 use super::launch::{blame_route_files, start_sumo, SumoOptions};
 use super::python::sumo_program;
 use super::warmup_cache::{CachePlan, WarmupCounts, SAVE_OPTIONS};
 use crate::simulator::SimError;
-use pyo3::prelude::*;
 use std::path::Path;
 use std::process::{Command, Stdio};
 
@@ -59,13 +59,13 @@ impl Warmup {
         })
     }
 
-    /// Starts the episode's SUMO (module `ls`, command line `args`) from the
+    /// Starts the episode's SUMO (through `api`, command line `args`) from the
     /// warm-up's state, making the state again if SUMO will not load it;
     /// returns the warm-up's counts (None: no warm-up state). `files`: the
     /// episode's route file and sumo-gui settings, for SUMO's refusal.
     pub(super) fn start_episode(
         &mut self,
-        (py, ls): (Python<'_>, &Bound<'_, PyModule>),
+        api: &mut dyn SumoApi,
         opts: &SumoOptions,
         args: &[String],
         files: (&Path, &Path),
@@ -74,20 +74,20 @@ impl Warmup {
             Some(p) => p.loading(args.to_vec()),
             None => args.to_vec(),
         };
-        let mut started = start_sumo(py, ls, from_state(&self.plan), opts);
+        let mut started = start_sumo(api, from_state(&self.plan), opts);
         if started.is_err() && self.plan.as_ref().is_some_and(|p| p.hit.is_some()) {
             // A state SUMO will not load (written by another SUMO?) is made again.
             self.plan = self.plan.take().map(CachePlan::missed);
             if let Some(plan) = &self.plan {
                 self.counts = Some(warm_state(plan, opts, &self.args)?);
             }
-            started = start_sumo(py, ls, from_state(&self.plan), opts);
+            started = start_sumo(api, from_state(&self.plan), opts);
         }
         if let Err(e) = started {
-            return Err(blame_route_files(py, ls, e, opts, files.0, files.1));
+            return Err(blame_route_files(api, e, opts, files.0, files.1));
         }
         if let Some(e) = self.failed.take() {
-            let _ = ls.getattr("close").and_then(|c| c.call0());
+            let _ = api.close();
             return Err(e);
         }
         Ok(self.counts)
