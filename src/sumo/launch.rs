@@ -143,6 +143,18 @@ pub(super) fn start_sumo(api: &mut dyn SumoApi, args: Vec<String>, opts: &SumoOp
     Ok(())
 }
 
+/// `opts` headless and without outputs (FCD, trip information, collisions):
+/// a simulation run only for what it tells, not as the episode.
+pub(super) fn headless_without_outputs(opts: &SumoOptions) -> SumoOptions {
+    SumoOptions {
+        gui: None,
+        fcd_output: None,
+        tripinfo_output: None,
+        collision_output: None,
+        ..opts.clone()
+    }
+}
+
 /// A refusal with the user's route files blames them (`traffic.route_files`)
 /// when SUMO takes the same start without them.
 pub(super) fn blame_route_files(
@@ -157,11 +169,7 @@ pub(super) fn blame_route_files(
     }
     let without = SumoOptions {
         route_files: Vec::new(),
-        gui: None,
-        fcd_output: None,
-        tripinfo_output: None,
-        collision_output: None,
-        ..opts.clone()
+        ..headless_without_outputs(opts)
     };
     let Ok(args) = sumo_args(&without, route_file, settings_file) else {
         return refused;

@@ -13,7 +13,7 @@
 //! way make the cache change no row, on any number of workers.
 
 use super::api::SumoApi;
-use super::launch::{blame_route_files, start_sumo, SumoOptions};
+use super::launch::{blame_route_files, headless_without_outputs, start_sumo, SumoOptions};
 use super::python::sumo_program;
 use super::warmup_cache::{CachePlan, WarmupCounts, SAVE_OPTIONS};
 use crate::simulator::SimError;
@@ -94,21 +94,10 @@ impl Warmup {
     }
 }
 
-/// The options of the warm-up's own simulation: the episode's, headless and without outputs.
-fn warmup_options(opts: &SumoOptions) -> SumoOptions {
-    SumoOptions {
-        gui: None,
-        fcd_output: None,
-        tripinfo_output: None,
-        collision_output: None,
-        ..opts.clone()
-    }
-}
-
 /// SUMO's command line for the warm-up of an episode of `opts` whose route
 /// file is `route_file` (also what the cache key is made of).
 fn warmup_args(opts: &SumoOptions, route_file: &Path) -> Result<Vec<String>, SimError> {
-    super::launch::sumo_args(&warmup_options(opts), route_file, route_file)
+    super::launch::sumo_args(&headless_without_outputs(opts), route_file, route_file)
 }
 
 /// The counts of the warm-up whose state `plan` names: read from the cache,

@@ -164,11 +164,16 @@ def routes_spec(folder: Path) -> Path:
     return spec
 
 
-def test_batch_warmup_cache_choices_give_the_rows_of_the_cli_without_it(tmp_path: Path) -> None:
-    spec = routes_spec(tmp_path)
-    done = cli("batch", str(spec), "--jobs", "2", "--no-warmup-cache", "--out", str(tmp_path / "cli.csv"))
+def routes_spec_and_cli_rows_without_cache(folder: Path) -> tuple[Path, bytes]:
+    """routes_spec in `folder`, and the bytes `densemerge batch --no-warmup-cache` writes for it."""
+    spec = routes_spec(folder)
+    done = cli("batch", str(spec), "--jobs", "2", "--no-warmup-cache", "--out", str(folder / "cli.csv"))
     assert done.returncode == 0, done.stderr
-    reference = (tmp_path / "cli.csv").read_bytes()
+    return spec, (folder / "cli.csv").read_bytes()
+
+
+def test_batch_warmup_cache_choices_give_the_rows_of_the_cli_without_it(tmp_path: Path) -> None:
+    spec, reference = routes_spec_and_cli_rows_without_cache(tmp_path)
     states = tmp_path / "states"
     kept = densemerge.batch(spec, jobs=2, out=tmp_path / "kept.csv", warmup_cache=states)
     assert kept.read_bytes() == reference
@@ -185,10 +190,7 @@ def test_batch_warmup_cache_choices_give_the_rows_of_the_cli_without_it(tmp_path
 def test_ray_batch_warmup_cache_choices_give_the_rows_of_the_cli_without_it(tmp_path: Path) -> None:
     import ray
 
-    spec = routes_spec(tmp_path)
-    done = cli("batch", str(spec), "--jobs", "2", "--no-warmup-cache", "--out", str(tmp_path / "cli.csv"))
-    assert done.returncode == 0, done.stderr
-    reference = (tmp_path / "cli.csv").read_bytes()
+    spec, reference = routes_spec_and_cli_rows_without_cache(tmp_path)
     states = tmp_path / "states"
     ray.init(address="local", num_cpus=2, include_dashboard=False, log_to_driver=False)
     try:
