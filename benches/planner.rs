@@ -41,6 +41,7 @@ fn road() -> RoadInfo {
         target_lane_d_m: 1.85,
         ego_lane_end_s_m: 200.0,
         traffic_speed_mps: 5.0,
+        speed_limit_mps: 13.89,
     }
 }
 
@@ -92,7 +93,7 @@ fn bench(c: &mut Criterion) {
     let world = SimWorld::new(&p, ego, &cars);
     let f = cars.iter().rposition(|c| c.s_m < ego_s).unwrap_or(0);
     c.bench_function("matrix_game_4x2", |b| {
-        b.iter(|| game::play(&p, &model, black_box(&world), f, f + 1, [0.5, 0.5], 0.1))
+        b.iter(|| game::play(&p, &model, black_box(&world), f, f + 1, [0.5, 0.5, 0.0], 0.1))
     });
     let view = WorldView {
         time_s: 0.0,

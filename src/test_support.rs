@@ -25,6 +25,7 @@ pub fn road() -> RoadInfo {
         target_lane_d_m: 1.85,
         ego_lane_end_s_m: 200.0,
         traffic_speed_mps: 5.0,
+        speed_limit_mps: 13.89,
     }
 }
 

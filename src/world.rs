@@ -69,6 +69,9 @@ pub struct RoadInfo {
     pub ego_lane_end_s_m: f64,
     /// Speed of the traffic, m/s (known to drivers as the flow speed).
     pub traffic_speed_mps: f64,
+    /// The ego lane's speed limit, m/s (SUMO's lane `speed`; ∞ when the
+    /// network gives none).
+    pub speed_limit_mps: f64,
 }
 
 /// Everything a policy is given for one step.

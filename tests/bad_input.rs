@@ -67,6 +67,15 @@ fn invalid_values_name_file_and_key() {
         ("policy = \"teleport\"", &["bad.toml", "policy", "gap-acceptance"]),
         ("merge_zone_m = 300.0", &["bad.toml", "merge_zone_m", "200.0"]),
         ("[traffic]\nspeed_mps = 9.0", &["bad.toml", "timeout_s", "upstream"]),
+        (
+            "[planner.response_types]\nprior = [0.0, 0.0, 0.0]",
+            &["bad.toml", "planner.response_types.prior", "positive"],
+        ),
+        (
+            "[planner.response_types]\ncued_yield = 0.1\nuncued_yield = 0.5",
+            &["bad.toml", "planner.response_types.uncued_yield"],
+        ),
+        ("[planner.response_types]\nsigma = 1.0", &["bad.toml", "sigma"]),
     ];
     for (body, needles) in cases {
         let dir = tempfile::tempdir().expect("dir");

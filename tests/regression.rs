@@ -64,6 +64,7 @@ fn sumo_lane_view_a_front_point_at_a_leaders_rear_counts_as_contact() {
         target_lane_d_m: 1.85,
         ego_lane_end_s_m: 200.0,
         traffic_speed_mps: 5.0,
+        speed_limit_mps: 13.89,
     };
     let model = EgoModel {
         bike: BicycleParams::default(),
@@ -875,4 +876,33 @@ fn osm_straight_dense_5_seed_70006_the_approach_follows_the_ramp_car_ahead() {
     );
     assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
     assert!(r.min_distance_m > 0.05, "kept behind: {}", r.min_distance_m);
+}
+
+/// The point merge, C-IDM with c = 1, 2.4 m gaps, seed 90000 (issue #39): a
+/// C-IDM car yields only to an ego that will reach the merge point first. The
+/// paper's planner tracked the long gaps behind it that the cars it had passed
+/// opened, slowed below the traffic, and stood at its waiting line to the
+/// timeout, where nobody yields to a standing car. With response types the
+/// car behind learns to be of the arrival type, the gap tree counts its yield
+/// where the ego can stay first, and the ego keeps up and merges.
+#[test]
+fn cidm_point_c_1_2_4_seed_90000_response_types_keep_the_ego_first_and_it_merges() {
+    let with = |types: bool| {
+        common::with(&common::bundled("cidm-point.toml"), |raw| {
+            raw.cidm.c = Some(1.0);
+            raw.traffic.gap_mean_m = 2.4;
+            raw.planner.response_types = types.then(Default::default);
+        })
+    };
+    let off = episode(&with(false), 90000);
+    assert_eq!(
+        off.outcome,
+        Outcome::Timeout,
+        "the control: the paper's planner waits, {off:?}"
+    );
+    let on = episode(&with(true), 90000);
+    assert_eq!(on.outcome, Outcome::Merged, "{on:?}");
+    assert_eq!((on.collisions_own, on.collisions_sim), (0, 0), "{on:?}");
+    let imposed = on.metrics.imposed_max_decel_mps2.unwrap_or(0.0);
+    assert!(imposed < 4.5, "a considerate merge: {imposed} m/s²");
 }

@@ -94,6 +94,7 @@ impl EpisodeSetup {
                 target_lane_d_m: half_target,
                 ego_lane_end_s_m: net.ego_lane_end_s_m,
                 traffic_speed_mps: sc.traffic.speed_mps,
+                speed_limit_mps: net.ego_lane.speed_mps,
             },
         }
     }

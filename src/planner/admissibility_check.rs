@@ -131,7 +131,7 @@ fn chosen_stays_clear(
     // car are kept: there SUMO's lane view overlaps already, and the game
     // judges physical contact (found by this test).
     prop_assume!(plain_clearance(&start) > 0.05);
-    let probabilities = [1.0 - p_yield, p_yield];
+    let probabilities = [1.0 - p_yield, p_yield, 0.0];
     let game = play(&p, &model, &start, follower, follower + 1, probabilities, DT_S);
     let Controller::Intention(_) = game.chosen else {
         return Ok(()); // Nothing admissible: the fallback, judged elsewhere.

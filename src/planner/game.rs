@@ -1,5 +1,7 @@
 //! The matrix game (PLANNER.md §4.6–4.7): every ego intention against both
-//! responses of the interactive agent, forward-simulated over the horizon.
+//! responses of the interactive agent (three with response types on: the
+//! arrival-order type's yield while the ego is first), forward-simulated over
+//! the horizon.
 //!
 //! Safety: intention `e` is admissible iff, for every response `t` with
 //! `P(t) ≥ min_intention_probability`, there is no contact within the
@@ -152,14 +154,15 @@ pub fn reference_speed_mps(world: &SimWorld, it: &Interaction) -> f64 {
 
 /// Plays the game from `world` for the target gap between the cars at
 /// `follower` and `leader` of `world.cars`, with response probabilities
-/// `[P(Maintain), P(Yield)]`.
+/// `[P(Maintain), P(Yield), P(YieldIfFirst)]` (a response of probability 0
+/// beyond the first two is not played).
 pub fn play(
     p: &PlannerParams,
     model: &EgoModel,
     world: &SimWorld,
     follower: usize,
     leader: usize,
-    probabilities: [f64; 2],
+    probabilities: [f64; 3],
     dt_s: f64,
 ) -> GameResult {
     play_with(p, model, world, (follower, leader), probabilities, dt_s, Shortcuts::ALL)
@@ -204,7 +207,7 @@ pub fn play_with(
     model: &EgoModel,
     world: &SimWorld,
     (follower, leader): (usize, usize),
-    probabilities: [f64; 2],
+    probabilities: [f64; 3],
     dt_s: f64,
     shortcuts: Shortcuts,
 ) -> GameResult {
@@ -238,7 +241,7 @@ pub fn play_with(
                 min_distance_m: c.run.min_distance_m,
                 imposed_mps2: c.run.imposed_mps2,
             };
-            let [p_maintain, p_yield] = probabilities;
+            let [p_maintain, p_yield, p_first] = probabilities;
             let maintain = run(Interaction {
                 track_binding: agent_bit,
                 ..base
@@ -247,13 +250,20 @@ pub fn play_with(
             if shortcuts.decided && !maintain.safe && p_maintain >= p.min_intention_probability {
                 return IntentionEval::ruled_out(controller, vec![maintain_cell]);
             }
-            let yielding = Interaction::single(follower, leader, AgentIntention::Yield);
-            let yields = if agent_bit != 0 && maintain.binding & agent_bit == 0 {
-                maintain.clone()
-            } else {
-                run(yielding)
+            // A yield that binds nowhere on the Maintain cell's trajectory
+            // changes nothing: the cell is the Maintain cell (and so is a
+            // yield only while first, which yields on fewer steps).
+            let shared = agent_bit != 0 && maintain.binding & agent_bit == 0;
+            let mut response_cell = |response, probability| {
+                let it = Interaction::single(follower, leader, response);
+                let c = if shared { maintain.clone() } else { run(it) };
+                cell(response, probability, &it, &c)
             };
-            let cells = vec![maintain_cell, cell(AgentIntention::Yield, p_yield, &yielding, &yields)];
+            let mut cells = vec![maintain_cell, response_cell(AgentIntention::Yield, p_yield)];
+            // The arrival-order type's cell, when the agent may be of that type.
+            if p_first > 0.0 {
+                cells.push(response_cell(AgentIntention::YieldIfFirst, p_first));
+            }
             let admissible = cells
                 .iter()
                 .all(|c| c.safe || c.probability < p.min_intention_probability);
@@ -702,7 +712,7 @@ mod tests {
         let cars = [car(2, leader_rear - 4.8 - 2.4, 5.0), car(1, leader_rear + 2.4, 5.0)];
         let e = ego(leader_rear - 0.3 - 2.4, -0.6, 5.0);
         let world = SimWorld::new(&p, e, &cars);
-        let g = play_every_cell(&p, &m, &world, [0.5, 0.5]);
+        let g = play_every_cell(&p, &m, &world, [0.5, 0.5, 0.0]);
         let commit = g
             .evals
             .iter()
@@ -752,7 +762,7 @@ mod tests {
         let cars = [car(2, leader_rear - 4.8 - 2.4, 5.0), car(1, leader_rear + 2.4, 5.0)];
         let world = SimWorld::new(&p, ego(leader_rear - 0.3 - 2.4, -0.6, 5.0), &cars);
         let commit = p.intentions.iter().position(|i| i.name == "commit").expect("commit");
-        let g = play_every_cell(&p, &m, &world, [0.3, 0.7]);
+        let g = play_every_cell(&p, &m, &world, [0.3, 0.7, 0.0]);
         for e in &g.evals {
             let [ma, yi] = [AgentIntention::Maintain, AgentIntention::Yield].map(|r| {
                 e.cells
@@ -767,15 +777,15 @@ mod tests {
             }
         }
         let min = p.min_intention_probability;
-        let at = play(&p, &m, &world, 0, 1, [min, 1.0 - min], 0.1);
+        let at = play(&p, &m, &world, 0, 1, [min, 1.0 - min, 0.0], 0.1);
         assert!(!at.evals[commit].admissible, "a response exactly that likely counts");
-        let below = play(&p, &m, &world, 0, 1, [0.8 * min, 1.0 - 0.8 * min], 0.1);
+        let below = play(&p, &m, &world, 0, 1, [0.8 * min, 1.0 - 0.8 * min, 0.0], 0.1);
         assert!(below.evals[commit].admissible, "a less likely one does not");
     }
 
     /// The game between the first two cars of `world` with every cell played
     /// (none ruled out early: [`Shortcuts::decided`] off).
-    fn play_every_cell(p: &PlannerParams, m: &EgoModel, world: &SimWorld, probabilities: [f64; 2]) -> GameResult {
+    fn play_every_cell(p: &PlannerParams, m: &EgoModel, world: &SimWorld, probabilities: [f64; 3]) -> GameResult {
         let shortcuts = Shortcuts {
             decided: false,
             ..Shortcuts::ALL
@@ -813,7 +823,13 @@ mod tests {
             );
             let world = SimWorld::new(&p, e, &cars);
             let f = rng.random_range(0..7);
-            let probs = [[0.4, 0.6], [0.8, 0.2], [0.99, 0.01]][k % 3];
+            let probs = [
+                [0.4, 0.6, 0.0],
+                [0.8, 0.2, 0.0],
+                [0.99, 0.01, 0.0],
+                [0.3, 0.3, 0.4],
+                [0.9, 0.04, 0.06],
+            ][k % 5];
             let live = play_with(&p, &m, &world, (f, f + 1), probs, 0.1, Shortcuts::NONE);
             for bits in 1..8 {
                 let shortcuts = Shortcuts {
@@ -838,6 +854,34 @@ mod tests {
     }
 
     #[test]
+    fn the_arrival_types_cell_is_played_only_when_it_is_likely() {
+        let p = PlannerParams::default();
+        let m = model();
+        // The agent just behind the ego, which is level with it and as fast.
+        let cars = [car(2, 40.0, 5.0), car(1, 52.0, 5.0)];
+        let world = SimWorld::new(&p, ego(46.5, -0.6, 5.0), &cars);
+        let responses = |g: &GameResult| -> Vec<AgentIntention> {
+            let all: Vec<_> = g.evals.iter().filter(|e| !e.is_ruled_out()).collect();
+            all[0].cells.iter().map(|c| c.response).collect()
+        };
+        let paper = play(&p, &m, &world, 0, 1, [0.5, 0.5, 0.0], 0.1);
+        assert_eq!(responses(&paper), [AgentIntention::Maintain, AgentIntention::Yield]);
+        let typed = play(&p, &m, &world, 0, 1, [0.4, 0.3, 0.3], 0.1);
+        assert_eq!(
+            responses(&typed),
+            [
+                AgentIntention::Maintain,
+                AgentIntention::Yield,
+                AgentIntention::YieldIfFirst
+            ]
+        );
+        for e in typed.evals.iter().filter(|e| !e.is_ruled_out()) {
+            let total: f64 = e.cells.iter().map(|c| c.probability).sum();
+            assert!((total - 1.0).abs() < 1e-12, "{total}");
+        }
+    }
+
+    #[test]
     fn nothing_admissible_means_the_fallback() {
         let p = PlannerParams::default();
         let m = model();
@@ -847,7 +891,7 @@ mod tests {
         let cars = [car(2, 10.0, 12.0), car(1, 24.0, 5.0)];
         let e = ego(17.0, 0.4, 5.0);
         let world = SimWorld::new(&p, e, &cars);
-        let g = play(&p, &m, &world, 0, 1, [0.9, 0.1], 0.1);
+        let g = play(&p, &m, &world, 0, 1, [0.9, 0.1, 0.0], 0.1);
         assert!(g.evals.iter().all(|e| !e.admissible));
         assert_eq!(g.chosen, Controller::Fallback);
     }
@@ -873,7 +917,7 @@ mod tests {
             let world = SimWorld::new(&p, e, &cars);
             let f = rng.random_range(0..5);
             let py = rng.random_range(0.0..1.0);
-            let g = play(&p, &m, &world, f, f + 1, [1.0 - py, py], 0.1);
+            let g = play(&p, &m, &world, f, f + 1, [1.0 - py, py, 0.0], 0.1);
             let Controller::Intention(c) = g.chosen else {
                 assert!(g.evals.iter().all(|e| !e.admissible));
                 continue;
@@ -919,7 +963,7 @@ mod tests {
                 car(2, 100.0 + 2.4 + 2.0 * g + 2.4, 5.0),
             ];
             let world = SimWorld::new(&p, ego(100.0, -0.6, 5.0), &cars);
-            let g = play(&p, &m, &world, 0, 1, [1.0, 0.0], 0.1);
+            let g = play(&p, &m, &world, 0, 1, [1.0, 0.0, 0.0], 0.1);
             let commit = p.intentions.iter().position(|i| i.name == "commit").expect("commit");
             g.evals[commit].clone()
         };

@@ -8,7 +8,7 @@
 //! car. The same function drives the real ego and the predicted one.
 
 use super::limits::{self, Bound, Limit, Situation, CREEP_GAP_M, FALLBACK_GAP_M};
-use super::params::{IntentionSpec, PlannerParams};
+use super::params::{IntentionSpec, PlannerParams, LEAD_MARGIN_M};
 use crate::vehicle::bicycle::{BicycleInput, BicycleParams, BicycleState};
 use crate::vehicle::tracking::{steer_towards_offset, TrackingGains};
 use crate::world::{CarState, RoadInfo};
@@ -155,7 +155,7 @@ pub fn command_in(controller: Controller, s: Situation) -> Command {
                     Bound::nominal(if overshot {
                         f64::NEG_INFINITY
                     } else {
-                        track(spec, &g, ego)
+                        track(spec, &g, ego, model.length_m)
                     })
                     .at_least(Some(floor))
                 }
@@ -164,7 +164,7 @@ pub fn command_in(controller: Controller, s: Situation) -> Command {
             let end = if spec.lateral_d_m > 0.0 {
                 limits::lane_end_wall(&s)
             } else {
-                limits::waiting_line(&s, overshot)
+                limits::waiting_line(&s, overshot, spec.leads)
             };
             let accel = nominal.at_most(limits::car_ahead(&s, behind_m)).at_most(end);
             (spec.lateral_d_m, overshot, accel)
@@ -185,9 +185,16 @@ pub fn command_in(controller: Controller, s: Situation) -> Command {
 }
 
 /// The paper's gap tracking (PLANNER.md §4.5): the intention's gains on the
-/// distance to the gap's centre and on the speed difference to it, m/s².
+/// distance to the gap's centre and on the speed difference to it, m/s²; a
+/// leading intention ([`IntentionSpec::leads`]) aims ahead of the follower
+/// instead (the ego `length_m` long).
 #[inline]
-fn track(spec: &IntentionSpec, g: &GapTrack, ego: &BicycleState) -> f64 {
+fn track(spec: &IntentionSpec, g: &GapTrack, ego: &BicycleState, length_m: f64) -> f64 {
+    if spec.leads {
+        let aim = g.centre_s_m.max(g.follower_front_s_m + LEAD_MARGIN_M + length_m / 2.0);
+        let speed = g.speed_mps.max(g.follower_speed_mps);
+        return spec.position_gain_per_s2 * (aim - ego.x_m) + spec.speed_gain_per_s * (speed - ego.speed_mps);
+    }
     spec.position_gain_per_s2 * (g.centre_s_m - ego.x_m) + spec.speed_gain_per_s * (g.speed_mps - ego.speed_mps)
 }
 
@@ -244,6 +251,70 @@ mod tests {
             ahead_speed_mps: 0.0,
             ahead_accel_mps2: 0.0,
         })
+    }
+
+    #[test]
+    fn the_lead_keeps_ahead_of_the_follower_and_brakes_late_for_its_waiting_line() {
+        let p = PlannerParams {
+            response_types: Some(Default::default()),
+            ..PlannerParams::default()
+        };
+        let intentions = p.played_intentions();
+        let p = PlannerParams { intentions, ..p };
+        let index = |name: &str| p.intentions.iter().position(|i| i.name == name).expect(name);
+        let (probe, lead) = (index("probe"), index("lead"));
+        assert!(p.intentions[lead].leads && p.intentions[lead].lateral_d_m == p.intentions[probe].lateral_d_m);
+        // A 2 m gap whose centre is level with the ego, its follower's front 1 m
+        // behind it, both at 5 m/s, far from the lane's end.
+        let gap = GapTrack {
+            centre_s_m: 50.0,
+            speed_mps: 5.0,
+            follower_front_s_m: 49.0,
+            follower_speed_mps: 5.0,
+            ahead_rear_s_m: f64::INFINITY,
+            ahead_speed_mps: 0.0,
+            ahead_accel_mps2: 0.0,
+        };
+        let ego = BicycleState {
+            x_m: 50.0,
+            y_m: -0.2,
+            speed_mps: 5.0,
+            ..Default::default()
+        };
+        let accel = |i: usize, ego: &BicycleState| {
+            command(&p, &ego_model(), Controller::Intention(i), ego, Some(gap)).accel_mps2
+        };
+        assert!(accel(probe, &ego).abs() < 1e-12, "the probe holds the gap's centre");
+        // The lead aims at the ego's rear 1 m ahead of the follower's front: 3.4 m on.
+        let want = p.intentions[lead].position_gain_per_s2 * (49.0 + LEAD_MARGIN_M + 2.4 - 50.0);
+        assert!(
+            (accel(lead, &ego) - want).abs() < 1e-12,
+            "{} vs {want}",
+            accel(lead, &ego)
+        );
+        // 16 m before the probe's waiting line at 5 m/s the probe brakes for it
+        // (0.78 m/s² needed), the lead not yet (it waits for 2).
+        let end = ego_model().road.ego_lane_end_s_m;
+        let near = BicycleState {
+            x_m: end - 2.4 - p.stop_margin_m - 16.0,
+            ..ego
+        };
+        let bound = |i| {
+            command_limited(
+                &p,
+                &ego_model(),
+                Controller::Intention(i),
+                &near,
+                Some(GapTrack {
+                    centre_s_m: near.x_m,
+                    follower_front_s_m: near.x_m - 1.0,
+                    ..gap
+                }),
+            )
+            .binding
+        };
+        assert_eq!(bound(probe), Limit::WaitingLine);
+        assert_ne!(bound(lead), Limit::WaitingLine);
     }
 
     /// Envelope network 2, every car blocks, 8 m/s, 3.6 m gaps, stop-and-go,

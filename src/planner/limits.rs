@@ -49,6 +49,10 @@ const ROLL_GAIN_PER_S: f64 = 0.5;
 /// comfort threshold of [`accel_to_stop_at`]).
 const STOP_COMFORT_MPS2: f64 = 0.5;
 
+/// The deceleration at which a leading intention starts braking for its
+/// waiting line, m/s² (a firm, comfortable stop).
+pub const LEAD_STOP_MPS2: f64 = 2.0;
+
 /// A named rule on the ego's acceleration.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, strum::IntoStaticStr, strum::VariantArray)]
 #[strum(serialize_all = "snake_case")]
@@ -330,9 +334,11 @@ pub fn lane_end_wall(s: &Situation) -> Option<Bound> {
 
 /// [`Limit::WaitingLine`]: while some of its body is in the ego lane, a waiting
 /// intention's centre stops at its waiting line — or, once past it
-/// (`overshot`), [`last_waiting_margin_m`] before the lane's end.
+/// (`overshot`), [`last_waiting_margin_m`] before the lane's end. A leading
+/// intention (`leads`) brakes for it only once it must brake at
+/// [`LEAD_STOP_MPS2`]: it keeps its speed, and its place ahead of the follower, longer.
 #[inline]
-pub fn waiting_line(s: &Situation, overshot: bool) -> Option<Bound> {
+pub fn waiting_line(s: &Situation, overshot: bool, leads: bool) -> Option<Bound> {
     if !s.in_ego_lane {
         return None;
     }
@@ -344,8 +350,8 @@ pub fn waiting_line(s: &Situation, overshot: bool) -> Option<Bound> {
         end - model.length_m / 2.0 - s.waiting_line_s_m
     };
     let stop_centre = end - margin - model.length_m / 2.0;
-    accel_to_stop_at(s.ego.x_m, s.ego.speed_mps, stop_centre, STOP_COMFORT_MPS2)
-        .map(|a| Bound::new(a, Limit::WaitingLine))
+    let comfort = if leads { LEAD_STOP_MPS2 } else { STOP_COMFORT_MPS2 };
+    accel_to_stop_at(s.ego.x_m, s.ego.speed_mps, stop_centre, comfort).map(|a| Bound::new(a, Limit::WaitingLine))
 }
 
 /// The steering look-ahead's ceiling, m: a move into the target lane with the

@@ -18,6 +18,7 @@ pub mod limits;
 pub mod open_road;
 pub mod params;
 pub mod prediction;
+pub mod response_types;
 pub mod rollout;
 pub mod tree;
 
@@ -31,7 +32,8 @@ use game::GameResult;
 use intentions::{command_limited, Controller, EgoModel, GapTrack};
 use limits::Limit;
 use params::{InteractionMode, PlannerParams};
-use prediction::intention_probabilities;
+use prediction::response_probabilities;
+use response_types::{arrives_first, ResponseTypeParams, TypePosteriors};
 use rollout::{Interaction, SimWorld};
 use tree::TreeInput;
 
@@ -52,8 +54,12 @@ pub struct Replan {
     pub ego_s_m: f64,
     /// The gaps, the tree's root values and `p_i`, and the target (None: no gap).
     pub tree: Option<(Vec<gaps::Gap>, tree::TreeResult)>,
-    /// Interactive agent, its yield belief and `[P(Maintain), P(Yield)]`.
-    pub agent: Option<(CarId, f64, [f64; 2])>,
+    /// Interactive agent, its yield belief and `[P(Maintain), P(Yield),
+    /// P(YieldIfFirst)]`.
+    pub agent: Option<(CarId, f64, [f64; 3])>,
+    /// The agent's posterior over (offset, arrival order, ignores) (None:
+    /// response types off, or no agent).
+    pub agent_types: Option<[f64; 3]>,
     /// The matrix game (None without a gap).
     pub game: Option<GameResult>,
     /// What is driven now.
@@ -70,6 +76,7 @@ pub struct GameTreePlanner {
     bike: BicycleParams,
     step_s: f64,
     beliefs: Beliefs,
+    types: TypePosteriors,
     plan: Plan,
     steps: u64,
     replan_every: u64,
@@ -90,12 +97,17 @@ impl GameTreePlanner {
         sink: Box<dyn DecisionSink>,
     ) -> Self {
         let replan_every = ((params.replan_period_s / step_s).round() as u64).max(1);
+        let params = PlannerParams {
+            intentions: params.played_intentions(),
+            ..params
+        };
         Self {
             params,
             depth: depth.max(1),
             bike,
             step_s,
             beliefs: Beliefs::default(),
+            types: TypePosteriors::default(),
             plan: Plan {
                 controller: Controller::Intention(0),
                 gap: None,
@@ -149,9 +161,30 @@ impl GameTreePlanner {
         self.beliefs.update(&self.params, before.id, o);
     }
 
+    /// Car `car`'s posterior over (offset, arrival order, ignores); None
+    /// with response types off.
+    pub fn types_of(&self, car: CarId) -> Option<[f64; 3]> {
+        self.params.response_types.as_ref().map(|rt| self.types.get(rt, car))
+    }
+
+    /// The response probabilities of the car at `i` of `view.cars`
+    /// ([`response_probabilities`]).
+    fn responses_of(&self, view: &WorldView, i: usize) -> [f64; 3] {
+        let c = &view.cars[i];
+        response_probabilities(
+            &self.params,
+            c.accel_mps2,
+            self.beliefs.get(&self.params, c.id),
+            self.types_of(c.id),
+        )
+    }
+
     /// One replan on `view` (also used by benches and tests).
     pub fn replan(&mut self, view: &WorldView) -> Replan {
         self.update_beliefs(view.cars, view.ego.s_m, view.ego.d_m, view.ego_length_m);
+        if let Some(rt) = &self.params.response_types {
+            self.types.observe(&self.params, rt, view);
+        }
         let ego = bicycle_state(view);
         let gap_list = gaps::gaps(view.cars);
         let gap_list = &gap_list[..gap_list.len().min(tree::MAX_GAPS)];
@@ -171,6 +204,7 @@ impl GameTreePlanner {
                 ego_s_m: ego.x_m,
                 tree: None,
                 agent: None,
+                agent_types: None,
                 game: None,
                 chosen: self.plan.controller,
                 binding: None,
@@ -184,7 +218,7 @@ impl GameTreePlanner {
         let target = gap_list[chosen_gap];
         let agent = view.cars[chosen_gap];
         let belief = self.beliefs.get(&self.params, agent.id);
-        let probabilities = intention_probabilities(&self.params, agent.accel_mps2, belief);
+        let probabilities = self.responses_of(view, chosen_gap);
         self.plan = Plan {
             controller: game.chosen,
             gap: Some((target.follower, target.leader)),
@@ -195,6 +229,7 @@ impl GameTreePlanner {
             ego_s_m: ego.x_m,
             tree: Some((gap_list.to_vec(), result)),
             agent: Some((agent.id, belief, probabilities)),
+            agent_types: self.types_of(agent.id),
             game: Some(game),
             chosen: self.plan.controller,
             binding: None,
@@ -208,7 +243,10 @@ impl GameTreePlanner {
         let (ego_s, length, margin) = (view.ego.s_m, view.ego_length_m, p.slot_margin_m);
         let base = gap_list
             .iter()
-            .map(|g| self.beliefs.get(p, g.follower) * gaps::p_gap(p, g.length_m, view.ego_length_m) / p.merge_prior)
+            .map(|g| match &p.response_types {
+                None => self.beliefs.get(p, g.follower) * gaps::p_gap(p, g.length_m, view.ego_length_m) / p.merge_prior,
+                Some(rt) => self.typed_base(view, rt, g),
+            })
             .collect();
         let mut dist = Vec::with_capacity(gap_list.len() + 1);
         dist.push(
@@ -228,24 +266,84 @@ impl GameTreePlanner {
         TreeInput { base, dist }
     }
 
+    /// A gap's `P(m|y) · P(m|g) / P(m)` mixed over its follower's response
+    /// types: the offset type's yield belief on the gap as it is; the arrival
+    /// type's yield belief when the ego could get to the merge point before
+    /// the follower ([`response_types::gap_winnable`]) — on the gap the ego's centre is in, the gap such a yield
+    /// opens behind it (at least its length and a slot margin at each end),
+    /// on another the gap as it is; the ignoring type's none.
+    fn typed_base(&self, view: &WorldView, rt: &ResponseTypeParams, g: &gaps::Gap) -> f64 {
+        let p = &self.params;
+        let [offset, arrival, _] = self.types.get(rt, g.follower);
+        let (ego, length) = (&view.ego, view.ego_length_m);
+        let (follower, leader) = (&view.cars[g.index], &view.cars[g.index + 1]);
+        let top = view.road.speed_limit_mps.min(self.bike.max_speed_mps);
+        let first = response_types::gap_winnable(rt, view, (follower, leader), p.slot_margin_m, top);
+        let paper = offset * self.beliefs.get(p, g.follower) * gaps::p_gap(p, g.length_m, length);
+        let by_arrival = if first {
+            // Its yield opens the gap the ego's centre is in; another gap it
+            // would have to reach as it is.
+            let opened = if aligned(follower, leader, ego.s_m) {
+                g.length_m.max(length + 2.0 * p.slot_margin_m)
+            } else {
+                g.length_m
+            };
+            arrival * self.beliefs.get(p, g.follower) * gaps::p_gap(p, opened, length)
+        } else {
+            0.0
+        };
+        (paper + by_arrival) / p.merge_prior
+    }
+
     /// The matrix game(s) of the interaction mode, for the tree's target gap
     /// `target`: the gap played and its result.
     fn play(&self, view: &WorldView, target: usize, offsets: &[f64]) -> (usize, GameResult) {
         let p = &self.params;
-        let world = SimWorld::new(p, bicycle_state(view), view.cars);
+        let world = self.sim_world(view);
         let model = self.model(view);
-        let probabilities_of = |i: usize| {
-            let c = &view.cars[i];
-            intention_probabilities(p, c.accel_mps2, self.beliefs.get(p, c.id))
-        };
-        let single = |g: usize| game::play(p, &model, &world, g, g + 1, probabilities_of(g), self.step_s);
+        let single = |g: usize| game::play(p, &model, &world, g, g + 1, self.responses_of(view, g), self.step_s);
         match p.interaction {
             InteractionMode::Single => (target, single(target)),
             InteractionMode::AllGaps => best_of_all_gaps(offsets, single).unwrap_or_else(|| (target, single(target))),
             InteractionMode::Joint => {
-                let probabilities: Vec<[f64; 2]> = (0..view.cars.len()).map(probabilities_of).collect();
+                let probabilities: Vec<[f64; 2]> =
+                    (0..view.cars.len()).map(|i| self.joint_responses(view, i)).collect();
                 let (game, _) = joint::play(p, &model, &world, (target, target + 1), &probabilities, self.step_s);
                 (target, game)
+            }
+        }
+    }
+
+    /// `[P(Maintain), P(Yield)]` of the car at `i` for the joint game, which
+    /// plays two responses per car: the arrival type's share yields if the
+    /// ego gets to the merge point first now, else maintains.
+    fn joint_responses(&self, view: &WorldView, i: usize) -> [f64; 2] {
+        let [m, y, f] = self.responses_of(view, i);
+        if f == 0.0 {
+            return [m, y];
+        }
+        let c = &view.cars[i];
+        if arrives_first(
+            view.road.ego_lane_end_s_m,
+            (view.ego.s_m, response_types::along_road_mps(&view.ego)),
+            (c.s_m, c.speed_mps),
+        ) {
+            [m, y + f]
+        } else {
+            [m + f, y]
+        }
+    }
+
+    /// The predicted world of `view`: with response types on, no car is
+    /// predicted to keep a longer headway than the traffic's closest follower
+    /// (`response_types::closest_following_idm`).
+    fn sim_world(&self, view: &WorldView) -> SimWorld {
+        let p = &self.params;
+        match p.response_types {
+            None => SimWorld::new(p, bicycle_state(view), view.cars),
+            Some(_) => {
+                let cap = response_types::closest_following_idm(p, view.cars).time_headway_s;
+                SimWorld::with_headway_cap(p, bicycle_state(view), view.cars, cap)
             }
         }
     }
@@ -274,7 +372,7 @@ impl GameTreePlanner {
             return;
         }
         let p = &self.params;
-        let mut world = SimWorld::new(p, bicycle_state(view), view.cars);
+        let mut world = self.sim_world(view);
         let it = Interaction::single(fi, fi + 1, prediction::AgentIntention::Maintain);
         let steps = (p.time_to_reaction_s / self.step_s).round() as usize;
         let mut scratch = Vec::new();

@@ -1,6 +1,7 @@
 //! Every constant of the planner, with the defaults of PLANNER.md §4
 //! (scenario table `[planner]`).
 
+use super::response_types::ResponseTypeParams;
 use crate::checks::{in_range, in_range_above, positive, ParamError};
 use crate::vehicle::idm::IdmParams;
 use serde::{Deserialize, Serialize};
@@ -17,7 +18,16 @@ pub struct IntentionSpec {
     pub position_gain_per_s2: f64,
     /// Gain on the speed difference to the target gap, 1/s.
     pub speed_gain_per_s: f64,
+    /// Leads the gap's follower instead of tracking the gap's centre: the
+    /// ego's rear kept [`LEAD_MARGIN_M`] ahead of the follower's front (or the
+    /// centre, if that is further on), at the faster of the gap's and the
+    /// follower's speeds — what an arrival-order car rewards (issue #39).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub leads: bool,
 }
+
+/// How far ahead of the follower's front a leading intention keeps the ego's rear, m.
+pub const LEAD_MARGIN_M: f64 = 1.0;
 
 impl IntentionSpec {
     fn new(name: &str, lateral_d_m: f64, position_gain_per_s2: f64, speed_gain_per_s: f64) -> Self {
@@ -26,6 +36,16 @@ impl IntentionSpec {
             lateral_d_m,
             position_gain_per_s2,
             speed_gain_per_s,
+            leads: false,
+        }
+    }
+
+    /// A leading intention named `name` at the offset and with the gains of `like`.
+    pub fn leading(name: &str, like: &IntentionSpec) -> Self {
+        Self {
+            name: name.to_string(),
+            leads: true,
+            ..like.clone()
         }
     }
 }
@@ -189,6 +209,13 @@ pub struct PlannerParams {
     /// and the braking imposed lowers the risk reward. Absent: off (the paper's planner).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub b_safe_mps2: Option<f64>,
+    /// A posterior per car over how it responds to the ego — to its offset
+    /// (the paper's), by arrival order at the merge point (C-IDM's), not at
+    /// all — learnt from its accelerations, and played in the game
+    /// (`planner::response_types`; issue #39). Absent: off, every car of the
+    /// paper's offset type.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub response_types: Option<ResponseTypeParams>,
 }
 
 /// `weights`: exactly three numbers (serde's arrays take the first three of more).
@@ -219,6 +246,24 @@ impl PlannerParams {
         } else {
             self.unresponsive_from_d_m
         }
+    }
+
+    /// The intentions the planner plays: `intentions`, and — with response
+    /// types on and no leading intention among them — a leading one, `lead`,
+    /// at the offset and with the gains of the waiting intention nearest the
+    /// marking (the probe).
+    pub fn played_intentions(&self) -> Vec<IntentionSpec> {
+        let mut all = self.intentions.clone();
+        if self.response_types.is_some() && !all.iter().any(|i| i.leads) {
+            let probe = all
+                .iter()
+                .filter(|i| i.lateral_d_m <= 0.0)
+                .max_by(|a, b| a.lateral_d_m.total_cmp(&b.lateral_d_m));
+            if let Some(probe) = probe {
+                all.push(IntentionSpec::leading("lead", probe));
+            }
+        }
+        all
     }
 
     /// Checks every key of `[planner]`, for a control step of `step_s` seconds.
@@ -265,6 +310,9 @@ impl PlannerParams {
         in_range("braking_persists_s", self.braking_persists_s, 0.0, 60.0)?;
         if let Some(b) = self.b_safe_mps2 {
             in_range_above("b_safe_mps2", b, 0.0, 9.0)?;
+        }
+        if let Some(rt) = &self.response_types {
+            rt.validate().map_err(|e| e.within("response_types"))?;
         }
         self.prediction_idm.validate().map_err(|e| e.within("prediction_idm"))
     }
@@ -326,6 +374,7 @@ impl Default for PlannerParams {
             prediction_idm: IdmParams::default(),
             monitor: true,
             b_safe_mps2: None,
+            response_types: None,
         }
     }
 }

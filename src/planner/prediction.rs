@@ -2,7 +2,9 @@
 //! target gap — has two intentions, Maintain (IDM on its own leader, ignoring
 //! the ego) and Yield (IDM with the ego as leader), with
 //! `P(a) ∝ P_cont(a) · P_infl(a) / P_prior(a)`; every other car is level-0 IDM
-//! on its own leader. The planner does not know a car's IDM parameters: it
+//! on its own leader. With response types on (`response_types`), a third:
+//! YieldIfFirst, the arrival-order type's yield while the ego gets to the
+//! merge point first, with the probabilities mixed over the agent's types. The planner does not know a car's IDM parameters: it
 //! fits each car's headway to its current gap (the car's equilibrium).
 
 use super::params::PlannerParams;
@@ -16,11 +18,34 @@ pub enum AgentIntention {
     Maintain,
     /// IDM with the ego as its leader.
     Yield,
+    /// IDM with the ego as its leader while the ego would reach the merge point
+    /// first, both at their current speeds (`response_types::arrives_first`);
+    /// else Maintain.
+    YieldIfFirst,
 }
 
 impl AgentIntention {
-    /// Both, in a fixed order.
-    pub const ALL: [AgentIntention; 2] = [AgentIntention::Maintain, AgentIntention::Yield];
+    /// All three, in a fixed order (the order of [`response_probabilities`]).
+    pub const ALL: [AgentIntention; 3] = [
+        AgentIntention::Maintain,
+        AgentIntention::Yield,
+        AgentIntention::YieldIfFirst,
+    ];
+}
+
+/// `[P(Maintain), P(Yield), P(YieldIfFirst)]` of an agent accelerating at
+/// `accel_mps2` with yield belief `belief` and posterior `types` over
+/// (offset, arrival order, ignores) (None: every car of the offset type, the
+/// paper's two responses): the belief says whether the car yields at all
+/// ([`intention_probabilities`]), the types how — the offset type's yield is
+/// the paper's Yield, the arrival type's a yield while the ego is first —
+/// and the ignoring type maintains.
+pub fn response_probabilities(p: &PlannerParams, accel_mps2: f64, belief: f64, types: Option<[f64; 3]>) -> [f64; 3] {
+    let [m, y] = intention_probabilities(p, accel_mps2, belief);
+    match types {
+        None => [m, y, 0.0],
+        Some([offset, arrival, ignores]) => [(offset + arrival) * m + ignores, offset * y, arrival * y],
+    }
 }
 
 /// `[P(Maintain), P(Yield)]` of an agent accelerating at `accel_mps2` whose

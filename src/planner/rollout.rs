@@ -7,6 +7,7 @@ use super::intentions::{command_in, Controller, EgoModel, GapTrack};
 use super::limits::Situation;
 use super::params::PlannerParams;
 use super::prediction::{fitted_idm, AgentIntention};
+use super::response_types::arrives_first;
 use crate::geom::contact::{car_box, in_path, reach_d_m_at, EgoBody, HeadingTrig};
 use crate::vehicle::bicycle::BicycleState;
 use crate::vehicle::idm::{imposed_braking_mps2, EgoAhead, Leader, PreparedIdm};
@@ -43,15 +44,26 @@ pub struct SimWorld {
 impl SimWorld {
     /// The world a replan starts from: `cars` sorted by `s`, headways fitted.
     pub fn new(p: &PlannerParams, ego: BicycleState, cars: &[CarState]) -> Self {
+        Self::with_headway_cap(p, ego, cars, f64::INFINITY)
+    }
+
+    /// [`SimWorld::new`] with every fitted headway at most `cap_s` (a car
+    /// that made room for the ego has a gap that is not its own: it may
+    /// follow as closely as the traffic's closest follower, s).
+    pub fn with_headway_cap(p: &PlannerParams, ego: BicycleState, cars: &[CarState], cap_s: f64) -> Self {
         let cars_behind_ego = cars.iter().filter(|c| c.s_m < ego.x_m).count();
         let cars: Vec<SimCar> = cars
             .iter()
             .enumerate()
             .map(|(i, c)| {
                 let gap = cars.get(i + 1).map(|l| l.rear_s_m() - c.front_s_m());
+                let mut idm = fitted_idm(p, c.speed_mps, gap);
+                if idm.time_headway_s > cap_s {
+                    idm.time_headway_s = cap_s;
+                }
                 SimCar {
                     car: *c,
-                    idm: PreparedIdm::new(fitted_idm(p, c.speed_mps, gap)),
+                    idm: PreparedIdm::new(idm),
                 }
             })
             .collect();
@@ -103,6 +115,19 @@ impl Interaction {
 
     fn yields(&self, i: usize) -> bool {
         (i == self.follower && self.intention == AgentIntention::Yield) || has_bit(self.also_yielding, i)
+    }
+
+    /// Whether car `i` is the agent under YieldIfFirst and the ego (centre at
+    /// `ego_s_m`, moving as `ahead`) gets to the merge point, the end of the
+    /// ego lane, before `car` does.
+    fn yields_if_first(&self, i: usize, model: &EgoModel, ahead: &EgoAhead, ego_s_m: f64, car: &CarState) -> bool {
+        i == self.follower
+            && self.intention == AgentIntention::YieldIfFirst
+            && arrives_first(
+                model.road.ego_lane_end_s_m,
+                (ego_s_m, ahead.speed_mps),
+                (car.s_m, car.speed_mps),
+            )
     }
 
     fn tracks_binding(&self, i: usize) -> bool {
@@ -163,7 +188,8 @@ pub fn gap_track(world: &SimWorld, it: &Interaction) -> GapTrack {
 /// (PLANNER.md §4.6), each a ceiling on that acceleration, applied in this order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum PredictionRule {
-    /// A yielding car (the agent under Yield, the joint game's other yielding
+    /// A yielding car (the agent under Yield, or under YieldIfFirst while the
+    /// ego gets to the merge point first; the joint game's other yielding
     /// cars) with the ego ahead of it keeps IDM's distance behind the ego
     /// (braking at most `b_safe_mps2` when that is on).
     YieldBehindEgo,
@@ -290,7 +316,7 @@ fn accelerations_at(
     for (i, sim) in world.cars.iter().enumerate().take(traffic.live) {
         let c = &sim.car;
         let ego_ahead = sees_ego && ego.x_m > c.s_m;
-        let yields = it.yields(i);
+        let yields = it.yields(i) || (ego_ahead && it.yields_if_first(i, model, &ahead, ego.x_m, c));
         let tracks_yield = ego_ahead && (yields || it.tracks_binding(i));
         let ego_in_path = ego_ahead && i < reacting && in_path(reach, c.d_m, c.width_m);
         let in_its_path = ego_in_path && p.in_path_decel_mps2 > 0.0;
@@ -759,6 +785,40 @@ mod tests {
             0b000,
             "an ego slower than their leaders may make every car brake"
         );
+    }
+
+    #[test]
+    fn yield_if_first_yields_only_while_the_ego_gets_to_the_merge_point_first() {
+        let p = PlannerParams::default();
+        let model = crate::test_support::ego_model();
+        // The agent 3.2 m behind the ego's rear, its leader 20 m on; the merge point at 200 m.
+        let cars = [car_at(1, 40.0), car_at(2, 65.0)];
+        let accel_of = |ego_speed_mps: f64, intention| {
+            let ego = BicycleState {
+                x_m: 48.0,
+                y_m: -1.85,
+                speed_mps: ego_speed_mps,
+                ..Default::default()
+            };
+            let world = SimWorld::new(&p, ego, &cars);
+            let mut out = Vec::new();
+            accelerations(
+                &p,
+                &world,
+                &model,
+                &Interaction::single(0, 1, intention),
+                (2, 0, 0.1),
+                &mut out,
+            );
+            out[0]
+        };
+        use AgentIntention::{Maintain, Yield, YieldIfFirst};
+        // Ahead at its speed: first (152 m / 5 against 160 m / 5), so it yields.
+        assert_eq!(accel_of(5.0, YieldIfFirst), accel_of(5.0, Yield));
+        assert!(accel_of(5.0, Yield) < accel_of(5.0, Maintain));
+        // At 4 m/s the ego gets there after it (38 s against 32 s): it maintains.
+        assert_eq!(accel_of(4.0, YieldIfFirst), accel_of(4.0, Maintain));
+        assert!(accel_of(4.0, Yield) < accel_of(4.0, Maintain));
     }
 
     /// What `ego_asks_no_less` claims, on random cars, leaders and egos: IDM

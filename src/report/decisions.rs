@@ -85,6 +85,15 @@ pub struct DecisionRow {
     /// On the chosen row: what bound the acceleration commanded at the replan
     /// (`nominal`, `car_ahead`, `lane_end_wall`, … of `planner::limits::Limit`).
     pub binding_limit: String,
+    /// `P(YieldIfFirst)`: the agent's share of the arrival-order type (empty
+    /// with response types off).
+    pub p_yield_if_first: String,
+    /// Safe if the agent yields while the ego gets to the merge point first
+    /// (empty when that response was not played).
+    pub safe_if_yield_if_first: String,
+    /// The agent's posterior over response types, `offset:arrival:ignores`
+    /// (empty with response types off).
+    pub agent_types: String,
 }
 
 /// `v` to four decimals; empty for NaN (an intention ruled out before all
@@ -120,6 +129,10 @@ impl DecisionRow {
             head.p_maintain = f(probs[0]);
             head.p_yield = f(probs[1]);
         }
+        if let Some(types) = r.agent_types {
+            head.p_yield_if_first = f(r.agent.map_or(f64::NAN, |a| a.2[2]));
+            head.agent_types = types.map(f).join(":");
+        }
         let name = |c: Controller| match c {
             Controller::Intention(i) => p.intentions[i].name.clone(),
             Controller::Fallback => "fallback".to_string(),
@@ -144,6 +157,7 @@ impl DecisionRow {
                     admissible: yes(e.admissible),
                     safe_if_maintain: safe(e, AgentIntention::Maintain),
                     safe_if_yield: safe(e, AgentIntention::Yield),
+                    safe_if_yield_if_first: safe(e, AgentIntention::YieldIfFirst),
                     risk: f(e.expected[0]),
                     success: f(e.expected[1]),
                     comfort: f(e.expected[2]),
