@@ -113,10 +113,8 @@ fn bench(c: &mut Criterion) {
     let mut planner3 = GameTreePlanner::new(p.clone(), 3, BicycleParams::default(), 0.1, Box::new(()));
     c.bench_function("replan_depth_3", |b| b.iter(|| planner3.replan(black_box(&view))));
     for mode in [InteractionMode::AllGaps, InteractionMode::Joint] {
-        let params = PlannerParams {
-            interaction: mode,
-            ..p.clone()
-        };
+        let mut params = p.clone();
+        params.ablation.interaction = mode;
         let mut planner = GameTreePlanner::new(params, 2, BicycleParams::default(), 0.1, Box::new(()));
         c.bench_function(&format!("replan_depth_2_{}", mode), |b| {
             b.iter(|| planner.replan(black_box(&view)))

@@ -67,7 +67,7 @@ fn every_interaction_mode_merges_in_sumo_without_collision() {
     use densemerge::planner::params::InteractionMode;
     for mode in [InteractionMode::AllGaps, InteractionMode::Joint] {
         for file in ["gap-4.8.toml", "gap-9.6.toml"] {
-            let sc = common::with(&common::bundled(file), |raw| raw.planner.interaction = mode);
+            let sc = common::with(&common::bundled(file), |raw| raw.planner.ablation.interaction = mode);
             for seed in 1..=3 {
                 let r = run_scenario(&sc, seed, &RunOptions::default(), Box::new(()), &mut ())
                     .expect("runs")

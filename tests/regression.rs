@@ -44,7 +44,7 @@ fn seed_1003_an_unresponsive_agent_loses_belief_and_is_not_probed_for_ever() {
     assert_eq!(now.outcome, Outcome::Merged, "{now:?}");
     let t_now = now.merge_time_s.expect("merge time");
     // The behaviour before the fix: an agent that does nothing is never counted as not yielding.
-    let before = common::with(&sc, |raw| raw.planner.unresponsive_from_d_m = 10.0);
+    let before = common::with(&sc, |raw| raw.planner.robustness.unresponsive_from_d_m = 10.0);
     let old = run_scenario(&before, 1003, &RunOptions::default(), Box::new(()), &mut ())
         .expect("runs")
         .result;
@@ -173,8 +173,8 @@ fn slow_queue_1_mps_seeds_500_to_502_merge_at_2_4_and_4_8_m() {
 fn slow_queue_1_mps_without_the_distance_horizon_and_in_path_prediction_merges_less() {
     let sc = common::with(&common::bundled("gap-4.8.toml"), |raw| raw.traffic.speed_mps = 1.0);
     let paper = common::with(&sc, |raw| {
-        raw.planner.horizon_distance_m = 0.0;
-        raw.planner.in_path_decel_mps2 = 0.0;
+        raw.planner.robustness.horizon_distance_m = 0.0;
+        raw.planner.robustness.in_path_decel_mps2 = 0.0;
     });
     let merged = |sc: &densemerge::scenario::Scenario| {
         (500..506)
@@ -230,7 +230,7 @@ fn stop_and_go_the_queue_stands_still_and_the_planner_merges() {
 fn envelope_env1_3_5_mps_1_5_m_wave_depth_3_joint_seed_40000_no_creep_into_a_stopped_leader() {
     let sc = common::with(&common::bundled("envelope/env1.toml"), |raw| {
         raw.depth = 3;
-        raw.planner.interaction = densemerge::planner::params::InteractionMode::Joint;
+        raw.planner.ablation.interaction = densemerge::planner::params::InteractionMode::Joint;
         raw.traffic.speed_mps = 3.5;
         raw.traffic.gap_mean_m = 1.5;
         raw.traffic.gap_noise_m = 0.25;
@@ -256,7 +256,7 @@ fn envelope_env1_3_5_mps_1_5_m_wave_depth_3_joint_seed_40000_no_creep_into_a_sto
 fn envelope_env2_block_8_mps_3_6_m_wave_depth_3_joint_seed_40001_backs_out_rolling() {
     let sc = common::with(&common::bundled("envelope/env2.toml"), |raw| {
         raw.depth = 3;
-        raw.planner.interaction = densemerge::planner::params::InteractionMode::Joint;
+        raw.planner.ablation.interaction = densemerge::planner::params::InteractionMode::Joint;
         raw.traffic.speed_mps = 8.0;
         raw.traffic.gap_mean_m = 3.6;
         raw.traffic.gap_noise_m = 0.6;
@@ -460,7 +460,7 @@ fn nobody_reacts(raw: &mut densemerge::scenario::RawScenario) {
 /// `sc` with joint interaction.
 fn joint(sc: &densemerge::scenario::Scenario) -> densemerge::scenario::Scenario {
     common::with(sc, |raw| {
-        raw.planner.interaction = densemerge::planner::params::InteractionMode::Joint
+        raw.planner.ablation.interaction = densemerge::planner::params::InteractionMode::Joint
     })
 }
 
@@ -522,7 +522,7 @@ fn envelope_env1_paper_2_mps_1_5_m_wave_depth_2_seed_80000_probes_instead_of_nud
     // car's leader explains as no response changes this episode (the ego
     // merges at 215.6 s in the envelope's 240 s, and the old scale at 138.5 s).
     let sc = common::with(&envelope_wave("env1", 2.0, 1.5, 0.25, 2), |raw| {
-        raw.planner.observe_leader_explained = false;
+        raw.planner.ablation.observe_leader_explained = false;
         criterion_off(raw);
     });
     let r = episode(&sc, 80000);
@@ -547,7 +547,7 @@ fn envelope_env2_paper_2_mps_1_5_m_wave_depth_2_seed_40002_waits_standing_at_its
     let now = episode(&sc, 40002);
     assert_eq!(now.outcome, Outcome::Merged, "{now:?}");
     let t_now = now.merge_time_s.expect("merge time");
-    let before = common::with(&sc, |raw| raw.planner.roll_until_m = 0.0);
+    let before = common::with(&sc, |raw| raw.planner.robustness.roll_until_m = 0.0);
     let old = episode(&before, 40002);
     let t_old = old.merge_time_s.unwrap_or(f64::INFINITY);
     eprintln!("seed 40002: merged at {t_now} s, rolling all the way at {t_old} s");
@@ -580,7 +580,7 @@ fn envelope_env2_paper_5_mps_1_5_m_wave_depth_3_seed_40002_no_roll_into_a_standi
 #[test]
 fn envelope_env1_paper_2_mps_1_5_m_wave_depth_3_seed_40002_a_compressed_car_is_not_predicted_to_pull_away() {
     let sc = common::with(&envelope_wave("env1", 2.0, 1.5, 0.25, 3), |raw| {
-        raw.planner.roll_until_m = 0.1
+        raw.planner.robustness.roll_until_m = 0.1
     });
     let r = episode(&sc, 40002);
     assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
@@ -703,11 +703,11 @@ fn envelope_env2_paper_1_mps_1_5_m_wave_depth_2_joint_seed_120002_merges_with_th
     let old = episode(&sc, 120002);
     assert_eq!(old.outcome, Outcome::Timeout, "the default 6 m look-ahead: {old:?}");
     let both = common::with(&sc, |raw| {
-        raw.planner.steer_lookahead_min_m = 4.0;
-        raw.planner.observe_following_as_neither = true;
+        raw.planner.robustness.steer_lookahead_min_m = 4.0;
+        raw.planner.ablation.observe_following_as_neither = true;
     });
     merges_cleanly(&both, 120002);
-    let look_ahead_only = common::with(&sc, |raw| raw.planner.steer_lookahead_min_m = 4.0);
+    let look_ahead_only = common::with(&sc, |raw| raw.planner.robustness.steer_lookahead_min_m = 4.0);
     assert_eq!(episode(&look_ahead_only, 120002).outcome, Outcome::Timeout);
 }
 
@@ -800,7 +800,7 @@ fn envelope_env3_paper_2_mps_1_5_m_wave_depth_1_seed_160000_does_not_read_follow
 #[test]
 fn envelope_env4_paper_8_mps_4_8_m_wave_depth_3_joint_seed_300000_steers_on_past_a_wall_only_its_rear_could_meet() {
     let sc = common::with(&envelope_wave("env4", 8.0, 4.8, 0.8, 3), |raw| {
-        raw.planner.interaction = densemerge::planner::params::InteractionMode::Joint;
+        raw.planner.ablation.interaction = densemerge::planner::params::InteractionMode::Joint;
         raw.timeout_s = 240.0;
     });
     let r = episode(&sc, 300000);

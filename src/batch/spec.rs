@@ -306,7 +306,7 @@ fn add_jobs(raw: &RawSpec, path: &Path, sc: &Scenario, case: &Case, jobs: &mut V
         raw.policies.clone()
     };
     let modes = if raw.interactions.is_empty() {
-        vec![sc.planner.interaction]
+        vec![sc.planner.ablation.interaction]
     } else {
         raw.interactions.clone()
     };

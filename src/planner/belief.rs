@@ -71,7 +71,7 @@ pub fn observe(
     );
     let (mut grew, mut shrank) = (growth >= p.observe_gap_m, growth <= -p.observe_gap_m);
     // Optionally, what the car's leader does explains the car's signals.
-    if p.observe_leader_explained {
+    if p.ablation.observe_leader_explained {
         let leader_braking = now.leader_accel_mps2 <= -p.observe_accel_mps2;
         let leader_speeding_up = now.leader_accel_mps2 >= p.observe_accel_mps2;
         braked &= !leader_braking;
@@ -80,7 +80,7 @@ pub fn observe(
         grew &= !leader_speeding_up;
     }
     // Optionally, contradicting signals are a car following its leader.
-    let (yielded, closed) = if p.observe_following_as_neither {
+    let (yielded, closed) = if p.ablation.observe_following_as_neither {
         (
             (braked && !shrank) || (grew && !accelerated),
             (accelerated && !grew) || (shrank && !braked),
@@ -193,7 +193,7 @@ mod tests {
         );
         // The default lanes keep −0.5; a threshold set above the marking is kept as given.
         assert_eq!(PlannerParams::default().unresponsive_threshold_d_m(), -0.5);
-        p.unresponsive_from_d_m = 5.0;
+        p.robustness.unresponsive_from_d_m = 5.0;
         assert_eq!(p.unresponsive_threshold_d_m(), 5.0);
     }
 
@@ -225,10 +225,8 @@ mod tests {
         // its leader through a stop-and-go wave, not a response to the ego:
         // speeding up as its leader pulls away (the gap grows), braking behind
         // a braking leader (the gap shrinks).
-        let following = PlannerParams {
-            observe_following_as_neither: true,
-            ..PlannerParams::default()
-        };
+        let mut following = PlannerParams::default();
+        following.ablation.observe_following_as_neither = true;
         let q = &following;
         assert_eq!(observe(q, &before, steady(3.0, -1.0), -1.85, 4.8), Observation::Yielded);
         assert_eq!(observe(q, &before, steady(1.5, 1.0), -1.85, 4.8), Observation::Closed);
@@ -267,7 +265,7 @@ mod tests {
     #[test]
     fn what_the_leader_explains_is_no_response_to_the_ego() {
         let p = PlannerParams::default();
-        assert!(p.observe_leader_explained);
+        assert!(p.ablation.observe_leader_explained);
         let before = AgentSnapshot {
             ego_d_m: -1.85,
             id: CarId(1),
@@ -308,10 +306,8 @@ mod tests {
             Observation::Unresponsive
         );
         // The paper's rule reads the first as yielding.
-        let paper = PlannerParams {
-            observe_leader_explained: false,
-            ..PlannerParams::default()
-        };
+        let mut paper = PlannerParams::default();
+        paper.ablation.observe_leader_explained = false;
         assert_eq!(
             observe(&paper, &before, behind(3.0, 1.0, 2.0), -1.85, 4.8),
             Observation::Yielded

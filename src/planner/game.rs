@@ -320,9 +320,9 @@ impl CellSteps {
     pub fn of(p: &PlannerParams, dt_s: f64, speed_mps: f64) -> Self {
         let to_reaction = (p.time_to_reaction_s / dt_s).round() as usize;
         let by_distance = if speed_mps > 0.0 {
-            (p.horizon_distance_m / speed_mps).min(p.max_horizon_s)
+            (p.robustness.horizon_distance_m / speed_mps).min(p.robustness.max_horizon_s)
         } else {
-            p.max_horizon_s
+            p.robustness.max_horizon_s
         };
         let horizon_s = p.horizon_s.max(by_distance);
         let horizon = ((horizon_s / dt_s).round() as usize).max(to_reaction);

@@ -172,7 +172,7 @@ pub fn command_in(controller: Controller, s: Situation) -> Command {
     };
     let gains = TrackingGains {
         lookahead_max_m: limits::end_lookahead_max_m(&s, target_d > 0.0, overshot),
-        lookahead_min_m: p.steer_lookahead_min_m,
+        lookahead_min_m: p.robustness.steer_lookahead_min_m,
         ..TrackingGains::default()
     };
     Command {
@@ -296,7 +296,7 @@ mod tests {
         // (0.78 m/s² needed), the lead not yet (it waits for 2).
         let end = ego_model().road.ego_lane_end_s_m;
         let near = BicycleState {
-            x_m: end - 2.4 - p.stop_margin_m - 16.0,
+            x_m: end - 2.4 - p.robustness.stop_margin_m - 16.0,
             ..ego
         };
         let bound = |i| {
@@ -341,10 +341,8 @@ mod tests {
         );
         assert_eq!(fallback_at(&p, -1.85, 0.0, clear), 0.0, "in its own lane it stands");
         assert_eq!(fallback_at(&p, -0.5, 0.0, None), 0.0, "with no gap in sight it stands");
-        let standing = PlannerParams {
-            fallback_roll_mps: 0.0,
-            ..PlannerParams::default()
-        };
+        let mut standing = PlannerParams::default();
+        standing.robustness.fallback_roll_mps = 0.0;
         assert_eq!(
             fallback_at(&standing, -0.5, 0.0, clear),
             0.0,
@@ -485,12 +483,12 @@ mod tests {
             .lateral_d_m;
         // Far from its offset it keeps `roll_share` of the gap's speed.
         let rolling = probe_accel_at(-1.85, 0.0, f64::INFINITY);
-        assert!((rolling - p.roll_share * 2.0).abs() < 1e-12, "{rolling}");
+        assert!((rolling - p.robustness.roll_share * 2.0).abs() < 1e-12, "{rolling}");
         // At its offset it needs no steering: it stands and lets the traffic pass.
         assert!(probe_accel_at(probe_d, 0.0, f64::INFINITY) <= 0.0);
         // Half-way in the fade: half the roll.
-        let half = probe_accel_at(probe_d - p.roll_until_m / 2.0, 0.0, f64::INFINITY);
-        assert!((half - p.roll_share * 2.0 / 2.0).abs() < 1e-9, "{half}");
+        let half = probe_accel_at(probe_d - p.robustness.roll_until_m / 2.0, 0.0, f64::INFINITY);
+        assert!((half - p.robustness.roll_share * 2.0 / 2.0).abs() < 1e-9, "{half}");
     }
 
     /// Envelope network 2, paper thresholds, 5 m/s, 1.5 m gaps, stop-and-go,
@@ -530,7 +528,7 @@ mod tests {
         // A waiting intention (into no lane) before its line keeps its look-ahead.
         let probe = p.intentions.iter().position(|i| i.name == "probe").expect("probe");
         let ego = BicycleState {
-            x_m: 200.0 - 2.4 - p.stop_margin_m - 0.5,
+            x_m: 200.0 - 2.4 - p.robustness.stop_margin_m - 0.5,
             y_m: -0.7,
             speed_mps: 2.0,
             ..Default::default()
@@ -588,7 +586,7 @@ mod tests {
         let model = ego_model();
         let probe = p.intentions.iter().position(|i| i.name == "probe").expect("probe");
         let probe_d = p.intentions[probe].lateral_d_m;
-        let line = 200.0 - p.stop_margin_m - 2.4;
+        let line = 200.0 - p.robustness.stop_margin_m - 2.4;
         // The gap is 10 m behind and stands: before its line the ego stands too.
         let standing_gap = |x_m: f64| standing_gap(x_m - 10.0, x_m - 15.0);
         let at = |x_m: f64, d_m: f64| {
@@ -612,7 +610,7 @@ mod tests {
             past.steer_rad
         );
         assert!(at(line + 1.1, probe_d).accel_mps2 <= 0.0, "at its offset it stands");
-        let half = 200.0 - p.stop_margin_m / 2.0 - 2.4;
+        let half = 200.0 - p.robustness.stop_margin_m / 2.0 - 2.4;
         assert!(at(half, -1.5).accel_mps2 < 0.0, "and never beyond half the reserve");
         // The fallback and a move into the target lane are not waiting.
         let creeping = BicycleState {
@@ -635,8 +633,8 @@ mod tests {
         let p = PlannerParams::default();
         let model = ego_model();
         let probe = p.intentions.iter().position(|i| i.name == "probe").expect("probe");
-        let line = 200.0 - p.stop_margin_m - 2.4;
-        let half = 200.0 - p.stop_margin_m / 2.0 - 2.4;
+        let line = 200.0 - p.robustness.stop_margin_m - 2.4;
+        let half = 200.0 - p.robustness.stop_margin_m / 2.0 - 2.4;
         // A standing gap whose follower's front is at `front_m`, open 20 m ahead.
         let gap = |front_m: f64| standing_gap(front_m + 10.0, front_m);
         let accel_with = |x_m: f64, g: GapTrack| {
@@ -658,7 +656,7 @@ mod tests {
             "a follower behind: it waits at the line"
         );
         let moving = GapTrack {
-            follower_speed_mps: p.fallback_roll_mps,
+            follower_speed_mps: p.robustness.fallback_roll_mps,
             ..gap(beside)
         };
         assert!(

@@ -204,7 +204,9 @@ impl<'a> Situation<'a> {
     pub fn creeping(&self, spec: &IntentionSpec) -> bool {
         spec.lateral_d_m > 0.0
             && self.in_its_path
-            && self.gap.is_some_and(|g| g.speed_mps < self.p.fallback_roll_mps)
+            && self
+                .gap
+                .is_some_and(|g| g.speed_mps < self.p.robustness.fallback_roll_mps)
             && trailing_d_m(self.ego.y_m, self.reach_m) < 0.0
     }
 }
@@ -224,9 +226,9 @@ pub fn fallback_brake(s: &Situation) -> f64 {
 #[inline]
 pub fn fallback_roll(s: &Situation) -> Option<Bound> {
     let over = s.ego.y_m + s.model.width_m / 2.0 > 0.0;
-    (s.gap.is_some() && over && s.ego.speed_mps < s.p.fallback_roll_mps).then(|| {
+    (s.gap.is_some() && over && s.ego.speed_mps < s.p.robustness.fallback_roll_mps).then(|| {
         Bound::new(
-            ROLL_GAIN_PER_S * (s.p.fallback_roll_mps - s.ego.speed_mps),
+            ROLL_GAIN_PER_S * (s.p.robustness.fallback_roll_mps - s.ego.speed_mps),
             Limit::FallbackRoll,
         )
     })
@@ -245,11 +247,11 @@ pub fn intention_floor(
     (overshot, creeping): (bool, bool),
 ) -> Bound {
     let (speed, limit) = if overshot {
-        (s.p.fallback_roll_mps * steering_share, Limit::Overshoot)
+        (s.p.robustness.fallback_roll_mps * steering_share, Limit::Overshoot)
     } else {
-        let roll = s.p.roll_share * steering_share * g.speed_mps;
+        let roll = s.p.robustness.roll_share * steering_share * g.speed_mps;
         if creeping {
-            let speed = roll.max(s.p.fallback_roll_mps * steering_share);
+            let speed = roll.max(s.p.robustness.fallback_roll_mps * steering_share);
             (speed, if speed == roll { Limit::Roll } else { Limit::Creep })
         } else {
             (roll, Limit::Roll)
@@ -263,8 +265,8 @@ pub fn intention_floor(
 #[inline]
 pub fn steering_share(p: &PlannerParams, spec: &IntentionSpec, ego: &BicycleState) -> f64 {
     let error = (spec.lateral_d_m - ego.y_m).abs();
-    if p.roll_until_m > 0.0 {
-        (error / p.roll_until_m).min(1.0)
+    if p.robustness.roll_until_m > 0.0 {
+        (error / p.robustness.roll_until_m).min(1.0)
     } else {
         1.0
     }
@@ -377,9 +379,9 @@ pub fn end_lookahead_max_m(s: &Situation, into_target_lane: bool, overshot: bool
 #[inline]
 pub fn waiting_line_s_m(p: &PlannerParams, model: &EgoModel, gap: Option<GapTrack>) -> f64 {
     let end = model.road.ego_lane_end_s_m - model.length_m / 2.0;
-    let line = end - p.stop_margin_m;
+    let line = end - p.robustness.stop_margin_m;
     match gap {
-        Some(g) if g.follower_speed_mps < p.fallback_roll_mps => {
+        Some(g) if g.follower_speed_mps < p.robustness.fallback_roll_mps => {
             line.max((g.follower_front_s_m + FALLBACK_GAP_M + model.length_m / 2.0).min(end - last_waiting_margin_m(p)))
         }
         _ => line,
@@ -390,7 +392,7 @@ pub fn waiting_line_s_m(p: &PlannerParams, model: &EgoModel, gap: Option<GapTrac
 /// of `stop_margin_m` (at least `WALL_MARGIN_M`), m.
 #[inline]
 pub fn last_waiting_margin_m(p: &PlannerParams) -> f64 {
-    (p.stop_margin_m / 2.0).max(WALL_MARGIN_M)
+    (p.robustness.stop_margin_m / 2.0).max(WALL_MARGIN_M)
 }
 
 #[cfg(test)]
@@ -490,7 +492,7 @@ mod tests {
     #[test]
     fn the_overshoot_creep_binds_past_the_waiting_line_only() {
         let p = PlannerParams::default();
-        let line = 200.0 - p.stop_margin_m - 2.4;
+        let line = 200.0 - p.robustness.stop_margin_m - 2.4;
         let behind = |x_m: f64| gap(x_m - 10.0, 0.0, f64::INFINITY);
         assert_eq!(
             binding("probe", (line + 1.1, -1.5, 0.0, 0.0), behind(line + 1.1)),
@@ -539,7 +541,7 @@ mod tests {
     #[test]
     fn the_waiting_line_binds_a_waiting_intention_at_its_line() {
         let p = PlannerParams::default();
-        let line = 200.0 - p.stop_margin_m - 2.4;
+        let line = 200.0 - p.robustness.stop_margin_m - 2.4;
         assert_eq!(
             binding("probe", (line - 0.01, -1.85, 0.0, 1.0), None),
             Limit::WaitingLine

@@ -188,7 +188,7 @@ impl GameTreePlanner {
         let ego = bicycle_state(view);
         let gap_list = gaps::gaps(view.cars);
         let gap_list = &gap_list[..gap_list.len().min(tree::MAX_GAPS)];
-        let (length, margin) = (view.ego_length_m, self.params.slot_margin_m);
+        let (length, margin) = (view.ego_length_m, self.params.robustness.slot_margin_m);
         let offsets: Vec<f64> = gap_list
             .iter()
             .map(|g| g.aim_s_m(ego.x_m, length, margin) - ego.x_m)
@@ -240,7 +240,7 @@ impl GameTreePlanner {
     /// from the ego (row 0) and from every gap (rows 1..).
     fn tree_input(&self, view: &WorldView, gap_list: &[gaps::Gap]) -> TreeInput {
         let p = &self.params;
-        let (ego_s, length, margin) = (view.ego.s_m, view.ego_length_m, p.slot_margin_m);
+        let (ego_s, length, margin) = (view.ego.s_m, view.ego_length_m, p.robustness.slot_margin_m);
         let base = gap_list
             .iter()
             .map(|g| match &p.response_types {
@@ -278,13 +278,13 @@ impl GameTreePlanner {
         let (ego, length) = (&view.ego, view.ego_length_m);
         let (follower, leader) = (&view.cars[g.index], &view.cars[g.index + 1]);
         let top = view.road.speed_limit_mps.min(self.bike.max_speed_mps);
-        let first = response_types::gap_winnable(rt, view, (follower, leader), p.slot_margin_m, top);
+        let first = response_types::gap_winnable(rt, view, (follower, leader), p.robustness.slot_margin_m, top);
         let paper = offset * self.beliefs.get(p, g.follower) * gaps::p_gap(p, g.length_m, length);
         let by_arrival = if first {
             // Its yield opens the gap the ego's centre is in; another gap it
             // would have to reach as it is.
             let opened = if aligned(follower, leader, ego.s_m) {
-                g.length_m.max(length + 2.0 * p.slot_margin_m)
+                g.length_m.max(length + 2.0 * p.robustness.slot_margin_m)
             } else {
                 g.length_m
             };
@@ -302,7 +302,7 @@ impl GameTreePlanner {
         let world = self.sim_world(view);
         let model = self.model(view);
         let single = |g: usize| game::play(p, &model, &world, g, g + 1, self.responses_of(view, g), self.step_s);
-        match p.interaction {
+        match p.ablation.interaction {
             InteractionMode::Single => (target, single(target)),
             InteractionMode::AllGaps => best_of_all_gaps(offsets, single).unwrap_or_else(|| (target, single(target))),
             InteractionMode::Joint => {
@@ -499,7 +499,7 @@ impl EgoPolicy for GameTreePlanner {
         let replan = if self.steps % self.replan_every == 0 {
             Some(self.replan(view))
         } else {
-            if self.params.monitor {
+            if self.params.ablation.monitor {
                 self.monitor(view);
             }
             None
@@ -604,10 +604,8 @@ mod tests {
             (gaps[tree.target].follower, gaps[tree.target].leader)
         };
         assert_eq!(target(PlannerParams::default()), (CarId(7), CarId(6)));
-        let centres = PlannerParams {
-            slot_margin_m: 1000.0,
-            ..PlannerParams::default()
-        };
+        let mut centres = PlannerParams::default();
+        centres.robustness.slot_margin_m = 1000.0;
         assert_ne!(
             target(centres),
             (CarId(7), CarId(6)),

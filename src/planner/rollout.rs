@@ -300,7 +300,7 @@ fn accelerations_at(
     traffic: &StepTraffic,
     out: &mut Vec<f64>,
 ) -> StepFacts {
-    let persisting = (traffic.step as f64) * traffic.dt_s < p.braking_persists_s - 1e-9;
+    let persisting = (traffic.step as f64) * traffic.dt_s < p.robustness.braking_persists_s - 1e-9;
     let reacting = world.reacting_to_ego(it);
     out.clear();
     let mut facts = StepFacts::default();
@@ -319,7 +319,7 @@ fn accelerations_at(
         let yields = it.yields(i) || (ego_ahead && it.yields_if_first(i, model, &ahead, ego.x_m, c));
         let tracks_yield = ego_ahead && (yields || it.tracks_binding(i));
         let ego_in_path = ego_ahead && i < reacting && in_path(reach, c.d_m, c.width_m);
-        let in_its_path = ego_in_path && p.in_path_decel_mps2 > 0.0;
+        let in_its_path = ego_in_path && p.robustness.in_path_decel_mps2 > 0.0;
         let judges_braking = ego_in_path && p.b_safe_mps2.is_some();
         let leader_car = world.cars.get(i + 1).map(|l| &l.car);
         let ego_rules = (tracks_yield || in_its_path || judges_braking) && !ego_asks_no_less(sim, leader_car, &ahead);
@@ -359,7 +359,7 @@ fn accelerations_at(
         }
         // PredictionRule::InPathBraking.
         if in_its_path {
-            a = a.min(behind_ego.max(-p.in_path_decel_mps2));
+            a = a.min(behind_ego.max(-p.robustness.in_path_decel_mps2));
         }
         // PredictionRule::BrakingPersists.
         if persisting && i > it.follower && c.accel_mps2 < 0.0 {
@@ -886,13 +886,11 @@ mod tests {
             "ego in its own lane: the car follows its far leader ({in_lane})"
         );
         assert!(
-            (in_path + p.in_path_decel_mps2).abs() < 1e-12,
+            (in_path + p.robustness.in_path_decel_mps2).abs() < 1e-12,
             "ego's side 1 cm in its path: it brakes, at most in_path_decel ({in_path})"
         );
-        let ignoring = PlannerParams {
-            in_path_decel_mps2: 0.0,
-            ..p.clone()
-        };
+        let mut ignoring = p.clone();
+        ignoring.robustness.in_path_decel_mps2 = 0.0;
         let world = SimWorld::new(
             &ignoring,
             BicycleState {

@@ -203,7 +203,7 @@ impl EpisodeRow {
             seed,
             policy: scenario.policy,
             depth: scenario.depth,
-            interaction: scenario.planner.interaction,
+            interaction: scenario.planner.ablation.interaction,
             gap_mean_m: scenario.traffic.gap_mean_m,
             gap_noise_m: scenario.traffic.gap_noise_m,
             traffic_speed_mps: scenario.traffic.speed_mps,

@@ -70,7 +70,7 @@ impl Scenario {
     }
     /// The policy with the planner's interaction mode.
     pub fn variant(&self) -> PolicyVariant {
-        PolicyVariant::new(self.policy, self.planner.interaction)
+        PolicyVariant::new(self.policy, self.planner.ablation.interaction)
     }
     /// Planner depth (recorded for every policy).
     pub fn depth(&self) -> u32 {
@@ -155,7 +155,7 @@ impl Scenario {
         self.with_raw(|raw| {
             raw.policy = variant.policy;
             if variant.policy.is_planner() {
-                raw.planner.interaction = variant.interaction;
+                raw.planner.ablation.interaction = variant.interaction;
             }
             raw.depth = depth;
         })
@@ -189,7 +189,17 @@ impl Scenario {
 
 /// Phase one: text → raw structs. Unknown keys, wrong types and non-finite
 /// numbers (in any key) are refused.
+/// A key that moved to a group of its own is refused with its new place.
 pub fn parse(file: &Path, text: &str) -> Result<RawScenario, ScenarioError> {
+    if let Ok(table) = toml::from_str::<toml::Table>(text) {
+        if let Some((key, expected)) = crate::planner::params::moved_keys::first_moved(&table) {
+            return Err(ScenarioError::Invalid {
+                file: file.to_path_buf(),
+                key,
+                expected,
+            });
+        }
+    }
     parse_toml(file, text)
 }
 

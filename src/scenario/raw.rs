@@ -48,7 +48,9 @@ pub struct RawScenario {
     pub gap_acceptance: GapAcceptanceParams,
     /// `[threshold]`: the stochastic threshold traffic model.
     pub threshold: ThresholdParams,
-    /// `[planner]`: the game-tree planner.
+    /// `[planner]`: the game-tree planner (in the fingerprint as one flat
+    /// table: `planner::params::fingerprint`).
+    #[serde(serialize_with = "crate::planner::params::fingerprint::serialize_flat")]
     pub planner: PlannerParams,
     /// `[sumo_lc]`: the SUMO-driven ego of the `sumo-*` baselines.
     pub sumo_lc: SumoLcSpec,

@@ -8,7 +8,6 @@ use super::{RawScenario, Scenario, ScenarioError};
 use crate::checks::{in_range, in_range_above, positive, ParamError};
 use crate::network::{net_file_of_config, MergeNetwork};
 use crate::planner::params::PlannerParams;
-use crate::vehicle::idm::CarFollowing;
 use std::path::Path;
 
 /// Ranges, paths relative to `file`, and the network.
@@ -62,6 +61,7 @@ fn on_network(
     sumocfg_fnv: u64,
 ) -> Result<Scenario, ScenarioError> {
     fill_from_network(&mut raw, network);
+    raw.planner.open_road_m = raw.sensing_range_m;
     check_network_fit(&raw, network).map_err(|e| invalid(file, e))?;
     let merge_zone_m = raw.merge_zone_m.unwrap_or_else(|| network.merge_zone_m());
     let sumocfg = file.parent().unwrap_or(Path::new(".")).join(&raw.network.sumocfg);
@@ -88,7 +88,7 @@ fn on_network(
         ego: raw.ego.clone(),
         gap_acceptance: raw.gap_acceptance,
         threshold: raw.threshold.clone(),
-        planner: predicting_with(&raw.planner, raw.traffic.car_following),
+        planner: derived_planner(&raw),
         sumo_lc: raw.sumo_lc,
         cidm: raw.cidm,
         raw,
@@ -354,8 +354,8 @@ fn check_network_fit(raw: &RawScenario, network: &MergeNetwork) -> Result<(), Pa
 
 /// The planner's parameters, predicting traffic with its car-following model
 /// (`traffic.car_following` sets the prediction's coolness).
-fn predicting_with(p: &PlannerParams, model: CarFollowing) -> PlannerParams {
-    let mut p = p.clone();
-    p.prediction_idm.coolness = model.coolness();
+fn derived_planner(raw: &RawScenario) -> PlannerParams {
+    let mut p = raw.planner.clone();
+    p.prediction_idm.coolness = raw.traffic.car_following.coolness();
     p
 }

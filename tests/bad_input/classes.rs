@@ -152,7 +152,10 @@ fn cases() -> Vec<Case> {
         run_scenario_case("depth 4", "depth = 4", &["bad.toml", "depth"]),
         run_scenario_case("tiny ego", "[ego]\nlength_m = 0.5", &["bad.toml", "ego.length_m"]),
         run_scenario_case("unknown ego key", "[ego]\nwheels = 3", &["bad.toml", "wheels"]),
-        run_scenario_case("unknown mode", "[planner]\ninteraction = \"solo\"", &["bad.toml", "planner.interaction", "single"]),
+        run_scenario_case("unknown mode", "[planner.ablation]\ninteraction = \"solo\"", &["bad.toml", "planner.ablation.interaction", "single"]),
+        run_scenario_case("a planner key that moved", "[planner]\nroll_share = 0.2", &["bad.toml", "planner.roll_share", "planner.robustness.roll_share"]),
+        run_scenario_case("an ablation switch that moved", "[planner]\nmonitor = false", &["bad.toml", "planner.monitor", "planner.ablation.monitor"]),
+        run_scenario_case("the open road as a key", "[planner]\nopen_road_m = 60.0", &["bad.toml", "planner.open_road_m", "sensing_range_m"]),
         run_scenario_case("unknown traffic model", "[traffic]\nmodel = \"x\"", &["bad.toml", "traffic.model", "threshold"]),
         run_scenario_case("duplicate table", "[traffic]\ngap_mean_m = 2.4\n[traffic]\ngap_noise_m = 0.1", &["bad.toml", "table 'traffic'", "duplicate"]),
         run_scenario_case("negative handback", "[threshold]\nhandback_accel_mps2 = -1.0", &["bad.toml", "threshold.handback_accel_mps2"]),
@@ -164,8 +167,9 @@ fn cases() -> Vec<Case> {
         run_scenario_case("profile and wave", "[traffic]\nleader_profile = [[10.0, 2.0]]\nleader_wave = { period_s = 20.0, min_speed_mps = 0.0 }", &["bad.toml", "traffic.leader_wave", "either"]),
         run_scenario_case("wave above the traffic speed", "[traffic]\nleader_wave = { period_s = 20.0, min_speed_mps = 9.0 }", &["bad.toml", "traffic.leader_wave.min_speed_mps"]),
         run_scenario_case("profile faster than the queue wants", "[traffic]\nleader_profile = [[10.0, 12.0]]", &["bad.toml", "traffic.desired_speed_mps", "fastest"]),
-        run_scenario_case("nan horizon distance", "[planner]\nhorizon_distance_m = nan", &["bad.toml", "planner.horizon_distance_m", "finite"]),
-        run_scenario_case("max horizon below the horizon", "[planner]\nmax_horizon_s = 1.0", &["bad.toml", "planner.max_horizon_s"]),
+        run_scenario_case("nan horizon distance", "[planner.robustness]\nhorizon_distance_m = nan", &["bad.toml", "planner.robustness.horizon_distance_m", "finite"]),
+        run_scenario_case("max horizon below the horizon", "[planner.robustness]\nmax_horizon_s = 1.0", &["bad.toml", "planner.robustness.max_horizon_s"]),
+        run_scenario_case("unknown robustness key", "[planner.robustness]\nroll_shares = 0.2", &["bad.toml", "roll_shares"]),
         // Input files that are not files, or hang.
         case("scenario is a folder", &["folder"], |d| {
             std::fs::create_dir(d.join("s.toml")).expect("dir");
@@ -240,6 +244,7 @@ fn cases() -> Vec<Case> {
         batch_case("depth 5", "scenarios = [SCENARIO]\ndepths = [5]\nseed_sets = 1\nepisodes_per_set = 1", &["spec.toml", "depths"]),
         batch_case("no scenarios", "scenarios = []\nseed_sets = 1\nepisodes_per_set = 1", &["spec.toml", "scenarios"]),
         batch_case("vary case out of range", "scenarios = [SCENARIO]\nseed_sets = 1\nepisodes_per_set = 1\n[[vary]]\nkey = \"traffic.speed_mps\"\nvalues = [5.0, 0.0]", &["spec.toml", "vary", "speed_mps=0.0", "traffic.speed_mps"]),
+        batch_case("vary a key that moved", "scenarios = [SCENARIO]\nseed_sets = 1\nepisodes_per_set = 1\n[[vary]]\nkey = \"planner.monitor\"\nvalues = [false]", &["spec.toml", "vary", "planner.monitor", "planner.ablation.monitor"]),
         batch_case("vary unknown key", "scenarios = [SCENARIO]\nseed_sets = 1\nepisodes_per_set = 1\n[[vary]]\nkey = \"traffic.colour\"\nvalues = [1]", &["spec.toml", "vary", "colour"]),
         batch_case("vary tables without names", "scenarios = [SCENARIO]\nseed_sets = 1\nepisodes_per_set = 1\n[[vary]]\nlabel = \"regime\"\nvalues = [{}, {}]", &["spec.toml", "vary[0].names", "one name per value"]),
         batch_case("vary without values", "scenarios = [SCENARIO]\nseed_sets = 1\nepisodes_per_set = 1\n[[vary]]\nkey = \"depth\"\nvalues = []", &["spec.toml", "vary[0].values"]),

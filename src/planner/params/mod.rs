@@ -1,5 +1,19 @@
-//! Every constant of the planner, with the defaults of PLANNER.md §4
-//! (scenario table `[planner]`).
+//! Every constant of the planner (scenario table `[planner]`), grouped by
+//! where it comes from: the paper's, each with the section of
+//! `docs/PLANNER.md` it comes from, at its defaults; the extensions beyond
+//! the paper (off unless given); the robustness rules
+//! (`[planner.robustness]`, [`robustness`]); the switches for ablations
+//! (`[planner.ablation]`, [`ablation`]). The open road is derived from the
+//! scenario's sensing range. A key that moved is refused with its new place
+//! ([`moved_keys`]).
+
+pub mod ablation;
+pub mod fingerprint;
+pub mod moved_keys;
+pub mod robustness;
+
+pub use ablation::AblationSwitches;
+pub use robustness::RobustnessParams;
 
 use super::response_types::ResponseTypeParams;
 use crate::checks::{in_range, in_range_above, positive, ParamError};
@@ -87,126 +101,67 @@ pub enum InteractionMode {
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct PlannerParams {
-    /// Which traffic participants are interactive.
-    pub interaction: InteractionMode,
-    /// Time between replans, s.
+    // ---- The paper's (PLANNER.md §4) ----
+    /// Time between replans, s (§4.6: the time-to-reaction window is "until
+    /// the next replan").
     pub replan_period_s: f64,
-    /// Length of an intention and of the forward simulation, s (at least; see
-    /// `horizon_distance_m`).
+    /// Length of an intention and of the forward simulation, s (§4.5, §4.6;
+    /// at least: see `robustness.horizon_distance_m`).
     pub horizon_s: f64,
-    /// The horizon also spans this distance at the speed of the ego or of its
-    /// target gap (the faster), so that a lane change fits in it at any speed, m.
-    pub horizon_distance_m: f64,
-    /// The longest horizon the distance may ask for (slow and standing traffic), s.
-    pub max_horizon_s: f64,
-    /// Time-to-reaction: the window that must be contact-free under every likely response, s.
+    /// Time-to-reaction: the window that must be contact-free under every
+    /// likely response, s (§4.6).
     pub time_to_reaction_s: f64,
-    /// σ of `P(m|d)`, m.
+    /// σ of `P(m|d)`, m (§4.2).
     pub distance_sigma_m: f64,
-    /// `d0` of `P(m|d)`, m.
+    /// `d0` of `P(m|d)`, m (§4.2).
     pub distance_offset_m: f64,
-    /// Added to the distance of gaps ahead of the ego, m.
+    /// Added to the distance of gaps ahead of the ego, m (§4.2).
     pub ahead_penalty_m: f64,
-    /// Steepness `k` of `P(m|g)`, 1/m.
+    /// Steepness `k` of `P(m|g)`, 1/m (§4.2).
     pub gap_steepness_per_m: f64,
-    /// Prior `P(m)`.
+    /// Prior `P(m)` (§4.2).
     pub merge_prior: f64,
-    /// Initial yield belief `P(m|y)` of every car.
+    /// Initial yield belief `P(m|y)` of every car (§4.2).
     pub initial_belief: f64,
-    /// Reward `R` of a successful merge in the gap tree.
+    /// Reward `R` of a successful merge in the gap tree (§4.3).
     pub success_reward: f64,
-    /// Discount γ of the gap tree.
+    /// Discount γ of the gap tree (§4.3).
     pub discount: f64,
-    /// Scale of the continuity term `sigmoid(−a_F / scale)`, m/s².
+    /// Scale of the continuity term `sigmoid(−a_F / scale)`, m/s² (§4.4).
     pub continuity_scale_mps2: f64,
-    /// Traffic intentions less likely than this need not be safe, probability.
+    /// Traffic intentions less likely than this need not be safe, probability (§4.6).
     pub min_intention_probability: f64,
-    /// Belief update rate α.
+    /// Belief update rate α (§4.8).
     pub belief_alpha: f64,
-    /// Deceleration that counts as yielding (and acceleration as closing), m/s².
+    /// Deceleration that counts as yielding (and acceleration as closing), m/s² (§4.8).
     pub observe_accel_mps2: f64,
-    /// Gap growth that counts as yielding (and shrinkage as closing), m.
+    /// Gap growth that counts as yielding (and shrinkage as closing), m (§4.8).
     pub observe_gap_m: f64,
-    /// Braking while the gap shrinks, or speeding up while it grows, counts as
-    /// neither yielding nor closing: a car following its leader (false: the
-    /// paper's rule, either signal alone counts; `docs/readings.md`).
-    pub observe_following_as_neither: bool,
-    /// What the car's own leader explains is no response to the ego: braking
-    /// while its leader brakes, or a gap that grew while its leader sped up,
-    /// is not yielding, and speeding up while its leader speeds up, or a gap
-    /// that shrank while its leader braked, is not closing (a car following
-    /// its leader through a stop-and-go wave; false: the paper's rule,
-    /// `docs/readings.md`).
-    pub observe_leader_explained: bool,
-    /// An agent that neither yields nor closes while the ego's centre is at
-    /// least this far over (offset from the marking, m) counts as not yielding
-    /// (`o = 0`); set it above the target lane centre to never count so. At or
-    /// below the marking it is capped at the deepest waiting offset less
-    /// [`UNRESPONSIVE_TOLERANCE_M`], so that an ego probing at −0.51 m in a
-    /// narrow lane still counts a car that ignores it.
-    pub unresponsive_from_d_m: f64,
-    /// The ego's intentions (N_e of them).
+    /// The ego's intentions (N_e of them; §4.5).
     pub intentions: Vec<IntentionSpec>,
-    /// While an intention waits for a gap behind, the ego keeps at least this
-    /// share of the gap's speed (it rolls and can steer, rather than standing
-    /// while the gap catches up); 0: it may stop.
-    pub roll_share: f64,
-    /// The roll is for steering: it fades out as the ego's lateral error to
-    /// the intention's offset falls below this, so that an ego already at its
-    /// offset waits standing and lets the traffic pass, m; 0: it always rolls.
-    pub roll_until_m: f64,
-    /// The gap tree measures a gap beside the ego that is longer than it from
-    /// the nearest place where the ego fits in it with this much room to each
-    /// of its cars, not from its centre (a gap it does not fit so, or not
-    /// beside it: from its centre), m.
-    pub slot_margin_m: f64,
-    /// Fallback: braking deceleration while returning to the ego lane centre, m/s².
+    /// Fallback: braking deceleration while returning to the ego lane centre, m/s² (§4.5).
     pub fallback_decel_mps2: f64,
-    /// Fallback with any of the body over the marking: below this speed it
-    /// rolls at it while steering home (a standing car cannot steer), m/s; 0: it stands.
-    pub fallback_roll_mps: f64,
-    /// The shortest pure-pursuit look-ahead of the ego's intentions and
-    /// fallback, m (above it, 1.5 s of travel): at low speed a lateral move
-    /// takes about this scale of distance, whatever the speed. 6 m, the
-    /// tracking controllers' own; shorter merges faster in slow traffic
-    /// (`docs/readings.md`).
-    pub steer_lookahead_min_m: f64,
-    /// The open road: where the planner assumes a car may be beyond what it
-    /// sees, m ahead of and behind the ego (the sensing range); an open stretch
-    /// between there and the nearest visible car is a gap of its own (`open_road`).
-    pub open_road_m: f64,
-    /// A box distance below this counts as contact in the forward simulation, m.
+    /// A box distance below this counts as contact in the forward simulation, m (§4.6).
     pub safety_margin_m: f64,
-    /// Box distance at which the risk reward reaches 1, m. Below the probes'
-    /// clearance to the cars beside (0.15 m in the bundled and generated
-    /// lanes), so that waiting at the probe costs no risk.
+    /// Box distance at which the risk reward reaches 1, m (§4.7). Below the
+    /// probes' clearance to the cars beside (0.15 m in the bundled and
+    /// generated lanes), so that waiting at the probe costs no risk.
     pub risk_scale_m: f64,
-    /// Weights of (risk, success, comfort) in the L1 selection.
+    /// Weights of (risk, success, comfort) in the L1 selection (§4.7).
     #[serde(deserialize_with = "three_weights")]
     pub weights: [f64; 3],
-    /// The ego's front stops this far before the end of its lane while any of it is in it, m.
-    pub stop_margin_m: f64,
-    /// A car behind the ego whose path the ego's box reaches into (within
-    /// `geom::contact::IN_PATH_MARGIN_M`) is predicted to keep IDM's distance
-    /// behind the ego whatever its intention, braking at most this, m/s²
-    /// (nobody drives into a car in front of it); 0: it is predicted to ignore the ego.
-    pub in_path_decel_mps2: f64,
-    /// A car ahead of the interactive agent that is braking at the replan is
-    /// predicted to keep braking at least as hard for this long, s (in a wave,
-    /// what it brakes for may be beyond the sensing range); 0: IDM alone.
-    pub braking_persists_s: f64,
-    /// IDM the planner predicts traffic with; each car's headway is fitted to its
-    /// current gap (its equilibrium), the other parameters are these.
+    /// IDM the planner predicts traffic with (§4.4, §2); each car's headway is
+    /// fitted to its current gap (its equilibrium), the other parameters are these.
     pub prediction_idm: IdmParams,
-    /// Between replans, switch to the fallback when the current intention is
-    /// predicted to make contact within the time-to-reaction.
-    pub monitor: bool,
+
+    // ---- Extensions beyond the paper, off unless given ----
     /// MOBIL's safety criterion `b_safe`, m/s² (positive): an intention is
     /// admissible only if, under every likely response, no car whose path the
     /// ego's body enters is made to brake harder than this for it (its own
     /// car-following model with the ego as leader, against the same model on
     /// its own leader), or harder than some car already must at the replan;
-    /// and the braking imposed lowers the risk reward. Absent: off (the paper's planner).
+    /// and the braking imposed lowers the risk reward (issue #38). Absent:
+    /// off (the paper's planner).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub b_safe_mps2: Option<f64>,
     /// A posterior per car over how it responds to the ego — to its offset
@@ -216,6 +171,20 @@ pub struct PlannerParams {
     /// paper's offset type.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub response_types: Option<ResponseTypeParams>,
+
+    // ---- Groups ----
+    /// `[planner.robustness]`: the rules soaking added to the paper's.
+    pub robustness: RobustnessParams,
+    /// `[planner.ablation]`: switches for ablation studies.
+    pub ablation: AblationSwitches,
+
+    // ---- Derived ----
+    /// The open road: where the planner assumes a car may be beyond what it
+    /// sees, m ahead of and behind the ego; an open stretch between there and
+    /// the nearest visible car is a gap of its own (`open_road`). Not a key:
+    /// the scenario's `sensing_range_m` (set when it is validated).
+    #[serde(skip)]
+    pub open_road_m: f64,
 }
 
 /// `weights`: exactly three numbers (serde's arrays take the first three of more).
@@ -231,7 +200,7 @@ pub const UNRESPONSIVE_TOLERANCE_M: f64 = 0.05;
 
 impl PlannerParams {
     /// The offset from which an agent that neither yields nor closes counts as
-    /// not yielding, m: `unresponsive_from_d_m`, capped at the marking's side
+    /// not yielding, m: `robustness.unresponsive_from_d_m`, capped at the marking's side
     /// by the deepest waiting intention's offset less
     /// [`UNRESPONSIVE_TOLERANCE_M`].
     pub fn unresponsive_threshold_d_m(&self) -> f64 {
@@ -241,10 +210,11 @@ impl PlannerParams {
             .map(|i| i.lateral_d_m)
             .filter(|&d| d <= 0.0)
             .fold(f64::NEG_INFINITY, f64::max);
-        if self.unresponsive_from_d_m <= 0.0 && deepest_wait.is_finite() {
-            self.unresponsive_from_d_m.min(deepest_wait - UNRESPONSIVE_TOLERANCE_M)
+        let from = self.robustness.unresponsive_from_d_m;
+        if from <= 0.0 && deepest_wait.is_finite() {
+            from.min(deepest_wait - UNRESPONSIVE_TOLERANCE_M)
         } else {
-            self.unresponsive_from_d_m
+            from
         }
     }
 
@@ -266,12 +236,11 @@ impl PlannerParams {
         all
     }
 
-    /// Checks every key of `[planner]`, for a control step of `step_s` seconds.
+    /// Checks every key of `[planner]` and its groups, for a control step of
+    /// `step_s` seconds.
     pub fn validate(&self, step_s: f64) -> Result<(), ParamError> {
         in_range("replan_period_s", self.replan_period_s, step_s, 10.0)?;
         in_range("horizon_s", self.horizon_s, step_s, 10.0)?;
-        in_range("horizon_distance_m", self.horizon_distance_m, 0.0, 1000.0)?;
-        in_range("max_horizon_s", self.max_horizon_s, self.horizon_s, 60.0)?;
         in_range("time_to_reaction_s", self.time_to_reaction_s, 0.0, self.horizon_s)?;
         positive("distance_sigma_m", self.distance_sigma_m)?;
         in_range("distance_offset_m", self.distance_offset_m, -100.0, 100.0)?;
@@ -286,33 +255,32 @@ impl PlannerParams {
         in_range("belief_alpha", self.belief_alpha, 0.0, 1.0)?;
         in_range("observe_accel_mps2", self.observe_accel_mps2, 0.0, 10.0)?;
         in_range("observe_gap_m", self.observe_gap_m, 0.0, 10.0)?;
-        in_range("unresponsive_from_d_m", self.unresponsive_from_d_m, -10.0, 10.0)?;
         if self.intentions.is_empty() {
             return Err(ParamError::new("intentions", "expected at least one ego intention"));
         }
         for (i, e) in self.intentions.iter().enumerate() {
             e.validate().map_err(|err| err.within(&format!("intentions[{i}]")))?;
         }
-        in_range("roll_share", self.roll_share, 0.0, 1.0)?;
-        in_range("roll_until_m", self.roll_until_m, 0.0, 10.0)?;
-        in_range("slot_margin_m", self.slot_margin_m, 0.0, 1000.0)?;
         positive("fallback_decel_mps2", self.fallback_decel_mps2)?;
-        in_range("fallback_roll_mps", self.fallback_roll_mps, 0.0, 5.0)?;
-        in_range("steer_lookahead_min_m", self.steer_lookahead_min_m, 0.5, 50.0)?;
-        in_range("open_road_m", self.open_road_m, 5.0, 500.0)?;
         in_range("safety_margin_m", self.safety_margin_m, 0.0, 5.0)?;
         positive("risk_scale_m", self.risk_scale_m)?;
         for (i, w) in self.weights.iter().enumerate() {
             in_range(&format!("weights[{i}]"), *w, 0.0, 100.0)?;
         }
-        in_range("stop_margin_m", self.stop_margin_m, 0.0, 100.0)?;
-        in_range("in_path_decel_mps2", self.in_path_decel_mps2, 0.0, 9.0)?;
-        in_range("braking_persists_s", self.braking_persists_s, 0.0, 60.0)?;
         if let Some(b) = self.b_safe_mps2 {
             in_range_above("b_safe_mps2", b, 0.0, 9.0)?;
         }
         if let Some(rt) = &self.response_types {
             rt.validate().map_err(|e| e.within("response_types"))?;
+        }
+        self.robustness
+            .validate(self.horizon_s)
+            .map_err(|e| e.within("robustness"))?;
+        if self.prediction_idm.coolness != 0.0 {
+            return Err(ParamError::new(
+                "prediction_idm.coolness",
+                "expected no such key: the prediction's coolness follows traffic.car_following",
+            ));
         }
         self.prediction_idm.validate().map_err(|e| e.within("prediction_idm"))
     }
@@ -330,11 +298,8 @@ impl IntentionSpec {
 impl Default for PlannerParams {
     fn default() -> Self {
         Self {
-            interaction: InteractionMode::Single,
             replan_period_s: 1.0,
             horizon_s: 2.0,
-            horizon_distance_m: 10.0,
-            max_horizon_s: 10.0,
             time_to_reaction_s: 1.0,
             distance_sigma_m: 25.0,
             distance_offset_m: 0.0,
@@ -349,32 +314,22 @@ impl Default for PlannerParams {
             belief_alpha: 0.7,
             observe_accel_mps2: 0.3,
             observe_gap_m: 0.3,
-            observe_following_as_neither: false,
-            observe_leader_explained: true,
-            unresponsive_from_d_m: -0.5,
             intentions: vec![
                 IntentionSpec::new("hold", -1.85, 0.15, 0.6),
                 IntentionSpec::new("nudge", -0.9, 0.25, 0.8),
                 IntentionSpec::new("probe", -0.2, 0.35, 1.0),
                 IntentionSpec::new("commit", 1.85, 0.5, 1.2),
             ],
-            roll_share: 0.3,
-            roll_until_m: 0.2,
-            slot_margin_m: 3.0,
             fallback_decel_mps2: 2.0,
-            fallback_roll_mps: 1.0,
-            steer_lookahead_min_m: 6.0,
-            open_road_m: 50.0,
             safety_margin_m: 0.1,
             risk_scale_m: 0.1,
             weights: [1.0, 1.0, 1.0],
-            stop_margin_m: 12.0,
-            in_path_decel_mps2: 3.0,
-            braking_persists_s: 1.0,
             prediction_idm: IdmParams::default(),
-            monitor: true,
             b_safe_mps2: None,
             response_types: None,
+            robustness: RobustnessParams::default(),
+            ablation: AblationSwitches::default(),
+            open_road_m: 50.0,
         }
     }
 }
