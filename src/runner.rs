@@ -3,6 +3,7 @@
 //! file: [`EpisodePlan`]), build its traffic model and policy, start libsumo,
 //! run the loop.
 
+use crate::episode::SafetyFilters;
 use crate::episode::{run_episode, EgoDriver, EpisodeResult, EpisodeSetup, StepObserver};
 use crate::planner::decisions::DecisionSink;
 use crate::planner::GameTreePlanner;
@@ -16,9 +17,12 @@ use crate::sumo::routes::{route_xml, EgoDeparture};
 use crate::sumo::{LibsumoSimulator, SumoOptions};
 use crate::traffic::cidm::{CidmTraffic, MergeGeometry};
 use crate::traffic::feed::QueueFeed;
-use crate::traffic::guard::Guarded;
+use crate::traffic::guard::Guard;
 use crate::traffic::queue::{build_queue, QueuedCar};
 use crate::traffic::rear_car::{ThresholdSource, ThresholdTraffic, TrafficModel};
+use crate::vehicle::idm::IdmParams;
+use crate::world::CarId;
+use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -188,8 +192,8 @@ fn threshold_traffic_of(scenario: &Scenario, seed: u64, queue: &[QueuedCar]) -> 
     ThresholdTraffic::new(scenario.threshold.clone(), source, queue)
 }
 
-/// The scenario's own traffic model, under the co-simulation safety guard
-/// (no car SUMO drives moves into the ego's body; `traffic::guard`).
+/// The scenario's own traffic model (the co-simulation safety guard over it
+/// is one of the step's safety filters: [`make_filters`]).
 pub fn make_traffic(scenario: &Scenario, seed: u64) -> Box<dyn TrafficModel> {
     traffic_for(scenario, seed, &traffic_queue(scenario, seed))
 }
@@ -199,15 +203,29 @@ pub fn make_planned_traffic(scenario: &Scenario, plan: &EpisodePlan) -> Box<dyn 
     traffic_for(scenario, plan.seed, &plan.queue)
 }
 
+/// The step's safety filters of an episode of `scenario` under `seed`, the
+/// guard included (no car SUMO drives moves into the ego's body; `traffic::guard`).
+pub fn make_filters(scenario: &Scenario, seed: u64) -> SafetyFilters {
+    filters_for(scenario, &traffic_queue(scenario, seed))
+}
+
+/// [`make_filters`] for the episode `plan`.
+pub fn make_planned_filters(scenario: &Scenario, plan: &EpisodePlan) -> SafetyFilters {
+    filters_for(scenario, &plan.queue)
+}
+
+fn own_idm_of(queue: &[QueuedCar]) -> BTreeMap<CarId, IdmParams> {
+    queue.iter().map(|c| (c.id, c.idm)).collect()
+}
+
+fn filters_for(scenario: &Scenario, queue: &[QueuedCar]) -> SafetyFilters {
+    SafetyFilters::new(Some(Guard::new(scenario.threshold.clone(), own_idm_of(queue))))
+}
+
 fn traffic_for(scenario: &Scenario, seed: u64, queue: &[QueuedCar]) -> Box<dyn TrafficModel> {
-    let own_idm = queue.iter().map(|c| (c.id, c.idm)).collect();
     match scenario.traffic.model {
-        TrafficModelKind::Threshold => Box::new(Guarded::new(
-            threshold_traffic_of(scenario, seed, queue),
-            scenario.threshold.clone(),
-            own_idm,
-        )),
-        TrafficModelKind::Idm => Box::new(Guarded::new((), scenario.threshold.clone(), own_idm)),
+        TrafficModelKind::Threshold => Box::new(threshold_traffic_of(scenario, seed, queue)),
+        TrafficModelKind::Idm => Box::new(()),
         TrafficModelKind::CIdm => {
             let geometry = MergeGeometry {
                 // The merging car's own lane starts where it departs: on a
@@ -215,8 +233,7 @@ fn traffic_for(scenario: &Scenario, seed: u64, queue: &[QueuedCar]) -> Box<dyn T
                 ego_lane_start_s_m: scenario.network.ego_start_bound_s_m(),
                 merge_point_s_m: scenario.network.ego_lane_end_s_m,
             };
-            let cidm = CidmTraffic::new(scenario.cidm, geometry, seed, own_idm.clone());
-            Box::new(Guarded::new(cidm, scenario.threshold.clone(), own_idm))
+            Box::new(CidmTraffic::new(scenario.cidm, geometry, seed, own_idm_of(queue)))
         }
     }
 }
@@ -290,21 +307,24 @@ pub fn run_scenario(
 ) -> Result<EpisodeReport, SimError> {
     let plan = EpisodePlan::new(scenario, seed);
     let mut traffic = make_planned_traffic(scenario, &plan);
+    let filters = make_planned_filters(scenario, &plan);
     let mut policy = make_policy_logging(scenario, sink);
     let driver = match policy.as_mut() {
         Some(p) => EgoDriver::Rust(p.as_mut()),
         None => EgoDriver::Simulator,
     };
-    run_planned(scenario, plan, opts, driver, traffic.as_mut(), observer)
+    run_planned(scenario, plan, opts, driver, traffic.as_mut(), filters, observer)
 }
 
-/// Runs one episode of `scenario` with `seed`, the ego driven by `driver`.
+/// Runs one episode of `scenario` with `seed`, the ego driven by `driver`,
+/// the traffic by `traffic` under `filters`.
 pub fn run_in_sumo(
     scenario: &Scenario,
     seed: u64,
     opts: &RunOptions,
     driver: EgoDriver,
     traffic: &mut dyn TrafficModel,
+    filters: SafetyFilters,
     observer: &mut dyn StepObserver,
 ) -> Result<EpisodeReport, SimError> {
     run_planned(
@@ -313,6 +333,7 @@ pub fn run_in_sumo(
         opts,
         driver,
         traffic,
+        filters,
         observer,
     )
 }
@@ -324,6 +345,7 @@ pub fn run_planned(
     opts: &RunOptions,
     driver: EgoDriver,
     traffic: &mut dyn TrafficModel,
+    mut filters: SafetyFilters,
     observer: &mut dyn StepObserver,
 ) -> Result<EpisodeReport, SimError> {
     let started = Instant::now();
@@ -333,7 +355,7 @@ pub fn run_planned(
         feed: plan.feed,
         ..EpisodeSetup::from_scenario(scenario)
     };
-    let result = run_episode(&mut sim, driver, traffic, &setup, observer)?;
+    let result = run_episode(&mut sim, driver, traffic, &mut filters, &setup, observer)?;
     if opts.gui.is_some() {
         let text = match result.merge_time_s {
             Some(t) => format!("{} in {t:.1} s", result.outcome),

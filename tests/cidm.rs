@@ -7,7 +7,7 @@ mod common;
 
 use densemerge::episode::{DecisionRecord, EgoDriver, FnDecisionObserver, Outcome};
 use densemerge::policy::Scripted;
-use densemerge::runner::{make_traffic, run_in_sumo, RunOptions};
+use densemerge::runner::{make_filters, make_traffic, run_in_sumo, RunOptions};
 use densemerge::scenario::TrafficModelKind;
 use densemerge::vehicle::bicycle::BicycleInput;
 use densemerge::world::WorldView;
@@ -33,6 +33,7 @@ fn overrides_with(c: f64) -> usize {
         &RunOptions::default(),
         EgoDriver::Rust(&mut drive),
         traffic.as_mut(),
+        make_filters(&sc, 5),
         &mut obs,
     )
     .expect("runs");
@@ -127,6 +128,7 @@ fn the_published_traffic_draws_desired_speeds_per_car_and_the_planner_merges_int
             &RunOptions::default(),
             EgoDriver::Rust(policy.as_mut()),
             &mut met,
+            make_filters(&sc, seed),
             &mut (),
         )
         .expect("runs");

@@ -10,7 +10,7 @@ mod common;
 use densemerge::episode::{EgoDriver, FnObserver, Outcome, StepRecord};
 use densemerge::geom::contact::reach_d_m;
 use densemerge::policy::Scripted;
-use densemerge::runner::{make_traffic, run_in_sumo, RunOptions};
+use densemerge::runner::{make_filters, make_traffic, run_in_sumo, RunOptions};
 use densemerge::scenario::{Scenario, TrafficModelKind};
 use densemerge::traffic::rear_car::TrafficModel;
 use densemerge::vehicle::bicycle::BicycleInput;
@@ -85,6 +85,7 @@ fn straddle_and_stand(
         &RunOptions::default(),
         EgoDriver::Rust(&mut policy),
         traffic,
+        make_filters(sc, seed),
         &mut obs,
     )
     .expect("episode runs")

@@ -3,7 +3,7 @@
 
 mod common;
 
-use densemerge::episode::EgoDriver;
+use densemerge::episode::{EgoDriver, SafetyFilters};
 use densemerge::episode::{FnObserver, Outcome};
 use densemerge::policy::Scripted;
 use densemerge::runner::{make_policy, run_in_sumo, run_scenario, RunOptions};
@@ -56,7 +56,16 @@ fn assert_gaps_held(file: &str, sc: &densemerge::scenario::Scenario) {
             observe_range_m: Some(400.0),
             ..RunOptions::default()
         };
-        let report = run_in_sumo(sc, 11, &opts, EgoDriver::Rust(&mut hold), &mut (), &mut obs).expect("episode runs");
+        let report = run_in_sumo(
+            sc,
+            11,
+            &opts,
+            EgoDriver::Rust(&mut hold),
+            &mut (),
+            SafetyFilters::new(None),
+            &mut obs,
+        )
+        .expect("episode runs");
         assert_eq!(report.result.outcome, Outcome::Timeout, "{file}");
         let n = gaps.len() as f64;
         let mean = gaps.iter().sum::<f64>() / n;
@@ -139,6 +148,7 @@ fn a_scripted_side_swipe_is_a_collision_by_the_own_check() {
         &RunOptions::default(),
         EgoDriver::Rust(&mut swipe),
         &mut (),
+        SafetyFilters::new(None),
         &mut (),
     )
     .expect("episode runs");
@@ -172,6 +182,7 @@ fn gap_acceptance_merges_at_9_6_m_and_times_out_at_2_4_m() {
             &RunOptions::default(),
             EgoDriver::Rust(policy.as_mut()),
             &mut (),
+            SafetyFilters::new(None),
             &mut (),
         )
         .expect("runs")
@@ -363,9 +374,17 @@ fn rear_end_into_the_leader(seed: u64, opts: &RunOptions) -> densemerge::episode
             steer_rad: steer_towards_offset(&bike, &gains, v.ego.d_m, v.ego.heading_rad, v.ego.speed_mps, target),
         }
     });
-    run_in_sumo(&sc, seed, opts, EgoDriver::Rust(&mut ram), &mut (), &mut ())
-        .expect("episode runs")
-        .result
+    run_in_sumo(
+        &sc,
+        seed,
+        opts,
+        EgoDriver::Rust(&mut ram),
+        &mut (),
+        SafetyFilters::new(None),
+        &mut (),
+    )
+    .expect("episode runs")
+    .result
 }
 
 #[test]
@@ -403,6 +422,7 @@ fn holding_the_lane_to_its_end_hits_the_wall() {
         &RunOptions::default(),
         EgoDriver::Rust(&mut hold),
         &mut (),
+        SafetyFilters::new(None),
         &mut (),
     )
     .expect("episode runs")

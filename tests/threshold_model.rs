@@ -4,7 +4,7 @@
 
 mod common;
 
-use densemerge::episode::{DecisionRecord, EgoDriver, FnDecisionObserver};
+use densemerge::episode::{DecisionRecord, EgoDriver, FnDecisionObserver, SafetyFilters};
 use densemerge::policy::Scripted;
 use densemerge::runner::{run_in_sumo, traffic_queue, RunOptions};
 use densemerge::scenario::Scenario;
@@ -107,6 +107,7 @@ fn scripted_with_shift(
         &RunOptions::default(),
         EgoDriver::Rust(&mut ego),
         &mut traffic,
+        SafetyFilters::new(None),
         &mut obs,
     )
     .expect("episode runs");

@@ -4,10 +4,11 @@
 //! overrides target-lane cars; contact is judged on Rust's own oriented boxes
 //! (authoritative), beside the collisions the simulator reports. An ego on a
 //! route first follows its approach (`EpisodeSetup::approach`, e.g. an
-//! on-ramp) into the zone; its policy drives it from there. Whatever a Rust
-//! policy commands, the ego keeps behind a car ahead in its path that the policy
-//! does not see (`unseen_ahead`), and no car changes lanes onto an ego crossing
-//! the marking (`lane_change_hold`).
+//! on-ramp) into the zone; its policy drives it from there. Whatever the policy
+//! and the traffic model command, the step's safety filters (`safety`) make it
+//! safe in the co-simulation: the ego keeps behind a car ahead in its path that
+//! the policy does not see, no car SUMO drives moves into the ego's body, and
+//! none changes lanes onto an ego crossing the marking.
 //!
 //! Tick order per step `k` (state at `t_k` → `t_{k+1}`): sense what the ego
 //! sees at `t_k` → the policy and the traffic model decide → the ego is
@@ -22,6 +23,7 @@ mod metrics;
 mod observer;
 mod outcome;
 mod road_area;
+pub mod safety;
 mod setup;
 mod unseen_ahead;
 
@@ -31,6 +33,7 @@ pub use metrics::{EpisodeMetrics, MetricStep, MetricsAccumulator};
 pub use observer::{DecisionRecord, FnDecisionObserver, FnObserver, StepObserver, StepRecord};
 pub use outcome::Outcome;
 pub use road_area::{Approach, CarOnPath, RoadArea, OFF_ROAD_TOLERANCE_M};
+pub use safety::{SafetyFilter, SafetyFilters, StepWorld};
 pub use setup::EpisodeSetup;
 pub use unseen_ahead::{keep_behind_unseen_car_ahead, KEEP_BEHIND_M};
 
@@ -142,6 +145,7 @@ pub struct Episode<'a, 'd> {
     sim: &'a mut dyn Simulator,
     driver: EgoDriver<'d>,
     traffic: &'a mut dyn TrafficModel,
+    filters: &'a mut SafetyFilters,
     setup: &'a EpisodeSetup,
     observer: &'a mut dyn StepObserver,
     /// The ego now (road frame as a Cartesian frame: x = s, y = d).
@@ -188,6 +192,7 @@ impl<'a, 'd> Episode<'a, 'd> {
         sim: &'a mut dyn Simulator,
         driver: EgoDriver<'d>,
         traffic: &'a mut dyn TrafficModel,
+        filters: &'a mut SafetyFilters,
         setup: &'a EpisodeSetup,
         observer: &'a mut dyn StepObserver,
     ) -> Result<Self, SimError> {
@@ -202,6 +207,7 @@ impl<'a, 'd> Episode<'a, 'd> {
             sim,
             driver,
             traffic,
+            filters,
             setup,
             observer,
             ego,
@@ -245,7 +251,7 @@ impl<'a, 'd> Episode<'a, 'd> {
         let t0 = Instant::now();
         let visible = std::mem::take(&mut self.visible);
         let (input, decided) = self.decide(&visible);
-        let placement = self.actuate(input, decided)?;
+        let placement = self.actuate(input, decided, &visible)?;
         let t1 = Instant::now();
         self.sim.step()?;
         let t2 = Instant::now();
@@ -306,28 +312,27 @@ impl<'a, 'd> Episode<'a, 'd> {
             }
             EgoDriver::Simulator => (None, None),
         };
-        // Whatever it commands, a Rust-driven ego keeps behind a car ahead in its
-        // path that its policy does not see (a car on its own lane, from the user's demand).
-        let seen: Vec<CarId> = visible.iter().map(|c| c.id).collect();
+        // Whatever they command, the safety filters make the ego's input and
+        // the traffic's overrides safe.
+        let world = StepWorld {
+            ego: view.ego,
+            ego_length_m: setup.ego_length_m,
+            ego_width_m: setup.ego_width_m,
+            cars: &self.cars,
+            visible,
+            dt_s: setup.step_s,
+        };
         let mut binding = binding;
         let input = input.map(|mut input| {
-            let kept = keep_behind_unseen_car_ahead(
-                &view.ego,
-                setup.ego_length_m,
-                setup.ego_width_m,
-                &self.cars,
-                &seen,
-                input.accel_mps2,
-            );
-            if kept != input.accel_mps2 {
-                binding = Some(UNSEEN_CAR_AHEAD);
-            }
-            input.accel_mps2 = kept;
+            let (accel, bound) = self.filters.ego_accel(&world, input.accel_mps2);
+            binding = bound.or(binding);
+            input.accel_mps2 = accel;
             input
         });
-        let decided = self
+        let mut decided = self
             .traffic
             .control(&view.ego, setup.ego_length_m, setup.ego_width_m, visible, setup.step_s);
+        self.filters.traffic(&world, &mut decided);
         self.rear = decided.rear.map(|r| (r.car, r.mode));
         self.observer.on_decision(&DecisionRecord {
             time_s: view.time_s,
@@ -366,7 +371,12 @@ impl<'a, 'd> Episode<'a, 'd> {
 
     /// Actuate: integrate a Rust-driven ego over the step (on its approach in
     /// world coordinates) and hand the simulator its placement and the traffic overrides.
-    fn actuate(&mut self, input: Option<BicycleInput>, decided: TrafficStep) -> Result<Option<EgoPlacement>, SimError> {
+    fn actuate(
+        &mut self,
+        input: Option<BicycleInput>,
+        decided: TrafficStep,
+        visible: &[CarState],
+    ) -> Result<Option<EgoPlacement>, SimError> {
         let setup = self.setup;
         let on_approach = self.on_approach;
         let placement = input.map(|input| {
@@ -419,12 +429,14 @@ impl<'a, 'd> Episode<'a, 'd> {
             car_releases: decided.releases,
             car_speeds,
             insertions,
-            lane_holds: cars_to_hold(
-                &EpisodeSetup::ego_state(&self.ego),
-                setup.ego_length_m,
-                setup.ego_width_m,
-                &self.cars,
-            ),
+            lane_holds: self.filters.lane_holds(&StepWorld {
+                ego: EpisodeSetup::ego_state(&self.ego),
+                ego_length_m: setup.ego_length_m,
+                ego_width_m: setup.ego_width_m,
+                cars: &self.cars,
+                visible,
+                dt_s: setup.step_s,
+            }),
             annotations,
         })?;
         Ok(placement)
@@ -450,6 +462,7 @@ impl<'a, 'd> Episode<'a, 'd> {
             if let Some(kind) = c.kind.as_ref().filter(|_| !self.met.contains(&c.id)) {
                 self.met.insert(c.id);
                 self.traffic.meet(c.id, kind);
+                self.filters.meet(c.id, kind);
                 self.metrics.meet(c.id, kind.idm);
             }
         }
@@ -633,10 +646,11 @@ pub fn run_episode(
     sim: &mut dyn Simulator,
     driver: EgoDriver,
     traffic: &mut dyn TrafficModel,
+    filters: &mut SafetyFilters,
     setup: &EpisodeSetup,
     observer: &mut dyn StepObserver,
 ) -> Result<EpisodeResult, SimError> {
-    Episode::start(sim, driver, traffic, setup, observer)?.run()
+    Episode::start(sim, driver, traffic, filters, setup, observer)?.run()
 }
 
 #[cfg(test)]
@@ -652,7 +666,15 @@ mod tests {
         policy: &mut dyn EgoPolicy,
         observer: &mut dyn StepObserver,
     ) -> EpisodeResult {
-        run_episode(sim, EgoDriver::Rust(policy), &mut (), setup, observer).unwrap_or_else(|e| panic!("{e}"))
+        run_episode(
+            sim,
+            EgoDriver::Rust(policy),
+            &mut (),
+            &mut SafetyFilters::new(None),
+            setup,
+            observer,
+        )
+        .unwrap_or_else(|e| panic!("{e}"))
     }
 
     /// An ego on an on-ramp (`ego.route`) follows it to the zone; its policy
@@ -1053,12 +1075,28 @@ mod tests {
     fn a_simulator_driven_ego_is_read_back_from_the_simulator() {
         let s = setup(150.0, 60.0);
         let mut sim = FakeSimulator::new(&s, vec![]);
-        let r = run_episode(&mut sim, EgoDriver::Simulator, &mut (), &s, &mut ()).unwrap_or_else(|e| panic!("{e}"));
+        let r = run_episode(
+            &mut sim,
+            EgoDriver::Simulator,
+            &mut (),
+            &mut SafetyFilters::new(None),
+            &s,
+            &mut (),
+        )
+        .unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(r.outcome, Outcome::Collision, "it drove on into the end of its lane");
         assert!(sim.received.iter().all(|c| c.ego.is_none()), "Rust never places it");
         let mut lost = FakeSimulator::new(&s, vec![]);
         lost.ego = None;
-        assert!(run_episode(&mut lost, EgoDriver::Simulator, &mut (), &s, &mut ()).is_err());
+        assert!(run_episode(
+            &mut lost,
+            EgoDriver::Simulator,
+            &mut (),
+            &mut SafetyFilters::new(None),
+            &s,
+            &mut ()
+        )
+        .is_err());
     }
 
     #[test]

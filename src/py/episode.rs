@@ -14,7 +14,7 @@ use crate::planner::open_road::with_open_road;
 use crate::policy::EgoPolicy;
 use crate::report::episode_outputs::{run_episode_with_files, EpisodeFiles};
 use crate::report::row::{header_line, EpisodeRow};
-use crate::runner::{make_planned_traffic, run_planned, EpisodePlan, RunOptions};
+use crate::runner::{make_planned_filters, make_planned_traffic, run_planned, EpisodePlan, RunOptions};
 use crate::scenario::Scenario;
 use crate::vehicle::bicycle::BicycleInput;
 use crate::world::{CarState, EgoState, WorldView};
@@ -204,6 +204,7 @@ fn episode_thread(
     let ran = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
         let plan = EpisodePlan::new(&sc, seed);
         let mut traffic = make_planned_traffic(&sc, &plan);
+        let filters = make_planned_filters(&sc, &plan);
         let mut policy = ChannelPolicy {
             to_python,
             from_python,
@@ -215,6 +216,7 @@ fn episode_thread(
             &RunOptions::default(),
             EgoDriver::Rust(&mut policy),
             traffic.as_mut(),
+            filters,
             &mut (),
         )
     }));

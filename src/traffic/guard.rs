@@ -1,16 +1,15 @@
 //! The co-simulation safety invariant: no car that SUMO drives moves into the
 //! ego's body. SUMO does not see an ego that straddles the marking (it puts the
 //! ego in the target lane only once its front point is over), so after the
-//! traffic model has decided, [`Guarded`] takes the nearest target-lane car
+//! traffic model has decided, the [`Guard`] takes the nearest target-lane car
 //! behind the ego whose path the ego's box reaches into (or comes within
 //! [`IN_PATH_MARGIN_M`] of) under Rust's control, whoever it is and whatever the
 //! model decided for it: it keeps IDM's distance behind the ego. Once the ego
 //! is clear of its path the car settles on its own IDM from Rust and then goes
 //! back to SUMO, like a former rear car.
 
-use super::rear_car::{ego_reach_towards_target_m, settle_or_release, settling_accel_mps2, TrafficModel, TrafficStep};
+use super::rear_car::{ego_reach_towards_target_m, settle_or_release, settling_accel_mps2, TrafficStep};
 use super::threshold::ThresholdParams;
-use super::CarKind;
 use crate::geom::contact::in_path;
 use crate::vehicle::idm::{self, EgoAhead, IdmParams, Leader};
 use crate::world::{CarId, CarState, EgoState};
@@ -82,22 +81,22 @@ fn guard_accel_mps2(
         .max(stop.max(-max_decel_mps2))
 }
 
-/// A traffic model with the safety guard applied after it.
+/// The safety guard, applied to each step's traffic overrides after the
+/// traffic model has decided (`episode::safety` runs it as one of the step's
+/// safety filters).
 #[derive(Debug, Clone)]
-pub struct Guarded<M> {
-    inner: M,
+pub struct Guard {
     params: ThresholdParams,
     own_idm: BTreeMap<CarId, IdmParams>,
     guarded: Option<CarId>,
     handing_back: BTreeSet<CarId>,
 }
 
-impl<M: TrafficModel> Guarded<M> {
-    /// `inner` guarded; `own_idm` gives each car's IDM (default IDM for others),
+impl Guard {
+    /// A guard; `own_idm` gives each car's IDM (default IDM for others),
     /// `params` the yield gap and hand-back threshold.
-    pub fn new(inner: M, params: ThresholdParams, own_idm: BTreeMap<CarId, IdmParams>) -> Self {
+    pub fn new(params: ThresholdParams, own_idm: BTreeMap<CarId, IdmParams>) -> Self {
         Self {
-            inner,
             params,
             own_idm,
             guarded: None,
@@ -105,9 +104,25 @@ impl<M: TrafficModel> Guarded<M> {
         }
     }
 
-    /// The model inside.
-    pub fn inner(&self) -> &M {
-        &self.inner
+    /// Learns a car's own IDM as the simulator has it, unless one is known already.
+    pub fn meet(&mut self, car: CarId, idm: IdmParams) {
+        self.own_idm.entry(car).or_insert(idm);
+    }
+
+    /// `step`, the traffic model's overrides for the cars `cars` (sorted by
+    /// `s`), made safe: the threatened car kept behind the ego, the cars let
+    /// go settled and handed back.
+    pub fn apply(
+        &mut self,
+        ego: &EgoState,
+        ego_length_m: f64,
+        ego_width_m: f64,
+        cars: &[CarState],
+        dt_s: f64,
+        step: &mut TrafficStep,
+    ) {
+        self.guard(ego, ego_length_m, ego_width_m, cars, dt_s, step);
+        self.hand_back(cars, dt_s, step);
     }
 
     fn own(&self, car: CarId) -> IdmParams {
@@ -189,31 +204,32 @@ impl<M: TrafficModel> Guarded<M> {
     }
 }
 
-impl<M: TrafficModel> TrafficModel for Guarded<M> {
-    fn meet(&mut self, car: CarId, kind: &CarKind) {
-        self.own_idm.entry(car).or_insert(kind.idm);
-        self.inner.meet(car, kind);
-    }
-
-    fn control(
-        &mut self,
-        ego: &EgoState,
-        ego_length_m: f64,
-        ego_width_m: f64,
-        cars: &[CarState],
-        dt_s: f64,
-    ) -> TrafficStep {
-        let mut step = self.inner.control(ego, ego_length_m, ego_width_m, cars, dt_s);
-        self.guard(ego, ego_length_m, ego_width_m, cars, dt_s, &mut step);
-        self.hand_back(cars, dt_s, &mut step);
-        step
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::test_support::car_at as car;
+    use crate::traffic::rear_car::TrafficModel;
+
+    /// `inner` with the guard applied after it, as an episode applies it.
+    struct Guarded<M> {
+        inner: M,
+        guard: Guard,
+    }
+
+    impl<M: TrafficModel> Guarded<M> {
+        fn new(inner: M, params: ThresholdParams, own_idm: BTreeMap<CarId, IdmParams>) -> Self {
+            Self {
+                inner,
+                guard: Guard::new(params, own_idm),
+            }
+        }
+
+        fn control(&mut self, ego: &EgoState, l: f64, w: f64, cars: &[CarState], dt_s: f64) -> TrafficStep {
+            let mut step = self.inner.control(ego, l, w, cars, dt_s);
+            self.guard.apply(ego, l, w, cars, dt_s, &mut step);
+            step
+        }
+    }
 
     #[test]
     fn a_car_met_in_the_simulator_is_guarded_with_its_own_idm_unless_it_has_one() {
@@ -221,18 +237,14 @@ mod tests {
             desired_speed_mps: 7.0,
             ..IdmParams::default()
         };
-        let mut g = Guarded::new((), ThresholdParams::default(), BTreeMap::from([(CarId(1), queue_idm)]));
+        let mut g = Guard::new(ThresholdParams::default(), BTreeMap::from([(CarId(1), queue_idm)]));
         let truck = IdmParams {
             desired_speed_mps: 5.5,
             time_headway_s: 0.8,
             ..IdmParams::default()
         };
-        let kind = CarKind {
-            idm: truck,
-            vtype: Some("truck".into()),
-        };
-        g.meet(CarId(1), &kind);
-        g.meet(CarId(9), &kind);
+        g.meet(CarId(1), truck);
+        g.meet(CarId(9), truck);
         assert_eq!(g.own(CarId(1)), queue_idm, "the queue's own IDM stays");
         assert_eq!(g.own(CarId(9)), truck, "a route file's car drives its SUMO type");
         assert_eq!(g.own(CarId(5)), IdmParams::default(), "an unknown car: the default");
