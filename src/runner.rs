@@ -338,6 +338,21 @@ pub fn run_in_sumo(
     )
 }
 
+/// What the episode `plan` of `scenario` needs before its first tick: SUMO
+/// started on its route file, and its setup.
+pub(crate) fn start_planned(
+    scenario: &Scenario,
+    plan: EpisodePlan,
+    opts: &RunOptions,
+) -> Result<(LibsumoSimulator, EpisodeSetup), SimError> {
+    let sim = start_sumo(scenario, plan.seed, opts, &plan.routes)?;
+    let setup = EpisodeSetup {
+        feed: plan.feed,
+        ..EpisodeSetup::from_scenario(scenario)
+    };
+    Ok((sim, setup))
+}
+
 /// Runs the episode `plan` of `scenario`, the ego driven by `driver`.
 pub fn run_planned(
     scenario: &Scenario,
@@ -345,17 +360,13 @@ pub fn run_planned(
     opts: &RunOptions,
     driver: EgoDriver,
     traffic: &mut dyn TrafficModel,
-    mut filters: SafetyFilters,
+    filters: SafetyFilters,
     observer: &mut dyn StepObserver,
 ) -> Result<EpisodeReport, SimError> {
     let started = Instant::now();
     let seed = plan.seed;
-    let mut sim = start_sumo(scenario, seed, opts, &plan.routes)?;
-    let setup = EpisodeSetup {
-        feed: plan.feed,
-        ..EpisodeSetup::from_scenario(scenario)
-    };
-    let result = run_episode(&mut sim, driver, traffic, &mut filters, &setup, observer)?;
+    let (mut sim, setup) = start_planned(scenario, plan, opts)?;
+    let result = run_episode(&mut sim, driver, traffic, filters, &setup, observer)?;
     if opts.gui.is_some() {
         let text = match result.merge_time_s {
             Some(t) => format!("{} in {t:.1} s", result.outcome),

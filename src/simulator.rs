@@ -225,4 +225,30 @@ pub trait Simulator {
     fn wants_annotations(&self) -> bool {
         false
     }
+    /// Ends the simulation, flushing its outputs; it takes no commands after.
+    fn end(&mut self) -> Result<(), SimError> {
+        Ok(())
+    }
+}
+
+/// A simulator borrowed is a simulator (an episode may hold either).
+impl<S: Simulator + ?Sized> Simulator for &mut S {
+    fn observe(&mut self) -> Result<WorldSnapshot, SimError> {
+        (**self).observe()
+    }
+    fn apply(&mut self, commands: &Commands) -> Result<(), SimError> {
+        (**self).apply(commands)
+    }
+    fn step(&mut self) -> Result<(), SimError> {
+        (**self).step()
+    }
+    fn car(&mut self, id: CarId) -> Result<Option<CarSnapshot>, SimError> {
+        (**self).car(id)
+    }
+    fn wants_annotations(&self) -> bool {
+        (**self).wants_annotations()
+    }
+    fn end(&mut self) -> Result<(), SimError> {
+        (**self).end()
+    }
 }

@@ -46,6 +46,7 @@ use crate::traffic::threshold::Mode;
 use crate::vehicle::bicycle::{BicycleInput, BicycleState};
 use crate::world::{CarId, CarState, WorldView};
 use std::collections::BTreeSet;
+use std::rc::Rc;
 use std::time::{Duration, Instant};
 
 /// The binding limit of a step on which the approach follower drives the ego.
@@ -120,7 +121,15 @@ pub struct EpisodeResult {
 pub enum EgoDriver<'a> {
     /// A Rust policy; the ego is integrated in Rust and placed into the simulator.
     Rust(&'a mut dyn EgoPolicy),
+    /// The same, the policy owned by the episode.
+    Owned(Box<dyn EgoPolicy + 'a>),
     /// The simulator's own models; Rust only observes the ego.
+    Simulator,
+}
+
+/// Who drives the ego, as the episode holds it.
+enum Driver<'a> {
+    Rust(Box<dyn EgoPolicy + 'a>),
     Simulator,
 }
 
@@ -141,13 +150,13 @@ fn lost_ego() -> SimError {
 }
 
 /// An episode in progress: the simulator, who drives, and what has been seen so far.
-pub struct Episode<'a, 'd> {
-    sim: &'a mut dyn Simulator,
-    driver: EgoDriver<'d>,
-    traffic: &'a mut dyn TrafficModel,
-    filters: &'a mut SafetyFilters,
-    setup: &'a EpisodeSetup,
-    observer: &'a mut dyn StepObserver,
+pub struct Episode<'a> {
+    sim: Box<dyn Simulator + 'a>,
+    driver: Driver<'a>,
+    traffic: Box<dyn TrafficModel + 'a>,
+    filters: SafetyFilters,
+    setup: Rc<EpisodeSetup>,
+    observer: Box<dyn StepObserver + 'a>,
     /// The ego now (road frame as a Cartesian frame: x = s, y = d).
     ego: BicycleState,
     /// The simulator's world now, and its cars in the road frame sorted by `s`.
@@ -186,23 +195,36 @@ pub struct Episode<'a, 'd> {
     approach_max_dev_m: Option<f64>,
 }
 
-impl<'a, 'd> Episode<'a, 'd> {
-    /// Observes the simulator's first world and gets ready to tick.
-    pub fn start(
-        sim: &'a mut dyn Simulator,
+impl<'a> Episode<'a> {
+    /// Observes the simulator's first world and gets ready to tick. Each part
+    /// may be owned or borrowed (`&mut` of a simulator, policy, traffic model
+    /// or observer is one too).
+    pub fn start<'d: 'a>(
+        mut sim: Box<dyn Simulator + 'a>,
         driver: EgoDriver<'d>,
-        traffic: &'a mut dyn TrafficModel,
-        filters: &'a mut SafetyFilters,
-        setup: &'a EpisodeSetup,
-        observer: &'a mut dyn StepObserver,
+        traffic: Box<dyn TrafficModel + 'a>,
+        filters: SafetyFilters,
+        setup: Rc<EpisodeSetup>,
+        observer: Box<dyn StepObserver + 'a>,
     ) -> Result<Self, SimError> {
         let snapshot = sim.observe()?;
         let cars = setup.cars_in_road_frame(&snapshot);
-        let ego = match driver {
-            EgoDriver::Rust(_) => setup.ego_start,
-            EgoDriver::Simulator => setup.ego_from_snapshot(&snapshot).ok_or_else(lost_ego)?,
+        let rust_driven = !matches!(driver, EgoDriver::Simulator);
+        let ego = if rust_driven {
+            setup.ego_start
+        } else {
+            setup.ego_from_snapshot(&snapshot).ok_or_else(lost_ego)?
         };
-        let rust_driven = matches!(driver, EgoDriver::Rust(_));
+        let driver = match driver {
+            EgoDriver::Rust(policy) => Driver::Rust(Box::new(policy)),
+            EgoDriver::Owned(policy) => Driver::Rust(policy),
+            EgoDriver::Simulator => Driver::Simulator,
+        };
+        let max_steps = (setup.timeout_s / setup.step_s).round() as u64;
+        let feed = setup.feed.clone();
+        let approach_along_m = setup.approach_start_m();
+        // Only an ego Rust drives follows the approach (SUMO drives its own ego's route).
+        let approach_max_dev_m = setup.approach.as_ref().filter(|_| rust_driven).map(|_| 0.0);
         let mut episode = Self {
             sim,
             driver,
@@ -215,22 +237,21 @@ impl<'a, 'd> Episode<'a, 'd> {
             cars,
             visible: Vec::new(),
             steps: 0,
-            max_steps: (setup.timeout_s / setup.step_s).round() as u64,
+            max_steps,
             min_distance_m: f64::INFINITY,
             sim_pairs: BTreeSet::new(),
             stall_steps: (0, 0),
             stand_steps: (0, 0),
             timings: StepTimings::default(),
-            feed: setup.feed.clone(),
+            feed,
             met: BTreeSet::new(),
             rear: None,
             metrics: MetricsAccumulator::new(),
-            approach_along_m: setup.approach_start_m(),
+            approach_along_m,
             approach_world: None,
             on_approach: false,
             approach_turn_rad: None,
-            // Only an ego Rust drives follows the approach (SUMO drives its own ego's route).
-            approach_max_dev_m: setup.approach.as_ref().filter(|_| rust_driven).map(|_| 0.0),
+            approach_max_dev_m,
         };
         episode.meet_new_cars();
         episode.visible = episode.sense();
@@ -278,6 +299,35 @@ impl<'a, 'd> Episode<'a, 'd> {
         )
     }
 
+    /// The world the policy is handed at the next tick: the ego now and the
+    /// target-lane cars it sees, sorted by `s`.
+    pub fn upcoming_view(&self) -> WorldView<'_> {
+        self.view_of(&self.visible)
+    }
+
+    /// Whether the next tick hands the world to the policy (not when the
+    /// simulator drives the ego, nor while the ego follows its approach).
+    pub fn policy_acts_next(&self) -> bool {
+        matches!(self.driver, Driver::Rust(_)) && !self.setup.approaching(&self.ego, self.approach_along_m)
+    }
+
+    /// Ends the simulation (its outputs flushed).
+    pub fn end(mut self) -> Result<(), SimError> {
+        self.sim.end()
+    }
+
+    /// The policy's view of the world now with `visible` the cars it sees.
+    fn view_of<'v>(&self, visible: &'v [CarState]) -> WorldView<'v> {
+        WorldView {
+            time_s: self.steps as f64 * self.setup.step_s,
+            ego: EpisodeSetup::ego_state(&self.ego),
+            ego_length_m: self.setup.ego_length_m,
+            ego_width_m: self.setup.ego_width_m,
+            cars: visible,
+            road: self.setup.road,
+        }
+    }
+
     /// Sense: the target-lane cars within the ego's sensing range.
     fn sense(&self) -> Vec<CarState> {
         self.setup.sensed(self.ego.x_m, &self.cars)
@@ -286,23 +336,17 @@ impl<'a, 'd> Episode<'a, 'd> {
     /// Decide: the policy's inputs (none when the simulator drives the ego) and
     /// the traffic model's overrides, from the world now; the observer hears them.
     fn decide(&mut self, visible: &[CarState]) -> (Option<BicycleInput>, TrafficStep) {
-        let setup = self.setup;
-        let view = WorldView {
-            time_s: self.steps as f64 * setup.step_s,
-            ego: EpisodeSetup::ego_state(&self.ego),
-            ego_length_m: setup.ego_length_m,
-            ego_width_m: setup.ego_width_m,
-            cars: visible,
-            road: setup.road,
-        };
+        let setup = Rc::clone(&self.setup);
+        let setup = &*setup;
+        let view = self.view_of(visible);
         self.on_approach =
-            matches!(self.driver, EgoDriver::Rust(_)) && setup.approaching(&self.ego, self.approach_along_m);
+            matches!(self.driver, Driver::Rust(_)) && setup.approaching(&self.ego, self.approach_along_m);
         let (input, binding) = match &mut self.driver {
-            EgoDriver::Rust(_) if self.on_approach => {
+            Driver::Rust(_) if self.on_approach => {
                 let world = *self.approach_world.get_or_insert_with(|| setup.world_state(&self.ego));
                 (self.approach_input(&world), Some(APPROACH))
             }
-            EgoDriver::Rust(policy) => {
+            Driver::Rust(policy) => {
                 let started = Instant::now();
                 let input = policy.act(&view);
                 if policy.replanned() {
@@ -310,7 +354,7 @@ impl<'a, 'd> Episode<'a, 'd> {
                 }
                 (Some(input), policy.binding_limit())
             }
-            EgoDriver::Simulator => (None, None),
+            Driver::Simulator => (None, None),
         };
         // Whatever they command, the safety filters make the ego's input and
         // the traffic's overrides safe.
@@ -347,7 +391,8 @@ impl<'a, 'd> Episode<'a, 'd> {
     /// The approach follower's input for the ego at `world` (world
     /// coordinates): its path at its speed law, behind any car ahead on it.
     fn approach_input(&self, world: &BicycleState) -> Option<BicycleInput> {
-        let setup = self.setup;
+        let setup = Rc::clone(&self.setup);
+        let setup = &*setup;
         let a = setup.approach.as_ref()?;
         let along = self.approach_along_m;
         let gains = crate::vehicle::tracking::TrackingGains::default();
@@ -377,7 +422,8 @@ impl<'a, 'd> Episode<'a, 'd> {
         decided: TrafficStep,
         visible: &[CarState],
     ) -> Result<Option<EgoPlacement>, SimError> {
-        let setup = self.setup;
+        let setup = Rc::clone(&self.setup);
+        let setup = &*setup;
         let on_approach = self.on_approach;
         let placement = input.map(|input| {
             let pose = match self.approach_world.as_mut().filter(|_| on_approach) {
@@ -410,8 +456,8 @@ impl<'a, 'd> Episode<'a, 'd> {
                 rear: decided.rear.map(|r| (r.car, r.mode)),
                 handing_back: decided.handing_back,
                 plan: match &self.driver {
-                    EgoDriver::Rust(policy) => policy.status(),
-                    EgoDriver::Simulator => None,
+                    Driver::Rust(policy) => policy.status(),
+                    Driver::Simulator => None,
                 },
             }
         } else {
@@ -481,7 +527,8 @@ impl<'a, 'd> Episode<'a, 'd> {
 
     /// Judge the new world; tally distances and the simulator's collisions; the observer hears the step.
     fn judge_step(&mut self, placement: Option<EgoPlacement>) -> Verdict {
-        let setup = self.setup;
+        let setup = Rc::clone(&self.setup);
+        let setup = &*setup;
         self.cars = setup.cars_in_road_frame(&self.snapshot);
         let e = &self.ego;
         let body = EgoBody::new(e.x_m, e.y_m, e.heading_rad, setup.ego_length_m, setup.ego_width_m);
@@ -489,8 +536,8 @@ impl<'a, 'd> Episode<'a, 'd> {
         // SUMO stops an ego it drives at its lane's end, which the road frame
         // may place a little beyond: that is no contact with the end.
         let lane_end = match self.driver {
-            EgoDriver::Rust(_) => setup.road.ego_lane_end_s_m,
-            EgoDriver::Simulator => setup.road.ego_lane_end_s_m + SUMO_LANE_END_TOLERANCE_M,
+            Driver::Rust(_) => setup.road.ego_lane_end_s_m,
+            Driver::Simulator => setup.road.ego_lane_end_s_m + SUMO_LANE_END_TOLERANCE_M,
         };
         let mut verdict = judge(&body, &self.cars, &headings, lane_end);
         verdict.off_road = self.track_approach(&body);
@@ -546,7 +593,7 @@ impl<'a, 'd> Episode<'a, 'd> {
                 y_m: w.y_m,
                 heading_rad: w.heading_rad,
             }),
-            (None, EgoDriver::Simulator, Some(p)) => Some(p),
+            (None, Driver::Simulator, Some(p)) => Some(p),
             _ => None,
         }
     }
@@ -554,7 +601,8 @@ impl<'a, 'd> Episode<'a, 'd> {
     /// Contact and the smallest distance between the ego at `pose` and every
     /// car, in world coordinates (no lane end: the ego is on its approach).
     fn world_verdict(&self, pose: &crate::simulator::Pose) -> Verdict {
-        let setup = self.setup;
+        let setup = Rc::clone(&self.setup);
+        let setup = &*setup;
         let body = EgoBody::new(
             pose.x_m,
             pose.y_m,
@@ -584,7 +632,8 @@ impl<'a, 'd> Episode<'a, 'd> {
     /// distance from it while the ego is before the zone); whether its body
     /// has left the lanes it may use.
     fn track_approach(&mut self, body: &EgoBody) -> bool {
-        let (e, setup) = (&self.ego, self.setup);
+        let setup = Rc::clone(&self.setup);
+        let (e, setup) = (&self.ego, &*setup);
         let reach = setup.ego_length_m;
         // The ego in world coordinates as driven (the road frame distorts far
         // from a curved road), else from its road-frame state.
@@ -616,11 +665,12 @@ impl<'a, 'd> Episode<'a, 'd> {
     /// [`EpisodeResult::straddle_stall_s`] and [`EpisodeResult::straddle_stand_s`]).
     fn count_stall(&mut self, body: &EgoBody) {
         let falling_back = match &self.driver {
-            EgoDriver::Rust(policy) => policy.falling_back(),
-            EgoDriver::Simulator => true,
+            Driver::Rust(policy) => policy.falling_back(),
+            Driver::Simulator => true,
         };
         let standing_across = self.ego.speed_mps < STALL_SPEED_MPS && body.straddles_marking();
-        let (e, setup) = (&self.ego, self.setup);
+        let setup = Rc::clone(&self.setup);
+        let (e, setup) = (&self.ego, &*setup);
         let reach = reach_d_m(e.y_m, e.heading_rad, setup.ego_length_m, setup.ego_width_m);
         let in_their_path = in_path(reach, setup.road.target_lane_d_m, setup.ego_width_m);
         extend_run(&mut self.stand_steps, standing_across && in_their_path);
@@ -646,11 +696,20 @@ pub fn run_episode(
     sim: &mut dyn Simulator,
     driver: EgoDriver,
     traffic: &mut dyn TrafficModel,
-    filters: &mut SafetyFilters,
+    filters: SafetyFilters,
     setup: &EpisodeSetup,
     observer: &mut dyn StepObserver,
 ) -> Result<EpisodeResult, SimError> {
-    Episode::start(sim, driver, traffic, filters, setup, observer)?.run()
+    let setup = Rc::new(setup.clone());
+    Episode::start(
+        Box::new(sim),
+        driver,
+        Box::new(traffic),
+        filters,
+        setup,
+        Box::new(observer),
+    )?
+    .run()
 }
 
 #[cfg(test)]
@@ -670,7 +729,7 @@ mod tests {
             sim,
             EgoDriver::Rust(policy),
             &mut (),
-            &mut SafetyFilters::new(None),
+            SafetyFilters::new(None),
             setup,
             observer,
         )
@@ -1079,7 +1138,7 @@ mod tests {
             &mut sim,
             EgoDriver::Simulator,
             &mut (),
-            &mut SafetyFilters::new(None),
+            SafetyFilters::new(None),
             &s,
             &mut (),
         )
@@ -1092,7 +1151,7 @@ mod tests {
             &mut lost,
             EgoDriver::Simulator,
             &mut (),
-            &mut SafetyFilters::new(None),
+            SafetyFilters::new(None),
             &s,
             &mut ()
         )

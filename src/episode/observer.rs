@@ -49,6 +49,16 @@ pub trait StepObserver {
 
 impl StepObserver for () {}
 
+/// An observer borrowed is an observer (an episode may hold either).
+impl<O: StepObserver + ?Sized> StepObserver for &mut O {
+    fn on_decision(&mut self, record: &DecisionRecord) {
+        (**self).on_decision(record)
+    }
+    fn on_step(&mut self, record: &StepRecord) {
+        (**self).on_step(record)
+    }
+}
+
 /// An observer of steps made of a closure.
 pub struct FnObserver<F: FnMut(&StepRecord)>(pub F);
 

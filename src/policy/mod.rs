@@ -44,6 +44,25 @@ pub trait EgoPolicy {
     }
 }
 
+/// A policy borrowed is a policy (an episode may hold either).
+impl<P: EgoPolicy + ?Sized> EgoPolicy for &mut P {
+    fn act(&mut self, view: &WorldView) -> BicycleInput {
+        (**self).act(view)
+    }
+    fn status(&self) -> Option<PolicyStatus> {
+        (**self).status()
+    }
+    fn replanned(&self) -> bool {
+        (**self).replanned()
+    }
+    fn binding_limit(&self) -> Option<&'static str> {
+        (**self).binding_limit()
+    }
+    fn falling_back(&self) -> bool {
+        (**self).falling_back()
+    }
+}
+
 /// A policy made of a closure: scripted ego motions for tests and tools.
 pub struct Scripted<F: FnMut(&WorldView) -> BicycleInput>(pub F);
 

@@ -1,31 +1,34 @@
 //! `densemerge.run` (one episode, its CSV row as a dict) and `_Episode`: an
 //! episode in SUMO whose ego is driven from Python one step at a time (the
-//! Gymnasium environment's engine). The episode runs densemerge's own loop on
-//! a thread of its own; at each step its policy hands the view to Python and
-//! waits for the command.
+//! Gymnasium environment's engine). `_Episode` holds densemerge's own
+//! [`Episode`] and steps its `tick` with Python's command as the policy's.
 
 use super::scenario::PyScenario;
 use super::values::{PyCar, PyEgo};
 use super::{from_json, panic_err, to_py_err, SimulationError};
 use crate::bad_input::sim_error_in;
-use crate::episode::{EgoDriver, EpisodeSetup};
+use crate::episode::{EgoDriver, Episode, EpisodeSetup};
 use crate::planner::intentions::{command, nearest_gap, Controller, EgoModel};
 use crate::planner::open_road::with_open_road;
 use crate::policy::EgoPolicy;
 use crate::report::episode_outputs::{run_episode_with_files, EpisodeFiles};
 use crate::report::row::{header_line, EpisodeRow};
-use crate::runner::{make_planned_filters, make_planned_traffic, run_planned, EpisodePlan, RunOptions};
+use crate::runner::{
+    make_planned_filters, make_planned_traffic, start_planned, EpisodePlan, EpisodeReport, RunOptions,
+};
 use crate::scenario::Scenario;
 use crate::vehicle::bicycle::BicycleInput;
 use crate::world::{CarState, EgoState, WorldView};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use std::cell::Cell;
 use std::path::PathBuf;
+use std::rc::Rc;
 use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::mpsc::{channel, Receiver, Sender};
+use std::time::Instant;
 
-/// Stepped episodes (`_Episode`) whose thread still holds this process's SUMO.
+/// Stepped episodes (`_Episode`) that still hold this process's SUMO.
 static OPEN_EPISODES: AtomicUsize = AtomicUsize::new(0);
 
 /// Counts an open stepped episode for as long as it lives.
@@ -128,166 +131,119 @@ pub fn run(
     row_dict(py, &row)
 }
 
-/// What the episode's thread tells Python.
-enum Event {
-    /// The policy's view of the world now; it waits for the command.
-    View {
-        time_s: f64,
-        ego: EgoState,
-        cars: Vec<CarState>,
-    },
-    /// The episode ended: its row, or why it failed.
-    Ended(Box<Result<EpisodeRow, String>>),
-}
+/// The policy of a stepped episode: the command Python gave for this step.
+struct PythonCommand(Rc<Cell<BicycleInput>>);
 
-/// The policy of a stepped episode: hands each view to Python and waits for
-/// the command. When Python has gone it brakes until the episode times out.
-struct ChannelPolicy {
-    to_python: Sender<Event>,
-    from_python: Receiver<BicycleInput>,
-    gone: bool,
-}
-
-impl EgoPolicy for ChannelPolicy {
-    fn act(&mut self, view: &WorldView) -> BicycleInput {
-        let brake = BicycleInput {
-            accel_mps2: -1e9,
-            steer_rad: 0.0,
-        };
-        if self.gone {
-            return brake;
-        }
-        let event = Event::View {
-            time_s: view.time_s,
-            ego: view.ego,
-            cars: view.cars.to_vec(),
-        };
-        match self
-            .to_python
-            .send(event)
-            .ok()
-            .and_then(|_| self.from_python.recv().ok())
-        {
-            Some(input) => input,
-            None => {
-                self.gone = true;
-                brake
-            }
-        }
+impl EgoPolicy for PythonCommand {
+    fn act(&mut self, _view: &WorldView) -> BicycleInput {
+        self.0.get()
     }
 }
 
 /// An episode in SUMO stepped from Python (used by `densemerge.gym.MergeEnv`).
-/// Only one SUMO runs per process: a second episode waits for the first to end
-/// or be closed.
+/// Only one SUMO runs per process: a second episode is refused until the
+/// first has ended or been closed.
 #[pyclass(name = "_Episode", module = "densemerge", unsendable)]
 pub struct PyEpisode {
     scenario: Scenario,
-    setup: EpisodeSetup,
-    commands: Option<Sender<BicycleInput>>,
-    events: Option<Receiver<Event>>,
-    thread: Option<std::thread::JoinHandle<()>>,
+    setup: Rc<EpisodeSetup>,
+    /// The episode while it runs (with the open-episode count it holds).
+    running: Option<(Episode<'static>, OpenEpisode)>,
+    /// Python's command for the next tick.
+    command: Rc<Cell<BicycleInput>>,
+    seed: u64,
+    sumo_version: String,
+    started: Instant,
     time_s: f64,
     ego: EgoState,
     cars: Vec<CarState>,
     ended: Option<EpisodeRow>,
 }
 
-fn episode_thread(
-    open: OpenEpisode,
-    sc: Scenario,
-    seed: u64,
-    to_python: Sender<Event>,
-    from_python: Receiver<BicycleInput>,
-) {
-    let last_word = to_python.clone();
-    let ran = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        let plan = EpisodePlan::new(&sc, seed);
-        let mut traffic = make_planned_traffic(&sc, &plan);
-        let filters = make_planned_filters(&sc, &plan);
-        let mut policy = ChannelPolicy {
-            to_python,
-            from_python,
-            gone: false,
-        };
-        run_planned(
-            &sc,
-            plan,
-            &RunOptions::default(),
-            EgoDriver::Rust(&mut policy),
-            traffic.as_mut(),
-            filters,
-            &mut (),
-        )
-    }));
-    let ended = match ran {
-        Ok(Ok(report)) => Ok(EpisodeRow::new(&sc, &report)),
-        Ok(Err(e)) => Err(format!("{:#}", sim_error_in(sc.file(), e))),
-        Err(_) => Err("the episode panicked (a bug: please report it)".to_string()),
-    };
-    drop(open);
-    let _ = last_word.send(Event::Ended(Box::new(ended)));
-}
-
 impl PyEpisode {
-    /// Waits (without the GIL) for the episode's next event and takes it in.
-    fn wait(&mut self, py: Python<'_>) -> PyResult<()> {
-        let events = self
-            .events
-            .take()
-            .ok_or_else(|| PyRuntimeError::new_err("the episode is closed"))?;
-        let (event, events) = py.detach(move || (events.recv(), events));
-        self.events = Some(events);
-        match event {
-            Ok(Event::View { time_s, ego, cars }) => {
-                self.time_s = time_s;
-                self.ego = ego;
-                self.cars = cars;
-                Ok(())
-            }
-            Ok(Event::Ended(ended)) => {
-                self.commands = None;
-                match *ended {
-                    Ok(row) => {
-                        self.ended = Some(row);
-                        Ok(())
-                    }
-                    Err(message) => Err(SimulationError::new_err(message)),
+    /// Ticks (with a tick's panic as a Python error) until the policy is to
+    /// act or the episode has ended; keeps the view it will act on, or the row.
+    fn advance(&mut self, first_tick: bool) -> PyResult<()> {
+        let Some((episode, _)) = self.running.as_mut() else {
+            return Err(PyRuntimeError::new_err("the episode is closed"));
+        };
+        let mut tick = first_tick;
+        let ended = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            while tick || !episode.policy_acts_next() {
+                tick = false;
+                if let Some(result) = episode.tick()? {
+                    return Ok(Some(result));
                 }
             }
-            Err(_) => Err(SimulationError::new_err("the episode's thread ended without a word")),
+            Ok(None)
+        }))
+        .map_err(|_| panic_err("the episode"))?;
+        let ended = ended.map_err(|e| self.sim_error(e))?;
+        let (episode, _) = self.running.as_ref().expect("running");
+        let view = episode.upcoming_view();
+        (self.time_s, self.ego, self.cars) = (view.time_s, view.ego, view.cars.to_vec());
+        if let Some(result) = ended {
+            let (episode, open) = self.running.take().expect("running");
+            episode.end().map_err(|e| self.sim_error(e))?;
+            drop(open);
+            let report = EpisodeReport {
+                result,
+                sumo_version: std::mem::take(&mut self.sumo_version),
+                seed: self.seed,
+                wall_s: self.started.elapsed().as_secs_f64(),
+            };
+            self.ended = Some(EpisodeRow::new(&self.scenario, &report));
         }
+        Ok(())
+    }
+
+    fn sim_error(&self, e: crate::simulator::SimError) -> PyErr {
+        SimulationError::new_err(format!("{:#}", sim_error_in(self.scenario.file(), e)))
     }
 }
 
 #[pymethods]
 impl PyEpisode {
-    /// Starts an episode of `scenario` under `seed` and waits for its first view.
+    /// Starts an episode of `scenario` under `seed` and runs it up to the
+    /// first step its policy drives (the end of an approach).
     #[new]
-    fn new(py: Python<'_>, scenario: &PyScenario, seed: u64) -> PyResult<Self> {
+    fn new(scenario: &PyScenario, seed: u64) -> PyResult<Self> {
         sumo_is_free("_Episode")?;
         let sc = scenario.inner.clone();
-        let (to_python, events) = channel();
-        let (commands, from_python) = channel();
-        let for_thread = sc.clone();
         let open = OpenEpisode::new();
-        let thread = std::thread::Builder::new()
-            .name("densemerge-episode".into())
-            .spawn(move || episode_thread(open, for_thread, seed, to_python, from_python))
-            .map_err(|e| PyRuntimeError::new_err(format!("cannot start the episode's thread: {e}")))?;
-        let setup = EpisodeSetup::from_scenario(&sc);
+        let started = Instant::now();
+        let err = |e| SimulationError::new_err(format!("{:#}", sim_error_in(sc.file(), e)));
+        let plan = EpisodePlan::new(&sc, seed);
+        let traffic = make_planned_traffic(&sc, &plan);
+        let filters = make_planned_filters(&sc, &plan);
+        let (sim, setup) = start_planned(&sc, plan, &RunOptions::default()).map_err(err)?;
+        let sumo_version = sim.sumo_version().to_string();
+        let setup = Rc::new(setup);
+        let command = Rc::new(Cell::new(BicycleInput::default()));
+        let policy = Box::new(PythonCommand(Rc::clone(&command)));
+        let episode = Episode::start(
+            Box::new(sim),
+            EgoDriver::Owned(policy),
+            traffic,
+            filters,
+            Rc::clone(&setup),
+            Box::new(()),
+        )
+        .map_err(err)?;
         let mut episode = Self {
             ego: EpisodeSetup::ego_state(&setup.ego_start),
             scenario: sc,
             setup,
-            commands: Some(commands),
-            events: Some(events),
-            thread: Some(thread),
+            running: Some((episode, open)),
+            command,
+            seed,
+            sumo_version,
+            started,
             time_s: 0.0,
             cars: Vec::new(),
             ended: None,
         };
-        episode.wait(py)?;
+        episode.advance(false)?;
         Ok(episode)
     }
 
@@ -317,7 +273,7 @@ impl PyEpisode {
     /// Drives the ego one step with acceleration `accel_mps2` (m/s²) and
     /// front-wheel angle `steer_rad` (rad), both clamped by the bicycle model.
     /// Returns whether the episode has ended.
-    fn step(&mut self, py: Python<'_>, accel_mps2: f64, steer_rad: f64) -> PyResult<bool> {
+    fn step(&mut self, accel_mps2: f64, steer_rad: f64) -> PyResult<bool> {
         if self.ended.is_some() {
             return Ok(true);
         }
@@ -326,14 +282,8 @@ impl PyEpisode {
                 "step: expected finite numbers, got accel_mps2={accel_mps2}, steer_rad={steer_rad}"
             )));
         }
-        let commands = self
-            .commands
-            .as_ref()
-            .ok_or_else(|| PyRuntimeError::new_err("the episode is closed"))?;
-        commands
-            .send(BicycleInput { accel_mps2, steer_rad })
-            .map_err(|_| SimulationError::new_err("the episode's thread has gone"))?;
-        self.wait(py)?;
+        self.command.set(BicycleInput { accel_mps2, steer_rad });
+        self.advance(true)?;
         Ok(self.ended.is_some())
     }
 
@@ -373,14 +323,11 @@ impl PyEpisode {
         Ok((input.accel_mps2, input.steer_rad))
     }
 
-    /// Ends the episode (the ego brakes out the rest of it without waiting for
-    /// Python) and waits for SUMO to close.
-    fn close(&mut self, py: Python<'_>) -> PyResult<()> {
-        self.commands = None;
-        self.events = None;
-        if let Some(thread) = self.thread.take() {
-            py.detach(move || thread.join())
-                .map_err(|_| panic_err("the episode's thread"))?;
+    /// Ends the episode where it is and closes SUMO (no row: it did not end).
+    fn close(&mut self) -> PyResult<()> {
+        if let Some((episode, open)) = self.running.take() {
+            episode.end().map_err(|e| self.sim_error(e))?;
+            drop(open);
         }
         Ok(())
     }

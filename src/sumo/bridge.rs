@@ -224,6 +224,10 @@ impl Simulator for LibsumoSimulator {
         self.view.is_some()
     }
 
+    fn end(&mut self) -> Result<(), SimError> {
+        self.shutdown()
+    }
+
     fn observe(&mut self) -> Result<WorldSnapshot, SimError> {
         let snapshot = self.observe_sumo()?;
         if self.view.is_some() {

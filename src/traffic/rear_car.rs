@@ -58,6 +58,23 @@ pub trait TrafficModel {
     fn meet(&mut self, _car: CarId, _kind: &CarKind) {}
 }
 
+/// A traffic model borrowed is a traffic model (an episode may hold either).
+impl<M: TrafficModel + ?Sized> TrafficModel for &mut M {
+    fn control(
+        &mut self,
+        ego: &EgoState,
+        ego_length_m: f64,
+        ego_width_m: f64,
+        cars: &[CarState],
+        dt_s: f64,
+    ) -> TrafficStep {
+        (**self).control(ego, ego_length_m, ego_width_m, cars, dt_s)
+    }
+    fn meet(&mut self, car: CarId, kind: &CarKind) {
+        (**self).meet(car, kind)
+    }
+}
+
 /// SUMO's IDM alone: no overrides.
 impl TrafficModel for () {
     fn control(&mut self, _: &EgoState, _: f64, _: f64, _: &[CarState], _: f64) -> TrafficStep {
