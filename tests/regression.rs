@@ -31,7 +31,11 @@ fn seed_16_a_blocking_car_does_not_ram_an_ego_already_in_its_path() {
 
 /// Planner at 2.4 m, seed 1003: an agent that neither yielded nor closed was
 /// probed for 35 s until the ego lane ran out. An unresponsive agent now loses
-/// belief, and the planner turns to another gap.
+/// belief, and the planner turns to another gap. The rule itself is guarded at
+/// the decision level (`planner::belief::tests::
+/// a_probe_deeper_back_than_the_threshold_still_counts_an_ignoring_car`,
+/// `observations_classify_yield_close_and_nothing`); this is the episode's
+/// safety check.
 #[test]
 fn seed_1003_an_unresponsive_agent_loses_belief_and_is_not_probed_for_ever() {
     let sc = common::with(&common::bundled("gap-2.4.toml"), |raw| {
@@ -42,15 +46,8 @@ fn seed_1003_an_unresponsive_agent_loses_belief_and_is_not_probed_for_ever() {
         .expect("runs")
         .result;
     assert_eq!(now.outcome, Outcome::Merged, "{now:?}");
-    let t_now = now.merge_time_s.expect("merge time");
-    // The behaviour before the fix: an agent that does nothing is never counted as not yielding.
-    let before = common::with(&sc, |raw| raw.planner.robustness.unresponsive_from_d_m = 10.0);
-    let old = run_scenario(&before, 1003, &RunOptions::default(), Box::new(()), &mut ())
-        .expect("runs")
-        .result;
-    let t_old = old.merge_time_s.unwrap_or(f64::INFINITY);
-    eprintln!("seed 1003: merged at {t_now} s, before the fix at {t_old} s");
-    assert!(t_now + 10.0 < t_old, "merged at {t_now} s, before the fix at {t_old} s");
+    assert_eq!((now.collisions_own, now.collisions_sim), (0, 0), "{now:?}");
+    assert!(now.straddle_stand_s <= 3.0, "stood across the marking: {now:?}");
 }
 
 /// SUMO's lane view: once the ego's front point is in the target lane SUMO has
@@ -166,27 +163,20 @@ fn slow_queue_1_mps_seeds_500_to_502_merge_at_2_4_and_4_8_m() {
     }
 }
 
-/// The slow queue again with the paper's 2 s horizon and a maintaining agent that
-/// ignores the ego in its path (`horizon_distance_m = 0`, `in_path_decel_mps2 = 0`):
-/// the distance horizon and the in-path prediction are what make it merge.
+/// The slow queue, 4.8 m, seeds 500–505: with the paper's 2 s horizon and a
+/// maintaining agent that ignores the ego in its path some of them timed out.
+/// The two rules are guarded at the decision level
+/// (`planner::game::tests::the_horizon_also_spans_a_distance_at_low_speed`,
+/// `planner::rollout::tests::a_car_with_the_ego_in_its_path_is_predicted_to_keep_behind_it`);
+/// this is the episodes' safety check.
 #[test]
-fn slow_queue_1_mps_without_the_distance_horizon_and_in_path_prediction_merges_less() {
+fn slow_queue_1_mps_4_8_m_seeds_500_to_505_all_merge_without_contact() {
     let sc = common::with(&common::bundled("gap-4.8.toml"), |raw| raw.traffic.speed_mps = 1.0);
-    let paper = common::with(&sc, |raw| {
-        raw.planner.robustness.horizon_distance_m = 0.0;
-        raw.planner.robustness.in_path_decel_mps2 = 0.0;
-    });
-    let merged = |sc: &densemerge::scenario::Scenario| {
-        (500..506)
-            .filter(|&seed| episode(sc, seed).outcome == Outcome::Merged)
-            .count()
-    };
-    let (now, before) = (merged(&sc), merged(&paper));
-    eprintln!("1 m/s, 4.8 m, seeds 500–505: merged {now} of 6, {before} without the two readings");
-    assert!(
-        now == 6 && before < now,
-        "merged {now} of 6, {before} without the two readings"
-    );
+    for seed in 500..506 {
+        let r = episode(&sc, seed);
+        assert_eq!(r.outcome, Outcome::Merged, "seed {seed}: {r:?}");
+        assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "seed {seed}: {r:?}");
+    }
 }
 
 /// Stop-and-go (`scenarios/stop-and-go.toml`): the queue really stops, and the
@@ -515,7 +505,8 @@ fn envelope_env2_paper_1_mps_2_4_m_depth_1_seed_40001_observes_the_car_beside_th
 /// beside, exactly the risk reward's scale then, so a few millimetres of drift
 /// cost it risk (0.96 against 1.0). With the scale below the probe's clearance
 /// (`risk_scale_m` 0.1) the ego probes, and a car that ignores the probe counts.
-/// Before (0.15): a timeout.
+/// Before (0.15): a timeout. The rule is guarded at the decision level
+/// (`planner::game::tests::waiting_at_the_probe_costs_no_risk_even_drifted_towards_the_car_beside`).
 #[test]
 fn envelope_env1_paper_2_mps_1_5_m_wave_depth_2_seed_80000_probes_instead_of_nudging_for_ever() {
     // Under the paper's observation rule, as when it was found: reading what a
@@ -528,9 +519,6 @@ fn envelope_env1_paper_2_mps_1_5_m_wave_depth_2_seed_80000_probes_instead_of_nud
     let r = episode(&sc, 80000);
     assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
     assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
-    let before = common::with(&sc, |raw| raw.planner.risk_scale_m = 0.15);
-    let old = episode(&before, 80000);
-    assert_eq!(old.outcome, Outcome::Timeout, "the old scale: {old:?}");
 }
 
 /// Envelope, network 2, paper thresholds, 2 m/s, 1.5 m gaps, stop-and-go, depth 2,
@@ -538,7 +526,9 @@ fn envelope_env1_paper_2_mps_1_5_m_wave_depth_2_seed_80000_probes_instead_of_nud
 /// rolling at 30 % of the gap's speed though it needed no more steering, so the
 /// queue passed it slowly and the car that yields came by too late. The roll now
 /// fades out within `roll_until_m` of the intention's offset. Before
-/// (`roll_until_m = 0`, the old behaviour): a timeout.
+/// (`roll_until_m = 0`, the old behaviour): merged 55 s later. The rule is
+/// guarded at the decision level (`planner::intentions::tests::
+/// waiting_for_a_gap_behind_the_ego_rolls_to_steer_and_stands_once_at_its_offset`).
 #[test]
 fn envelope_env2_paper_2_mps_1_5_m_wave_depth_2_seed_40002_waits_standing_at_its_probe() {
     // The envelope's 240 s: since what a car's leader explains is no response,
@@ -546,15 +536,7 @@ fn envelope_env2_paper_2_mps_1_5_m_wave_depth_2_seed_40002_waits_standing_at_its
     let sc = common::with(&envelope_wave("env2", 2.0, 1.5, 0.25, 2), |raw| raw.timeout_s = 240.0);
     let now = episode(&sc, 40002);
     assert_eq!(now.outcome, Outcome::Merged, "{now:?}");
-    let t_now = now.merge_time_s.expect("merge time");
-    let before = common::with(&sc, |raw| raw.planner.robustness.roll_until_m = 0.0);
-    let old = episode(&before, 40002);
-    let t_old = old.merge_time_s.unwrap_or(f64::INFINITY);
-    eprintln!("seed 40002: merged at {t_now} s, rolling all the way at {t_old} s");
-    assert!(
-        t_now + 20.0 < t_old,
-        "merged at {t_now} s, rolling all the way at {t_old} s"
-    );
+    assert_eq!((now.collisions_own, now.collisions_sim), (0, 0), "{now:?}");
 }
 
 /// Envelope, network 2, paper thresholds, 5 m/s, 1.5 m gaps, stop-and-go, depth 3,
@@ -695,20 +677,19 @@ fn envelope_env3_paper_2_mps_1_5_m_wave_seed_60000_merges_at_depth_3_and_waits_s
 /// first that yields came beside it 13 s before the timeout. With
 /// `steer_lookahead_min_m` = 4 m and `observe_following_as_neither` (a car
 /// following its leader through the wave is not read as yielding) it merges at
-/// 106 s; with either alone it times out. Not the defaults: they cost the depth
-/// ablation its significant depth-2 gain (`docs/readings.md`).
+/// 106 s; with either alone it timed out. Not the defaults: they cost the depth
+/// ablation its significant depth-2 gain (`docs/readings.md`). The two rules
+/// are guarded at the decision level (`planner::intentions::tests::
+/// at_low_speed_the_look_ahead_floor_sets_how_fast_the_ego_steers_to_its_offset`,
+/// `planner::belief::tests::observations_classify_yield_close_and_nothing`).
 #[test]
 fn envelope_env2_paper_1_mps_1_5_m_wave_depth_2_joint_seed_120002_merges_with_the_slow_traffic_options() {
     let sc = joint(&off(&envelope_wave("env2", 1.0, 1.5, 0.25, 2)));
-    let old = episode(&sc, 120002);
-    assert_eq!(old.outcome, Outcome::Timeout, "the default 6 m look-ahead: {old:?}");
     let both = common::with(&sc, |raw| {
         raw.planner.robustness.steer_lookahead_min_m = 4.0;
         raw.planner.ablation.observe_following_as_neither = true;
     });
     merges_cleanly(&both, 120002);
-    let look_ahead_only = common::with(&sc, |raw| raw.planner.robustness.steer_lookahead_min_m = 4.0);
-    assert_eq!(episode(&look_ahead_only, 120002).outcome, Outcome::Timeout);
 }
 
 /// Envelope, network 3, paper thresholds, 5 m/s, 3.6 m gaps, stop-and-go, depth 3
@@ -884,7 +865,10 @@ fn osm_straight_dense_5_seed_70006_the_approach_follows_the_ramp_car_ahead() {
 /// opened, slowed below the traffic, and stood at its waiting line to the
 /// timeout, where nobody yields to a standing car. With response types the
 /// car behind learns to be of the arrival type, the gap tree counts its yield
-/// where the ego can stay first, and the ego keeps up and merges.
+/// where the ego can stay first, and the ego keeps up and merges (with them
+/// off, it timed out). The rules are guarded at the decision level
+/// (`planner::response_types::tests`, `planner::rollout::tests::
+/// yield_if_first_yields_only_while_the_ego_gets_to_the_merge_point_first`).
 #[test]
 fn cidm_point_c_1_2_4_seed_90000_response_types_keep_the_ego_first_and_it_merges() {
     let with = |types: bool| {
@@ -894,12 +878,6 @@ fn cidm_point_c_1_2_4_seed_90000_response_types_keep_the_ego_first_and_it_merges
             raw.planner.response_types = types.then(Default::default);
         })
     };
-    let off = episode(&with(false), 90000);
-    assert_eq!(
-        off.outcome,
-        Outcome::Timeout,
-        "the control: the paper's planner waits, {off:?}"
-    );
     let on = episode(&with(true), 90000);
     assert_eq!(on.outcome, Outcome::Merged, "{on:?}");
     assert_eq!((on.collisions_own, on.collisions_sim), (0, 0), "{on:?}");

@@ -105,6 +105,12 @@ pub fn reachable_progress(
     best
 }
 
+/// The risk reward of a stretch whose smallest box distance is `min_distance_m`:
+/// 1 from `risk_scale_m` on, falling linearly to 0 at contact.
+pub fn risk_of(p: &PlannerParams, min_distance_m: f64) -> f64 {
+    (min_distance_m / p.risk_scale_m).clamp(0.0, 1.0)
+}
+
 /// The (risk, success, comfort) reward of the stretch `run` ending in `world`.
 /// Success is the lateral progress as a share of the `reachable` progress
 /// ([`reachable_progress`]), times the share of the ego's length inside the
@@ -117,7 +123,7 @@ pub fn reward(
     run: &Stretch,
     reachable: f64,
 ) -> [f64; 3] {
-    let risk = (run.min_distance_m / p.risk_scale_m).clamp(0.0, 1.0);
+    let risk = risk_of(p, run.min_distance_m);
     let risk = if p.b_safe_mps2.is_some() {
         risk.min(1.0 - (run.imposed_mps2 / MAX_DECEL_MPS2).clamp(0.0, 1.0))
     } else {
@@ -558,6 +564,34 @@ mod tests {
             speed_mps: v,
             ..Default::default()
         }
+    }
+
+    /// Envelope network 1, 2 m/s, stop-and-go, seed 80000: the probe waits
+    /// 0.15 m from the car beside, and at a risk scale of 0.15 a few
+    /// millimetres of drift cost it risk, so the nudge won the L1 choice for
+    /// 88 of 108 replans beside cars that ignored it. The scale sits below the
+    /// probe's clearance: waiting at the probe costs no risk.
+    #[test]
+    fn waiting_at_the_probe_costs_no_risk_even_drifted_towards_the_car_beside() {
+        let p = PlannerParams::default();
+        let m = model();
+        let probe = p.intentions.iter().find(|i| i.name == "probe").expect("probe");
+        let car_side = m.road.target_lane_d_m - crate::test_support::car_at(1, 0.0).width_m / 2.0;
+        let clearance = car_side - (probe.lateral_d_m + m.width_m / 2.0);
+        assert!(
+            (clearance - 0.15).abs() < 1e-9,
+            "the bundled probe's clearance: {clearance}"
+        );
+        assert_eq!(risk_of(&p, clearance - 0.005), 1.0, "5 mm of drift");
+        let old = PlannerParams {
+            risk_scale_m: 0.15,
+            ..p.clone()
+        };
+        assert!(
+            risk_of(&old, clearance - 0.005) < 1.0,
+            "the old scale charged the drift"
+        );
+        assert_eq!(risk_of(&p, 0.0), 0.0);
     }
 
     #[test]

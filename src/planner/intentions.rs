@@ -491,6 +491,53 @@ mod tests {
         assert!((half - p.robustness.roll_share * 2.0 / 2.0).abs() < 1e-9, "{half}");
     }
 
+    /// The probe's lateral error to its offset after `seconds` of driving it
+    /// from d = −1.6 at 1 m/s (its gap beside it, at 1 m/s too), with a
+    /// pure-pursuit look-ahead floor of `lookahead_min_m`.
+    fn probe_error_after(lookahead_min_m: f64, seconds: f64) -> f64 {
+        let mut p = PlannerParams::default();
+        p.robustness.steer_lookahead_min_m = lookahead_min_m;
+        let probe = p.intentions.iter().position(|i| i.name == "probe").expect("probe");
+        let target = p.intentions[probe].lateral_d_m;
+        let model = ego_model();
+        let mut ego = BicycleState {
+            x_m: 50.0,
+            y_m: -1.6,
+            speed_mps: 1.0,
+            ..Default::default()
+        };
+        let mut gap = GapTrack {
+            centre_s_m: 50.0,
+            speed_mps: 1.0,
+            follower_front_s_m: 45.0,
+            follower_speed_mps: 1.0,
+            ahead_rear_s_m: f64::INFINITY,
+            ahead_speed_mps: 1.0,
+            ahead_accel_mps2: 0.0,
+        };
+        for _ in 0..(seconds / 0.1).round() as usize {
+            let input = command(&p, &model, Controller::Intention(probe), &ego, Some(gap));
+            ego = model.bike.step(&ego, input, 0.1);
+            gap.centre_s_m += gap.speed_mps * 0.1;
+            gap.follower_front_s_m += gap.speed_mps * 0.1;
+        }
+        (ego.y_m - target).abs()
+    }
+
+    /// Envelope network 2, 1 m/s, stop-and-go, seed 120002: with the default
+    /// 6 m look-ahead floor the ego took 56 s to steer from −1.6 to its probe.
+    /// The floor sets how fast a slow ego steers: a shorter one gets there in
+    /// fewer metres of travel (`steer_lookahead_min_m`).
+    #[test]
+    fn at_low_speed_the_look_ahead_floor_sets_how_fast_the_ego_steers_to_its_offset() {
+        let (short, default) = (probe_error_after(4.0, 10.0), probe_error_after(6.0, 10.0));
+        assert!(
+            short < default * 0.8,
+            "after 10 m: {short:.3} m with 4 m, {default:.3} m with 6 m"
+        );
+        assert!(default < 1.4, "it steers at all: {default:.3} m");
+    }
+
     /// Envelope network 2, paper thresholds, 5 m/s, 1.5 m gaps, stop-and-go,
     /// depth 3, seed 40002: over the marking in its gap, the ego rolled at 1 cm/s
     /// into the standing gap leader 9 cm ahead.
