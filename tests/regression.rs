@@ -1,5 +1,8 @@
-//! One named test per regression that `docs/readings.md` records, each failing
-//! on the behaviour before its fix.
+//! One named test per regression that `docs/readings.md` records: the episode
+//! (or the world) that showed it, asserting the safety and the outcome due
+//! there. The rule each fix added is guarded at the decision level by a unit
+//! test in a hand-built world where it binds, named in the test's comment, so
+//! that harmless drift of the episode does not read as a regression.
 
 mod common;
 
