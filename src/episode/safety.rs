@@ -215,7 +215,7 @@ mod tests {
             heading_rad: 0.05,
             ..Default::default()
         };
-        let cars = [car_at(1, 22.0)];
+        let cars = [car_at(1, 24.0)];
         let guard = Guard::new(ThresholdParams::default(), BTreeMap::new());
         let mut filters = SafetyFilters::new(Some(guard));
         let mut step = TrafficStep::default();
