@@ -7,7 +7,7 @@
 
 mod common;
 
-use densemerge::episode::{EgoDriver, FnObserver, Outcome, StepRecord};
+use densemerge::episode::{EgoDriver, FnObserver, Outcome, SafetyFilters, StepRecord};
 use densemerge::geom::contact::reach_d_m;
 use densemerge::policy::Scripted;
 use densemerge::runner::{make_filters, make_traffic, run_in_sumo, RunOptions};
@@ -35,12 +35,14 @@ fn scenario(model: TrafficModelKind) -> Scenario {
 }
 
 /// Centres on a gap, moves over to `STOP_D_M`, then brakes to a stop and
-/// stands: the result, when it stopped (s) and the closest the car behind came
-/// to its rear bumper while it stood (m).
+/// stands, the traffic driven by `traffic` under `filters`: the result, when
+/// it stopped (s) and the closest the car behind came to its rear bumper while
+/// it stood (m).
 fn straddle_and_stand(
     sc: &Scenario,
     seed: u64,
     traffic: &mut dyn TrafficModel,
+    filters: SafetyFilters,
 ) -> (densemerge::episode::EpisodeResult, Option<f64>, f64) {
     let bike = sc.ego().bicycle;
     let gains = TrackingGains::default();
@@ -85,7 +87,7 @@ fn straddle_and_stand(
         &RunOptions::default(),
         EgoDriver::Rust(&mut policy),
         traffic,
-        make_filters(sc, seed),
+        filters,
         &mut obs,
     )
     .expect("episode runs")
@@ -99,7 +101,7 @@ fn no_car_drives_into_an_ego_that_stands_straddling_the_marking() {
         let sc = scenario(model);
         for seed in [1, 2, 3] {
             let mut traffic = make_traffic(&sc, seed);
-            let (r, stopped_at, closest) = straddle_and_stand(&sc, seed, traffic.as_mut());
+            let (r, stopped_at, closest) = straddle_and_stand(&sc, seed, traffic.as_mut(), make_filters(&sc, seed));
             let stopped_at =
                 stopped_at.unwrap_or_else(|| panic!("{model} seed {seed}: the ego never stopped over: {r:?}"));
             // It stands at least 20 s before the 45 s timeout.
@@ -135,7 +137,7 @@ fn without_the_guard_sumo_drives_the_car_behind_into_the_ego() {
     let hits = [1, 2, 3]
         .iter()
         .filter(|&&seed| {
-            let (r, _, _) = straddle_and_stand(&sc, seed, &mut ());
+            let (r, _, _) = straddle_and_stand(&sc, seed, &mut (), SafetyFilters::new(None));
             r.outcome == Outcome::Collision
         })
         .count();
