@@ -96,7 +96,7 @@ fn cells_header(cells: &[Cell]) -> Vec<String> {
 fn cell_record(c: &Cell) -> Vec<String> {
     let mut r = vec![
         c.scenario.clone(),
-        c.gap_mean_m.to_string(),
+        c.gap_mean_m.map_or(String::new(), |g| g.to_string()),
         c.policy.to_string(),
         c.depth.to_string(),
         c.episodes.to_string(),

@@ -100,7 +100,7 @@ mod tests {
         EpisodeRow {
             scenario: scenario.into(),
             case: case.into(),
-            gap_mean_m: gap,
+            gap_mean_m: Some(gap),
             depth,
             ..EpisodeRow::default()
         }

@@ -71,7 +71,7 @@ mod tests {
     fn cell(scenario: &str, policy: PolicyKind, depth: u32) -> Cell {
         Cell {
             scenario: scenario.into(),
-            gap_mean_m: 2.4,
+            gap_mean_m: Some(2.4),
             policy: PolicyVariant::new(policy, Default::default()),
             depth,
             episodes: 1,

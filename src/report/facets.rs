@@ -266,7 +266,7 @@ mod tests {
         let l = choose(&axes, &[]).unwrap();
         let row = EpisodeRow {
             case: "regime=block wave=on".into(),
-            gap_mean_m: 3.0,
+            gap_mean_m: Some(3.0),
             traffic_speed_mps: 4.0,
             outcome: Outcome::Merged,
             merge_time_s: Some(7.0),

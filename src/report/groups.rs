@@ -69,7 +69,7 @@ impl GroupKey {
             GroupKey::Policy => row.variant().to_string(),
             GroupKey::Depth => row.depth.to_string(),
             GroupKey::Interaction => row.interaction.to_string(),
-            GroupKey::Gap => row.gap_mean_m.to_string(),
+            GroupKey::Gap => row.gap_mean_m.map_or("–".to_string(), |g| g.to_string()),
             GroupKey::Speed => row.traffic_speed_mps.to_string(),
             GroupKey::Axis(label) => row
                 .case

@@ -63,10 +63,13 @@ pub struct EpisodeRow {
     /// Planner interaction mode: single, all-gaps, joint (recorded for every policy).
     #[serde(deserialize_with = "interaction_or_single")]
     pub interaction: InteractionMode,
-    /// Configured mean gap, m.
-    pub gap_mean_m: f64,
-    /// Configured gap noise half-width, m.
-    pub gap_noise_m: f64,
+    /// Configured mean gap of the built-in queue, m (empty with SUMO's own
+    /// demand, `traffic.source = "routes"`, where the queue does not exist).
+    #[serde(default)]
+    pub gap_mean_m: Option<f64>,
+    /// Configured gap noise half-width of the built-in queue, m (empty like `gap_mean_m`).
+    #[serde(default)]
+    pub gap_noise_m: Option<f64>,
     /// Traffic speed, m/s.
     pub traffic_speed_mps: f64,
     /// What drives the rear car: threshold | idm.
@@ -197,6 +200,7 @@ impl EpisodeRow {
     /// The columns that describe `scenario` and `seed`, with an empty result.
     fn describing(scenario: &Scenario, seed: u64) -> Self {
         let th = &scenario.threshold;
+        let queue = !scenario.traffic.from_routes();
         Self {
             scenario: scenario.name.clone(),
             seed_set: String::new(),
@@ -204,8 +208,8 @@ impl EpisodeRow {
             policy: scenario.policy,
             depth: scenario.depth,
             interaction: scenario.planner.ablation.interaction,
-            gap_mean_m: scenario.traffic.gap_mean_m,
-            gap_noise_m: scenario.traffic.gap_noise_m,
+            gap_mean_m: queue.then_some(scenario.traffic.gap_mean_m),
+            gap_noise_m: queue.then_some(scenario.traffic.gap_noise_m),
             traffic_speed_mps: scenario.traffic.speed_mps,
             traffic_model: scenario.traffic.model,
             reaction_range_m: format!("{}:{}", th.reaction_min_m, th.reaction_max_m),
@@ -282,8 +286,8 @@ impl EpisodeRow {
                         r.interaction
                     ),
                     (
-                        r.gap_mean_m.to_bits(),
-                        r.gap_noise_m.to_bits(),
+                        r.gap_mean_m.map(f64::to_bits),
+                        r.gap_noise_m.map(f64::to_bits),
                         r.traffic_speed_mps.to_bits(),
                         r.traffic_model
                     ),
@@ -303,8 +307,8 @@ impl EpisodeRow {
     /// The first number column that is not finite (NaN or infinite), with its value.
     pub fn first_non_finite(&self) -> Option<(&'static str, f64)> {
         [
-            ("gap_mean_m", Some(self.gap_mean_m)),
-            ("gap_noise_m", Some(self.gap_noise_m)),
+            ("gap_mean_m", self.gap_mean_m),
+            ("gap_noise_m", self.gap_noise_m),
             ("traffic_speed_mps", Some(self.traffic_speed_mps)),
             ("merge_time_s", self.merge_time_s),
             ("min_distance_m", self.min_distance_m),
@@ -451,3 +455,39 @@ macro_rules! fixed_precision {
 }
 fixed_precision!(decimals_1, 1);
 fixed_precision!(decimals_3, 3);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+
+    fn scenario(file: &str) -> Scenario {
+        crate::scenario::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios").join(file)).unwrap()
+    }
+
+    fn cells_of(row: &EpisodeRow, columns: &[&str]) -> Vec<String> {
+        let bytes = to_csv(std::slice::from_ref(row)).unwrap();
+        let mut reader = csv::Reader::from_reader(bytes.as_slice());
+        let header = reader.headers().unwrap().clone();
+        let record = reader.records().next().unwrap().unwrap();
+        columns
+            .iter()
+            .map(|c| record[header.iter().position(|h| h == *c).unwrap()].to_string())
+            .collect()
+    }
+
+    #[test]
+    fn sumo_demand_rows_leave_the_queue_gap_columns_empty_and_queue_rows_fill_them() {
+        let routes = EpisodeRow::failed(&scenario("onramp.toml"), 1, "x");
+        assert_eq!((routes.gap_mean_m, routes.gap_noise_m), (None, None));
+        assert_eq!(cells_of(&routes, &["gap_mean_m", "gap_noise_m"]), ["", ""]);
+        let queue = EpisodeRow::failed(&scenario("gap-4.8.toml"), 1, "x");
+        assert_eq!(cells_of(&queue, &["gap_mean_m", "gap_noise_m"]), ["4.8", "0.8"]);
+        let back: EpisodeRow = csv::Reader::from_reader(to_csv(&[routes.clone()]).unwrap().as_slice())
+            .deserialize()
+            .next()
+            .unwrap()
+            .unwrap();
+        assert_eq!(back, routes, "an empty gap reads back as no gap");
+    }
+}

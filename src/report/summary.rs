@@ -12,8 +12,8 @@ use std::collections::BTreeMap;
 pub struct Cell {
     /// Scenario name, with its `[[vary]]` case ([`EpisodeRow::cell_name`]).
     pub scenario: String,
-    /// Configured mean gap, m.
-    pub gap_mean_m: f64,
+    /// Configured mean gap of the built-in queue, m (`None` with SUMO's own demand).
+    pub gap_mean_m: Option<f64>,
     /// Policy (with the planner's interaction mode).
     pub policy: PolicyVariant,
     /// Depth.
@@ -142,13 +142,20 @@ pub fn cells(rows: &[EpisodeRow]) -> Vec<Cell> {
         })
         .collect();
     out.sort_by(|a, b| {
-        a.gap_mean_m
-            .total_cmp(&b.gap_mean_m)
+        gap_order(a.gap_mean_m, b.gap_mean_m)
             .then(a.scenario.cmp(&b.scenario))
             .then(a.policy.cmp(&b.policy))
             .then(a.depth.cmp(&b.depth))
     });
     out
+}
+
+/// Cells without a queue gap (SUMO's own demand) first, then by gap.
+fn gap_order(a: Option<f64>, b: Option<f64>) -> std::cmp::Ordering {
+    match (a, b) {
+        (Some(a), Some(b)) => a.total_cmp(&b),
+        _ => a.is_some().cmp(&b.is_some()),
+    }
 }
 
 /// Two-sided 97.5 % quantile of Student's t with `df` degrees of freedom.
@@ -178,8 +185,8 @@ pub fn mean_ci95(values: &[f64]) -> Option<(f64, Option<f64>)> {
 pub struct PairedChange {
     /// Scenario.
     pub scenario: String,
-    /// Mean gap, m.
-    pub gap_mean_m: f64,
+    /// Mean gap of the built-in queue, m (`None` with SUMO's own demand).
+    pub gap_mean_m: Option<f64>,
     /// From (policy, depth).
     pub from: (PolicyVariant, u32),
     /// To (policy, depth).
@@ -222,7 +229,7 @@ pub fn paired_change(
     let gap_mean_m = rows
         .iter()
         .find(|r| r.cell_name() == scenario)
-        .map_or(0.0, |r| r.gap_mean_m);
+        .and_then(|r| r.gap_mean_m);
     Some(PairedChange {
         scenario: scenario.to_string(),
         gap_mean_m,
@@ -256,7 +263,7 @@ mod tests {
             seed,
             policy: crate::scenario::PolicyKind::GameTree,
             depth,
-            gap_mean_m: 2.4,
+            gap_mean_m: Some(2.4),
             outcome: Outcome::Merged,
             merge_time_s: Some(t),
             ..EpisodeRow::default()

@@ -7,12 +7,13 @@ use crate::scenario::PolicyVariant;
 use std::collections::BTreeSet;
 use std::fmt::Write;
 
-fn gap_label(gap_m: f64) -> String {
-    format!("{gap_m}m gap")
+/// `2.4m gap`, or `–` for SUMO's own demand (no queue, no configured gap).
+fn gap_label(gap_m: Option<f64>) -> String {
+    gap_m.map_or("–".to_string(), |g| format!("{g}m gap"))
 }
 
 /// The scenarios of `cells` in order of their gap, with their gap.
-fn columns(cells: &[Cell]) -> Vec<(String, f64)> {
+fn columns(cells: &[Cell]) -> Vec<(String, Option<f64>)> {
     let mut seen = BTreeSet::new();
     cells
         .iter()
@@ -31,16 +32,16 @@ fn row_keys(cells: &[Cell]) -> Vec<(PolicyVariant, u32)> {
 
 /// Column labels: the gap, as in the paper's Table I, while every column has
 /// a gap of its own; the cell names otherwise (never two equal labels).
-fn column_labels(cols: &[(String, f64)]) -> Vec<String> {
+fn column_labels(cols: &[(String, Option<f64>)]) -> Vec<String> {
     let gaps: BTreeSet<String> = cols.iter().map(|(_, g)| gap_label(*g)).collect();
-    if gaps.len() == cols.len() {
+    if gaps.len() == cols.len() && cols.iter().all(|(_, g)| g.is_some()) {
         cols.iter().map(|(_, g)| gap_label(*g)).collect()
     } else {
         cols.iter().map(|(name, _)| name.clone()).collect()
     }
 }
 
-fn header(out: &mut String, first: &str, cols: &[(String, f64)]) {
+fn header(out: &mut String, first: &str, cols: &[(String, Option<f64>)]) {
     let _ = write!(out, "| {first} |");
     for label in column_labels(cols) {
         let _ = write!(out, " {label} |");
@@ -174,7 +175,7 @@ type Key = (PolicyVariant, u32);
 fn mean_times(
     out: &mut String,
     cells: &[Cell],
-    cols: &[(String, f64)],
+    cols: &[(String, Option<f64>)],
     keys: &[Key],
     single_policy: bool,
     label: &dyn Fn(&Key) -> String,
@@ -202,7 +203,7 @@ fn mean_times(
 fn paired_changes(
     out: &mut String,
     rows: &[EpisodeRow],
-    cols: &[(String, f64)],
+    cols: &[(String, Option<f64>)],
     keys: &[Key],
     label: &dyn Fn(&Key) -> String,
 ) {
