@@ -285,7 +285,30 @@ fn an_uncut_osm_import_passes_check_and_a_narrow_lane_on_the_route_is_refused() 
         let out = String::from_utf8_lossy(&o.stdout);
         assert!(o.status.success(), "{name}: {}", String::from_utf8_lossy(&o.stderr));
         assert!(out.contains("other lanes (other edges, footways"), "{out}");
+        // The OSM ramps join the motorway's centre line: their lanes are drawn
+        // over the motorway's right lane before the junction node.
+        let (ramp, motorway) = if name == "osm-loop" {
+            ("8_0", "2_0")
+        } else {
+            ("4_0", "1_0")
+        };
+        assert!(
+            out.contains(&format!(
+                "note — approach lanes drawn over target lanes: '{ramp}' over '{motorway}'"
+            )),
+            "{out}"
+        );
     }
+    let clear = densemerge(&[
+        "check",
+        root.join("scenarios/onramp-route.toml").to_str().expect("utf8"),
+    ]);
+    assert!(
+        String::from_utf8_lossy(&clear.stdout)
+            .contains("ok — the approach's lanes are drawn clear of the target lanes"),
+        "{}",
+        String::from_utf8_lossy(&clear.stdout)
+    );
     let net_text = std::fs::read_to_string(root.join("sumo_nets/osm-junction/junction.net.xml")).expect("net");
     assert!(net_text.contains("highway.footway") && net_text.contains("allow=\"pedestrian\""));
     let dir = tempfile::tempdir().expect("dir");

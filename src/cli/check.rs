@@ -19,12 +19,38 @@ use std::process::ExitCode;
 /// (`traffic.source = "routes"`), SUMO reads every route at the start and runs
 /// the warm-up until the ego departs: unknown edges, vehicle types or routes,
 /// and demand of which nothing can be inserted are refused, naming
-/// `traffic.route_files` and SUMO's reason. Exits 0 when valid, 2 with a one-line
+/// `traffic.route_files` and SUMO's reason. With an ego route, a note names
+/// the approach's lanes drawn over the target lanes (an OSM ramp joining the
+/// motorway's centre line), where cars SUMO drives side by side overlap as
+/// drawn. Exits 0 when valid, 2 with a one-line
 /// reason when not.
 #[derive(Debug, Args)]
 pub struct CheckArgs {
     /// Scenario file (TOML).
     scenario: PathBuf,
+}
+
+/// The approach's lanes drawn over the target chain's, one line (a note:
+/// the network is usable, but SUMO's own drivers there overlap the cars beside
+/// them as drawn, which the own contact check counts).
+fn print_overlaps(file: &str, overlaps: &[densemerge::network::overlap::LaneOverlap]) {
+    if overlaps.is_empty() {
+        println!("{file}: ok — the approach's lanes are drawn clear of the target lanes");
+        return;
+    }
+    let each: Vec<String> = overlaps
+        .iter()
+        .map(|o| {
+            format!(
+                "'{}' over '{}' by up to {:.2} m (centre lines {:.2} m apart) along {:.0} m, from {:.0} m before its end",
+                o.approach_lane, o.chain_lane, o.max_depth_m, o.closest_centres_m, o.length_m, o.starts_before_end_m
+            )
+        })
+        .collect();
+    println!(
+        "{file}: note — approach lanes drawn over target lanes: {}; SUMO keeps cars of different edges apart by lane, not by the drawing, so where the centre lines are closer than a car's width an ego SUMO drives there (sumo-lc2013) overlaps the car beside it, which the own contact check counts; densemerge's own approach keeps the ego's body off the marking",
+        each.join("; ")
+    );
 }
 
 pub(super) fn run(args: CheckArgs) -> anyhow::Result<ExitCode> {
@@ -95,6 +121,7 @@ pub(super) fn run(args: CheckArgs) -> anyhow::Result<ExitCode> {
             ego = net.ego_lane.id,
             target = net.target_lane().id,
         );
+        print_overlaps(&sc.file().display().to_string(), &net.approach_overlaps());
     }
     println!(
         "{}: ok — SUMO {} takes it",

@@ -5,6 +5,7 @@
 //! (`route.rs`), the merge is found on it and the lanes before it are the ego's
 //! approach.
 
+pub mod overlap;
 mod route;
 
 use crate::geom::RoadFrame;
@@ -537,6 +538,13 @@ impl MergeNetwork {
             .flat_map(|l| l.shape.iter().copied())
             .chain(self.ego_lane.shape.first().copied());
         shape_length(&points.collect::<Vec<_>>())
+    }
+
+    /// The approach's lanes drawn over lanes of the target chain (an OSM ramp
+    /// joining the motorway's centre line): where SUMO's own drivers touch
+    /// the cars beside them as drawn ([`overlap`]).
+    pub fn approach_overlaps(&self) -> Vec<overlap::LaneOverlap> {
+        overlap::drawn_overlaps(&self.approach, &self.chain)
     }
 
     /// The ego lane's first point in world coordinates, m: where its approach ends.
