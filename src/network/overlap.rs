@@ -136,7 +136,7 @@ mod tests {
         assert!((40.0..42.5).contains(&o.length_m), "{o:?}");
         assert!((40.0..42.5).contains(&o.starts_before_end_m), "{o:?}");
         let beside = lane("8_0", vec![(100.0, -12.0), (110.0, -3.2), (150.0, -3.2)]);
-        assert!(drawn_overlaps(&[beside], &[motorway.clone()]).is_empty());
+        assert!(drawn_overlaps(&[beside], std::slice::from_ref(&motorway)).is_empty());
         let footway = Lane {
             allows_cars: false,
             ..ramp

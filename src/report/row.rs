@@ -483,7 +483,7 @@ mod tests {
         assert_eq!(cells_of(&routes, &["gap_mean_m", "gap_noise_m"]), ["", ""]);
         let queue = EpisodeRow::failed(&scenario("gap-4.8.toml"), 1, "x");
         assert_eq!(cells_of(&queue, &["gap_mean_m", "gap_noise_m"]), ["4.8", "0.8"]);
-        let back: EpisodeRow = csv::Reader::from_reader(to_csv(&[routes.clone()]).unwrap().as_slice())
+        let back: EpisodeRow = csv::Reader::from_reader(to_csv(std::slice::from_ref(&routes)).unwrap().as_slice())
             .deserialize()
             .next()
             .unwrap()
