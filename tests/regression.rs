@@ -862,32 +862,6 @@ fn osm_straight_dense_5_seed_70006_the_approach_follows_the_ramp_car_ahead() {
     assert!(r.min_distance_m > 0.05, "kept behind: {}", r.min_distance_m);
 }
 
-/// The OSM junction's straight ramp in free 28 m/s flow with SUMO's IDM, seed
-/// 70003 (the real-network envelope): the ego entered its 250 m acceleration
-/// lane at 19 m/s, and every intention braked for the lane's end at once (a
-/// stop at 0.5 m/s² from 19 m/s takes 360 m), so it fell ever slower behind
-/// gaps passing at 26 m/s and stood at its line to the timeout. The stops are
-/// now braked for within 150 m at speed (`planner::limits::tests::
-/// from_motorway_speed_a_stop_is_braked_for_within_its_room_not_from_the_zone_start`).
-#[test]
-fn osm_straight_free_28_seed_70003_merges_at_motorway_speed() {
-    let sc = common::with(&common::bundled("osm-straight.toml"), |raw| {
-        raw.traffic.route_files = vec!["../sumo_nets/osm-junction/demand/free-28.rou.xml".into()];
-        raw.traffic.speed_mps = 28.0;
-        raw.traffic.warmup_s = 130.0;
-        raw.traffic.model = TrafficModelKind::Idm;
-        raw.timeout_s = 150.0;
-        raw.depth = 1;
-    });
-    let r = run_scenario(&sc, 70003, &RunOptions::default(), Box::new(()), &mut ())
-        .expect("runs")
-        .result;
-    assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
-    assert_eq!(r.outcome, Outcome::Merged, "{:?}", (r.outcome, r.sim_steps));
-    let imposed = r.metrics.imposed_max_decel_mps2.unwrap_or(0.0);
-    assert!(imposed < 4.5, "merged into a gap, nobody braked hard: {imposed} m/s²");
-}
-
 /// The point merge, C-IDM with c = 1, 2.4 m gaps, seed 90000 (issue #39): a
 /// C-IDM car yields only to an ego that will reach the merge point first. The
 /// paper's planner tracked the long gaps behind it that the cars it had passed

@@ -49,27 +49,6 @@ const ROLL_GAIN_PER_S: f64 = 0.5;
 /// comfort threshold of [`accel_to_stop_at`]).
 const STOP_COMFORT_MPS2: f64 = 0.5;
 
-/// The most room before a stop at the lane's end or a waiting line that the
-/// ego brakes over, m: at [`STOP_COMFORT_MPS2`] a stop from above about 12 m/s
-/// would need more, and an ego entering a motorway's 250 m acceleration lane
-/// at 20 m/s would brake from its first metre (and never reach the
-/// traffic's speed); it brakes over this room instead, harder.
-const STOP_ROOM_M: f64 = 150.0;
-
-/// The firmest deceleration a stop at the lane's end or a waiting line starts
-/// at, m/s² (a firm stop; [`STOP_ROOM_M`] stretches as the speed needs).
-const STOP_FIRM_MPS2: f64 = 3.0;
-
-/// The deceleration at which the ego starts braking for a stop at the lane's
-/// end or at a waiting line from `speed_mps`, m/s²: [`STOP_COMFORT_MPS2`] up
-/// to the speed that stops within [`STOP_ROOM_M`] with it (about 12 m/s; every
-/// world of the paper), then what stops within that room, at most
-/// [`STOP_FIRM_MPS2`].
-#[inline]
-pub fn stop_comfort_mps2(speed_mps: f64) -> f64 {
-    (speed_mps * speed_mps / (2.0 * STOP_ROOM_M)).clamp(STOP_COMFORT_MPS2, STOP_FIRM_MPS2)
-}
-
 /// The deceleration at which a leading intention starts braking for its
 /// waiting line, m/s² (a firm, comfortable stop).
 pub const LEAD_STOP_MPS2: f64 = 2.0;
@@ -343,12 +322,16 @@ pub fn lane_end_wall(s: &Situation) -> Option<Bound> {
     let (model, ego) = (s.model, s.ego);
     let wall_s = model.road.ego_lane_end_s_m - WALL_MARGIN_M;
     let half_diagonal = model.length_m.hypot(model.width_m) / 2.0;
-    let comfort = stop_comfort_mps2(ego.speed_mps);
-    accel_to_stop_at(ego.x_m, ego.speed_mps, wall_s - half_diagonal, comfort)?;
+    accel_to_stop_at(ego.x_m, ego.speed_mps, wall_s - half_diagonal, STOP_COMFORT_MPS2)?;
     let body = EgoBody::new(ego.x_m, ego.y_m, ego.heading_rad, model.length_m, model.width_m);
     let part_front = body.ego_lane_part_front_s_m()?;
-    accel_to_stop_at(ego.x_m, ego.speed_mps, ego.x_m + (wall_s - part_front), comfort)
-        .map(|a| Bound::new(a, Limit::LaneEndWall))
+    accel_to_stop_at(
+        ego.x_m,
+        ego.speed_mps,
+        ego.x_m + (wall_s - part_front),
+        STOP_COMFORT_MPS2,
+    )
+    .map(|a| Bound::new(a, Limit::LaneEndWall))
 }
 
 /// [`Limit::WaitingLine`]: while some of its body is in the ego lane, a waiting
@@ -369,8 +352,7 @@ pub fn waiting_line(s: &Situation, overshot: bool, leads: bool) -> Option<Bound>
         end - model.length_m / 2.0 - s.waiting_line_s_m
     };
     let stop_centre = end - margin - model.length_m / 2.0;
-    let comfort = stop_comfort_mps2(s.ego.speed_mps);
-    let comfort = if leads { comfort.max(LEAD_STOP_MPS2) } else { comfort };
+    let comfort = if leads { LEAD_STOP_MPS2 } else { STOP_COMFORT_MPS2 };
     accel_to_stop_at(s.ego.x_m, s.ego.speed_mps, stop_centre, comfort).map(|a| Bound::new(a, Limit::WaitingLine))
 }
 
@@ -417,8 +399,7 @@ pub fn last_waiting_margin_m(p: &PlannerParams) -> f64 {
 mod tests {
     use super::*;
     use crate::planner::intentions::{command_limited, Controller};
-    use crate::test_support::{car_at, ego_model};
-    use crate::world::CarState;
+    use crate::test_support::ego_model;
 
     /// The limit that binds `name`'s command (`fallback` for the fallback) for
     /// an ego at (`x_m`, `y_m`) with `heading_rad` and `speed_mps` tracking `gap`.
@@ -566,36 +547,5 @@ mod tests {
             Limit::WaitingLine
         );
         assert_eq!(binding("probe", (100.0, -1.85, 0.0, 1.0), None), Limit::Nominal);
-    }
-
-    /// At the paper's speeds the stops start braking at `STOP_COMFORT_MPS2`;
-    /// from motorway speed within `STOP_ROOM_M` of the stop: an ego entering
-    /// an acceleration lane at 20 m/s keeps its speed over the lane's first
-    /// metres (at 0.5 m/s² it would brake 400 m before its waiting line, and
-    /// an OSM motorway's free flow passed it by until the timeout).
-    #[test]
-    fn from_motorway_speed_a_stop_is_braked_for_within_its_room_not_from_the_zone_start() {
-        assert_eq!(stop_comfort_mps2(5.0), STOP_COMFORT_MPS2);
-        assert_eq!(stop_comfort_mps2(12.0), STOP_COMFORT_MPS2);
-        assert!((stop_comfort_mps2(20.0) - 400.0 / 300.0).abs() < 1e-12);
-        assert_eq!(stop_comfort_mps2(40.0), STOP_FIRM_MPS2);
-        let p = PlannerParams::default();
-        let line = 200.0 - p.robustness.stop_margin_m - 2.4;
-        // A gap beside the ego moving with it: the nominal command is 0.
-        let beside = |x: f64, v: f64| {
-            let car = |i, s| CarState {
-                speed_mps: v,
-                ..car_at(i, s)
-            };
-            Some(GapTrack::between(&car(1, x - 10.0), &car(2, x + 10.0)))
-        };
-        let at = |name: &str, x: f64, d: f64, v: f64| binding(name, (x, d, 0.0, v), beside(x, v));
-        assert_eq!(at("probe", line - 170.0, -1.85, 20.0), Limit::Nominal);
-        assert_eq!(at("probe", line - 140.0, -1.85, 20.0), Limit::WaitingLine);
-        // At the paper's speed the waiting line still binds 24 m before it.
-        assert_eq!(at("probe", line - 24.0, -1.85, 5.0), Limit::WaitingLine);
-        let at_wall = 200.0 - WALL_MARGIN_M - 2.4;
-        assert_eq!(at("commit", at_wall - 170.0, 0.6, 20.0), Limit::Nominal);
-        assert_eq!(at("commit", at_wall - 130.0, 0.6, 20.0), Limit::LaneEndWall);
     }
 }
