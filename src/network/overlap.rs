@@ -7,6 +7,7 @@
 //! own box check, while SUMO reports nothing.
 
 use super::Lane;
+use crate::vehicle::path_follow::PathFollower;
 
 /// Overlaps shallower than this are not reported, m: lanes meeting at a
 /// junction node touch over their last metre or two by a few centimetres.
@@ -35,60 +36,33 @@ pub struct LaneOverlap {
     pub starts_before_end_m: f64,
 }
 
-fn point_segment_distance(p: (f64, f64), a: (f64, f64), b: (f64, f64)) -> f64 {
-    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
-    let len2 = dx * dx + dy * dy;
-    let t = if len2 > 0.0 {
-        (((p.0 - a.0) * dx + (p.1 - a.1) * dy) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    (p.0 - a.0 - t * dx).hypot(p.1 - a.1 - t * dy)
-}
-
-fn polyline_distance(p: (f64, f64), line: &[(f64, f64)]) -> f64 {
-    line.windows(2)
-        .map(|w| point_segment_distance(p, w[0], w[1]))
-        .fold(f64::INFINITY, f64::min)
-}
-
-/// Points along `shape` every [`SAMPLE_STEP_M`] with their drawn distance from its start, m.
-fn samples(shape: &[(f64, f64)]) -> Vec<((f64, f64), f64)> {
-    let mut out = Vec::new();
-    let mut at = 0.0;
-    for w in shape.windows(2) {
-        let len = (w[1].0 - w[0].0).hypot(w[1].1 - w[0].1);
-        let n = (len / SAMPLE_STEP_M).ceil().max(1.0) as usize;
-        for k in 0..n {
-            let t = k as f64 / n as f64;
-            out.push((
-                (w[0].0 + t * (w[1].0 - w[0].0), w[0].1 + t * (w[1].1 - w[0].1)),
-                at + t * len,
-            ));
-        }
-        at += len;
-    }
-    if let Some(&last) = shape.last() {
-        out.push((last, at));
-    }
-    out
-}
-
 /// Every pair of an `approach` lane and a `chain` lane (car lanes only)
 /// drawn over each other by more than [`MIN_DEPTH_M`], in the approach's order.
 pub fn drawn_overlaps(approach: &[Lane], chain: &[Lane]) -> Vec<LaneOverlap> {
+    let paths = |lanes: &[Lane]| -> Vec<(Lane, PathFollower)> {
+        lanes
+            .iter()
+            .filter(|l| l.allows_cars)
+            .filter_map(|l| PathFollower::new(l.shape.clone()).map(|p| (l.clone(), p)))
+            .collect()
+    };
+    let chain = paths(chain);
     let mut out = Vec::new();
-    for a in approach.iter().filter(|l| l.allows_cars && l.shape.len() >= 2) {
-        let points = samples(&a.shape);
-        let drawn_m = points.last().map_or(0.0, |p| p.1);
-        for c in chain.iter().filter(|l| l.allows_cars && l.shape.len() >= 2) {
+    for (a, along) in paths(approach) {
+        let drawn_m = along.length_m();
+        let steps = (drawn_m / SAMPLE_STEP_M).ceil() as usize;
+        let samples: Vec<f64> = (0..=steps).map(|k| (k as f64 * SAMPLE_STEP_M).min(drawn_m)).collect();
+        for (c, beside) in &chain {
             let half_widths = (a.width_m + c.width_m) / 2.0;
-            let depths: Vec<(f64, f64)> = points
+            let deep: Vec<(f64, f64)> = samples
                 .iter()
-                .map(|&(p, at)| (half_widths - polyline_distance(p, &c.shape), at))
+                .map(|&at| {
+                    let p = along.point_at(at);
+                    (half_widths - beside.distance_m(p.x_m, p.y_m), at)
+                })
+                .filter(|(depth, _)| *depth > MIN_DEPTH_M)
                 .collect();
-            let deep: Vec<&(f64, f64)> = depths.iter().filter(|(d, _)| *d > MIN_DEPTH_M).collect();
-            let Some(first) = deep.first() else { continue };
+            let Some(&(_, first_at)) = deep.first() else { continue };
             let max_depth_m = deep.iter().map(|(d, _)| *d).fold(f64::MIN, f64::max);
             out.push(LaneOverlap {
                 approach_lane: a.id.clone(),
@@ -96,7 +70,7 @@ pub fn drawn_overlaps(approach: &[Lane], chain: &[Lane]) -> Vec<LaneOverlap> {
                 max_depth_m,
                 closest_centres_m: half_widths - max_depth_m,
                 length_m: deep.len() as f64 * SAMPLE_STEP_M,
-                starts_before_end_m: drawn_m - first.1,
+                starts_before_end_m: drawn_m - first_at,
             });
         }
     }

@@ -247,6 +247,11 @@ impl PathFollower {
         self.nearest(x_m, y_m, 0.0, f64::INFINITY).0
     }
 
+    /// The distance from `(x, y)` to the path's nearest point, m.
+    pub fn distance_m(&self, x_m: f64, y_m: f64) -> f64 {
+        self.nearest(x_m, y_m, 0.0, f64::INFINITY).1
+    }
+
     /// The input that keeps a car in `state`, `along_m` along the path, on it
     /// at up to `target_speed_mps` ([`Self::speed_at`]): pure pursuit of the
     /// point a look-ahead (`gains`) further along it.
