@@ -182,8 +182,15 @@ impl GameTreePlanner {
     /// One replan on `view` (also used by benches and tests).
     pub fn replan(&mut self, view: &WorldView) -> Replan {
         self.update_beliefs(view.cars, view.ego.s_m, view.ego.d_m, view.ego_length_m);
-        if let Some(rt) = &self.params.response_types {
-            self.types.observe(&self.params, rt, view);
+        // With response types on, the traffic's closest follower serves both
+        // the observation of the probed car and the predicted world's headway cap.
+        let closest = self
+            .params
+            .response_types
+            .as_ref()
+            .map(|_| response_types::closest_following_idm(&self.params, view.cars));
+        if let (Some(rt), Some(own)) = (&self.params.response_types, &closest) {
+            self.types.observe(&self.params, rt, view, own);
         }
         let ego = bicycle_state(view);
         let gap_list = gaps::gaps(view.cars);
@@ -213,7 +220,8 @@ impl GameTreePlanner {
         if let Some(inside) = gap_containing_ego(view) {
             result.target = inside.min(gap_list.len() - 1);
         }
-        let (chosen_gap, game) = self.play(view, result.target, &offsets);
+        let world = self.sim_world(view, closest.map(|idm| idm.time_headway_s));
+        let (chosen_gap, game) = self.play(view, &world, result.target, &offsets);
         result.target = chosen_gap;
         let target = gap_list[chosen_gap];
         let agent = view.cars[chosen_gap];
@@ -297,11 +305,10 @@ impl GameTreePlanner {
 
     /// The matrix game(s) of the interaction mode, for the tree's target gap
     /// `target`: the gap played and its result.
-    fn play(&self, view: &WorldView, target: usize, offsets: &[f64]) -> (usize, GameResult) {
+    fn play(&self, view: &WorldView, world: &SimWorld, target: usize, offsets: &[f64]) -> (usize, GameResult) {
         let p = &self.params;
-        let world = self.sim_world(view);
         let model = self.model(view);
-        let single = |g: usize| game::play(p, &model, &world, g, g + 1, self.responses_of(view, g), self.step_s);
+        let single = |g: usize| game::play(p, &model, world, g, g + 1, self.responses_of(view, g), self.step_s);
         match p.ablation.interaction {
             InteractionMode::Single => (target, single(target)),
             InteractionMode::AllGaps => best_of_all_gaps(offsets, single).unwrap_or_else(|| (target, single(target))),
@@ -334,18 +341,23 @@ impl GameTreePlanner {
         }
     }
 
-    /// The predicted world of `view`: with response types on, no car is
-    /// predicted to keep a longer headway than the traffic's closest follower
-    /// (`response_types::closest_following_idm`).
-    fn sim_world(&self, view: &WorldView) -> SimWorld {
+    /// The predicted world of `view`, no car in it keeping a longer time
+    /// headway than `headway_cap_s` (s; with response types on, the headway of
+    /// the traffic's closest follower, `response_types::closest_following_idm`).
+    fn sim_world(&self, view: &WorldView, headway_cap_s: Option<f64>) -> SimWorld {
         let p = &self.params;
-        match p.response_types {
+        match headway_cap_s {
             None => SimWorld::new(p, bicycle_state(view), view.cars),
-            Some(_) => {
-                let cap = response_types::closest_following_idm(p, view.cars).time_headway_s;
-                SimWorld::with_headway_cap(p, bicycle_state(view), view.cars, cap)
-            }
+            Some(cap) => SimWorld::with_headway_cap(p, bicycle_state(view), view.cars, cap),
         }
+    }
+
+    /// The predicted world's headway cap for `view` (see [`Self::sim_world`]), s.
+    fn headway_cap_s(&self, view: &WorldView) -> Option<f64> {
+        let p = &self.params;
+        p.response_types
+            .as_ref()
+            .map(|_| response_types::closest_following_idm(p, view.cars).time_headway_s)
     }
 
     /// The live track of the planned gap in `view`, if both its cars are still seen.
@@ -372,7 +384,7 @@ impl GameTreePlanner {
             return;
         }
         let p = &self.params;
-        let mut world = self.sim_world(view);
+        let mut world = self.sim_world(view, self.headway_cap_s(view));
         let it = Interaction::single(fi, fi + 1, prediction::AgentIntention::Maintain);
         let steps = (p.time_to_reaction_s / self.step_s).round() as usize;
         let mut scratch = Vec::new();

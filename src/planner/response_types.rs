@@ -300,8 +300,10 @@ impl TypePosteriors {
 
     /// Observes the car behind the ego's centre nearest it (the probed car)
     /// in `view`: whether it takes the ego as its leader
-    /// ([`takes_ego_as_leader`]), under the cues the ego gives it now.
-    pub fn observe(&mut self, p: &PlannerParams, rt: &ResponseTypeParams, view: &WorldView) {
+    /// ([`takes_ego_as_leader`]), under the cues the ego gives it now, the
+    /// ego's follower predicted with `own` (the traffic's closest follower,
+    /// [`closest_following_idm`]).
+    pub fn observe(&mut self, p: &PlannerParams, rt: &ResponseTypeParams, view: &WorldView, own: &IdmParams) {
         let Some(i) = view.cars.iter().rposition(|c| c.s_m < view.ego.s_m) else {
             return;
         };
@@ -313,8 +315,7 @@ impl TypePosteriors {
             // What its leader does explains what it does.
             return;
         }
-        let own = closest_following_idm(p, view.cars);
-        if let Some(yielded) = takes_ego_as_leader(p, &own, car, Some(leader), &view.ego, view.ego_length_m) {
+        if let Some(yielded) = takes_ego_as_leader(p, own, car, Some(leader), &view.ego, view.ego_length_m) {
             self.update(rt, car.id, likelihoods(rt, yielded, Cues::of(rt, view, car)));
         }
     }
@@ -443,7 +444,7 @@ mod tests {
                 road,
             };
             let mut post = TypePosteriors::default();
-            post.observe(&p, &rt, &view);
+            post.observe(&p, &rt, &view, &closest_following_idm(&p, view.cars));
             post.get(&rt, CarId(1))
         };
         assert_eq!(observe(-1.0), rt.normalised_prior(), "its leader brakes too");
