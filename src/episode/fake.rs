@@ -8,9 +8,11 @@ use super::EpisodeSetup;
 use crate::geom::RoadFrame;
 use crate::simulator::{CarSnapshot, Commands, Pose, SimError, Simulator, Vehicle, WorldSnapshot};
 use crate::test_support::road;
+use crate::traffic::CarKind;
 use crate::vehicle::bicycle::{BicycleParams, BicycleState};
 use crate::world::CarId;
 use std::collections::BTreeMap;
+use std::sync::Arc;
 
 /// A car of the scripted world: centre `s`, m, and speed, m/s, on the target
 /// lane's centre (or `lane_shift_m` beside it), 4.8 m × 1.9 m.
@@ -56,6 +58,10 @@ pub struct FakeSimulator {
     pub collisions_after: Vec<(u64, Vehicle, Vehicle)>,
     /// Every command received, in order.
     pub received: Vec<Commands>,
+    /// What the simulator says each car is (reported in every snapshot).
+    pub kinds: BTreeMap<CarId, Arc<CarKind>>,
+    /// Ending the simulation fails (as a simulator whose outputs cannot be flushed).
+    pub fail_end: bool,
 }
 
 impl FakeSimulator {
@@ -81,7 +87,10 @@ impl Simulator for FakeSimulator {
             cars: self
                 .cars
                 .iter()
-                .map(|c| c.snapshot(self.overridden.get(&c.id).copied().unwrap_or(0.0)))
+                .map(|c| CarSnapshot {
+                    kind: self.kinds.get(&c.id).cloned(),
+                    ..c.snapshot(self.overridden.get(&c.id).copied().unwrap_or(0.0))
+                })
                 .collect(),
             reported_collisions: self
                 .collisions_after
@@ -127,6 +136,13 @@ impl Simulator for FakeSimulator {
             c.speed_mps = v;
         }
         self.steps += 1;
+        Ok(())
+    }
+
+    fn end(&mut self) -> Result<(), SimError> {
+        if self.fail_end {
+            return Err(SimError::command("flush the outputs", None));
+        }
         Ok(())
     }
 }

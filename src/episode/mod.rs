@@ -759,12 +759,19 @@ mod tests {
         };
         setup.approach = Some(Approach::new(path, (0.0, lane)));
         let mut first: Option<(f64, f64, f64)> = None;
+        // From the zone on, it swerves over into the target lane.
         let mut policy = Scripted(|v: &WorldView| {
             first.get_or_insert((v.ego.s_m, v.ego.d_m, v.ego.heading_rad));
-            BicycleInput::default()
+            BicycleInput {
+                accel_mps2: 0.0,
+                steer_rad: (0.4 * (v.road.target_lane_d_m - v.ego.d_m) - 1.5 * v.ego.heading_rad).clamp(-0.3, 0.3),
+            }
         });
         let mut sim = FakeSimulator::new(&setup, Vec::new());
-        run(&setup, &mut sim, &mut policy, &mut ());
+        let r = run(&setup, &mut sim, &mut policy, &mut ());
+        assert_eq!(r.outcome, Outcome::Merged);
+        let dev = r.approach_max_dev_m.expect("an approach");
+        assert!(dev < 1.0, "the deviation counts before the zone only: {dev}");
         let (s, d, heading) = first.expect("the policy drove");
         assert!((0.0..2.0 * setup.ego_length_m).contains(&s), "in the zone's start: {s}");
         assert!(
@@ -836,8 +843,11 @@ mod tests {
         let r = run(&setup, &mut sim, &mut policy, &mut on_approach);
         assert_eq!(r.outcome, Outcome::Timeout, "{:?}", (r.outcome, r.sim_steps));
         let dev = r.approach_max_dev_m.expect("an approach");
-        assert!(dev < 1.0, "within 1 m of the ramp's centre line: {dev}");
+        assert!(dev > 0.0 && dev < 1.0, "within 1 m of the ramp's centre line: {dev}");
         assert!((1.0..2.6).contains(&lat), "slowed for the bend: {lat} m/s²");
+        // The row's lateral acceleration measures the turn as driven in world coordinates.
+        let measured = r.metrics.ego_max_lat_accel_mps2.expect("it drove");
+        assert!((1.0..4.0).contains(&measured), "{measured} m/s²");
 
         let mut broken = setup.clone();
         broken.bike.max_steer_rad = 0.02;
@@ -1070,6 +1080,7 @@ mod tests {
             (3, a.clone(), b.clone()),
             (4, a, b),
             (5, Vehicle::Car(CarId(1)), Vehicle::Car(CarId(2))),
+            (6, Vehicle::Car(CarId(3)), Vehicle::Car(CarId(4))),
         ];
         let mut hold = Scripted(|_: &WorldView| BicycleInput::default());
         let r = run(&s, &mut sim, &mut hold, &mut ());
@@ -1174,5 +1185,331 @@ mod tests {
         let mut hold = Scripted(|_: &WorldView| BicycleInput::default());
         let m = run(&s, &mut sim, &mut hold, &mut ()).metrics;
         assert_eq!(m.imposed_max_decel_mps2, Some(0.0), "{m:?}");
+    }
+
+    #[test]
+    fn the_median_of_no_one_odd_and_even_samples() {
+        assert_eq!(median(&[]), 0.0);
+        assert_eq!(median(&[7.0]), 7.0);
+        assert_eq!(median(&[3.0, 9.0, 1.0]), 3.0);
+        assert_eq!(median(&[4.0, 1.0, 8.0, 2.0]), 3.0);
+        assert_eq!(median(&[5.0, 2.0, 9.0, 1.0, 7.0]), 5.0);
+        assert_eq!(median(&[6.0, 1.0, 5.0, 2.0, 4.0, 3.0]), 3.5);
+    }
+
+    /// Starts an episode of `setup` on `sim` with `driver`, no traffic model.
+    fn start<'a>(setup: &EpisodeSetup, sim: &'a mut FakeSimulator, driver: EgoDriver<'a>) -> Episode<'a> {
+        Episode::start(
+            Box::new(sim),
+            driver,
+            Box::new(()),
+            SafetyFilters::new(None),
+            Rc::new(setup.clone()),
+            Box::new(()),
+        )
+        .unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    /// The policy is handed the world only once its approach is done, from
+    /// the start without one, and never when the simulator drives the ego.
+    #[test]
+    fn the_policy_acts_next_only_past_the_approach_and_never_when_the_simulator_drives() {
+        let mut ramp = setup(0.0, 40.0);
+        on_a_loop_ramp(&mut ramp, 6.0);
+        let mut sim = FakeSimulator::new(&ramp, Vec::new());
+        let mut hold = Scripted(|_: &WorldView| BicycleInput::default());
+        let mut episode = start(&ramp, &mut sim, EgoDriver::Rust(&mut hold));
+        assert!(!episode.policy_acts_next(), "on its approach");
+        let mut ticks = 0;
+        while !episode.policy_acts_next() {
+            assert!(
+                episode.tick().expect("tick").is_none() && ticks < 1000,
+                "never left the approach"
+            );
+            ticks += 1;
+        }
+        assert!(ticks > 100, "the loop takes a while: {ticks} steps");
+
+        let plain = setup(20.0, 5.0);
+        let mut sim = FakeSimulator::new(&plain, Vec::new());
+        let mut hold = Scripted(|_: &WorldView| BicycleInput::default());
+        assert!(start(&plain, &mut sim, EgoDriver::Rust(&mut hold)).policy_acts_next());
+        let mut sim = FakeSimulator::new(&plain, Vec::new());
+        assert!(!start(&plain, &mut sim, EgoDriver::Simulator).policy_acts_next());
+    }
+
+    #[test]
+    fn ending_the_episode_reports_the_simulators_error() {
+        let s = setup(20.0, 5.0);
+        let mut sim = FakeSimulator::new(&s, Vec::new());
+        assert!(start(&s, &mut sim, EgoDriver::Simulator).end().is_ok());
+        let mut sim = FakeSimulator {
+            fail_end: true,
+            ..FakeSimulator::new(&s, Vec::new())
+        };
+        assert!(start(&s, &mut sim, EgoDriver::Simulator).end().is_err());
+    }
+
+    /// The policy's own time is recorded, in µs, on each step it replanned.
+    #[test]
+    fn the_replan_time_is_recorded_in_microseconds() {
+        struct Slow;
+        impl EgoPolicy for Slow {
+            fn act(&mut self, _: &WorldView) -> BicycleInput {
+                std::thread::sleep(Duration::from_millis(2));
+                BicycleInput::default()
+            }
+            fn replanned(&self) -> bool {
+                true
+            }
+        }
+        let s = setup(20.0, 0.3);
+        let mut sim = FakeSimulator::new(&s, Vec::new());
+        let r = run(&s, &mut sim, &mut Slow, &mut ());
+        let replans = &r.timings.replan_us;
+        assert_eq!(replans.len(), 3);
+        assert!(replans.iter().all(|us| (2000.0..1e6).contains(us)), "{replans:?}");
+    }
+
+    /// A varying leader speed is commanded for the end of each step.
+    #[test]
+    fn the_queue_leader_is_given_its_speed_for_the_end_of_each_step() {
+        let mut s = setup(20.0, 0.5);
+        s.leader_speed = Some(crate::traffic::leader::LeaderSpeed::Points {
+            start_mps: 5.0,
+            points: vec![(1.0, 10.0)],
+        });
+        let mut sim = FakeSimulator::new(&s, Vec::new());
+        let mut hold = Scripted(|_: &WorldView| BicycleInput::default());
+        run(&s, &mut sim, &mut hold, &mut ());
+        let speeds: Vec<f64> = sim
+            .received
+            .iter()
+            .map(|c| match c.car_speeds[..] {
+                [(QUEUE_LEADER, v)] => v,
+                ref other => panic!("the leader's speed alone: {other:?}"),
+            })
+            .collect();
+        let expected = [5.5, 6.0, 6.5, 7.0, 7.5];
+        assert_eq!(speeds.len(), expected.len());
+        for (v, e) in speeds.iter().zip(expected) {
+            assert!((v - e).abs() < 1e-9, "{speeds:?}");
+        }
+    }
+
+    /// Cars of the queue still to enter are inserted behind its tail as the
+    /// simulator has it, at their drawn gap, once they fit ahead of the entry point.
+    #[test]
+    fn waiting_queue_cars_enter_behind_the_tail_at_their_gap() {
+        use crate::traffic::feed::{ChainLane, LaneChain, QueueFeed};
+        use crate::traffic::queue::QueuedCar;
+        let mut s = setup(20.0, 3.0);
+        let queue: Vec<QueuedCar> = (0..12)
+            .map(|k| QueuedCar {
+                id: CarId(k),
+                front_s_m: 60.0 - 6.8 * k as f64,
+                gap_ahead_m: (k > 0).then_some(2.0),
+                idm: crate::vehicle::idm::IdmParams::default(),
+            })
+            .collect();
+        let lanes = LaneChain {
+            start_s_m: -1000.0,
+            lanes: vec![ChainLane {
+                id: "target_0".into(),
+                index: 0,
+                drawn_length_m: 2000.0,
+                length_m: 2000.0,
+            }],
+        };
+        let (placed, feed) = QueueFeed::split(queue, 20.0, 20.0, 4.8, lanes);
+        assert_eq!(
+            placed.len(),
+            9,
+            "fronts at 5.6 m and ahead: rears ahead of the entry at 0 m"
+        );
+        s.feed = feed;
+        let cars = placed
+            .iter()
+            .map(|c| FakeCar {
+                id: c.id,
+                s_m: c.front_s_m - 2.4,
+                speed_mps: 5.0,
+                ..FakeCar::default()
+            })
+            .collect();
+        let mut sim = FakeSimulator::new(&s, cars);
+        let mut stand = Scripted(|v: &WorldView| BicycleInput {
+            accel_mps2: -v.ego.speed_mps * 10.0,
+            steer_rad: 0.0,
+        });
+        run(&s, &mut sim, &mut stand, &mut ());
+        let entered: Vec<&FakeCar> = sim.cars.iter().filter(|c| c.id.0 >= 9).collect();
+        assert!(!entered.is_empty(), "the tail moved ahead far enough for one more");
+        for c in &entered {
+            let ahead = sim
+                .cars
+                .iter()
+                .find(|a| a.id.0 == c.id.0 - 1)
+                .expect("the car it followed");
+            assert!(
+                (ahead.s_m - c.s_m - 6.8).abs() < 1e-9,
+                "car {} entered {} m behind car {}",
+                c.id.0,
+                ahead.s_m - c.s_m,
+                ahead.id.0
+            );
+            assert_eq!(c.speed_mps, 5.0);
+        }
+    }
+
+    /// The traffic model hears once of every car whose kind the simulator reports.
+    #[test]
+    fn the_traffic_model_meets_each_car_of_known_kind_once() {
+        #[derive(Default)]
+        struct Meets(Vec<CarId>);
+        impl TrafficModel for Meets {
+            fn control(&mut self, _: &crate::world::EgoState, _: f64, _: f64, _: &[CarState], _: f64) -> TrafficStep {
+                TrafficStep::default()
+            }
+            fn meet(&mut self, car: CarId, _: &crate::traffic::CarKind) {
+                self.0.push(car);
+            }
+        }
+        let s = setup(20.0, 1.0);
+        let at = |id: u32, s_m: f64| FakeCar {
+            id: CarId(id),
+            s_m,
+            speed_mps: 5.0,
+            ..FakeCar::default()
+        };
+        let mut sim = FakeSimulator::new(&s, vec![at(1, 0.0), at(2, 40.0)]);
+        let kind = crate::traffic::CarKind {
+            idm: crate::vehicle::idm::IdmParams::default(),
+            vtype: Some("truck".into()),
+        };
+        sim.kinds.insert(CarId(2), std::sync::Arc::new(kind));
+        let mut meets = Meets::default();
+        let mut hold = Scripted(|_: &WorldView| BicycleInput::default());
+        run_episode(
+            &mut sim,
+            EgoDriver::Rust(&mut hold),
+            &mut meets,
+            SafetyFilters::new(None),
+            &s,
+            &mut (),
+        )
+        .unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(meets.0, vec![CarId(2)]);
+    }
+
+    /// SUMO stops an ego it drives at its lane's end, which the road frame
+    /// may place a few decimetres beyond: no contact within the tolerance.
+    #[test]
+    fn a_simulator_driven_ego_just_past_its_lane_end_is_no_contact() {
+        let mut s = setup(0.0, 1.0);
+        let front = s.road.ego_lane_end_s_m + 0.6 * SUMO_LANE_END_TOLERANCE_M;
+        s.ego_start.x_m = front - s.ego_length_m / 2.0;
+        s.ego_start.speed_mps = 0.0;
+        let run_sumo_driven = |s: &EpisodeSetup| {
+            let mut sim = FakeSimulator::new(s, Vec::new());
+            run_episode(
+                &mut sim,
+                EgoDriver::Simulator,
+                &mut (),
+                SafetyFilters::new(None),
+                s,
+                &mut (),
+            )
+            .unwrap_or_else(|e| panic!("{e}"))
+        };
+        assert_eq!(run_sumo_driven(&s).outcome, Outcome::Timeout);
+        s.ego_start.x_m += 0.6 * SUMO_LANE_END_TOLERANCE_M;
+        assert_eq!(run_sumo_driven(&s).outcome, Outcome::Collision, "beyond the tolerance");
+    }
+
+    /// A road that comes from the south and turns left to the west at the
+    /// origin, its zone far along the west leg, and an approach ramp `path`
+    /// east of the road's north leg that runs on into the wedge outside the
+    /// bend (x > 0, y > 0). There the road frame cannot place a point: every
+    /// point of the wedge has the road coordinates of a point on `y = 0`, so
+    /// only the world pose as driven (or as the simulator reports it) keeps
+    /// the ego on its ramp.
+    fn beside_a_bend(path: Vec<(f64, f64)>, start: Pose, timeout_s: f64) -> EpisodeSetup {
+        let mut s = setup(0.0, timeout_s);
+        s.frame = crate::geom::RoadFrame::new(vec![(0.0, -1000.0), (0.0, 0.0), (-1000.0, 0.0)], 1500.0, true, 3.7)
+            .expect("frame");
+        let end = *path.last().expect("a path");
+        let path = crate::vehicle::path_follow::PathFollower::with_lanes(
+            path.into_iter()
+                .map(|at| crate::vehicle::path_follow::PathVertex {
+                    at,
+                    limit_mps: 20.0,
+                    half_width_m: 1.85,
+                })
+                .collect(),
+        )
+        .expect("path");
+        s.approach = Some(Approach::new(path, end));
+        s.ego_start = s.road_state(&BicycleState {
+            x_m: start.x_m,
+            y_m: start.y_m,
+            heading_rad: start.heading_rad,
+            speed_mps: 5.0,
+            steer_rad: 0.0,
+        });
+        s
+    }
+
+    use crate::simulator::Pose;
+
+    #[test]
+    fn an_ego_following_its_approach_where_the_road_frame_cannot_place_it_stays_on_its_ramp() {
+        let north = std::f64::consts::FRAC_PI_2;
+        let start = Pose {
+            x_m: 50.0,
+            y_m: -30.0,
+            heading_rad: north,
+        };
+        let s = beside_a_bend(vec![(50.0, -60.0), (50.0, 300.0)], start, 12.0);
+        let (wedge_s, wedge_d) = s.frame.to_road(50.0, 40.0);
+        assert_eq!(
+            s.frame.to_world(wedge_s, wedge_d),
+            (50.0, 0.0),
+            "the frame folds the wedge onto y = 0"
+        );
+        let mut sim = FakeSimulator::new(&s, Vec::new());
+        let mut never = Scripted(|_: &WorldView| panic!("the policy never drives here"));
+        let r = run(&s, &mut sim, &mut never, &mut ());
+        assert_eq!(r.outcome, Outcome::Timeout, "{r:?}");
+        let dev = r.approach_max_dev_m.expect("an approach");
+        assert!(dev < 0.1, "on the ramp's centre line: {dev}");
+        let at = sim.ego.expect("placed");
+        assert!(
+            (at.x_m - 50.0).abs() < 0.1 && at.y_m > 20.0,
+            "it drove on into the wedge: {at:?}"
+        );
+    }
+
+    #[test]
+    fn a_simulator_driven_ego_is_judged_where_the_simulator_has_it() {
+        let start = Pose {
+            x_m: 80.0,
+            y_m: 20.0,
+            heading_rad: 0.0,
+        };
+        let s = beside_a_bend(vec![(40.0, 20.0), (400.0, 20.0)], start, 3.0);
+        let mut sim = FakeSimulator::new(&s, Vec::new());
+        sim.ego = Some(start);
+        let r = run_episode(
+            &mut sim,
+            EgoDriver::Simulator,
+            &mut (),
+            SafetyFilters::new(None),
+            &s,
+            &mut (),
+        )
+        .unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(r.outcome, Outcome::Timeout, "on its ramp all along: {r:?}");
+        assert!(sim.ego.expect("driven").x_m > 90.0, "the simulator drove it on");
     }
 }

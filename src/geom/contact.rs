@@ -159,6 +159,31 @@ mod tests {
     use super::*;
     use rand::{Rng, SeedableRng};
 
+    /// The reach towards the target lane, the trailing side and the path
+    /// test, by hand on a yawed body: its corners' largest and smallest `d`.
+    #[test]
+    fn reach_and_trailing_side_are_the_extreme_corners_and_in_path_is_strict() {
+        let (d, heading, length, width) = (-1.0, 0.3, 4.8, 1.9);
+        let reach = reach_d_m(d, heading, length, width);
+        let by_hand = d + 2.4 * 0.3f64.sin() + 0.95 * 0.3f64.cos();
+        assert!((reach - by_hand).abs() < 1e-12, "{reach} against {by_hand}");
+        let corners = EgoBody::new(0.0, d, heading, length, width).corners();
+        let (lo, hi) = corners
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &(_, d)| {
+                (lo.min(d), hi.max(d))
+            });
+        assert!(
+            (reach - hi).abs() < 1e-12 && (trailing_d_m(d, reach) - lo).abs() < 1e-12,
+            "{corners:?}"
+        );
+        assert!((trailing_d_m(-0.5, 0.6) - -1.6).abs() < 1e-12);
+        // Exactly at the car's near side less the margin is not yet in its path.
+        let (car_d, car_width) = (1.85, 1.8);
+        let edge = car_d - car_width / 2.0 - IN_PATH_MARGIN_M;
+        assert!(!in_path(edge, car_d, car_width) && in_path(edge + 1e-9, car_d, car_width));
+    }
+
     #[test]
     fn the_ego_lane_part_of_a_body_yawed_across_the_marking_ends_where_its_trailing_side_crosses() {
         // Aligned with the road, below the marking: the part is the whole body.
@@ -221,8 +246,9 @@ mod tests {
     fn the_bounds_gap_never_exceeds_the_exact_distance() {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
         for _ in 0..5000 {
-            let ego = EgoBody::new(0.0, rng.random_range(-2.0..1.0), rng.random_range(-0.6..0.6), 4.8, 1.9);
-            let car = car_box(rng.random_range(-12.0..12.0), rng.random_range(-1.0..4.0), 4.8, 1.9);
+            // Either may be the one further towards the target lane.
+            let ego = EgoBody::new(0.0, rng.random_range(-4.0..4.0), rng.random_range(-0.6..0.6), 4.8, 1.9);
+            let car = car_box(rng.random_range(-12.0..12.0), rng.random_range(-4.0..4.0), 4.8, 1.9);
             let (lower, exact) = (ego.bounds_gap(ego.bounds(), &car), ego.distance_to(&car));
             assert!(lower <= exact + 1e-12, "{lower} > {exact}");
             assert_eq!(exact == 0.0, ego.prepared.overlaps(&PreparedBox::new(&car)));

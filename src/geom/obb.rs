@@ -179,6 +179,28 @@ mod tests {
         }
     }
 
+    /// The corners are counter-clockwise from the front left, as documented
+    /// (the box's own front and left: `+u` and `+v`).
+    #[test]
+    fn the_corners_run_counter_clockwise_from_the_front_left() {
+        for heading in [0.0, 0.4, 2.0, -2.9] {
+            let b = PreparedBox::new(&car(10.0, -3.0, heading));
+            let c = b.corners();
+            let (cx, cy) = (10.0, -3.0);
+            let (u, v) = ((b.u.x, b.u.y), (b.v.x, b.v.y));
+            let along = |p: (f64, f64)| (p.0 - cx) * u.0 + (p.1 - cy) * u.1;
+            let across = |p: (f64, f64)| (p.0 - cx) * v.0 + (p.1 - cy) * v.1;
+            assert!(along(c[0]) > 0.0 && across(c[0]) > 0.0, "front left first: {c:?}");
+            let twice_area: f64 = (0..4)
+                .map(|k| {
+                    let (a, b) = (c[k], c[(k + 1) % 4]);
+                    a.0 * b.1 - b.0 * a.1
+                })
+                .sum();
+            assert!(twice_area > 0.0, "counter-clockwise at heading {heading}: {c:?}");
+        }
+    }
+
     #[test]
     fn boxes_that_exactly_touch_overlap() {
         // Exactly representable: A spans x ∈ [−2.5, 2.5], B ∈ [2.5, 7.5].
