@@ -279,6 +279,202 @@ mod tests {
         assert_eq!(threatened_car(&at(-0.09), 4.8, 1.9, &cars), Some((1, true)));
         assert_eq!(threatened_car(&at(-0.11), 4.8, 1.9, &cars), None);
         assert_eq!(threatened_car(&at(-0.2), 4.8, 1.9, &cars), None, "probe keeps 0.15 m");
+        // A car exactly alongside the ego's centre is not behind it.
+        let alongside = [car(3, 10.0), car(2, 30.0), car(1, 40.0)];
+        assert_eq!(threatened_car(&straddling(30.0), 4.8, 1.9, &alongside), Some((0, true)));
+    }
+
+    /// The guarded car's release by the model is withdrawn, and every other
+    /// release stays.
+    #[test]
+    fn the_guard_withdraws_only_the_guarded_cars_release() {
+        struct ReleasingAll;
+        impl TrafficModel for ReleasingAll {
+            fn control(&mut self, _: &EgoState, _: f64, _: f64, cars: &[CarState], _: f64) -> TrafficStep {
+                TrafficStep {
+                    releases: cars.iter().map(|c| c.id).collect(),
+                    ..Default::default()
+                }
+            }
+        }
+        let mut g = Guarded::new(ReleasingAll, ThresholdParams::default(), BTreeMap::new());
+        let cars = [car(2, 0.0), car(1, 20.0)];
+        let s = g.control(&straddling(30.0), 4.8, 1.9, &cars, 0.1);
+        assert_eq!(s.releases, vec![CarId(2)]);
+        assert!(s.accelerations.iter().any(|(id, _)| *id == CarId(1)), "{s:?}");
+    }
+
+    /// A model driving every car at its acceleration, m/s².
+    struct Commanding(f64);
+    impl TrafficModel for Commanding {
+        fn control(&mut self, _: &EgoState, _: f64, _: f64, cars: &[CarState], _: f64) -> TrafficStep {
+            TrafficStep {
+                accelerations: cars.iter().map(|c| (c.id, self.0)).collect(),
+                ..Default::default()
+            }
+        }
+    }
+
+    /// The edges of "must brake hard": a car the ego is about to reach is
+    /// taken only if IDM behind the ego is strictly below both the model's
+    /// command and the car's comfortable deceleration (at equality, the model
+    /// keeps it).
+    #[test]
+    fn a_car_about_to_be_reached_is_taken_only_strictly_below_the_command_and_its_comfort() {
+        let p = ThresholdParams::default();
+        let ego = EgoState {
+            s_m: 30.0,
+            d_m: -0.3,
+            heading_rad: 0.05,
+            speed_mps: 8.0,
+            ..Default::default()
+        };
+        // The car at the ego's speed along the road, a standing car ahead of the ego.
+        let mut c = car(1, 19.5);
+        c.speed_mps = 8.0 * 0.05f64.cos();
+        let mut standing = car(2, 40.0);
+        standing.speed_mps = 0.0;
+        let cars = [c, standing];
+        assert_eq!(threatened_car(&ego, 4.8, 1.9, &cars), Some((0, false)));
+        let command_of = |model: Commanding, own: IdmParams| {
+            let mut g = Guarded::new(model, p.clone(), BTreeMap::from([(CarId(1), own)]));
+            let s = g.control(&ego, 4.8, 1.9, &cars, 0.1);
+            s.accelerations.iter().find(|(id, _)| *id == CarId(1)).map(|a| a.1)
+        };
+        let own = IdmParams::default();
+        let (on_leader, behind_ego) = guard_terms(&p, &own, &ego, 4.8, &cars, 0);
+        assert!(
+            -p.max_decel_mps2 < on_leader && on_leader < behind_ego && behind_ego < -own.comfort_decel_mps2,
+            "{on_leader} {behind_ego}"
+        );
+        // Commanded exactly IDM behind the ego: the model's command stands
+        // (taken, the car would brake for the standing car instead).
+        assert_eq!(command_of(Commanding(behind_ego), own), Some(behind_ego));
+        assert!(command_of(Commanding(behind_ego + 1e-9), own).is_some_and(|a| a < behind_ego));
+        // Its comfortable deceleration exactly IDM's braking behind the ego
+        // (which does not depend on it at equal speeds).
+        let exact = IdmParams {
+            comfort_decel_mps2: -behind_ego,
+            ..own
+        };
+        assert_eq!(guard_terms(&p, &exact, &ego, 4.8, &cars, 0).1, behind_ego);
+        assert_eq!(command_of(Commanding(0.0), exact), Some(0.0));
+        let gentler = IdmParams {
+            comfort_decel_mps2: -behind_ego - 1e-9,
+            ..own
+        };
+        assert!(command_of(Commanding(0.0), gentler).is_some_and(|a| a < 0.0));
+    }
+
+    /// A car the guard let go is handed back unless the model drives it
+    /// again; handing it back leaves the model's other releases alone.
+    #[test]
+    fn a_car_let_go_is_the_models_again_if_it_drives_it_and_other_releases_stay() {
+        /// Nothing on the first call, `then` on every later one.
+        struct Then {
+            calls: u32,
+            then: TrafficStep,
+        }
+        impl TrafficModel for Then {
+            fn control(&mut self, _: &EgoState, _: f64, _: f64, _: &[CarState], _: f64) -> TrafficStep {
+                self.calls += 1;
+                if self.calls == 1 {
+                    TrafficStep::default()
+                } else {
+                    self.then.clone()
+                }
+            }
+        }
+        let mut c = car(1, 20.0);
+        c.speed_mps = 5.0;
+        let ego = straddling(20.0 + 2.4 + 6.0 + 2.4);
+        let clear = EgoState {
+            d_m: -1.85,
+            heading_rad: 0.0,
+            ..ego
+        };
+        let cars = [c, car(2, 60.0)];
+        let two_steps = |then: TrafficStep| {
+            let mut g = Guarded::new(Then { calls: 0, then }, ThresholdParams::default(), BTreeMap::new());
+            let first = g.control(&ego, 4.8, 1.9, &cars, 0.1);
+            assert!(
+                first.accelerations.iter().any(|(id, _)| *id == CarId(1)),
+                "guarded: {first:?}"
+            );
+            g.control(&clear, 4.8, 1.9, &cars, 0.1)
+        };
+        let driven = two_steps(TrafficStep {
+            accelerations: vec![(CarId(1), 0.5)],
+            ..Default::default()
+        });
+        assert_eq!(driven.accelerations, vec![(CarId(1), 0.5)]);
+        assert!(
+            driven.handing_back.is_empty() && driven.releases.is_empty(),
+            "{driven:?}"
+        );
+        let releasing = two_steps(TrafficStep {
+            releases: vec![CarId(2)],
+            ..Default::default()
+        });
+        assert_eq!(releasing.handing_back, vec![CarId(1)], "{releasing:?}");
+        assert_eq!(releasing.releases, vec![CarId(2)]);
+    }
+
+    /// Behind the ego a car keeps the yield's minimum gap where its own is
+    /// longer (a yielding car closes up to the ego as it would in the queue).
+    #[test]
+    fn behind_the_ego_a_car_keeps_the_shorter_of_its_own_and_the_yield_gap() {
+        let p = ThresholdParams::default();
+        let own = IdmParams {
+            min_gap_m: p.yield_min_gap_m + 3.0,
+            ..IdmParams::default()
+        };
+        let c = car(1, 20.0);
+        let ego = EgoState {
+            speed_mps: 3.0,
+            ..straddling(30.0)
+        };
+        let (_, behind_ego) = guard_terms(&p, &own, &ego, 4.8, &[c], 0);
+        let ahead = EgoAhead::new(ego.s_m, 4.8, ego.speed_mps, ego.heading_rad).leader_of(c.front_s_m());
+        let yield_gap = IdmParams {
+            min_gap_m: p.yield_min_gap_m,
+            ..own
+        };
+        assert_eq!(behind_ego, idm::acceleration_mps2(&yield_gap, c.speed_mps, Some(ahead)));
+        assert!(behind_ego > idm::acceleration_mps2(&own, c.speed_mps, Some(ahead)));
+    }
+
+    /// A car the ego is only about to reach is not taken from the model
+    /// when IDM behind the ego would brake it gently, even below the model's command.
+    #[test]
+    fn a_car_the_ego_is_about_to_reach_stays_the_models_unless_it_must_brake_hard() {
+        struct Accelerating;
+        impl TrafficModel for Accelerating {
+            fn control(&mut self, _: &EgoState, _: f64, _: f64, cars: &[CarState], _: f64) -> TrafficStep {
+                TrafficStep {
+                    accelerations: cars.iter().map(|c| (c.id, 2.0)).collect(),
+                    ..Default::default()
+                }
+            }
+        }
+        let p = ThresholdParams::default();
+        let ego = EgoState {
+            s_m: 30.0,
+            d_m: -0.3,
+            heading_rad: 0.05,
+            speed_mps: 5.0,
+            ..Default::default()
+        };
+        let far = car(1, -10.0);
+        assert_eq!(threatened_car(&ego, 4.8, 1.9, &[far]), Some((0, false)));
+        let (_, behind_ego) = guard_terms(&p, &IdmParams::default(), &ego, 4.8, &[far], 0);
+        assert!(
+            behind_ego < 2.0 && behind_ego > -IdmParams::default().comfort_decel_mps2,
+            "{behind_ego}"
+        );
+        let mut g = Guarded::new(Accelerating, p, BTreeMap::new());
+        let s = g.control(&ego, 4.8, 1.9, &[far], 0.1);
+        assert_eq!(s.accelerations, vec![(CarId(1), 2.0)]);
     }
 
     /// Envelope network 1, every car blocks, 3.5 m/s, 9.6 m gaps, seed 60002:
