@@ -1052,6 +1052,24 @@ mod tests {
         assert!(r.straddle_stand_s > 5.0, "it stood across the marking: {r:?}");
     }
 
+    /// Standing is strictly below the stall speed: an ego creeping across the
+    /// marking (short of the target-lane cars' path) at exactly that speed
+    /// does not stall.
+    #[test]
+    fn creeping_across_the_marking_at_the_stall_speed_is_no_stand() {
+        let mut s = setup(20.0, 2.0);
+        s.ego_start.y_m = -0.5;
+        s.ego_start.speed_mps = STALL_SPEED_MPS;
+        let mut creep = Scripted(|_: &WorldView| BicycleInput::default());
+        let mut sim = FakeSimulator::new(&s, vec![]);
+        let r = run(&s, &mut sim, &mut creep, &mut ());
+        assert_eq!((r.straddle_stand_s, r.straddle_stall_s), (0.0, 0.0), "{r:?}");
+        s.ego_start.speed_mps = STALL_SPEED_MPS * 0.99;
+        let mut sim = FakeSimulator::new(&s, vec![]);
+        let r = run(&s, &mut sim, &mut creep, &mut ());
+        assert!(r.straddle_stall_s > 1.5, "just below it, it stalls: {r:?}");
+    }
+
     #[test]
     fn an_ego_that_stops_in_its_lane_times_out_at_the_timeout() {
         let s = setup(20.0, 12.0);
@@ -1266,9 +1284,19 @@ mod tests {
         let s = setup(20.0, 0.3);
         let mut sim = FakeSimulator::new(&s, Vec::new());
         let r = run(&s, &mut sim, &mut Slow, &mut ());
-        let replans = &r.timings.replan_us;
-        assert_eq!(replans.len(), 3);
-        assert!(replans.iter().all(|us| (2000.0..1e6).contains(us)), "{replans:?}");
+        let t = &r.timings;
+        assert_eq!(t.replan_us.len(), 3);
+        assert!(t.replan_us.iter().all(|us| (2000.0..1e6).contains(us)), "{t:?}");
+        // Every step's parts, in µs: the control holds the policy's time.
+        assert_eq!((t.control_us.len(), t.sim_step_us.len(), t.observe_us.len()), (3, 3, 3));
+        assert!(t.control_us.iter().all(|us| (2000.0..1e6).contains(us)), "{t:?}");
+        assert!(
+            t.sim_step_us
+                .iter()
+                .chain(&t.observe_us)
+                .all(|us| (0.0..1e6).contains(us)),
+            "{t:?}"
+        );
     }
 
     /// A varying leader speed is commanded for the end of each step.

@@ -247,8 +247,10 @@ mod tests {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
         for _ in 0..5000 {
             // Either may be the one further towards the target lane.
-            let ego = EgoBody::new(0.0, rng.random_range(-4.0..4.0), rng.random_range(-0.6..0.6), 4.8, 1.9);
-            let car = car_box(rng.random_range(-12.0..12.0), rng.random_range(-4.0..4.0), 4.8, 1.9);
+            // Anywhere along the road, upstream of the zone (s < 0) too.
+            let s = rng.random_range(-300.0..300.0);
+            let ego = EgoBody::new(s, rng.random_range(-4.0..4.0), rng.random_range(-0.6..0.6), 4.8, 1.9);
+            let car = car_box(s + rng.random_range(-12.0..12.0), rng.random_range(-4.0..4.0), 4.8, 1.9);
             let (lower, exact) = (ego.bounds_gap(ego.bounds(), &car), ego.distance_to(&car));
             assert!(lower <= exact + 1e-12, "{lower} > {exact}");
             assert_eq!(exact == 0.0, ego.prepared.overlaps(&PreparedBox::new(&car)));
