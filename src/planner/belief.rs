@@ -255,6 +255,20 @@ mod tests {
             Observation::Unresponsive,
             "a gap the ego fits in only bumper to bumper is not an invitation"
         );
+        // The invitation is the ego's length and IDM's minimum gap at both ends.
+        let mut roomy = PlannerParams::default();
+        roomy.prediction_idm.min_gap_m = 2.0;
+        let at = |gap_m: f64| {
+            observe(
+                &roomy,
+                &AgentSnapshot { gap_m, ..before },
+                steady(gap_m, 0.1),
+                -0.2,
+                4.8,
+            )
+        };
+        assert_eq!(at(8.8), Observation::Nothing, "4.8 m + 2 × 2 m");
+        assert_eq!(at(8.7), Observation::Unresponsive);
     }
 
     /// Network 3, 2 m/s, 1.5 m, stop-and-go, seed 160000: the ego went along

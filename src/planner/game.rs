@@ -696,6 +696,24 @@ mod tests {
         // On the ego lane's centre nothing is reached, even when nothing is reachable.
         let home = SimWorld::new(&p, ego(16.4, -1.85, 5.0), &cars);
         assert_eq!(reward(&p, &m, &home, &it, &run, 0.0)[1], 0.0);
+        // With `b_safe` on, the braking imposed costs risk too: 1 − 2.25 / 9 for 2.25 m/s².
+        let considerate = PlannerParams {
+            b_safe_mps2: Some(4.0),
+            ..p.clone()
+        };
+        let far = Stretch {
+            min_distance_m: 1.0,
+            imposed_mps2: 2.25,
+            ..run
+        };
+        assert_eq!(crate::planner::rollout::MAX_DECEL_MPS2, 9.0);
+        assert!((reward(&considerate, &m, &world, &it, &far, 1.0)[0] - 0.75).abs() < 1e-12);
+        assert_eq!(reward(&p, &m, &world, &it, &far, 1.0)[0], 1.0, "off: no such cost");
+        let harsh = Stretch {
+            imposed_mps2: 12.0,
+            ..far
+        };
+        assert_eq!(reward(&considerate, &m, &world, &it, &harsh, 1.0)[0], 0.0);
     }
 
     #[test]
@@ -813,6 +831,8 @@ mod tests {
         let min = p.min_intention_probability;
         let at = play(&p, &m, &world, 0, 1, [min, 1.0 - min, 0.0], 0.1);
         assert!(!at.evals[commit].admissible, "a response exactly that likely counts");
+        let every = play_every_cell(&p, &m, &world, [min, 1.0 - min, 0.0]);
+        assert!(!every.evals[commit].admissible, "so it does when every cell is played");
         let below = play(&p, &m, &world, 0, 1, [0.8 * min, 1.0 - 0.8 * min, 0.0], 0.1);
         assert!(below.evals[commit].admissible, "a less likely one does not");
     }
