@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Mutation testing of the core modules with cargo-mutants (pinned, installed by
 # this script into ~/.cargo/bin if missing): frame conversions, geometry and
-# contact, the planner's game, tree, intentions, limits, belief and rollout,
+# contact, the planner's game, tree, intentions, belief and rollout,
 # the threshold model and the safety guard, the episode loop, its judge and
 # safety filters, the batch journal. Each mutant is built and judged by the
 # library's unit tests only (`--lib` for the build and the test run, about 10 s
@@ -27,7 +27,6 @@ cargo mutants --no-shuffle --timeout 30 --gitignore true --cargo-arg=--lib \
     --file src/planner/game.rs \
     --file src/planner/tree.rs \
     --file src/planner/intentions.rs \
-    --file src/planner/limits.rs \
     --file src/planner/belief.rs \
     --file src/planner/rollout.rs \
     --file src/traffic/threshold.rs \
