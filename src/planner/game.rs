@@ -1061,7 +1061,11 @@ mod tests {
         assert!(limit > 8.0, "IDM behind an ego 1 m ahead brakes at the cap: {limit}");
         let mut scratch = Vec::new();
         let now = accelerations(&p, &world, &m, &base, (world.cars.len(), 0, 0.1), &mut scratch).imposed_mps2;
-        assert_eq!(limit, now + IMPOSED_TOLERANCE_MPS2, "what is imposed now and a little more");
+        assert_eq!(
+            limit,
+            now + IMPOSED_TOLERANCE_MPS2,
+            "what is imposed now and a little more"
+        );
         let off = PlannerParams::default();
         assert_eq!(braking_limit_mps2(&off, &m, &world, &base, 0.1), None);
     }

@@ -315,6 +315,111 @@ mod tests {
         };
         assert_eq!(bound(probe), Limit::WaitingLine);
         assert_ne!(bound(lead), Limit::WaitingLine);
+        // Behind a faster gap, the lead also matches the faster of the gap and its follower.
+        let faster = GapTrack { speed_mps: 6.0, ..gap };
+        let lead_accel = command(&p, &ego_model(), Controller::Intention(lead), &ego, Some(faster)).accel_mps2;
+        let spec = &p.intentions[lead];
+        let want = spec.position_gain_per_s2 * (49.0 + LEAD_MARGIN_M + 2.4 - 50.0) + spec.speed_gain_per_s * 1.0;
+        assert!((lead_accel - want).abs() < 1e-12, "{lead_accel} vs {want}");
+    }
+
+    /// An intention aiming exactly at the marking (`lateral_d_m` 0) is a
+    /// waiting one: it brakes for its waiting line and steers with the
+    /// look-ahead of one, as one just short of the marking does, not as one
+    /// just across it.
+    #[test]
+    fn an_intention_aiming_at_the_marking_waits_as_one_short_of_it() {
+        let base = PlannerParams::default();
+        let probe = base.intentions.iter().position(|i| i.name == "probe").expect("probe");
+        let end = ego_model().road.ego_lane_end_s_m;
+        let at = |x_m: f64, y_m: f64| BicycleState {
+            x_m,
+            y_m,
+            speed_mps: 5.0,
+            ..Default::default()
+        };
+        let command_aiming_at = |lateral_d_m: f64, ego: &BicycleState| {
+            let mut p = base.clone();
+            p.intentions[probe].lateral_d_m = lateral_d_m;
+            // A gap level with the ego, at its speed.
+            let gap = GapTrack {
+                speed_mps: 5.0,
+                follower_speed_mps: 5.0,
+                ..standing_gap(ego.x_m, ego.x_m - 1.0)
+            };
+            command_limited(&p, &ego_model(), Controller::Intention(probe), ego, Some(gap))
+        };
+        let braking = at(end - 2.4 - base.robustness.stop_margin_m - 16.0, -0.2);
+        let [zero, short, across] = [0.0, -1e-12, 1e-12].map(|d| command_aiming_at(d, &braking));
+        assert_eq!((zero.binding, short.binding), (Limit::WaitingLine, Limit::WaitingLine));
+        assert_ne!(
+            across.binding,
+            Limit::WaitingLine,
+            "one across the marking brakes for the lane's end"
+        );
+        let steering = at(end - 15.0, -1.0);
+        let [zero, short, across] = [0.0, -1e-12, 1e-12].map(|d| command_aiming_at(d, &steering).input.steer_rad);
+        assert!((zero - short).abs() < 1e-9, "{zero} vs {short}");
+        assert!(
+            (zero - across).abs() > 1e-3,
+            "the look-ahead differs across the marking: {zero} vs {across}"
+        );
+    }
+
+    /// Without a gap an intention holds the traffic speed by its speed gain.
+    #[test]
+    fn without_a_gap_an_intention_holds_the_traffic_speed() {
+        let p = PlannerParams::default();
+        let probe = p.intentions.iter().position(|i| i.name == "probe").expect("probe");
+        let ego = BicycleState {
+            x_m: 20.0,
+            y_m: -1.85,
+            speed_mps: 4.0,
+            ..Default::default()
+        };
+        let c = command_limited(&p, &ego_model(), Controller::Intention(probe), &ego, None);
+        let want = p.intentions[probe].speed_gain_per_s * (ego_model().road.traffic_speed_mps - 4.0);
+        assert_eq!(c.binding, Limit::Nominal);
+        assert!(
+            (c.input.accel_mps2 - want).abs() < 1e-12,
+            "{} vs {want}",
+            c.input.accel_mps2
+        );
+    }
+
+    /// The car ahead is the nearest strictly ahead of the point; with none
+    /// there, whatever was known of one before is cleared.
+    #[test]
+    fn the_car_ahead_is_the_nearest_strictly_ahead_and_none_clears_it() {
+        let mut ahead = car_at(2, 60.0);
+        ahead.speed_mps = 3.0;
+        ahead.accel_mps2 = -1.5;
+        let cars = [car_at(0, 20.0), car_at(1, 40.0), ahead];
+        let g = GapTrack::between(&cars[0], &cars[1]).with_car_ahead_of(40.0, &cars);
+        assert_eq!(
+            (g.ahead_rear_s_m, g.ahead_speed_mps, g.ahead_accel_mps2),
+            (ahead.rear_s_m(), 3.0, -1.5),
+            "the car exactly at 40 m is not ahead of it"
+        );
+        let none = g.with_car_ahead_of(60.0, &cars);
+        assert_eq!(
+            (none.ahead_rear_s_m, none.ahead_speed_mps, none.ahead_accel_mps2),
+            (f64::INFINITY, 0.0, 0.0)
+        );
+    }
+
+    #[test]
+    fn the_nearest_gap_is_the_one_whose_centre_is_nearest_the_ego() {
+        let cars = [car_at(0, 0.0), car_at(1, 20.0), car_at(2, 40.0), car_at(3, 60.0)];
+        let centre = |ego_s_m: f64| nearest_gap(ego_s_m, &cars).map(|g| g.centre_s_m);
+        assert_eq!(centre(45.0), Some(50.0));
+        assert_eq!(centre(27.0), Some(30.0));
+        assert_eq!(centre(-5.0), Some(10.0));
+        assert_eq!(
+            nearest_gap(10.0, &cars[..1]).map(|g| g.centre_s_m),
+            None,
+            "one car: no gap"
+        );
     }
 
     /// Envelope network 2, every car blocks, 8 m/s, 3.6 m gaps, stop-and-go,
