@@ -649,6 +649,36 @@ mod tests {
     use crate::test_support::{car_at, ego_model};
     use rand::{Rng, SeedableRng};
 
+    /// The world a replan starts from counts the cars strictly behind the
+    /// ego's centre and caps every fitted headway at the cap, leaving shorter ones.
+    #[test]
+    fn the_start_world_counts_the_cars_behind_the_ego_and_caps_the_headways() {
+        let p = PlannerParams::default();
+        let ego = BicycleState {
+            x_m: 30.0,
+            y_m: -1.85,
+            speed_mps: 5.0,
+            ..Default::default()
+        };
+        // Gaps of 1.2 m, then 15.2 m and 5.2 m: short and long fitted headways.
+        let cars = [car_at(0, 10.0), car_at(1, 16.0), car_at(2, 36.0), car_at(3, 46.0)];
+        let free = SimWorld::new(&p, ego, &cars);
+        assert_eq!(free.cars_behind_ego, 2);
+        let at_ego = [car_at(0, 10.0), car_at(1, 30.0), car_at(2, 40.0)];
+        assert_eq!(
+            SimWorld::new(&p, ego, &at_ego).cars_behind_ego,
+            1,
+            "a car level with the ego is not behind it"
+        );
+        let headways: Vec<f64> = free.cars.iter().map(|c| c.idm.params.time_headway_s).collect();
+        let cap = (headways[0] + headways[1]) / 2.0;
+        assert!(headways[0] < cap && cap < headways[1], "{headways:?}");
+        let capped = SimWorld::with_headway_cap(&p, ego, &cars, cap);
+        for (c, own) in capped.cars.iter().zip(&headways) {
+            assert_eq!(c.idm.params.time_headway_s, own.min(cap));
+        }
+    }
+
     #[test]
     fn a_creep_into_a_car_millimetres_away_is_contact() {
         // Envelope, network 1, 3.5 m/s, 1.5 m gaps, stop-and-go, seed 40000: the
