@@ -315,7 +315,7 @@ impl GameTreePlanner {
             InteractionMode::Joint => {
                 let probabilities: Vec<[f64; 2]> =
                     (0..view.cars.len()).map(|i| self.joint_responses(view, i)).collect();
-                let (game, _) = joint::play(p, &model, &world, (target, target + 1), &probabilities, self.step_s);
+                let (game, _) = joint::play(p, &model, world, (target, target + 1), &probabilities, self.step_s);
                 (target, game)
             }
         }
