@@ -649,6 +649,76 @@ mod tests {
     use crate::test_support::{car_at, ego_model};
     use rand::{Rng, SeedableRng};
 
+    #[test]
+    fn two_stretches_one_after_the_other_add_up() {
+        let a = Stretch {
+            min_distance_m: 0.4,
+            first_contact: None,
+            accel_effort: 3.0,
+            steer_effort: 0.5,
+            steps: 10,
+            binding: 0b01,
+            imposed_mps2: 2.0,
+        };
+        let b = Stretch {
+            min_distance_m: 0.0,
+            first_contact: Some(3),
+            accel_effort: 2.0,
+            steer_effort: 0.25,
+            steps: 5,
+            binding: 0b10,
+            imposed_mps2: 1.0,
+        };
+        let want = Stretch {
+            min_distance_m: 0.0,
+            first_contact: Some(13),
+            accel_effort: 5.0,
+            steer_effort: 0.75,
+            steps: 15,
+            binding: 0b11,
+            imposed_mps2: 2.0,
+        };
+        assert_eq!(a.then(&b), want);
+        assert_eq!(b.then(&a).first_contact, Some(3), "the first contact stays the first");
+    }
+
+    #[test]
+    fn a_car_is_on_the_tape_only_where_both_its_position_and_speed_are() {
+        let c = car_at(1, 20.0);
+        assert!(on_tape(&c, (20.0, 5.0)));
+        assert!(!on_tape(&c, (20.0, 5.5)) && !on_tape(&c, (20.5, 5.0)));
+    }
+
+    /// PredictionRule::BrakingPersists: a car ahead of the agent braking at
+    /// the replan is predicted to brake at least as hard for
+    /// `braking_persists_s` (1 s) from it, and on its own IDM after.
+    #[test]
+    fn a_braking_car_ahead_of_the_agent_keeps_braking_for_the_persistence_time() {
+        let p = PlannerParams::default();
+        assert_eq!(p.robustness.braking_persists_s, 1.0);
+        let mut braking = car_at(1, 30.0);
+        braking.accel_mps2 = -2.0;
+        let cars = [car_at(0, 0.0), braking];
+        let ego = BicycleState {
+            x_m: -100.0,
+            y_m: -1.85,
+            speed_mps: 5.0,
+            ..Default::default()
+        };
+        let world = SimWorld::new(&p, ego, &cars);
+        let it = Interaction::single(0, 1, AgentIntention::Maintain);
+        let at_step = |step: usize| {
+            let mut out = Vec::new();
+            accelerations(&p, &world, &ego_model(), &it, (2, step, 0.1), &mut out);
+            out[1]
+        };
+        assert_eq!(at_step(0), -2.0);
+        assert_eq!(at_step(5), -2.0, "half a second on");
+        // From 1 s on, its own IDM: on a free road at the speed it was fitted to, about 0.
+        assert!(at_step(10).abs() < 0.5, "{}", at_step(10));
+        assert!(at_step(15).abs() < 0.5, "{}", at_step(15));
+    }
+
     /// The world a replan starts from counts the cars strictly behind the
     /// ego's centre and caps every fitted headway at the cap, leaving shorter ones.
     #[test]
