@@ -717,6 +717,13 @@ mod tests {
         // From 1 s on, its own IDM: on a free road at the speed it was fitted to, about 0.
         assert!(at_step(10).abs() < 0.5, "{}", at_step(10));
         assert!(at_step(15).abs() < 0.5, "{}", at_step(15));
+        // The agent itself is not held to its braking: it is the one the game plays.
+        let mut agent = car_at(0, 0.0);
+        agent.accel_mps2 = -2.0;
+        let world = SimWorld::new(&p, ego, &[agent, car_at(1, 30.0)]);
+        let mut out = Vec::new();
+        accelerations(&p, &world, &ego_model(), &it, (2, 5, 0.1), &mut out);
+        assert!(out[0] > 0.0, "its own IDM behind its leader: {out:?}");
     }
 
     /// The world a replan starts from counts the cars strictly behind the
