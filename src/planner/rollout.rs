@@ -724,6 +724,48 @@ mod tests {
         let mut out = Vec::new();
         accelerations(&p, &world, &ego_model(), &it, (2, 5, 0.1), &mut out);
         assert!(out[0] > 0.0, "its own IDM behind its leader: {out:?}");
+        // A car ahead of the agent that was not braking is not held at 0.
+        let world = SimWorld::new(&p, ego, &[car_at(0, 0.0), car_at(1, 30.0), car_at(2, 80.0)]);
+        accelerations(&p, &world, &ego_model(), &it, (3, 5, 0.1), &mut out);
+        assert!(out[1] > 0.0, "its own IDM behind its leader: {out:?}");
+    }
+
+    /// Only the agent, the cars behind it and the cars behind the ego at the
+    /// replan brake for an ego in their path: a car ahead of those that the
+    /// ego passes during the rollout keeps to its own IDM.
+    #[test]
+    fn a_car_ahead_of_those_reacting_does_not_brake_for_the_ego_in_its_path() {
+        let p = PlannerParams::default();
+        assert!(p.robustness.in_path_decel_mps2 > 0.0);
+        let cars = [car_at(0, 0.0), car_at(1, 20.0), car_at(2, 60.0)];
+        let at_replan = BicycleState {
+            x_m: 10.0,
+            y_m: -1.85,
+            speed_mps: 5.0,
+            ..Default::default()
+        };
+        let mut world = SimWorld::new(&p, at_replan, &cars);
+        let it = Interaction::single(0, 1, AgentIntention::Maintain);
+        assert_eq!(world.reacting_to_ego(&it), 1);
+        // Later in the rollout: the ego 4 m ahead of car 1's centre, its body over the marking.
+        world.ego = BicycleState {
+            x_m: 24.0,
+            y_m: 0.5,
+            ..at_replan
+        };
+        let mut out = Vec::new();
+        accelerations(&p, &world, &ego_model(), &it, (3, 20, 0.1), &mut out);
+        let mut own = Vec::new();
+        let far = SimWorld::new(
+            &p,
+            BicycleState {
+                x_m: -100.0,
+                ..at_replan
+            },
+            &cars,
+        );
+        accelerations(&p, &far, &ego_model(), &it, (3, 20, 0.1), &mut own);
+        assert_eq!(out[1], own[1], "car 1 on its own IDM: {out:?} {own:?}");
     }
 
     /// The world a replan starts from counts the cars strictly behind the
