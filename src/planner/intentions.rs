@@ -374,11 +374,11 @@ mod tests {
         let ego = BicycleState {
             x_m: 20.0,
             y_m: -1.85,
-            speed_mps: 4.0,
+            speed_mps: 3.0,
             ..Default::default()
         };
         let c = command_limited(&p, &ego_model(), Controller::Intention(probe), &ego, None);
-        let want = p.intentions[probe].speed_gain_per_s * (ego_model().road.traffic_speed_mps - 4.0);
+        let want = p.intentions[probe].speed_gain_per_s * (ego_model().road.traffic_speed_mps - 3.0);
         assert_eq!(c.binding, Limit::Nominal);
         assert!(
             (c.input.accel_mps2 - want).abs() < 1e-12,
