@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Mutation testing of the core modules with cargo-mutants (pinned, installed by
 # this script into ~/.cargo/bin if missing): frame conversions, geometry and
-# contact, the planner's game, tree, intentions, belief and rollout,
+# contact, the planner's game, tree, intentions, belief, rollout and limits,
 # the threshold model and the safety guard, the episode loop, its judge and
 # safety filters, the batch journal. Each mutant is built and judged by the
 # library's unit tests only (`--lib` for the build and the test run, about 10 s
@@ -29,6 +29,7 @@ cargo mutants --no-shuffle --timeout 30 --gitignore true --cargo-arg=--lib \
     --file src/planner/intentions.rs \
     --file src/planner/belief.rs \
     --file src/planner/rollout.rs \
+    --file src/planner/limits.rs \
     --file src/traffic/threshold.rs \
     --file src/traffic/guard.rs \
     --file src/episode/mod.rs \

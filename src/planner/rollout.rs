@@ -1099,4 +1099,329 @@ mod tests {
             );
         }
     }
+
+    #[test]
+    fn a_bit_mask_has_no_bits_from_64_on() {
+        assert!(has_bit(1 << 63, 63));
+        assert!(!has_bit(1 << 63, 62));
+        assert!(!has_bit(u64::MAX, 64), "position 64 is past the mask, not bit 0 again");
+    }
+
+    /// 70 cars 8 m apart, the agent (index 64) yielding to the ego just ahead
+    /// of it: the masks have no bit for it, so it is simulated, never replayed,
+    /// and the taped run equals the plain one.
+    #[test]
+    fn cars_from_the_64th_on_are_simulated_without_a_bit() {
+        let p = PlannerParams::default();
+        let model = ego_model();
+        let cars: Vec<CarState> = (0..70).map(|i| car_at(i, 8.0 * i as f64)).collect();
+        let ego = BicycleState {
+            x_m: 8.0 * 64.0 + 5.0,
+            y_m: 0.5,
+            speed_mps: 4.0,
+            ..Default::default()
+        };
+        let run_with = |ego: BicycleState, it: Interaction, tape: bool| {
+            let world = SimWorld::new(&p, ego, &cars);
+            let tape = tape.then(|| TrafficTape::record(&p, &world, &model, &it, 10, 0.1));
+            let tape = tape.as_ref();
+            let mut w = world.clone();
+            let spec = RunSpec {
+                controller: Controller::Fallback,
+                interaction: it,
+                steps: 10,
+                dt_s: 0.1,
+                tape,
+                start_step: 0,
+            };
+            let stretch = simulate(&p, &model, &mut w, &spec, &mut Vec::new());
+            (
+                stretch,
+                w.cars.iter().map(|c| (c.car.s_m, c.car.speed_mps)).collect::<Vec<_>>(),
+            )
+        };
+        let yielding = Interaction::single(64, 65, AgentIntention::Yield);
+        let (plain, plain_cars) = run_with(ego, yielding, false);
+        let (taped, taped_cars) = run_with(ego, yielding, true);
+        assert_eq!(plain.binding, 0, "no bit for car 64, though its yield binds");
+        assert_eq!(plain, taped);
+        assert_eq!(plain_cars, taped_cars);
+        let yielded = plain_cars[64].1;
+        assert!(yielded < 4.9, "car 64 brakes behind the ego: {yielded}");
+        // Cars 64 and 65 behind the agent (66), nothing about the ego
+        // concerning them: the tape would have them, but they have no bit.
+        let in_own_lane = BicycleState { y_m: -1.85, ..ego };
+        let maintaining = Interaction::single(66, 67, AgentIntention::Maintain);
+        assert_eq!(
+            run_with(in_own_lane, maintaining, false),
+            run_with(in_own_lane, maintaining, true)
+        );
+    }
+
+    /// PredictionRule::YieldBehindEgo binds a car only with the ego ahead of
+    /// its centre: a yielding agent ahead of the ego, or level with it, keeps
+    /// its own IDM.
+    #[test]
+    fn a_yielding_agent_ahead_of_the_ego_or_level_with_it_keeps_its_own_idm() {
+        let p = PlannerParams::default();
+        let model = ego_model();
+        for agent_s in [100.0, 103.0] {
+            let cars = [car_at(0, agent_s), car_at(1, 130.0)];
+            let ego = BicycleState {
+                x_m: 100.0,
+                y_m: -1.85,
+                speed_mps: 5.0,
+                ..Default::default()
+            };
+            let world = SimWorld::new(&p, ego, &cars);
+            let accel = |intention| {
+                let mut out = Vec::new();
+                accelerations(
+                    &p,
+                    &world,
+                    &model,
+                    &Interaction::single(0, 1, intention),
+                    (2, 0, 0.1),
+                    &mut out,
+                );
+                out[0]
+            };
+            assert_eq!(
+                accel(AgentIntention::Yield),
+                accel(AgentIntention::Maintain),
+                "agent at {agent_s} m"
+            );
+            assert!(accel(AgentIntention::Yield) > -1.0, "agent at {agent_s} m");
+        }
+    }
+
+    /// PredictionRule::BrakingPersists counts its time from the replan, not
+    /// from the start of a stretch: a stretch that starts at step 9 still
+    /// brakes the car, one that starts at step 10 does not.
+    #[test]
+    fn a_stretch_later_in_the_rollout_counts_the_persistence_from_the_replan() {
+        let p = PlannerParams::default();
+        let model = ego_model();
+        let mut braking = car_at(1, 30.0);
+        braking.accel_mps2 = -2.0;
+        let ego = BicycleState {
+            x_m: -100.0,
+            y_m: -1.85,
+            speed_mps: 5.0,
+            ..Default::default()
+        };
+        let world = SimWorld::new(&p, ego, &[car_at(0, 0.0), braking]);
+        let speed_after_one_step_from = |start_step: usize| {
+            let mut w = world.clone();
+            let run = RunSpec {
+                controller: Controller::Fallback,
+                interaction: Interaction::single(0, 1, AgentIntention::Maintain),
+                steps: 1,
+                dt_s: 0.1,
+                tape: None,
+                start_step,
+            };
+            simulate(&p, &model, &mut w, &run, &mut Vec::new());
+            w.cars[1].car.speed_mps
+        };
+        assert!((speed_after_one_step_from(9) - 4.8).abs() < 1e-12);
+        assert!(speed_after_one_step_from(10) > 4.9, "{}", speed_after_one_step_from(10));
+    }
+
+    /// The efforts are the sums of the applied inputs' magnitudes: per step,
+    /// |Δv| / dt and the applied wheel angle.
+    #[test]
+    fn the_efforts_are_the_magnitudes_of_the_applied_inputs() {
+        let p = PlannerParams::default();
+        let model = ego_model();
+        let cars = [car_at(0, 60.0), car_at(1, 140.0)];
+        let mut world = SimWorld::new(
+            &p,
+            BicycleState {
+                x_m: 100.0,
+                y_m: -1.85,
+                speed_mps: 2.0,
+                ..Default::default()
+            },
+            &cars,
+        );
+        let merge = p
+            .intentions
+            .iter()
+            .position(|i| i.lateral_d_m > 0.0)
+            .expect("a merging intention");
+        let (mut accel_seen, mut steer_seen) = (0.0, 0.0);
+        for k in 0..5 {
+            let before = world.ego;
+            let run = RunSpec {
+                controller: Controller::Intention(merge),
+                interaction: Interaction::single(0, 1, AgentIntention::Maintain),
+                steps: 1,
+                dt_s: 0.1,
+                tape: None,
+                start_step: k,
+            };
+            let one = simulate(&p, &model, &mut world, &run, &mut Vec::new());
+            let dv = (world.ego.speed_mps - before.speed_mps) / 0.1;
+            assert!((one.accel_effort - dv.abs()).abs() < 1e-9, "step {k}: {one:?} {dv}");
+            assert_eq!(one.steer_effort, world.ego.steer_rad.abs(), "step {k}");
+            (accel_seen, steer_seen) = (accel_seen + one.accel_effort, steer_seen + one.steer_effort);
+        }
+        assert!(accel_seen > 0.1 && steer_seen > 0.01, "{accel_seen} {steer_seen}");
+    }
+
+    /// An intention whose body reaches over the marking keeps behind the
+    /// nearest car ahead of the ego, not only behind its gap's leader: with
+    /// its body in the path of a slower car 3.6 m ahead of its front, it
+    /// brakes, although the gap ahead of that car draws it on. Beside that
+    /// car's path, it follows its gap.
+    #[test]
+    fn an_intention_over_the_marking_keeps_behind_the_car_ahead_of_the_ego() {
+        let p = PlannerParams::default();
+        let model = ego_model();
+        let mut slower = car_at(1, 108.4);
+        slower.speed_mps = 2.0;
+        let cars = [car_at(0, 80.0), slower, car_at(2, 140.0)];
+        let keep = p
+            .intentions
+            .iter()
+            .position(|i| i.lateral_d_m < 0.0)
+            .expect("an intention in the ego lane");
+        let accel = |y_m: f64| {
+            let mut world = SimWorld::new(
+                &p,
+                BicycleState {
+                    x_m: 100.0,
+                    y_m,
+                    speed_mps: 5.0,
+                    ..Default::default()
+                },
+                &cars,
+            );
+            let run = RunSpec {
+                controller: Controller::Intention(keep),
+                interaction: Interaction::single(1, 2, AgentIntention::Maintain),
+                steps: 1,
+                dt_s: 0.1,
+                tape: None,
+                start_step: 0,
+            };
+            simulate(&p, &model, &mut world, &run, &mut Vec::new());
+            (world.ego.speed_mps - 5.0) / 0.1
+        };
+        assert!(
+            accel(-1.85) > 0.0,
+            "in its own lane: towards its gap ({})",
+            accel(-1.85)
+        );
+        assert!(accel(0.0) < -1.0, "body in car 1's path: behind it ({})", accel(0.0));
+    }
+
+    /// An ego yawed 0.2 rad towards the target lane with its front point
+    /// 0.18 m past the marking: SUMO has it on that lane as the stretch
+    /// [front − length, front], so a car there is as near as that stretch.
+    fn ego_with_its_front_point_in_the_target_lane() -> (BicycleState, f64) {
+        let ego = BicycleState {
+            x_m: 100.0,
+            y_m: -0.3,
+            heading_rad: 0.2,
+            speed_mps: 3.0,
+            ..Default::default()
+        };
+        let front_s = ego.x_m + 2.4 * ego.heading_rad.cos();
+        assert!(ego.y_m + 2.4 * ego.heading_rad.sin() > 0.1);
+        (ego, front_s)
+    }
+
+    #[test]
+    fn sumos_lane_view_of_the_ego_is_the_stretch_behind_its_front_point() {
+        let p = PlannerParams::default();
+        let model = ego_model();
+        let (ego, front_s) = ego_with_its_front_point_in_the_target_lane();
+        let trig = HeadingTrig::of(ego.heading_rad);
+        let body = EgoBody::new(ego.x_m, ego.y_m, ego.heading_rad, 4.8, 1.9);
+        // A car ahead whose rear is 1 m ahead of the front point, and a car
+        // behind whose front is 0.55 m behind the stretch's rear.
+        let ahead = car_at(1, front_s + 1.0 + 2.4);
+        let behind = car_at(0, front_s - 4.8 - 0.55 - 2.4);
+        for (car, lane_gap) in [(ahead, 1.0), (behind, 0.55)] {
+            let world = SimWorld::new(&p, ego, &[car]);
+            let by_body = body.distance_to(&car_box(car.s_m, car.d_m, car.length_m, car.width_m));
+            assert!(by_body > lane_gap + 0.1, "the body alone is further: {by_body}");
+            let got = clearance(&world, &model, FAR_M, trig);
+            assert!((got - lane_gap).abs() < 1e-9, "{got} for {lane_gap}");
+        }
+    }
+
+    /// The front point exactly on the marking is not yet on the target lane:
+    /// the body's own distance counts, not the lane stretch.
+    #[test]
+    fn an_ego_with_its_front_point_on_the_marking_is_still_in_its_own_lane() {
+        let p = PlannerParams::default();
+        let model = ego_model();
+        let ego = BicycleState {
+            x_m: 100.0,
+            y_m: 0.0,
+            ..Default::default()
+        };
+        // 0.05 m ahead of the front, 0.1 m beside the body.
+        let mut car = car_at(1, 102.4 + 0.05 + 2.4);
+        car.d_m = 0.95 + 0.1 + 0.95;
+        let world = SimWorld::new(&p, ego, &[car]);
+        let got = clearance(&world, &model, FAR_M, HeadingTrig::of(0.0));
+        assert!((got - 0.05f64.hypot(0.1)).abs() < 1e-9, "{got}");
+    }
+
+    /// Two boxes crossing like a plus sign share area though no corner of
+    /// either is inside the other: the clearance is 0, not a corner's distance.
+    #[test]
+    fn a_body_crossing_a_car_with_no_corner_inside_it_has_no_clearance() {
+        let p = PlannerParams::default();
+        let model = ego_model();
+        let ego = BicycleState {
+            x_m: 100.0,
+            y_m: -1.85,
+            heading_rad: -1.2,
+            ..Default::default()
+        };
+        let mut car = car_at(0, 100.0);
+        car.d_m = -1.85;
+        let world = SimWorld::new(&p, ego, &[car]);
+        // A point inside a box centred at (100, −1.85), heading h, m.
+        let inside = |(s, d): (f64, f64), h: f64, (hl, hw): (f64, f64)| {
+            let (ds, dd) = (s - 100.0, d + 1.85);
+            let (along, across) = (ds * h.cos() + dd * h.sin(), -ds * h.sin() + dd * h.cos());
+            along.abs() < hl && across.abs() < hw
+        };
+        let body = EgoBody::new(ego.x_m, ego.y_m, ego.heading_rad, 4.8, 1.9);
+        let car_corners = [(-2.4, -0.95), (2.4, -0.95), (2.4, 0.95), (-2.4, 0.95)].map(|(s, d)| (100.0 + s, -1.85 + d));
+        assert!(!body.corners().iter().any(|&q| inside(q, 0.0, (2.4, 0.95))));
+        assert!(!car_corners.iter().any(|&q| inside(q, ego.heading_rad, (2.4, 0.95))));
+        assert_eq!(clearance(&world, &model, FAR_M, HeadingTrig::of(ego.heading_rad)), 0.0);
+    }
+
+    /// Where a run starts at zero clearance only because SUMO's lane view of
+    /// the ego overlaps a car, the body's own contact is what counts: a
+    /// fallback drawing the body away from a car beside it is no contact.
+    #[test]
+    fn from_a_lane_view_overlap_only_the_bodys_own_contact_counts() {
+        let p = PlannerParams::default();
+        let model = ego_model();
+        let (ego, _) = ego_with_its_front_point_in_the_target_lane();
+        // Beside the ego, its near side 0.4 m beyond the body's reach.
+        let mut beside = car_at(1, 100.0);
+        beside.d_m = 1.12 + 0.4 + 0.95;
+        let mut world = SimWorld::new(&p, ego, &[beside]);
+        let run = RunSpec {
+            controller: Controller::Fallback,
+            interaction: Interaction::single(0, 0, AgentIntention::Maintain),
+            steps: 10,
+            dt_s: 0.1,
+            tape: None,
+            start_step: 0,
+        };
+        let away = simulate(&p, &model, &mut world, &run, &mut Vec::new());
+        assert_eq!(world.contact_below_m, Some(0.0), "the start is at zero clearance");
+        assert_eq!(away.first_contact, None, "{away:?}");
+    }
 }
