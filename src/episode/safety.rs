@@ -161,6 +161,7 @@ mod tests {
     use super::*;
     use crate::test_support::car_at;
     use crate::traffic::threshold::ThresholdParams;
+    use crate::vehicle::idm::IdmParams;
     use std::collections::BTreeMap;
 
     fn world<'a>(ego: EgoState, cars: &'a [CarState], visible: &'a [CarState]) -> StepWorld<'a> {
@@ -227,5 +228,39 @@ mod tests {
         let mut unguarded = TrafficStep::default();
         SafetyFilters::new(None).traffic(&world(ego, &cars, &cars), &mut unguarded);
         assert_eq!(unguarded, TrafficStep::default());
+    }
+
+    /// What a filter learns of a car reaches the guard: a car met as a
+    /// cautious driver (3 s headway) is kept further behind the ego than one
+    /// it never met (the default IDM).
+    #[test]
+    fn a_car_met_through_the_filters_is_guarded_with_its_own_idm() {
+        let ego = EgoState {
+            s_m: 30.0,
+            d_m: -0.13,
+            heading_rad: 0.05,
+            ..Default::default()
+        };
+        let cars = [car_at(1, 12.0)];
+        let guarded_accel = |met: Option<IdmParams>| {
+            let guard = Guard::new(ThresholdParams::default(), BTreeMap::new());
+            let mut filters = SafetyFilters::new(Some(guard));
+            if let Some(idm) = met {
+                filters.meet(CarId(1), &CarKind { idm, vtype: None });
+            }
+            let mut step = TrafficStep::default();
+            filters.traffic(&world(ego, &cars, &cars), &mut step);
+            step.accelerations
+                .iter()
+                .find(|(id, _)| *id == CarId(1))
+                .map(|c| c.1)
+                .expect("guarded")
+        };
+        let cautious = IdmParams {
+            time_headway_s: 3.0,
+            ..IdmParams::default()
+        };
+        assert_eq!(guarded_accel(Some(IdmParams::default())), guarded_accel(None));
+        assert!(guarded_accel(Some(cautious)) < guarded_accel(None));
     }
 }

@@ -548,4 +548,219 @@ mod tests {
         );
         assert_eq!(binding("probe", (100.0, -1.85, 0.0, 1.0), None), Limit::Nominal);
     }
+
+    fn ego_at(x_m: f64, y_m: f64, speed_mps: f64) -> BicycleState {
+        BicycleState {
+            x_m,
+            y_m,
+            speed_mps,
+            ..Default::default()
+        }
+    }
+
+    fn intention(p: &PlannerParams, name: &str) -> IntentionSpec {
+        p.intentions.iter().find(|i| i.name == name).cloned().expect(name)
+    }
+
+    /// Some of the body is in the ego lane while its near side is strictly
+    /// below the marking: not once that side lies on it.
+    #[test]
+    fn the_body_is_in_the_ego_lane_while_its_near_side_is_below_the_marking() {
+        let (p, model) = (PlannerParams::default(), ego_model());
+        let in_ego_lane = |y_m: f64| Situation::new(&p, &model, &ego_at(50.0, y_m, 1.0), None).in_ego_lane;
+        assert!(in_ego_lane(-1.85) && in_ego_lane(0.5) && in_ego_lane(model.width_m / 2.0 - 0.01));
+        assert!(!in_ego_lane(model.width_m / 2.0), "its side on the marking");
+        assert!(!in_ego_lane(1.0) && !in_ego_lane(1.85));
+    }
+
+    /// A waiting intention has overshot its line only once strictly more than
+    /// `OVERSHOOT_M` past it, and only with some of its body in the ego lane.
+    #[test]
+    fn a_waiting_intention_overshoots_strictly_past_its_line_and_in_its_lane() {
+        let (p, model) = (PlannerParams::default(), ego_model());
+        let probe = intention(&p, "probe");
+        let line = Situation::new(&p, &model, &ego_at(0.0, -1.85, 0.0), None).waiting_line_s_m;
+        let overshot = |x_m: f64, y_m: f64| Situation::new(&p, &model, &ego_at(x_m, y_m, 0.0), None).overshot(&probe);
+        assert!(overshot(line + OVERSHOOT_M + 0.01, -1.85));
+        assert!(!overshot(line + OVERSHOOT_M, -1.85), "exactly at the tolerance");
+        assert!(!overshot(line + 1.0, 1.0), "the body wholly beyond the marking");
+    }
+
+    /// The creep needs a move into the target lane (an offset strictly
+    /// beyond the marking), a gap strictly slower than `fallback_roll_mps`
+    /// and the body's trailing side strictly below the marking.
+    #[test]
+    fn the_creep_needs_a_move_a_slow_gap_and_the_body_across_the_marking() {
+        let (p, model) = (PlannerParams::default(), ego_model());
+        let commit = intention(&p, "commit");
+        assert!(commit.lateral_d_m > 0.0);
+        let creeping = |y_m: f64, gap_speed: f64, spec: &IntentionSpec| {
+            Situation::new(&p, &model, &ego_at(50.0, y_m, 0.0), gap(55.0, gap_speed, f64::INFINITY)).creeping(spec)
+        };
+        assert!(creeping(0.5, 0.0, &commit));
+        let at_the_marking = IntentionSpec {
+            lateral_d_m: 0.0,
+            ..commit.clone()
+        };
+        assert!(
+            !creeping(0.5, 0.0, &at_the_marking),
+            "an offset on the marking is a waiting one"
+        );
+        let roll = p.robustness.fallback_roll_mps;
+        assert!(creeping(0.5, roll - 0.01, &commit));
+        assert!(!creeping(0.5, roll, &commit), "a gap at the roll speed");
+        // Heading 0: the trailing side is y − width/2.
+        assert!(creeping(model.width_m / 2.0 - 0.01, 0.0, &commit));
+        assert!(
+            !creeping(model.width_m / 2.0, 0.0, &commit),
+            "the trailing side on the marking"
+        );
+    }
+
+    /// The fallback rolls only with its body strictly over the marking and
+    /// strictly slower than `fallback_roll_mps`.
+    #[test]
+    fn the_fallback_roll_needs_the_body_over_the_marking_and_less_than_the_roll_speed() {
+        let (p, model) = (PlannerParams::default(), ego_model());
+        let clear = gap(40.0, 5.0, f64::INFINITY);
+        let roll = |y_m: f64, speed: f64| fallback_roll(&Situation::new(&p, &model, &ego_at(50.0, y_m, speed), clear));
+        let edge = -model.width_m / 2.0;
+        assert!(roll(edge + 0.01, 0.0).is_some());
+        assert_eq!(roll(edge, 0.0), None, "the near side on the marking");
+        let v = p.robustness.fallback_roll_mps;
+        let slow = v - 0.2;
+        assert_eq!(
+            roll(-0.5, slow),
+            Some(Bound::new(ROLL_GAIN_PER_S * (v - slow), Limit::FallbackRoll))
+        );
+        assert_eq!(roll(-0.5, v), None, "at the roll speed");
+    }
+
+    /// The roll floor keeps `roll_share` × the steering share of the gap's
+    /// speed, the creep `fallback_roll_mps` × that share where that is more,
+    /// each reached at the intention's speed gain.
+    #[test]
+    fn the_roll_floor_is_the_share_of_the_gaps_speed() {
+        let (p, model) = (PlannerParams::default(), ego_model());
+        let probe = intention(&p, "probe");
+        let g = gap(40.0, 2.0, f64::INFINITY).unwrap();
+        let ego = ego_at(50.0, -1.85, 0.1);
+        let floor = intention_floor(
+            &Situation::new(&p, &model, &ego, Some(g)),
+            &probe,
+            &g,
+            0.5,
+            (false, false),
+        );
+        let want = probe.speed_gain_per_s * (p.robustness.roll_share * 0.5 * 2.0 - 0.1);
+        assert_eq!(floor, Bound::new(want, Limit::Roll));
+        // Creeping in a crawling gap: the roll speed's share, above the gap's.
+        let commit = intention(&p, "commit");
+        let crawling = gap(55.0, 0.2, f64::INFINITY).unwrap();
+        let at_marking = ego_at(50.0, 0.5, 0.1);
+        let s = Situation::new(&p, &model, &at_marking, Some(crawling));
+        let creep = intention_floor(&s, &commit, &crawling, 0.5, (false, true));
+        let want = commit.speed_gain_per_s * (p.robustness.fallback_roll_mps * 0.5 - 0.1);
+        assert_eq!(creep, Bound::new(want, Limit::Creep));
+    }
+
+    /// With the body in its path, the car-ahead braking sheds the speed
+    /// excess within the room to `behind_m` behind its rear: v²/(2 room)
+    /// behind a standing car; a car ahead counts as braking only strictly
+    /// harder than `BRAKING_MPS2`.
+    #[test]
+    fn the_car_ahead_braking_sheds_the_excess_within_the_room() {
+        let (p, model) = (PlannerParams::default(), ego_model());
+        // 8 m/s, the front 4 m behind a standing car's rear; 1 m kept.
+        let ego = ego_at(50.0, 1.0, 8.0);
+        let s = Situation::new(&p, &model, &ego, gap(52.0, 5.0, 52.4 + 4.0));
+        let got = car_ahead(&s, 1.0).map(|b| b.accel_mps2);
+        assert_eq!(got, Some(-(8.0 * 8.0) / (2.0 * 3.0)));
+        // Slower than the car ahead: only its braking can bind.
+        let slower = ego_at(50.0, 1.0, 2.0);
+        let braking_at = |accel_mps2: f64| {
+            let ahead = GapTrack {
+                ahead_speed_mps: 5.0,
+                ahead_accel_mps2: accel_mps2,
+                ..gap(52.0, 5.0, 52.4 + 4.0).unwrap()
+            };
+            car_ahead(&Situation::new(&p, &model, &slower, Some(ahead)), 1.0)
+        };
+        assert_eq!(braking_at(-BRAKING_MPS2), None, "exactly the threshold is not braking");
+        assert!(braking_at(-BRAKING_MPS2 - 0.1).is_some());
+    }
+
+    /// The lane-end wall stops the part of the body still in the ego lane
+    /// `WALL_MARGIN_M` before the lane's end: for a yawed body that part ends
+    /// behind the front, and the centre's stop moves by as much.
+    #[test]
+    fn the_lane_end_wall_stops_the_ego_lane_part_at_the_margin() {
+        let (p, model) = (PlannerParams::default(), ego_model());
+        let ego = BicycleState {
+            x_m: 192.0,
+            y_m: 0.8,
+            heading_rad: 0.2,
+            speed_mps: 3.0,
+            ..Default::default()
+        };
+        let body = EgoBody::new(ego.x_m, ego.y_m, ego.heading_rad, model.length_m, model.width_m);
+        let part_front = body
+            .ego_lane_part_front_s_m()
+            .expect("part of the body in the ego lane");
+        assert!(part_front < ego.x_m + 1.0, "{part_front}");
+        let wall = 200.0 - WALL_MARGIN_M;
+        let want = accel_to_stop_at(ego.x_m, 3.0, ego.x_m + (wall - part_front), STOP_COMFORT_MPS2);
+        assert!(want.is_some());
+        let got = lane_end_wall(&Situation::new(&p, &model, &ego, None));
+        assert_eq!(got, want.map(|a| Bound::new(a, Limit::LaneEndWall)));
+    }
+
+    /// Near its lane's end a move into the target lane looks ahead a third
+    /// of the room left, at least `MIN_END_LOOKAHEAD_M`.
+    #[test]
+    fn the_steering_lookahead_near_the_end_is_a_third_of_the_room() {
+        let (p, model) = (PlannerParams::default(), ego_model());
+        let at =
+            |x_m: f64| end_lookahead_max_m(&Situation::new(&p, &model, &ego_at(x_m, -1.85, 1.0), None), true, false);
+        assert!(
+            (at(150.0) - (200.0 - 152.4) / END_LOOKAHEADS).abs() < 1e-12,
+            "{}",
+            at(150.0)
+        );
+        assert_eq!(at(197.0), MIN_END_LOOKAHEAD_M);
+        assert_eq!(
+            end_lookahead_max_m(
+                &Situation::new(&p, &model, &ego_at(150.0, -1.85, 1.0), None),
+                false,
+                false
+            ),
+            f64::INFINITY
+        );
+    }
+
+    /// Behind a slow follower near the lane's end, a waiting intention's line
+    /// moves up to `FALLBACK_GAP_M` ahead of that follower's front (centre
+    /// half a length on), never past the last waiting margin.
+    #[test]
+    fn the_waiting_line_moves_up_ahead_of_a_slow_follower() {
+        let (p, model) = (PlannerParams::default(), ego_model());
+        let line = 200.0 - 2.4 - p.robustness.stop_margin_m;
+        let slow_follower_at = |front_s_m: f64| {
+            Some(GapTrack {
+                follower_front_s_m: front_s_m,
+                follower_speed_mps: 0.0,
+                ..gap(front_s_m + 5.0, 0.0, f64::INFINITY).unwrap()
+            })
+        };
+        assert_eq!(waiting_line_s_m(&p, &model, None), line);
+        let front = line - 1.0;
+        assert_eq!(
+            waiting_line_s_m(&p, &model, slow_follower_at(front)),
+            front + FALLBACK_GAP_M + 2.4
+        );
+        assert_eq!(
+            waiting_line_s_m(&p, &model, slow_follower_at(195.0)),
+            200.0 - 2.4 - last_waiting_margin_m(&p)
+        );
+    }
 }
