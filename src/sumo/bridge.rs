@@ -10,7 +10,7 @@ use super::gui::GuiView;
 use super::ids::{car_of, reset_foreign_names, vehicle_id, vehicle_of, EGO_ID};
 use super::launch::{check_display, cmd_err, prepare_episode, sumo_args, SumoOptions, GUI_CONNECT_RETRIES};
 use super::py_api::PyApi;
-use super::python::check_installation;
+use super::python::{check_installation, prepare_python};
 use super::warmup::Warmup;
 use crate::simulator::{CarSnapshot, Commands, SimError, Simulator, WorldSnapshot};
 use crate::traffic::CarKind;
@@ -116,6 +116,7 @@ fn open_api(opts: &SumoOptions) -> Result<OpenedApi, SimError> {
         return Ok((headless_api()?, None));
     }
     Python::attach(|py| -> Result<_, SimError> {
+        prepare_python(py)?;
         let traci = py.import("traci").map_err(cmd_err("import traci"))?;
         let api = PyApi::load(&traci, GUI_CONNECT_RETRIES).map_err(cmd_err("traci API"))?;
         Ok((Box::new(api) as Box<dyn SumoApi>, Some(traci.unbind())))

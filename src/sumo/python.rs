@@ -1,6 +1,7 @@
-//! Embedded CPython: makes the pinned SUMO venv importable (traci, for
-//! sumo-gui), points `SUMO_HOME` at it (SUMO keeps a stale value otherwise)
-//! and checks libsumo's version. The `libsumo` Python module itself is never
+//! The pinned SUMO venv: checks libsumo's version (from its package
+//! metadata, without starting Python), points `SUMO_HOME` at it (SUMO keeps a
+//! stale value otherwise) and, for sumo-gui only, makes it importable in the
+//! embedded CPython (traci). The `libsumo` Python module itself is never
 //! imported: headless episodes use SUMO's C++ library, and a second copy of
 //! SUMO in the same process would share its symbols.
 
@@ -50,9 +51,62 @@ fn missing(venv: &Path, what: &str) -> SimError {
     ))
 }
 
-fn prepare(py: Python<'_>) -> Result<String, SimError> {
+/// The version in the `METADATA` of the venv's `libsumo-*.dist-info` (what
+/// `importlib.metadata.version("libsumo")` reads), or why there is none.
+fn installed_libsumo_version(venv: &Path, site_dir: &Path) -> Result<String, SimError> {
+    let mut infos: Vec<PathBuf> = std::fs::read_dir(site_dir)
+        .map_err(|e| missing(venv, &format!("not readable ({e})")))?
+        .filter_map(|e| e.ok())
+        .map(|e| e.path())
+        .filter(|p| {
+            p.file_name()
+                .and_then(|n| n.to_str())
+                .is_some_and(|n| n.starts_with("libsumo-") && n.ends_with(".dist-info"))
+        })
+        .collect();
+    infos.sort();
+    let info = infos.first().ok_or_else(|| missing(venv, "not installed"))?;
+    let metadata = std::fs::read_to_string(info.join("METADATA"))
+        .map_err(|e| missing(venv, &format!("has an unreadable {} ({e})", info.display())))?;
+    metadata
+        .lines()
+        .find_map(|l| l.strip_prefix("Version:"))
+        .map(|v| v.trim().to_owned())
+        .ok_or_else(|| missing(venv, &format!("has no version in {}", info.join("METADATA").display())))
+}
+
+fn prepare() -> Result<(String, PathBuf), SimError> {
     let venv = venv_dir();
     let site_dir = site_packages(&venv).ok_or_else(|| missing(&venv, "not found"))?;
+    let version = installed_libsumo_version(&venv, &site_dir)?;
+    if version != PINNED_SUMO_VERSION {
+        return Err(SimError::setup(format!(
+            "libsumo {version} found in {}, expected {PINNED_SUMO_VERSION} (run scripts/ensure-sumo.sh)",
+            site_dir.display()
+        )));
+    }
+    // SUMO reads its data (and sumo-gui its settings) from here; a stale
+    // value from the environment would point at another installation.
+    std::env::set_var("SUMO_HOME", site_dir.join("sumo"));
+    Ok((version, site_dir))
+}
+
+fn prepared() -> Result<(String, PathBuf), SimError> {
+    static READY: OnceLock<Result<(String, PathBuf), SimError>> = OnceLock::new();
+    READY.get_or_init(prepare).clone()
+}
+
+/// Checks the pinned SUMO (once per process) and returns its version, or why
+/// not. No Python is started: the headless episodes never need it.
+pub fn check_installation() -> Result<String, SimError> {
+    prepared().map(|(version, _)| version)
+}
+
+/// [`check_installation`], then makes the venv's packages (traci)
+/// importable in the embedded Python, with `SUMO_HOME` in its `os.environ`.
+pub fn prepare_python(py: Python<'_>) -> Result<(), SimError> {
+    let (_, site_dir) = prepared()?;
+    let venv = venv_dir();
     let py_err = |e: PyErr| missing(&venv, &format!("not importable ({e})"));
     py.import("site")
         .and_then(|site| {
@@ -60,30 +114,13 @@ fn prepare(py: Python<'_>) -> Result<String, SimError> {
                 .call1((site_dir.to_string_lossy().as_ref(),))
         })
         .map_err(py_err)?;
-    let sumo_home = site_dir.join("sumo");
     py.import("os")
         .and_then(|os| {
             os.getattr("environ")?
-                .set_item("SUMO_HOME", sumo_home.to_string_lossy().as_ref())
+                .set_item("SUMO_HOME", site_dir.join("sumo").to_string_lossy().as_ref())
         })
         .map_err(py_err)?;
-    let version: String = py
-        .import("importlib.metadata")
-        .and_then(|m| m.getattr("version")?.call1(("libsumo",))?.extract())
-        .map_err(py_err)?;
-    if version != PINNED_SUMO_VERSION {
-        return Err(SimError::setup(format!(
-            "libsumo {version} found in {}, expected {PINNED_SUMO_VERSION} (run scripts/ensure-sumo.sh)",
-            site_dir.display()
-        )));
-    }
-    Ok(version)
-}
-
-/// Checks the pinned SUMO (once per process) and returns its version, or why not.
-pub fn check_installation() -> Result<String, SimError> {
-    static READY: OnceLock<Result<String, SimError>> = OnceLock::new();
-    READY.get_or_init(|| Python::attach(prepare)).clone()
+    Ok(())
 }
 
 /// A SUMO program of the pinned installation (e.g. `netconvert`, `sumo-gui`).
@@ -94,5 +131,30 @@ pub fn sumo_program(name: &str) -> Result<PathBuf, SimError> {
         Ok(bin)
     } else {
         Err(missing(&venv, &format!("has no {name}")))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_libsumo_version_is_read_from_its_package_metadata() {
+        let venv = tempfile::tempdir().expect("dir");
+        let site = venv.path().join("lib/python3.11/site-packages");
+        std::fs::create_dir_all(site.join("libsumo_helpers-2.0.dist-info")).expect("dirs");
+        let err = installed_libsumo_version(venv.path(), &site).expect_err("no libsumo yet");
+        assert!(err.to_string().contains("not installed"), "{err}");
+        let info = site.join("libsumo-1.28.0.dist-info");
+        std::fs::create_dir_all(&info).expect("dirs");
+        std::fs::write(
+            info.join("METADATA"),
+            "Metadata-Version: 2.1\nName: libsumo\nVersion: 1.28.0\n",
+        )
+        .expect("write");
+        assert_eq!(installed_libsumo_version(venv.path(), &site).expect("read"), "1.28.0");
+        std::fs::write(info.join("METADATA"), "Name: libsumo\n").expect("write");
+        let err = installed_libsumo_version(venv.path(), &site).expect_err("no version line");
+        assert!(err.to_string().contains("no version"), "{err}");
     }
 }
