@@ -1159,32 +1159,22 @@ mod tests {
         }
     }
 
+    /// An episode of `s` in `sim` with the ego the simulator drives, no
+    /// traffic model and no guard.
+    fn run_simulator_driven(sim: &mut FakeSimulator, s: &EpisodeSetup) -> Result<EpisodeResult, SimError> {
+        run_episode(sim, EgoDriver::Simulator, &mut (), SafetyFilters::new(None), s, &mut ())
+    }
+
     #[test]
     fn a_simulator_driven_ego_is_read_back_from_the_simulator() {
         let s = setup(150.0, 60.0);
         let mut sim = FakeSimulator::new(&s, vec![]);
-        let r = run_episode(
-            &mut sim,
-            EgoDriver::Simulator,
-            &mut (),
-            SafetyFilters::new(None),
-            &s,
-            &mut (),
-        )
-        .unwrap_or_else(|e| panic!("{e}"));
+        let r = run_simulator_driven(&mut sim, &s).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(r.outcome, Outcome::Collision, "it drove on into the end of its lane");
         assert!(sim.received.iter().all(|c| c.ego.is_none()), "Rust never places it");
         let mut lost = FakeSimulator::new(&s, vec![]);
         lost.ego = None;
-        assert!(run_episode(
-            &mut lost,
-            EgoDriver::Simulator,
-            &mut (),
-            SafetyFilters::new(None),
-            &s,
-            &mut ()
-        )
-        .is_err());
+        assert!(run_simulator_driven(&mut lost, &s).is_err());
     }
 
     #[test]
@@ -1440,15 +1430,7 @@ mod tests {
         s.ego_start.speed_mps = 0.0;
         let run_sumo_driven = |s: &EpisodeSetup| {
             let mut sim = FakeSimulator::new(s, Vec::new());
-            run_episode(
-                &mut sim,
-                EgoDriver::Simulator,
-                &mut (),
-                SafetyFilters::new(None),
-                s,
-                &mut (),
-            )
-            .unwrap_or_else(|e| panic!("{e}"))
+            run_simulator_driven(&mut sim, s).unwrap_or_else(|e| panic!("{e}"))
         };
         assert_eq!(run_sumo_driven(&s).outcome, Outcome::Timeout);
         s.ego_start.x_m += 0.6 * SUMO_LANE_END_TOLERANCE_M;
@@ -1528,15 +1510,7 @@ mod tests {
         let s = beside_a_bend(vec![(40.0, 20.0), (400.0, 20.0)], start, 3.0);
         let mut sim = FakeSimulator::new(&s, Vec::new());
         sim.ego = Some(start);
-        let r = run_episode(
-            &mut sim,
-            EgoDriver::Simulator,
-            &mut (),
-            SafetyFilters::new(None),
-            &s,
-            &mut (),
-        )
-        .unwrap_or_else(|e| panic!("{e}"));
+        let r = run_simulator_driven(&mut sim, &s).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(r.outcome, Outcome::Timeout, "on its ramp all along: {r:?}");
         assert!(sim.ego.expect("driven").x_m > 90.0, "the simulator drove it on");
     }

@@ -649,6 +649,15 @@ mod tests {
     use crate::test_support::{car_at, ego_model};
     use rand::{Rng, SeedableRng};
 
+    /// The acceleration at the replan of the rearmost car of `world` (of two
+    /// live), the agent of the gap behind the next one, under `intention`.
+    fn rearmost_accel(p: &PlannerParams, world: &SimWorld, intention: AgentIntention) -> f64 {
+        let mut out = Vec::new();
+        let it = Interaction::single(0, 1, intention);
+        accelerations(p, world, &ego_model(), &it, (2, 0, 0.1), &mut out);
+        out[0]
+    }
+
     #[test]
     fn two_stretches_one_after_the_other_add_up() {
         let a = Stretch {
@@ -939,7 +948,6 @@ mod tests {
     #[test]
     fn yield_if_first_yields_only_while_the_ego_gets_to_the_merge_point_first() {
         let p = PlannerParams::default();
-        let model = crate::test_support::ego_model();
         // The agent 3.2 m behind the ego's rear, its leader 20 m on; the merge point at 200 m.
         let cars = [car_at(1, 40.0), car_at(2, 65.0)];
         let accel_of = |ego_speed_mps: f64, intention| {
@@ -949,17 +957,7 @@ mod tests {
                 speed_mps: ego_speed_mps,
                 ..Default::default()
             };
-            let world = SimWorld::new(&p, ego, &cars);
-            let mut out = Vec::new();
-            accelerations(
-                &p,
-                &world,
-                &model,
-                &Interaction::single(0, 1, intention),
-                (2, 0, 0.1),
-                &mut out,
-            );
-            out[0]
+            rearmost_accel(&p, &SimWorld::new(&p, ego, &cars), intention)
         };
         use AgentIntention::{Maintain, Yield, YieldIfFirst};
         // Ahead at its speed: first (152 m / 5 against 160 m / 5), so it yields.
@@ -1010,7 +1008,6 @@ mod tests {
     #[test]
     fn a_car_with_the_ego_in_its_path_is_predicted_to_keep_behind_it() {
         let p = PlannerParams::default();
-        let model = ego_model();
         // A car 3 m behind the ego's rear bumper, closing at 3 m/s, its leader far ahead.
         let mut follower = car_at(1, 100.0 - 2.4 - 3.0 - 2.4);
         follower.speed_mps = 5.0;
@@ -1022,11 +1019,7 @@ mod tests {
                 speed_mps: 2.0,
                 ..Default::default()
             };
-            let world = SimWorld::new(&p, ego, &cars);
-            let mut out = Vec::new();
-            let it = Interaction::single(0, 1, AgentIntention::Maintain);
-            accelerations(&p, &world, &model, &it, (2, 0, 0.1), &mut out);
-            out[0]
+            rearmost_accel(&p, &SimWorld::new(&p, ego, &cars), AgentIntention::Maintain)
         };
         let in_lane = accel_with_ego_at(-1.85);
         let in_path = accel_with_ego_at(-0.04);
@@ -1050,17 +1043,8 @@ mod tests {
             },
             &cars,
         );
-        let mut out = Vec::new();
-        accelerations(
-            &ignoring,
-            &world,
-            &model,
-            &Interaction::single(0, 1, AgentIntention::Maintain),
-            (2, 0, 0.1),
-            &mut out,
-        );
         assert!(
-            out[0] > 0.0,
+            rearmost_accel(&ignoring, &world, AgentIntention::Maintain) > 0.0,
             "in_path_decel_mps2 = 0: the paper's maintain ignores the ego"
         );
     }
@@ -1164,7 +1148,6 @@ mod tests {
     #[test]
     fn a_yielding_agent_ahead_of_the_ego_or_level_with_it_keeps_its_own_idm() {
         let p = PlannerParams::default();
-        let model = ego_model();
         for agent_s in [100.0, 103.0] {
             let cars = [car_at(0, agent_s), car_at(1, 130.0)];
             let ego = BicycleState {
@@ -1174,18 +1157,7 @@ mod tests {
                 ..Default::default()
             };
             let world = SimWorld::new(&p, ego, &cars);
-            let accel = |intention| {
-                let mut out = Vec::new();
-                accelerations(
-                    &p,
-                    &world,
-                    &model,
-                    &Interaction::single(0, 1, intention),
-                    (2, 0, 0.1),
-                    &mut out,
-                );
-                out[0]
-            };
+            let accel = |intention| rearmost_accel(&p, &world, intention);
             assert_eq!(
                 accel(AgentIntention::Yield),
                 accel(AgentIntention::Maintain),
