@@ -562,10 +562,11 @@ mod tests {
         p.intentions.iter().find(|i| i.name == name).cloned().expect(name)
     }
 
-    /// Some of the body is in the ego lane while its near side is strictly
-    /// below the marking: not once that side lies on it.
+    /// Some of the body is in the ego lane while its side towards the ego
+    /// lane (`y − width/2`) is strictly below the marking: not once that side
+    /// lies on it.
     #[test]
-    fn the_body_is_in_the_ego_lane_while_its_near_side_is_below_the_marking() {
+    fn the_body_is_in_the_ego_lane_while_its_ego_lane_side_is_below_the_marking() {
         let (p, model) = (PlannerParams::default(), ego_model());
         let in_ego_lane = |y_m: f64| Situation::new(&p, &model, &ego_at(50.0, y_m, 1.0), None).in_ego_lane;
         assert!(in_ego_lane(-1.85) && in_ego_lane(0.5) && in_ego_lane(model.width_m / 2.0 - 0.01));
@@ -626,7 +627,7 @@ mod tests {
         let roll = |y_m: f64, speed: f64| fallback_roll(&Situation::new(&p, &model, &ego_at(50.0, y_m, speed), clear));
         let edge = -model.width_m / 2.0;
         assert!(roll(edge + 0.01, 0.0).is_some());
-        assert_eq!(roll(edge, 0.0), None, "the near side on the marking");
+        assert_eq!(roll(edge, 0.0), None, "its side towards the target lane on the marking");
         let v = p.robustness.fallback_roll_mps;
         let slow = v - 0.2;
         assert_eq!(
