@@ -208,14 +208,19 @@ mod tests {
         assert_eq!((a, bound), (1.0, None), "a car the policy sees is left to it");
     }
 
-    #[test]
-    fn the_guard_keeps_a_car_behind_a_straddling_ego_and_the_holds_come_from_the_marking() {
-        let ego = EgoState {
+    /// An ego at 30 m with its body over the marking, yawed towards it, standing.
+    fn straddling_at_30_m() -> EgoState {
+        EgoState {
             s_m: 30.0,
             d_m: -0.13,
             heading_rad: 0.05,
             ..Default::default()
-        };
+        }
+    }
+
+    #[test]
+    fn the_guard_keeps_a_car_behind_a_straddling_ego_and_the_holds_come_from_the_marking() {
+        let ego = straddling_at_30_m();
         let cars = [car_at(1, 24.0)];
         let guard = Guard::new(ThresholdParams::default(), BTreeMap::new());
         let mut filters = SafetyFilters::new(Some(guard));
@@ -235,12 +240,7 @@ mod tests {
     /// it never met (the default IDM).
     #[test]
     fn a_car_met_through_the_filters_is_guarded_with_its_own_idm() {
-        let ego = EgoState {
-            s_m: 30.0,
-            d_m: -0.13,
-            heading_rad: 0.05,
-            ..Default::default()
-        };
+        let ego = straddling_at_30_m();
         let cars = [car_at(1, 12.0)];
         let guarded_accel = |met: Option<IdmParams>| {
             let guard = Guard::new(ThresholdParams::default(), BTreeMap::new());

@@ -649,6 +649,24 @@ mod tests {
     use crate::test_support::{car_at, ego_model};
     use rand::{Rng, SeedableRng};
 
+    /// A run of `steps` steps of 0.1 s from `start_step`, without a tape,
+    /// against the gap (`follower`, `leader`) maintaining.
+    fn maintained_run(
+        controller: Controller,
+        (follower, leader): (usize, usize),
+        steps: usize,
+        start_step: usize,
+    ) -> RunSpec<'static> {
+        RunSpec {
+            controller,
+            interaction: Interaction::single(follower, leader, AgentIntention::Maintain),
+            steps,
+            dt_s: 0.1,
+            tape: None,
+            start_step,
+        }
+    }
+
     /// The acceleration at the replan of the rearmost car of `world` (of two
     /// live), the agent of the gap behind the next one, under `intention`.
     fn rearmost_accel(p: &PlannerParams, world: &SimWorld, intention: AgentIntention) -> f64 {
@@ -828,14 +846,7 @@ mod tests {
                 ..Default::default()
             };
             let mut world = SimWorld::new(&p, ego, &[ahead, beyond]);
-            let run = RunSpec {
-                controller: Controller::Intention(3),
-                interaction: Interaction::single(0, 1, AgentIntention::Maintain),
-                steps: 10,
-                dt_s: 0.1,
-                tape: None,
-                start_step: 0,
-            };
+            let run = maintained_run(Controller::Intention(3), (0, 1), 10, 0);
             let creep = simulate(&p, &model, &mut world, &run, &mut Vec::new());
             assert!(creep.first_contact.is_some(), "start {start_m} m: {creep:?}");
             assert!(world.contact_below_m.unwrap_or(0.0) > 0.0);
@@ -867,14 +878,7 @@ mod tests {
             y_m: 1.85,
             ..Default::default()
         };
-        let run = RunSpec {
-            controller: Controller::Fallback,
-            interaction: Interaction::single(0, 1, AgentIntention::Maintain),
-            steps: 10,
-            dt_s: 0.1,
-            tape: None,
-            start_step: 0,
-        };
+        let run = maintained_run(Controller::Fallback, (0, 1), 10, 0);
         let mut world = SimWorld::new(&p, ego, &[behind, ahead]);
         let standing = simulate(&p, &model, &mut world, &run, &mut Vec::new());
         assert_eq!(
@@ -1185,14 +1189,7 @@ mod tests {
         let world = SimWorld::new(&p, ego, &[car_at(0, 0.0), braking]);
         let speed_after_one_step_from = |start_step: usize| {
             let mut w = world.clone();
-            let run = RunSpec {
-                controller: Controller::Fallback,
-                interaction: Interaction::single(0, 1, AgentIntention::Maintain),
-                steps: 1,
-                dt_s: 0.1,
-                tape: None,
-                start_step,
-            };
+            let run = maintained_run(Controller::Fallback, (0, 1), 1, start_step);
             simulate(&p, &model, &mut w, &run, &mut Vec::new());
             w.cars[1].car.speed_mps
         };
@@ -1225,14 +1222,7 @@ mod tests {
         let (mut accel_seen, mut steer_seen) = (0.0, 0.0);
         for k in 0..5 {
             let before = world.ego;
-            let run = RunSpec {
-                controller: Controller::Intention(merge),
-                interaction: Interaction::single(0, 1, AgentIntention::Maintain),
-                steps: 1,
-                dt_s: 0.1,
-                tape: None,
-                start_step: k,
-            };
+            let run = maintained_run(Controller::Intention(merge), (0, 1), 1, k);
             let one = simulate(&p, &model, &mut world, &run, &mut Vec::new());
             let dv = (world.ego.speed_mps - before.speed_mps) / 0.1;
             assert!((one.accel_effort - dv.abs()).abs() < 1e-9, "step {k}: {one:?} {dv}");
@@ -1270,14 +1260,7 @@ mod tests {
                 },
                 &cars,
             );
-            let run = RunSpec {
-                controller: Controller::Intention(keep),
-                interaction: Interaction::single(1, 2, AgentIntention::Maintain),
-                steps: 1,
-                dt_s: 0.1,
-                tape: None,
-                start_step: 0,
-            };
+            let run = maintained_run(Controller::Intention(keep), (1, 2), 1, 0);
             simulate(&p, &model, &mut world, &run, &mut Vec::new());
             (world.ego.speed_mps - 5.0) / 0.1
         };
@@ -1384,14 +1367,7 @@ mod tests {
         let mut beside = car_at(1, 100.0);
         beside.d_m = 1.12 + 0.4 + 0.95;
         let mut world = SimWorld::new(&p, ego, &[beside]);
-        let run = RunSpec {
-            controller: Controller::Fallback,
-            interaction: Interaction::single(0, 0, AgentIntention::Maintain),
-            steps: 10,
-            dt_s: 0.1,
-            tape: None,
-            start_step: 0,
-        };
+        let run = maintained_run(Controller::Fallback, (0, 0), 10, 0);
         let away = simulate(&p, &model, &mut world, &run, &mut Vec::new());
         assert_eq!(world.contact_below_m, Some(0.0), "the start is at zero clearance");
         assert_eq!(away.first_contact, None, "{away:?}");
