@@ -182,13 +182,10 @@ impl GameTreePlanner {
     /// One replan on `view` (also used by benches and tests).
     pub fn replan(&mut self, view: &WorldView) -> Replan {
         self.update_beliefs(view.cars, view.ego.s_m, view.ego.d_m, view.ego_length_m);
-        // With response types on, the traffic's closest follower serves both
-        // the observation of the probed car and the predicted world's headway cap.
-        let closest = self
-            .params
-            .response_types
-            .as_ref()
-            .map(|_| response_types::closest_following_idm(&self.params, view.cars));
+        // The traffic's closest follower serves the observation of the probed
+        // car (response types) and the predicted world's headway cap.
+        let closest = (self.params.response_types.is_some() || self.params.caps_headway())
+            .then(|| response_types::closest_following_idm(&self.params, view.cars));
         if let (Some(rt), Some(own)) = (&self.params.response_types, &closest) {
             self.types.observe(&self.params, rt, view, own);
         }
@@ -220,7 +217,8 @@ impl GameTreePlanner {
         if let Some(inside) = gap_containing_ego(view) {
             result.target = inside.min(gap_list.len() - 1);
         }
-        let world = self.sim_world(view, closest.map(|idm| idm.time_headway_s));
+        let cap = closest.filter(|_| self.params.caps_headway());
+        let world = self.sim_world(view, cap.map(|idm| idm.time_headway_s));
         let (chosen_gap, game) = self.play(view, &world, result.target, &offsets);
         result.target = chosen_gap;
         let target = gap_list[chosen_gap];
@@ -342,8 +340,9 @@ impl GameTreePlanner {
     }
 
     /// The predicted world of `view`, no car in it keeping a longer time
-    /// headway than `headway_cap_s` (s; with response types on, the headway of
-    /// the traffic's closest follower, `response_types::closest_following_idm`).
+    /// headway than `headway_cap_s` (s; where the prediction caps headways,
+    /// `PlannerParams::caps_headway`, the headway of the traffic's closest
+    /// follower, `response_types::closest_following_idm`).
     fn sim_world(&self, view: &WorldView, headway_cap_s: Option<f64>) -> SimWorld {
         let p = &self.params;
         match headway_cap_s {
@@ -355,9 +354,8 @@ impl GameTreePlanner {
     /// The predicted world's headway cap for `view` (see [`Self::sim_world`]), s.
     fn headway_cap_s(&self, view: &WorldView) -> Option<f64> {
         let p = &self.params;
-        p.response_types
-            .as_ref()
-            .map(|_| response_types::closest_following_idm(p, view.cars).time_headway_s)
+        p.caps_headway()
+            .then(|| response_types::closest_following_idm(p, view.cars).time_headway_s)
     }
 
     /// The live track of the planned gap in `view`, if both its cars are still seen.
@@ -623,6 +621,63 @@ mod tests {
             (CarId(7), CarId(6)),
             "from the centres, the gap behind"
         );
+    }
+
+    /// The published C-IDM world (issue #38): a car that drives free, or has
+    /// made room, behind a wide gap has no 3 s headway to keep once the ego is
+    /// its leader. Fitted to its gap, the prediction had it brake at 9 m/s² for
+    /// any merge in front of it, and the ego waited at its line until the
+    /// timeout; capped at the traffic's closest follower's headway, the same
+    /// merge asks little of it.
+    #[test]
+    fn a_wide_gap_is_no_long_headway_where_the_braking_imposed_is_judged() {
+        use params::PredictionHeadway;
+        // The queue behind follows at 5.7 m (about 0.9 s at 5 m/s); the gap's
+        // follower (7) trails the ego's rear by 5.2 m with 21 m to its leader (6).
+        let cars = [
+            car(9, 20.0, 0.0),
+            car(8, 30.5, 0.0),
+            car(7, 40.0, 0.0),
+            car(6, 66.0, 0.0),
+        ];
+        let commit_admissible = |headway: PredictionHeadway| {
+            let p = PlannerParams {
+                b_safe_mps2: Some(4.0),
+                prediction_headway: headway,
+                ..PlannerParams::default()
+            };
+            let commit = p.intentions.iter().position(|i| i.name == "commit").expect("commit");
+            let mut planner = GameTreePlanner::new(p, 1, BicycleParams::default(), 0.1, Box::new(()));
+            let r = planner.replan(&view(&cars, 0.0));
+            let agent = r.agent.expect("an agent").0;
+            assert_eq!(agent, CarId(7), "the gap around the ego");
+            r.game.expect("a game").evals[commit].admissible
+        };
+        assert!(
+            !commit_admissible(PredictionHeadway::Fitted),
+            "fitted: 3 s behind the ego"
+        );
+        assert!(
+            commit_admissible(PredictionHeadway::Auto),
+            "auto caps it with b_safe on"
+        );
+        assert!(commit_admissible(PredictionHeadway::ClosestFollower));
+    }
+
+    #[test]
+    fn the_headway_is_capped_where_the_braking_imposed_is_judged_or_types_are_on() {
+        use params::PredictionHeadway::{Auto, ClosestFollower, Fitted};
+        let with = |b_safe: Option<f64>, types: bool, headway| PlannerParams {
+            b_safe_mps2: b_safe,
+            response_types: types.then(ResponseTypeParams::default),
+            prediction_headway: headway,
+            ..PlannerParams::default()
+        };
+        assert!(!with(None, false, Auto).caps_headway(), "the paper's planner");
+        assert!(with(Some(4.0), false, Auto).caps_headway());
+        assert!(with(None, true, Auto).caps_headway());
+        assert!(!with(Some(4.0), true, Fitted).caps_headway());
+        assert!(with(None, false, ClosestFollower).caps_headway());
     }
 
     #[test]

@@ -3,7 +3,7 @@
 //! grouped), so that grouping keys never changes a fingerprint, and the
 //! journal of a batch begun before still resumes.
 
-use super::{IntentionSpec, InteractionMode, PlannerParams};
+use super::{IntentionSpec, InteractionMode, PlannerParams, PredictionHeadway};
 use crate::planner::response_types::ResponseTypeParams;
 use crate::vehicle::idm::IdmParams;
 use serde::{Serialize, Serializer};
@@ -53,6 +53,8 @@ struct FlatKeys<'a> {
     b_safe_mps2: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     response_types: Option<ResponseTypeParams>,
+    #[serde(skip_serializing_if = "PredictionHeadway::is_auto")]
+    prediction_headway: PredictionHeadway,
 }
 
 impl<'a> FlatKeys<'a> {
@@ -99,6 +101,7 @@ impl<'a> FlatKeys<'a> {
             monitor: a.monitor,
             b_safe_mps2: p.b_safe_mps2,
             response_types: p.response_types,
+            prediction_headway: p.prediction_headway,
         }
     }
 }
@@ -117,6 +120,7 @@ mod tests {
         let p = PlannerParams {
             b_safe_mps2: Some(4.0),
             response_types: Some(ResponseTypeParams::default()),
+            prediction_headway: PredictionHeadway::ClosestFollower,
             ..PlannerParams::default()
         };
         let grouped = serde_json::to_value(&p).unwrap();

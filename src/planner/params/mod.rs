@@ -97,6 +97,30 @@ pub enum InteractionMode {
     Joint,
 }
 
+/// How the prediction sets each car's time headway (`planner.prediction_headway`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PredictionHeadway {
+    /// `closest-follower` with `b_safe_mps2` or response types on, else `fitted`.
+    #[default]
+    Auto,
+    /// Every car's headway fitted to its current gap, its equilibrium (§4.4,
+    /// the paper's).
+    Fitted,
+    /// Fitted, but no longer than the traffic's closest follower's
+    /// (`response_types::closest_following_idm`): a car whose gap is wider
+    /// than that has made room, or drives free, and would follow as closely
+    /// as the others once the ego is its leader.
+    ClosestFollower,
+}
+
+impl PredictionHeadway {
+    /// The default, `auto` (left out of serialised keys and fingerprints).
+    pub fn is_auto(&self) -> bool {
+        *self == Self::Auto
+    }
+}
+
 /// Planner parameters.
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
@@ -151,7 +175,8 @@ pub struct PlannerParams {
     #[serde(deserialize_with = "three_weights")]
     pub weights: [f64; 3],
     /// IDM the planner predicts traffic with (§4.4, §2); each car's headway is
-    /// fitted to its current gap (its equilibrium), the other parameters are these.
+    /// fitted to its current gap (its equilibrium; capped by
+    /// `prediction_headway`), the other parameters are these.
     pub prediction_idm: IdmParams,
 
     // ---- Extensions beyond the paper, off unless given ----
@@ -171,6 +196,12 @@ pub struct PlannerParams {
     /// paper's offset type.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub response_types: Option<ResponseTypeParams>,
+    /// How the prediction sets each car's time headway: fitted to its gap, or
+    /// at most the traffic's closest follower's; `auto` caps it where the
+    /// braking a merge imposes is judged (`b_safe_mps2`) or response types are
+    /// on (issue #38).
+    #[serde(skip_serializing_if = "PredictionHeadway::is_auto")]
+    pub prediction_headway: PredictionHeadway,
 
     // ---- Groups ----
     /// `[planner.robustness]`: the rules soaking added to the paper's.
@@ -215,6 +246,16 @@ impl PlannerParams {
             from.min(deepest_wait - UNRESPONSIVE_TOLERANCE_M)
         } else {
             from
+        }
+    }
+
+    /// Whether the prediction caps every car's headway at the traffic's
+    /// closest follower's ([`PredictionHeadway`]).
+    pub fn caps_headway(&self) -> bool {
+        match self.prediction_headway {
+            PredictionHeadway::Auto => self.b_safe_mps2.is_some() || self.response_types.is_some(),
+            PredictionHeadway::Fitted => false,
+            PredictionHeadway::ClosestFollower => true,
         }
     }
 
@@ -327,6 +368,7 @@ impl Default for PlannerParams {
             prediction_idm: IdmParams::default(),
             b_safe_mps2: None,
             response_types: None,
+            prediction_headway: PredictionHeadway::Auto,
             robustness: RobustnessParams::default(),
             ablation: AblationSwitches::default(),
             open_road_m: 50.0,
