@@ -887,3 +887,52 @@ fn cidm_point_c_1_2_4_seed_90000_response_types_keep_the_ego_first_and_it_merges
     let imposed = on.metrics.imposed_max_decel_mps2.unwrap_or(0.0);
     assert!(imposed < 4.5, "a considerate merge: {imposed} m/s²");
 }
+
+/// The paper's lane drop at 4.8 m, IDM traffic, `b_safe` = 4 m/s², seed 30000
+/// (issue #38): the rear car yielded, and the prediction, fitting its headway
+/// to the gap it had opened, had it brake 9 m/s² for the merge into that very
+/// gap; the ego waited 42.2 s. Capped at the traffic's closest follower's
+/// headway (`planner.prediction_headway`, `auto` with `b_safe` on), the yielded
+/// gap is taken at once, asking no more of the car than its yield already does.
+#[test]
+fn gap_4_8_b_safe_4_seed_30000_a_yielded_gap_is_no_long_headway() {
+    use densemerge::planner::params::PredictionHeadway;
+    let with = |headway| {
+        common::with(&common::bundled("gap-4.8.toml"), |raw| {
+            raw.planner.b_safe_mps2 = Some(4.0);
+            raw.planner.prediction_headway = headway;
+        })
+    };
+    let r = episode(&with(PredictionHeadway::Auto), 30000);
+    assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
+    assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
+    assert!(r.merge_time_s.expect("merged") < 20.0, "{r:?}");
+    let imposed = r.metrics.imposed_max_decel_mps2.expect("a car is behind the ego");
+    assert!(imposed <= 4.5 + 1e-9, "no more than the threshold model's yield: {r:?}");
+    // The control: fitted to the gap, the same episode waits (42.2 s when found).
+    let fitted = episode(&with(PredictionHeadway::Fitted), 30000);
+    assert!(fitted.merge_time_s.is_none_or(|t| t > 30.0), "{fitted:?}");
+}
+
+/// The published C-IDM world, c = 0, seed 95009 (issue #38): the ego probed
+/// beside a 14.5 m gap whose follower drove free behind its leader; fitted to
+/// that gap, the follower was predicted to keep a 3 s headway behind the ego and
+/// brake 9 m/s² for any merge, and the ego waited at its line to the timeout.
+/// Capped at the closest follower's headway, it merges, imposing little.
+#[test]
+fn cidm_published_c_0_seed_95009_a_free_driving_follower_is_no_long_headway() {
+    use densemerge::planner::params::PredictionHeadway;
+    let with = |headway| {
+        common::with(&common::bundled("cidm-published.toml"), |raw| {
+            raw.cidm.c = Some(0.0);
+            raw.planner.prediction_headway = headway;
+        })
+    };
+    let r = episode(&with(PredictionHeadway::Auto), 95009);
+    assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
+    assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
+    let imposed = r.metrics.imposed_max_decel_mps2.expect("a car is behind the ego");
+    assert!(imposed <= 4.5, "{r:?}");
+    let fitted = episode(&with(PredictionHeadway::Fitted), 95009);
+    assert_eq!(fitted.outcome, Outcome::Timeout, "the control: {fitted:?}");
+}
