@@ -936,3 +936,22 @@ fn cidm_published_c_0_seed_95009_a_free_driving_follower_is_no_long_headway() {
     let fitted = episode(&with(PredictionHeadway::Fitted), 95009);
     assert_eq!(fitted.outcome, Outcome::Timeout, "the control: {fitted:?}");
 }
+
+/// The bundled on-ramp, threshold model, depth 3 joint, seed 60037 (found by the
+/// on-ramp soak once the prediction capped headways, issue #38): the ego probed
+/// up to a 12 m truck's rear, its body 0.65 m over the marking, and ran into the
+/// truck's corner at 4.5 m/s. The car-ahead limit asked whether the body was in
+/// the path of a car as wide as the ego (from 0.85 m over the marking); the
+/// truck, 2.5 m wide, starts at 0.5 m. It now asks of the car ahead's own side.
+#[test]
+fn onramp_threshold_depth_3_joint_seed_60037_keeps_behind_a_truck_wider_than_the_ego() {
+    use densemerge::planner::params::InteractionMode;
+    let sc = common::with(&common::bundled("onramp.toml"), |raw| {
+        raw.depth = 3;
+        raw.traffic.model = TrafficModelKind::Threshold;
+        raw.planner.ablation.interaction = InteractionMode::Joint;
+    });
+    let r = episode(&sc, 60037);
+    assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
+    assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
+}

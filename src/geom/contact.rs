@@ -43,7 +43,13 @@ pub fn trailing_d_m(d_m: f64, reach_m: f64) -> f64 {
 /// Whether a body reaching to `reach_m` ([`reach_d_m`]) is in the path of a
 /// car centred at `car_d_m`, `car_width_m` wide, or within [`IN_PATH_MARGIN_M`] of it.
 pub fn in_path(reach_m: f64, car_d_m: f64, car_width_m: f64) -> bool {
-    reach_m > car_d_m - car_width_m / 2.0 - IN_PATH_MARGIN_M
+    in_path_of_side(reach_m, car_d_m - car_width_m / 2.0)
+}
+
+/// A body reaching `reach_m` towards the target lane is in the path of a car
+/// whose side towards the ego lane is at `side_d_m` ([`in_path`]).
+pub fn in_path_of_side(reach_m: f64, side_d_m: f64) -> bool {
+    reach_m > side_d_m - IN_PATH_MARGIN_M
 }
 
 /// The ego's body at one instant, prepared for many queries.

@@ -42,6 +42,10 @@ pub struct GapTrack {
     /// Acceleration of that car, m/s² (as last observed: a prediction keeps
     /// the replan's; 0 when there is none).
     pub ahead_accel_mps2: f64,
+    /// That car's side towards the ego lane (its centre `d` less half its
+    /// width), m (∞ when there is none): a car wider than the ego (a truck)
+    /// has the ego in its path before the ego reaches a car of its own width.
+    pub ahead_side_d_m: f64,
 }
 
 impl GapTrack {
@@ -55,6 +59,7 @@ impl GapTrack {
             ahead_rear_s_m: f64::INFINITY,
             ahead_speed_mps: 0.0,
             ahead_accel_mps2: 0.0,
+            ahead_side_d_m: f64::INFINITY,
         }
     }
 
@@ -70,12 +75,14 @@ impl GapTrack {
                 ahead_rear_s_m: c.rear_s_m(),
                 ahead_speed_mps: c.speed_mps,
                 ahead_accel_mps2: c.accel_mps2,
+                ahead_side_d_m: c.d_m - c.width_m / 2.0,
                 ..self
             },
             None => Self {
                 ahead_rear_s_m: f64::INFINITY,
                 ahead_speed_mps: 0.0,
                 ahead_accel_mps2: 0.0,
+                ahead_side_d_m: f64::INFINITY,
                 ..self
             },
         }
@@ -238,6 +245,7 @@ mod tests {
             ahead_rear_s_m: f64::INFINITY,
             ahead_speed_mps: 0.0,
             ahead_accel_mps2: 0.0,
+            ahead_side_d_m: f64::INFINITY,
         }
     }
 
@@ -250,6 +258,7 @@ mod tests {
             ahead_rear_s_m: rear_s_m,
             ahead_speed_mps: 0.0,
             ahead_accel_mps2: 0.0,
+            ahead_side_d_m: f64::INFINITY,
         })
     }
 
@@ -274,6 +283,7 @@ mod tests {
             ahead_rear_s_m: f64::INFINITY,
             ahead_speed_mps: 0.0,
             ahead_accel_mps2: 0.0,
+            ahead_side_d_m: f64::INFINITY,
         };
         let ego = BicycleState {
             x_m: 50.0,
@@ -471,6 +481,7 @@ mod tests {
             ahead_rear_s_m: 55.4,
             ahead_speed_mps: 2.0,
             ahead_accel_mps2: 0.0,
+            ahead_side_d_m: f64::INFINITY,
         };
         assert!((fallback_at(&p, 0.9, 8.0, Some(ahead)) + 9.0).abs() < 1e-9);
         assert_eq!(
@@ -512,6 +523,7 @@ mod tests {
             ahead_rear_s_m: 55.4,
             ahead_speed_mps: 2.0,
             ahead_accel_mps2: 0.0,
+            ahead_side_d_m: f64::INFINITY,
         });
         let at = |d_m: f64| {
             let ego = BicycleState {
@@ -541,6 +553,7 @@ mod tests {
             ahead_rear_s_m: 53.4,
             ahead_speed_mps: 6.0,
             ahead_accel_mps2: -3.0,
+            ahead_side_d_m: f64::INFINITY,
         });
         let ego = BicycleState {
             x_m: 50.0,
@@ -573,6 +586,7 @@ mod tests {
             ahead_rear_s_m,
             ahead_speed_mps: 0.0,
             ahead_accel_mps2: 0.0,
+            ahead_side_d_m: f64::INFINITY,
         };
         command(&p, &ego_model(), Controller::Intention(probe), &ego, Some(gap)).accel_mps2
     }
@@ -619,6 +633,7 @@ mod tests {
             ahead_rear_s_m: f64::INFINITY,
             ahead_speed_mps: 1.0,
             ahead_accel_mps2: 0.0,
+            ahead_side_d_m: f64::INFINITY,
         };
         for _ in 0..(seconds / 0.1).round() as usize {
             let input = command(&p, &model, Controller::Intention(probe), &ego, Some(gap));

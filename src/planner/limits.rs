@@ -8,7 +8,7 @@
 
 use super::intentions::{EgoModel, GapTrack};
 use super::params::{IntentionSpec, PlannerParams};
-use crate::geom::contact::{in_path, reach_d_m, trailing_d_m, EgoBody};
+use crate::geom::contact::{in_path, in_path_of_side, reach_d_m, trailing_d_m, EgoBody};
 use crate::vehicle::bicycle::BicycleState;
 use crate::vehicle::tracking::accel_to_stop_at;
 
@@ -281,7 +281,9 @@ pub fn roll_stop(s: &Situation, behind_m: f64) -> Option<Bound> {
     accel_to_stop_at(s.ego.x_m, s.ego.speed_mps, stop, STOP_COMFORT_MPS2).map(|a| Bound::new(a, Limit::RollStop))
 }
 
-/// [`Limit::CarAhead`]: with the body in its path, the braking (m/s², < 0)
+/// [`Limit::CarAhead`]: with the body in its path (that of a car of the ego's
+/// width in the target lane, or the car ahead's own where that is wider), the
+/// braking (m/s², < 0)
 /// that keeps the ego's front `behind_m` behind the rear of the car ahead: it
 /// sheds the ego's speed excess over that car within the room to that point
 /// and, while that car brakes, stops behind where that car would stop at its
@@ -290,7 +292,9 @@ pub fn roll_stop(s: &Situation, behind_m: f64) -> Option<Bound> {
 /// applies, the body is beside its path or there is no car ahead.
 #[inline]
 pub fn car_ahead(s: &Situation, behind_m: f64) -> Option<Bound> {
-    let g = s.gap.filter(|g| s.in_its_path && g.ahead_rear_s_m.is_finite())?;
+    let g = s
+        .gap
+        .filter(|g| (s.in_its_path || in_path_of_side(s.reach_m, g.ahead_side_d_m)) && g.ahead_rear_s_m.is_finite())?;
     let (ego, length_m) = (s.ego, s.model.length_m);
     let room = g.ahead_rear_s_m - behind_m - (ego.x_m + length_m / 2.0);
     let excess = ego.speed_mps - g.ahead_speed_mps;
@@ -398,6 +402,7 @@ pub fn last_waiting_margin_m(p: &PlannerParams) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geom::contact::IN_PATH_MARGIN_M;
     use crate::planner::intentions::{command_limited, Controller};
     use crate::test_support::ego_model;
 
@@ -431,6 +436,7 @@ mod tests {
             ahead_rear_s_m,
             ahead_speed_mps: 0.0,
             ahead_accel_mps2: 0.0,
+            ahead_side_d_m: f64::INFINITY,
         })
     }
 
@@ -528,6 +534,36 @@ mod tests {
         let ahead = gap(52.0, 5.0, 55.4);
         assert_eq!(binding("commit", (50.0, 1.0, 0.0, 8.0), ahead), Limit::CarAhead);
         assert_eq!(binding("commit", (50.0, -1.85, 0.0, 8.0), ahead), Limit::Nominal);
+    }
+
+    /// The bundled on-ramp, threshold model, depth 3 joint, seed 60037: the
+    /// ego probed 0.06 m behind a truck's rear, its body 0.65 m over the
+    /// marking: short of the path of a car as wide as the ego (0.85 m), but
+    /// 0.15 m into the 2.5 m truck's, and it ran into the truck's corner.
+    #[test]
+    fn the_car_ahead_binds_in_the_path_of_a_truck_wider_than_the_ego() {
+        // Probing 0.3 m short of the marking (reach 0.65 m), 8 m/s, 2 m behind
+        // the rear of a standing car ahead.
+        let with_side = |side_d_m: f64| {
+            gap(52.0, 5.0, 55.4).map(|g| GapTrack {
+                ahead_side_d_m: side_d_m,
+                ..g
+            })
+        };
+        let probing = (50.0, -0.3, 0.0, 8.0);
+        let truck_side = 1.85 - 2.5 / 2.0;
+        let car_side = 1.85 - 1.9 / 2.0;
+        assert_eq!(binding("probe", probing, with_side(truck_side)), Limit::CarAhead);
+        assert_eq!(binding("probe", probing, with_side(car_side)), Limit::Nominal);
+        // Only the car ahead's side counts: a truck's at 0.65 + margin is beside.
+        assert_eq!(
+            binding("probe", probing, with_side(0.65 + IN_PATH_MARGIN_M)),
+            Limit::Nominal
+        );
+        assert_eq!(
+            binding("probe", probing, with_side(0.65 + IN_PATH_MARGIN_M - 1e-9)),
+            Limit::CarAhead
+        );
     }
 
     #[test]
@@ -683,6 +719,7 @@ mod tests {
             let ahead = GapTrack {
                 ahead_speed_mps: 5.0,
                 ahead_accel_mps2: accel_mps2,
+                ahead_side_d_m: f64::INFINITY,
                 ..gap(52.0, 5.0, 52.4 + 4.0).unwrap()
             };
             car_ahead(&Situation::new(&p, &model, &slower, Some(ahead)), 1.0)
