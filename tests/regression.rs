@@ -896,22 +896,38 @@ fn cidm_point_c_1_2_4_seed_90000_response_types_keep_the_ego_first_and_it_merges
 /// gap is taken at once, asking no more of the car than its yield already does.
 #[test]
 fn gap_4_8_b_safe_4_seed_30000_a_yielded_gap_is_no_long_headway() {
-    use densemerge::planner::params::PredictionHeadway;
-    let with = |headway| {
-        common::with(&common::bundled("gap-4.8.toml"), |raw| {
-            raw.planner.b_safe_mps2 = Some(4.0);
-            raw.planner.prediction_headway = headway;
-        })
-    };
-    let r = episode(&with(PredictionHeadway::Auto), 30000);
-    assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
-    assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
-    assert!(r.merge_time_s.expect("merged") < 20.0, "{r:?}");
-    let imposed = r.metrics.imposed_max_decel_mps2.expect("a car is behind the ego");
-    assert!(imposed <= 4.5 + 1e-9, "no more than the threshold model's yield: {r:?}");
+    let (capped, fitted) = capped_and_fitted("gap-4.8.toml", 30000, |raw| raw.planner.b_safe_mps2 = Some(4.0));
+    assert!(capped.merge_time_s.expect("merged") < 20.0, "{capped:?}");
     // The control: fitted to the gap, the same episode waits (42.2 s when found).
-    let fitted = episode(&with(PredictionHeadway::Fitted), 30000);
     assert!(fitted.merge_time_s.is_none_or(|t| t > 30.0), "{fitted:?}");
+}
+
+/// A bundled scenario edited by `edit`, run at `seed` with the prediction's
+/// headway capped (`auto`, with `b_safe` on) and fitted to each car's gap;
+/// asserts that the capped run merges, collision-free, imposing at most the
+/// threshold model's yield (4.5 m/s²).
+fn capped_and_fitted(
+    name: &str,
+    seed: u64,
+    edit: impl Fn(&mut densemerge::scenario::RawScenario),
+) -> (densemerge::episode::EpisodeResult, densemerge::episode::EpisodeResult) {
+    use densemerge::planner::params::PredictionHeadway;
+    let run = |headway| {
+        let sc = common::with(&common::bundled(name), |raw| {
+            edit(raw);
+            raw.planner.prediction_headway = headway;
+        });
+        episode(&sc, seed)
+    };
+    let capped = run(PredictionHeadway::Auto);
+    assert_eq!(capped.outcome, Outcome::Merged, "{capped:?}");
+    assert_eq!((capped.collisions_own, capped.collisions_sim), (0, 0), "{capped:?}");
+    let imposed = capped.metrics.imposed_max_decel_mps2.expect("a car is behind the ego");
+    assert!(
+        imposed <= 4.5 + 1e-9,
+        "no more than the threshold model's yield: {capped:?}"
+    );
+    (capped, run(PredictionHeadway::Fitted))
 }
 
 /// The published C-IDM world, c = 0, seed 95009 (issue #38): the ego probed
@@ -921,19 +937,7 @@ fn gap_4_8_b_safe_4_seed_30000_a_yielded_gap_is_no_long_headway() {
 /// Capped at the closest follower's headway, it merges, imposing little.
 #[test]
 fn cidm_published_c_0_seed_95009_a_free_driving_follower_is_no_long_headway() {
-    use densemerge::planner::params::PredictionHeadway;
-    let with = |headway| {
-        common::with(&common::bundled("cidm-published.toml"), |raw| {
-            raw.cidm.c = Some(0.0);
-            raw.planner.prediction_headway = headway;
-        })
-    };
-    let r = episode(&with(PredictionHeadway::Auto), 95009);
-    assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
-    assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
-    let imposed = r.metrics.imposed_max_decel_mps2.expect("a car is behind the ego");
-    assert!(imposed <= 4.5, "{r:?}");
-    let fitted = episode(&with(PredictionHeadway::Fitted), 95009);
+    let (_, fitted) = capped_and_fitted("cidm-published.toml", 95009, |raw| raw.cidm.c = Some(0.0));
     assert_eq!(fitted.outcome, Outcome::Timeout, "the control: {fitted:?}");
 }
 
