@@ -283,13 +283,12 @@ pub fn roll_stop(s: &Situation, behind_m: f64) -> Option<Bound> {
 
 /// [`Limit::CarAhead`]: with the body in its path (that of a car of the ego's
 /// width in the target lane, or the car ahead's own where that is wider), the
-/// braking (m/s², < 0)
-/// that keeps the ego's front `behind_m` behind the rear of the car ahead: it
-/// sheds the ego's speed excess over that car within the room to that point
-/// and, while that car brakes, stops behind where that car would stop at its
-/// present deceleration (at least [`MIN_CLOSING_ROOM_M`] of room is assumed,
-/// so a small excess close behind it is shed gently). None when neither
-/// applies, the body is beside its path or there is no car ahead.
+/// braking (m/s², < 0) that keeps the ego's front `behind_m` behind the rear
+/// of the car ahead: it sheds the ego's speed excess over that car within the
+/// room to that point and, while that car brakes, stops behind where that car
+/// would stop at its present deceleration (at least [`MIN_CLOSING_ROOM_M`] of
+/// room is assumed, so a small excess close behind it is shed gently). None
+/// when neither applies, the body is beside its path or there is no car ahead.
 #[inline]
 pub fn car_ahead(s: &Situation, behind_m: f64) -> Option<Bound> {
     let g = s
