@@ -399,7 +399,11 @@ fn gap_9_6_depth_3_b_safe_4_seeds_30010_30021_a_yield_is_not_counted_on_beyond_b
 /// and handed the yielding car behind the ego back to SUMO, which does not see
 /// an ego beside it: it accelerated to 0.5 m behind the ego's rear, and when
 /// the ego's body entered its path the guard braked it at 9 m/s². The rear car
-/// now stays the rear car on a free road. Before: imposed 9.0 m/s², min headway 0.20 s.
+/// now stays the rear car on a free road. Before: imposed 9.0 m/s², the rear
+/// car braked 9 m/s², min headway 0.20 s. (Since the prediction caps headways at
+/// the closest follower's, the ego merges sooner, 0.24 s ahead of the yielding
+/// car, squeezing past it at 0.03 s while crossing, as the paper's planner does:
+/// the headway no longer tells the fix apart, the rear car's braking does.)
 #[test]
 fn envelope_env1_yield_8_mps_2_4_m_seed_40002_the_rear_car_is_not_released_when_no_car_ahead_is_in_view() {
     let sc = common::with(&common::bundled("envelope/env1.toml"), |raw| {
@@ -418,7 +422,8 @@ fn envelope_env1_yield_8_mps_2_4_m_seed_40002_the_rear_car_is_not_released_when_
     assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
     let imposed = r.metrics.imposed_max_decel_mps2.expect("a car is behind the ego");
     assert!(imposed <= 4.5 + 1e-9, "a car braked {imposed} m/s² for the ego: {r:?}");
-    assert!(r.metrics.min_headway_s.is_some_and(|h| h > 0.3), "{r:?}");
+    let rear = r.metrics.rear_max_decel_mps2.expect("a rear car");
+    assert!(rear < 8.0, "the guard held the rear car at {rear} m/s²: {r:?}");
 }
 
 /// The planner without MOBIL's criterion (`b_safe_mps2` unset), as when the
