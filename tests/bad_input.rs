@@ -76,6 +76,11 @@ fn invalid_values_name_file_and_key() {
             &["bad.toml", "planner.response_types.uncued_yield"],
         ),
         ("[planner.response_types]\nsigma = 1.0", &["bad.toml", "sigma"]),
+        (
+            "sensing_range_m = \"far\"",
+            &["bad.toml", "sensing_range_m", "\"auto\""],
+        ),
+        ("sensing_range_m = 2.0", &["bad.toml", "sensing_range_m", "5"]),
     ];
     for (body, needles) in cases {
         let dir = tempfile::tempdir().expect("dir");

@@ -56,3 +56,30 @@ fn omitted_keys_take_the_documented_defaults() {
     assert_eq!(sc.sensing_range_m(), 50.0);
     assert_eq!(sc.traffic().car_length_m, 4.8);
 }
+
+#[test]
+fn the_auto_sensing_range_sees_a_stop_at_b_safe_ahead_on_a_motorway() {
+    // The paper's worlds keep their 50 m; the OSM junction's 25 m/s traffic,
+    // judged at b_safe = 4 m/s², needs 25²/8 + s0 (2.5 m, SUMO's minGap) + a car length.
+    assert_eq!(common::bundled("gap-4.8.toml").sensing_range_m(), 50.0);
+    assert_eq!(common::bundled("onramp.toml").sensing_range_m(), 50.0);
+    let osm = common::bundled("osm-straight.toml");
+    assert_eq!(osm.sensing_range_m(), 86.0);
+    assert_eq!(osm.planner().open_road_m, 86.0, "the open road lies at the range");
+    let at_28 = osm.with_raw(|r| r.traffic.speed_mps = 28.0).expect("28 m/s validates");
+    assert_eq!(at_28.sensing_range_m(), 106.0, "re-resolved for the variant");
+    let fixed = osm
+        .with_raw(|r| r.sensing_range_m = scenario::sensing::SensingRange::Fixed(50.0))
+        .expect("50 m validates");
+    assert_eq!(fixed.sensing_range_m(), 50.0);
+    assert_ne!(fixed.fingerprint(), osm.fingerprint());
+}
+
+#[test]
+fn auto_and_the_distance_it_resolves_to_are_one_configuration() {
+    let sc = common::bundled("osm-straight.toml");
+    let written = sc
+        .with_raw(|r| r.sensing_range_m = scenario::sensing::SensingRange::Fixed(86.0))
+        .expect("86 m validates");
+    assert_eq!(written.fingerprint(), sc.fingerprint());
+}

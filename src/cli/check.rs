@@ -74,10 +74,11 @@ pub(super) fn run(args: CheckArgs) -> anyhow::Result<ExitCode> {
         )
     };
     println!(
-        "{}: ok — scenario '{}', policy {}, {traffic}; network {}: ego lane '{}' ends after a {:.1} m merge zone, target lane '{}' continues ({} lanes in its chain, {:.0} m upstream, {:.0} m downstream)",
+        "{}: ok — scenario '{}', policy {}, {traffic}, sensing range {} m; network {}: ego lane '{}' ends after a {:.1} m merge zone, target lane '{}' continues ({} lanes in its chain, {:.0} m upstream, {:.0} m downstream)",
         sc.file().display(),
         sc.name(),
         sc.policy(),
+        sc.sensing_range_m(),
         net.net_file.display(),
         net.ego_lane.id,
         net.merge_zone_m(),

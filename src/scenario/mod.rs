@@ -3,9 +3,11 @@
 //! section with its own parameter struct, then what ties sections together,
 //! resolves paths relative to the file and loads the network it names.
 
+pub mod demand_types;
 mod error;
 mod finite;
 mod raw;
+pub mod sensing;
 mod validate;
 mod variant;
 
@@ -84,7 +86,7 @@ impl Scenario {
     pub fn step_s(&self) -> f64 {
         self.step_s
     }
-    /// Sensing range, m.
+    /// Sensing range, m (`auto` resolved: `scenario::sensing`).
     pub fn sensing_range_m(&self) -> f64 {
         self.sensing_range_m
     }
@@ -173,8 +175,12 @@ impl Scenario {
     /// but the seed: every key as validated (defaults filled in, policy,
     /// interaction and depth included), the network's and the SUMO
     /// configuration's text. 16 hex digits; the same on every platform.
+    /// The sensing range enters as resolved, so `auto` and the distance it
+    /// resolves to are one configuration.
     pub fn fingerprint(&self) -> String {
-        let keys = serde_json::to_vec(&self.raw).unwrap_or_default();
+        let mut raw = self.raw.clone();
+        raw.sensing_range_m = sensing::SensingRange::Fixed(self.sensing_range_m);
+        let keys = serde_json::to_vec(&raw).unwrap_or_default();
         let mut bytes = keys;
         bytes.extend_from_slice(&self.network.text_fnv.to_le_bytes());
         bytes.extend_from_slice(&self.sumocfg_fnv.to_le_bytes());

@@ -5,6 +5,7 @@
 use crate::checks::{in_range, in_range_above, positive, ParamError};
 use crate::planner::params::PlannerParams;
 use crate::policy::gap_acceptance::GapAcceptanceParams;
+use crate::scenario::sensing::SensingRange;
 use crate::scenario::PolicyKind;
 use crate::traffic::cidm::CidmParams;
 use crate::traffic::queue::TrafficSpec;
@@ -33,8 +34,9 @@ pub struct RawScenario {
     pub timeout_s: f64,
     /// Simulation and control step, s.
     pub step_s: f64,
-    /// Range within which the ego sees target-lane cars, m (centre to centre along s).
-    pub sensing_range_m: f64,
+    /// Range within which the ego sees target-lane cars, m (centre to centre
+    /// along s), or `auto` (`scenario::sensing`).
+    pub sensing_range_m: SensingRange,
     /// Length of the merge zone the network must have, m (absent: the
     /// network's, to 0.1 m).
     pub merge_zone_m: Option<f64>,
@@ -69,7 +71,7 @@ impl Default for RawScenario {
             depth: 2,
             timeout_s: 120.0,
             step_s: 0.1,
-            sensing_range_m: 50.0,
+            sensing_range_m: SensingRange::Auto,
             merge_zone_m: None,
             network: NetworkSpec::default(),
             traffic: TrafficSpec::default(),

@@ -4,6 +4,8 @@
 //! offset within the zone); then the network it names and whether that network
 //! holds traffic for the whole episode.
 
+use super::demand_types::DemandValues;
+use super::sensing::SightInputs;
 use super::{RawScenario, Scenario, ScenarioError};
 use crate::checks::{in_range, in_range_above, positive, ParamError};
 use crate::network::{net_file_of_config, MergeNetwork};
@@ -61,11 +63,14 @@ fn on_network(
     sumocfg_fnv: u64,
 ) -> Result<Scenario, ScenarioError> {
     fill_from_network(&mut raw, network);
-    raw.planner.open_road_m = raw.sensing_range_m;
+    let route_files = route_files(file, &raw.traffic.route_files).map_err(|e| invalid(file, e))?;
+    let mut planner = derived_planner(&raw, &route_files);
+    let sensing_range_m = raw.sensing_range_m.resolve(&sight_inputs(&raw, &planner));
+    raw.planner.open_road_m = sensing_range_m;
+    planner.open_road_m = sensing_range_m;
     check_network_fit(&raw, network).map_err(|e| invalid(file, e))?;
     let merge_zone_m = raw.merge_zone_m.unwrap_or_else(|| network.merge_zone_m());
     let sumocfg = file.parent().unwrap_or(Path::new(".")).join(&raw.network.sumocfg);
-    let route_files = route_files(file, &raw.traffic.route_files).map_err(|e| invalid(file, e))?;
     let name = raw.name.clone().unwrap_or_else(|| {
         file.file_stem()
             .map(|s| s.to_string_lossy().into_owned())
@@ -79,7 +84,7 @@ fn on_network(
         depth: raw.depth,
         timeout_s: raw.timeout_s,
         step_s: raw.step_s,
-        sensing_range_m: raw.sensing_range_m,
+        sensing_range_m,
         merge_zone_m,
         sumocfg,
         route_files,
@@ -88,7 +93,7 @@ fn on_network(
         ego: raw.ego.clone(),
         gap_acceptance: raw.gap_acceptance,
         threshold: raw.threshold.clone(),
-        planner: derived_planner(&raw),
+        planner,
         sumo_lc: raw.sumo_lc,
         cidm: raw.cidm,
         raw,
@@ -168,7 +173,7 @@ fn check_top_level(raw: &RawScenario) -> Result<(), ParamError> {
             format!("expected at least one step ({} s), got {}", raw.step_s, raw.timeout_s),
         ));
     }
-    in_range("sensing_range_m", raw.sensing_range_m, 5.0, 500.0)?;
+    raw.sensing_range_m.validate()?;
     raw.merge_zone_m.map_or(Ok(()), |z| positive("merge_zone_m", z))
 }
 
@@ -199,6 +204,30 @@ fn fill_from_network(raw: &mut RawScenario, network: &MergeNetwork) {
         (ego_w - DEFAULT_INTENTION_LANE_M).abs() < 1e-9 && (target_w - DEFAULT_INTENTION_LANE_M).abs() < 1e-9;
     if !default_lanes && raw.planner.intentions == PlannerParams::default().intentions {
         raw.planner.intentions = fitted_intentions(ego_w, target_w, raw.ego.width_m, raw.traffic.car_width_m);
+    }
+}
+
+/// What `sensing_range_m = "auto"` is made from: the traffic's top speed (a
+/// queue's IDM desired speed, or with SUMO's demand `traffic.speed_mps`), the
+/// smallest `b_safe_mps2` of the planner and gap acceptance (the view is the
+/// same whichever policy drives), the prediction IDM's `s0` (of `planner`, as
+/// derived) and the lengths.
+fn sight_inputs(raw: &RawScenario, planner: &PlannerParams) -> SightInputs {
+    let t = &raw.traffic;
+    let traffic_top_speed_mps = if t.from_routes() {
+        t.speed_mps
+    } else {
+        t.desired_speed_mps.max(t.leader_speed().max_speed_mps())
+    };
+    SightInputs {
+        traffic_top_speed_mps,
+        b_safe_mps2: [raw.planner.b_safe_mps2, raw.gap_acceptance.b_safe_mps2]
+            .into_iter()
+            .flatten()
+            .reduce(f64::min),
+        min_gap_m: planner.prediction_idm.min_gap_m,
+        ego_length_m: raw.ego.length_m,
+        car_length_m: t.car_length_m,
     }
 }
 
@@ -333,7 +362,8 @@ fn check_network_fit(raw: &RawScenario, network: &MergeNetwork) -> Result<(), Pa
         return Ok(());
     }
     let travel = t.leader_speed().travel_m(raw.timeout_s);
-    let margin = raw.sensing_range_m + 2.0 * t.car_length_m;
+    // The sensing range as resolved (`on_network` sets the open road to it).
+    let margin = raw.planner.open_road_m + 2.0 * t.car_length_m;
     let need_up = travel + margin - network.ego_start_bound_s_m();
     let have_up = -network.frame.start_s_m();
     let need_down = travel + margin;
@@ -354,8 +384,14 @@ fn check_network_fit(raw: &RawScenario, network: &MergeNetwork) -> Result<(), Pa
 
 /// The planner's parameters, predicting traffic with its car-following model
 /// (`traffic.car_following` sets the prediction's coolness).
-fn derived_planner(raw: &RawScenario) -> PlannerParams {
+/// With SUMO's own demand, a prediction left at the defaults' minimum gap,
+/// acceleration and deceleration takes the demand's (`demand_types`,
+/// `planner.prediction_from_demand`).
+fn derived_planner(raw: &RawScenario, route_files: &[std::path::PathBuf]) -> PlannerParams {
     let mut p = raw.planner.clone();
     p.prediction_idm.coolness = raw.traffic.car_following.coolness();
+    if raw.traffic.from_routes() && p.prediction_from_demand {
+        p.prediction_idm = DemandValues::of_files(route_files).fill(p.prediction_idm);
+    }
     p
 }

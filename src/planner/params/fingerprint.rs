@@ -55,6 +55,12 @@ struct FlatKeys<'a> {
     response_types: Option<ResponseTypeParams>,
     #[serde(skip_serializing_if = "PredictionHeadway::is_auto")]
     prediction_headway: PredictionHeadway,
+    #[serde(skip_serializing_if = "is_false")]
+    prediction_from_demand: bool,
+}
+
+fn is_false(b: &bool) -> bool {
+    !*b
 }
 
 impl<'a> FlatKeys<'a> {
@@ -102,6 +108,7 @@ impl<'a> FlatKeys<'a> {
             b_safe_mps2: p.b_safe_mps2,
             response_types: p.response_types,
             prediction_headway: p.prediction_headway,
+            prediction_from_demand: p.prediction_from_demand,
         }
     }
 }
@@ -121,6 +128,7 @@ mod tests {
             b_safe_mps2: Some(4.0),
             response_types: Some(ResponseTypeParams::default()),
             prediction_headway: PredictionHeadway::ClosestFollower,
+            prediction_from_demand: true,
             ..PlannerParams::default()
         };
         let grouped = serde_json::to_value(&p).unwrap();

@@ -121,6 +121,10 @@ impl PredictionHeadway {
     }
 }
 
+fn is_false(b: &bool) -> bool {
+    !*b
+}
+
 /// Planner parameters.
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
@@ -202,6 +206,13 @@ pub struct PlannerParams {
     /// on (issue #38).
     #[serde(skip_serializing_if = "PredictionHeadway::is_auto")]
     pub prediction_headway: PredictionHeadway,
+    /// With SUMO's own demand: predict its cars with the minimum gap,
+    /// acceleration and deceleration of its route files' `vType`s where
+    /// `prediction_idm` leaves all three at their defaults
+    /// (`scenario::demand_types`; issue #38). False (the default): the keys
+    /// as written.
+    #[serde(skip_serializing_if = "is_false")]
+    pub prediction_from_demand: bool,
 
     // ---- Groups ----
     /// `[planner.robustness]`: the rules soaking added to the paper's.
@@ -369,6 +380,7 @@ impl Default for PlannerParams {
             b_safe_mps2: None,
             response_types: None,
             prediction_headway: PredictionHeadway::Auto,
+            prediction_from_demand: false,
             robustness: RobustnessParams::default(),
             ablation: AblationSwitches::default(),
             open_road_m: 50.0,
