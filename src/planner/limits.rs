@@ -42,6 +42,10 @@ const BRAKING_MPS2: f64 = 0.1;
 /// The least room [`car_ahead`] assumes, m.
 const MIN_CLOSING_ROOM_M: f64 = 0.1;
 
+/// Within [`MIN_CLOSING_ROOM_M`] of its point behind the car ahead, the ego
+/// matches that car's speed within this time at the least, s.
+const MATCH_AT_THE_POINT_S: f64 = 0.5;
+
 /// Gain of the backing-out fallback's roll on its speed error, 1/s.
 const ROLL_GAIN_PER_S: f64 = 0.5;
 
@@ -287,7 +291,8 @@ pub fn roll_stop(s: &Situation, behind_m: f64) -> Option<Bound> {
 /// of the car ahead: it sheds the ego's speed excess over that car within the
 /// room to that point and, while that car brakes, stops behind where that car
 /// would stop at its present deceleration (at least [`MIN_CLOSING_ROOM_M`] of
-/// room is assumed, so a small excess close behind it is shed gently). None
+/// room is assumed, so a small excess close behind it is shed gently; at the
+/// point, within [`MATCH_AT_THE_POINT_S`]). None
 /// when neither applies, the body is beside its path or there is no car ahead.
 #[inline]
 pub fn car_ahead(s: &Situation, behind_m: f64) -> Option<Bound> {
@@ -297,10 +302,15 @@ pub fn car_ahead(s: &Situation, behind_m: f64) -> Option<Bound> {
     let (ego, length_m) = (s.ego, s.model.length_m);
     let room = g.ahead_rear_s_m - behind_m - (ego.x_m + length_m / 2.0);
     let excess = ego.speed_mps - g.ahead_speed_mps;
-    let closing = if excess > 0.0 {
-        excess * excess / (2.0 * room.max(MIN_CLOSING_ROOM_M))
-    } else {
+    let closing = if excess <= 0.0 {
         0.0
+    } else if room > MIN_CLOSING_ROOM_M {
+        excess * excess / (2.0 * room)
+    } else {
+        // At (or inside) the point: no more closing. The gentle shedding alone
+        // lets a car ahead that slows by hundredths of a m/s² draw the ego
+        // on, a few centimetres a second, into its rear.
+        (excess * excess / (2.0 * MIN_CLOSING_ROOM_M)).max(excess / MATCH_AT_THE_POINT_S)
     };
     let stopping = if g.ahead_accel_mps2 < -BRAKING_MPS2 && ego.speed_mps > 0.0 {
         let its_stop = g.ahead_speed_mps * g.ahead_speed_mps / (2.0 * -g.ahead_accel_mps2);
@@ -533,6 +543,43 @@ mod tests {
         let ahead = gap(52.0, 5.0, 55.4);
         assert_eq!(binding("commit", (50.0, 1.0, 0.0, 8.0), ahead), Limit::CarAhead);
         assert_eq!(binding("commit", (50.0, -1.85, 0.0, 8.0), ahead), Limit::Nominal);
+    }
+
+    /// The OSM junction's straight ramp, dense 5 m/s flow, threshold model,
+    /// depth 2, seed 70004: probing beside the rear car, the ego's front
+    /// reached its point 1 m behind a truck's rear and went on, 0.03 m/s
+    /// faster than the truck, whose slight slowing the gentle shedding never
+    /// caught up with; 30 s later its corner touched the truck's.
+    #[test]
+    fn at_its_point_behind_the_car_ahead_a_small_excess_is_shed_at_once() {
+        let p = PlannerParams::default();
+        let model = ego_model();
+        let commit = p.intentions.iter().position(|i| i.name == "commit").unwrap();
+        let accel_at = |front_behind_rear_m: f64| {
+            let ego = BicycleState {
+                x_m: 50.0,
+                y_m: 1.0,
+                speed_mps: 3.73,
+                ..Default::default()
+            };
+            let rear = 50.0 + model.length_m / 2.0 + front_behind_rear_m;
+            let g = gap(50.0, 3.7, rear).map(|g| GapTrack {
+                ahead_speed_mps: 3.70,
+                ..g
+            });
+            let c = command_limited(&p, &model, Controller::Intention(commit), &ego, g);
+            (c.input.accel_mps2, c.binding)
+        };
+        // At its point (0.5 or 1 m behind the rear, as the commit creeps or
+        // not) and inside it: the 0.03 m/s within 0.5 s.
+        for behind in [CREEP_GAP_M, 0.01] {
+            let (a, binding) = accel_at(behind);
+            assert_eq!(binding, Limit::CarAhead, "{behind} m behind");
+            assert!(a <= -0.03 / MATCH_AT_THE_POINT_S + 1e-12, "{behind} m behind: {a}");
+        }
+        // Well short of it the same excess is shed gently: the gap tracking
+        // (0.036 m/s² here) brakes harder than the car ahead asks.
+        assert_eq!(accel_at(FALLBACK_GAP_M + 2.0).1, Limit::Nominal);
     }
 
     /// The bundled on-ramp, threshold model, depth 3 joint, seed 60037: the
