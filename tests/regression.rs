@@ -964,3 +964,73 @@ fn onramp_threshold_depth_3_joint_seed_60037_keeps_behind_a_truck_wider_than_the
     assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
     assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
 }
+
+/// The OSM junction's straight ramp into free flow at 28 m/s, SUMO's IDM
+/// behind the ego, seed 70007 (issue #38): the ego probed with its body in the
+/// path of the stream, and a truck closing at 18 m/s from about 60 m back,
+/// beyond the 50 m sensing range, was never judged by the criterion and braked
+/// at 9 m/s² once it came into view 40 m behind. The `auto` range (106 m here)
+/// sees it while it can still stop at `b_safe`; with 50 m and the prediction's
+/// defaults (the build before) the episode imposed 9 m/s² again. The range is
+/// guarded at the decision level by `scenario::sensing::tests`.
+#[test]
+fn osm_straight_free_28_idm_seed_70007_sees_a_truck_closing_from_beyond_50_m() {
+    use densemerge::scenario::sensing::SensingRange;
+    let at_28 = |raw: &mut densemerge::scenario::RawScenario| {
+        raw.traffic.route_files = vec!["../sumo_nets/osm-junction/demand/free-28.rou.xml".into()];
+        raw.traffic.speed_mps = 28.0;
+        raw.traffic.warmup_s = 130.0;
+        raw.traffic.model = TrafficModelKind::Idm;
+        raw.timeout_s = 150.0;
+    };
+    let sc = common::with(&common::bundled("osm-straight.toml"), at_28);
+    assert_eq!(sc.sensing_range_m(), 106.0);
+    let r = episode(&sc, 70007);
+    assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
+    assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
+    let imposed = r.metrics.imposed_max_decel_mps2.unwrap_or(0.0);
+    assert!(imposed < 8.0, "no emergency braking: {imposed} m/s²");
+    let before = common::with(&sc, |raw| {
+        raw.sensing_range_m = SensingRange::Fixed(50.0);
+        raw.planner.prediction_idm = PlannerParams::default().prediction_idm;
+        raw.planner.prediction_from_demand = false;
+    });
+    let b = episode(&before, 70007);
+    let imposed = b.metrics.imposed_max_decel_mps2.unwrap_or(0.0);
+    assert!(imposed >= 8.0, "the control: 50 m missed the truck ({imposed} m/s²)");
+}
+
+/// The OSM junction's straight ramp into dense flow at 20 m/s, SUMO's IDM
+/// behind the ego, seed 70005 (issue #38): at its lane's end the ego, 3.5 m/s
+/// faster than the follower, committed with its rear 1.1 m ahead of the
+/// follower's bumper. The prediction IDM (`s0` 1 m) read a car it pulls away
+/// from as no threat; SUMO's IDM, with the demand's `minGap` of 2.5 m, braked
+/// at 9 m/s². Predicting SUMO's cars with their `vType`s' values
+/// (`planner.prediction_from_demand`) it merges without an emergency brake;
+/// with the keys' defaults (the control) it imposed 9 m/s² again. The values
+/// are guarded by `scenario::demand_types::tests`.
+#[test]
+fn osm_straight_dense_20_idm_seed_70005_predicts_sumos_cars_with_their_min_gap() {
+    let at_20 = |raw: &mut densemerge::scenario::RawScenario| {
+        raw.traffic.route_files = vec!["../sumo_nets/osm-junction/demand/dense-20.rou.xml".into()];
+        raw.traffic.speed_mps = 20.0;
+        raw.traffic.warmup_s = 170.0;
+        raw.traffic.model = TrafficModelKind::Idm;
+        raw.timeout_s = 150.0;
+    };
+    let sc = common::with(&common::bundled("osm-straight.toml"), at_20);
+    assert_eq!(sc.planner().prediction_idm.min_gap_m, 2.5, "the demand's minGap");
+    let r = episode(&sc, 70005);
+    assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
+    assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
+    let imposed = r.metrics.imposed_max_decel_mps2.unwrap_or(0.0);
+    assert!(imposed < 8.0, "no emergency braking: {imposed} m/s²");
+    let keys = common::with(&sc, |raw| {
+        raw.planner.prediction_from_demand = false;
+        raw.planner.prediction_idm = PlannerParams::default().prediction_idm;
+    });
+    assert_eq!(keys.planner().prediction_idm.min_gap_m, 1.0);
+    let b = episode(&keys, 70005);
+    let imposed = b.metrics.imposed_max_decel_mps2.unwrap_or(0.0);
+    assert!(imposed >= 8.0, "the control: a 1 m s0 cut in at 1.1 m ({imposed} m/s²)");
+}
