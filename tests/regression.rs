@@ -1034,3 +1034,25 @@ fn osm_straight_dense_20_idm_seed_70005_predicts_sumos_cars_with_their_min_gap()
     let imposed = b.metrics.imposed_max_decel_mps2.unwrap_or(0.0);
     assert!(imposed >= 8.0, "the control: a 1 m s0 cut in at 1.1 m ({imposed} m/s²)");
 }
+
+/// The OSM junction's straight ramp into dense flow at 5 m/s, the threshold
+/// model, depth 2, seed 70004 (issue #38): probing beside the blocking rear car,
+/// the ego reached its point 1 m behind a 12 m truck's rear and went on at
+/// 0.03 m/s over the truck's speed for 30 s until its corner touched the
+/// truck's (own check). At its point the car-ahead limit now matches the car
+/// ahead's speed within 0.5 s (`planner::limits::tests::
+/// at_its_point_behind_the_car_ahead_a_small_excess_is_shed_at_once`).
+#[test]
+fn osm_straight_dense_5_threshold_seed_70004_is_not_drawn_into_a_slowing_truck() {
+    let sc = common::with(&common::bundled("osm-straight.toml"), |raw| {
+        raw.traffic.route_files = vec!["../sumo_nets/osm-junction/demand/dense-5.rou.xml".into()];
+        raw.traffic.speed_mps = 5.0;
+        raw.traffic.warmup_s = 560.0;
+        raw.traffic.model = TrafficModelKind::Threshold;
+        raw.timeout_s = 260.0;
+    });
+    let r = episode(&sc, 70004);
+    assert!(!matches!(r.outcome, Outcome::Collision | Outcome::OffRoad), "{r:?}");
+    assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
+    assert!(r.min_distance_m > 0.05, "kept behind: {}", r.min_distance_m);
+}
