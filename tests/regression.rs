@@ -976,14 +976,7 @@ fn onramp_threshold_depth_3_joint_seed_60037_keeps_behind_a_truck_wider_than_the
 #[test]
 fn osm_straight_free_28_idm_seed_70007_sees_a_truck_closing_from_beyond_50_m() {
     use densemerge::scenario::sensing::SensingRange;
-    let at_28 = |raw: &mut densemerge::scenario::RawScenario| {
-        raw.traffic.route_files = vec!["../sumo_nets/osm-junction/demand/free-28.rou.xml".into()];
-        raw.traffic.speed_mps = 28.0;
-        raw.traffic.warmup_s = 130.0;
-        raw.traffic.model = TrafficModelKind::Idm;
-        raw.timeout_s = 150.0;
-    };
-    let sc = common::with(&common::bundled("osm-straight.toml"), at_28);
+    let sc = osm_straight_on("free-28", 28.0, 130.0, 150.0, TrafficModelKind::Idm);
     assert_eq!(sc.sensing_range_m(), 106.0);
     let r = episode(&sc, 70007);
     assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
@@ -1011,14 +1004,7 @@ fn osm_straight_free_28_idm_seed_70007_sees_a_truck_closing_from_beyond_50_m() {
 /// are guarded by `scenario::demand_types::tests`.
 #[test]
 fn osm_straight_dense_20_idm_seed_70005_predicts_sumos_cars_with_their_min_gap() {
-    let at_20 = |raw: &mut densemerge::scenario::RawScenario| {
-        raw.traffic.route_files = vec!["../sumo_nets/osm-junction/demand/dense-20.rou.xml".into()];
-        raw.traffic.speed_mps = 20.0;
-        raw.traffic.warmup_s = 170.0;
-        raw.traffic.model = TrafficModelKind::Idm;
-        raw.timeout_s = 150.0;
-    };
-    let sc = common::with(&common::bundled("osm-straight.toml"), at_20);
+    let sc = osm_straight_on("dense-20", 20.0, 170.0, 150.0, TrafficModelKind::Idm);
     assert_eq!(sc.planner().prediction_idm.min_gap_m, 2.5, "the demand's minGap");
     let r = episode(&sc, 70005);
     assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
@@ -1044,15 +1030,27 @@ fn osm_straight_dense_20_idm_seed_70005_predicts_sumos_cars_with_their_min_gap()
 /// at_its_point_behind_the_car_ahead_a_small_excess_is_shed_at_once`).
 #[test]
 fn osm_straight_dense_5_threshold_seed_70004_is_not_drawn_into_a_slowing_truck() {
-    let sc = common::with(&common::bundled("osm-straight.toml"), |raw| {
-        raw.traffic.route_files = vec!["../sumo_nets/osm-junction/demand/dense-5.rou.xml".into()];
-        raw.traffic.speed_mps = 5.0;
-        raw.traffic.warmup_s = 560.0;
-        raw.traffic.model = TrafficModelKind::Threshold;
-        raw.timeout_s = 260.0;
-    });
+    let sc = osm_straight_on("dense-5", 5.0, 560.0, 260.0, TrafficModelKind::Threshold);
     let r = episode(&sc, 70004);
     assert!(!matches!(r.outcome, Outcome::Collision | Outcome::OffRoad), "{r:?}");
     assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
     assert!(r.min_distance_m > 0.05, "kept behind: {}", r.min_distance_m);
+}
+
+/// The OSM junction's straight ramp with `scenarios/osm-envelope.toml`'s
+/// `demand` (its speed, warm-up and timeout) and traffic `model`.
+fn osm_straight_on(
+    demand: &str,
+    speed_mps: f64,
+    warmup_s: f64,
+    timeout_s: f64,
+    model: TrafficModelKind,
+) -> densemerge::scenario::Scenario {
+    common::with(&common::bundled("osm-straight.toml"), |raw| {
+        raw.traffic.route_files = vec![format!("../sumo_nets/osm-junction/demand/{demand}.rou.xml")];
+        raw.traffic.speed_mps = speed_mps;
+        raw.traffic.warmup_s = warmup_s;
+        raw.traffic.model = model;
+        raw.timeout_s = timeout_s;
+    })
 }
