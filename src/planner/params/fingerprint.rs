@@ -3,7 +3,7 @@
 //! grouped), so that grouping keys never changes a fingerprint, and the
 //! journal of a batch begun before still resumes.
 
-use super::{IntentionSpec, InteractionMode, PlannerParams, PredictionHeadway};
+use super::{is_false, IntentionSpec, InteractionMode, PlannerParams, PredictionHeadway};
 use crate::planner::response_types::ResponseTypeParams;
 use crate::vehicle::idm::IdmParams;
 use serde::{Serialize, Serializer};
@@ -57,10 +57,6 @@ struct FlatKeys<'a> {
     prediction_headway: PredictionHeadway,
     #[serde(skip_serializing_if = "is_false")]
     prediction_from_demand: bool,
-}
-
-fn is_false(b: &bool) -> bool {
-    !*b
 }
 
 impl<'a> FlatKeys<'a> {

@@ -121,7 +121,8 @@ impl PredictionHeadway {
     }
 }
 
-fn is_false(b: &bool) -> bool {
+/// Serde's skip test for a switch that is off by default.
+pub(super) fn is_false(b: &bool) -> bool {
     !*b
 }
 
