@@ -307,6 +307,62 @@ fn cidm_9_6_c_1_gap_acceptance_seed_80000_no_car_ahead_stops_for_the_ego() {
     assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
 }
 
+/// The planner in the C-IDM lane drop (`scenarios/cidm-2.4.toml`, c = 1, seed
+/// 80000): every car passes the ego within a replan or two, so a car learnt on
+/// its own is gone before its posterior leaves the prior (the offset type); the
+/// ego probed gap after gap behind it, slowing, and timed out. A car first seen
+/// now starts from what the cars before it showed (`pooled_prior_cars`), and
+/// the ego merges; with each car learnt alone it still does not (both with the
+/// previous target let go each replan, the paper's argmax).
+#[test]
+fn cidm_2_4_c_1_seed_80000_the_next_car_is_expected_to_cooperate_as_the_last_ones_did() {
+    let run = |pooled_prior_cars: f64| {
+        let sc = common::with(&common::bundled("cidm-2.4.toml"), |raw| {
+            raw.cidm.c = Some(1.0);
+            let rt = raw
+                .planner
+                .response_types
+                .as_mut()
+                .expect("cidm-2.4.toml turns response types on");
+            rt.pooled_prior_cars = pooled_prior_cars;
+            // The target kept or not: the prior alone decides.
+            rt.keep_target_margin = 0.0;
+        });
+        episode(&sc, 80000)
+    };
+    let pooled = run(1.0);
+    assert_eq!(pooled.outcome, Outcome::Merged, "{pooled:?}");
+    assert_eq!((pooled.collisions_own, pooled.collisions_sim), (0, 0), "{pooled:?}");
+    let alone = run(0.0);
+    assert_eq!(alone.outcome, Outcome::Timeout, "the control: {alone:?}");
+}
+
+/// The planner in the C-IDM lane drop with cooperation drawn per car
+/// (`scenarios/cidm-2.4.toml`, Bernoulli(0.5), seed 80003): the car beside the
+/// ego did not cooperate, and from 6 s to 33 s the gap tree chose, replan
+/// after replan, the gap ahead of it and the gap behind it in turn, worth
+/// about the same; driving with the queue, the ego won neither and timed out.
+/// Keeping the previous target while it is worth 1/1.5 of the best
+/// (`keep_target_margin`, set in the scenario), it merges.
+#[test]
+fn cidm_2_4_p_0_5_seed_80003_two_gaps_of_equal_worth_are_not_chased_in_turn() {
+    let run = |keep_target_margin: f64| {
+        let sc = common::with(&common::bundled("cidm-2.4.toml"), |raw| {
+            raw.planner
+                .response_types
+                .as_mut()
+                .expect("cidm-2.4.toml turns response types on")
+                .keep_target_margin = keep_target_margin;
+        });
+        episode(&sc, 80003)
+    };
+    let kept = run(0.5);
+    assert_eq!(kept.outcome, Outcome::Merged, "{kept:?}");
+    assert_eq!((kept.collisions_own, kept.collisions_sim), (0, 0), "{kept:?}");
+    let chased = run(0.0);
+    assert_eq!(chased.outcome, Outcome::Timeout, "the control: {chased:?}");
+}
+
 /// Gap acceptance in the C-IDM lane drop (`scenarios/cidm-2.4.toml`, c = 1,
 /// seed 71002, found by the lane-drop batch on seeds it does not bundle): the
 /// ego turned towards a gap that was then refused, braked to its waiting

@@ -214,6 +214,9 @@ impl GameTreePlanner {
                 binding: None,
             };
         };
+        if let Some(kept) = self.kept_target(gap_list, &result) {
+            result.target = kept;
+        }
         if let Some(inside) = gap_containing_ego(view) {
             result.target = inside.min(gap_list.len() - 1);
         }
@@ -240,6 +243,13 @@ impl GameTreePlanner {
             chosen: self.plan.controller,
             binding: None,
         }
+    }
+
+    /// With response types on, the previous replan's target gap where the
+    /// tree values it within `keep_target_margin` of the best ([`kept_gap`]).
+    fn kept_target(&self, gap_list: &[gaps::Gap], result: &tree::TreeResult) -> Option<usize> {
+        let margin = self.params.response_types.as_ref()?.keep_target_margin;
+        kept_gap(margin, self.plan.gap?, gap_list, &result.values, result.target)
     }
 
     /// The gap tree's input: each gap's base merge probability and `P(m|d)`
@@ -430,6 +440,25 @@ fn best_of_all_gaps(offsets: &[f64], play: impl Fn(usize) -> GameResult) -> Opti
     best
 }
 
+/// The index in `gap_list` of the gap `previous` (follower, leader) if its
+/// tree value `values[i]` is positive and within `margin` (a share) of the
+/// best, `values[best]`: two gaps of about equal worth on either side of the
+/// ego are then not chased in turn, replan after replan. `None` with
+/// `margin` = 0 (the paper's argmax every replan) or the gap gone.
+fn kept_gap(
+    margin: f64,
+    previous: (CarId, CarId),
+    gap_list: &[gaps::Gap],
+    values: &[f64],
+    best: usize,
+) -> Option<usize> {
+    if margin <= 0.0 {
+        return None;
+    }
+    let kept = gap_list.iter().position(|g| (g.follower, g.leader) == previous)?;
+    (values[kept] > 0.0 && values[kept] * (1.0 + margin) >= values[best]).then_some(kept)
+}
+
 /// Once the ego's centre is over the marking, or its body is in the path of
 /// the target-lane cars behind or ahead of it (its nose between them: neither
 /// can pass it), it is in a gap: the gap between those cars (their index in
@@ -561,6 +590,34 @@ mod tests {
             cars,
             road: crate::test_support::road(),
         }
+    }
+
+    #[test]
+    fn the_previous_target_is_kept_only_within_the_margin_and_only_while_it_exists() {
+        let gap = |index: usize, follower: u32| gaps::Gap {
+            index,
+            follower: CarId(follower),
+            leader: CarId(follower + 1),
+            length_m: 2.4,
+            centre_s_m: 10.0 * index as f64,
+        };
+        let list = [gap(0, 1), gap(1, 2), gap(2, 3)];
+        let previous = (CarId(2), CarId(3));
+        let values = [0.30, 0.25, 0.10];
+        assert_eq!(kept_gap(0.5, previous, &list, &values, 0), Some(1), "0.25 · 1.5 ≥ 0.30");
+        assert_eq!(kept_gap(0.1, previous, &list, &values, 0), None, "0.25 · 1.1 < 0.30");
+        assert_eq!(kept_gap(0.0, previous, &list, &values, 0), None, "off: the argmax");
+        assert_eq!(
+            kept_gap(0.5, (CarId(7), CarId(8)), &list, &values, 0),
+            None,
+            "the gap is gone"
+        );
+        let worthless = [0.30, 0.0, 0.10];
+        assert_eq!(
+            kept_gap(10.0, previous, &list, &worthless, 0),
+            None,
+            "a gap worth nothing is let go"
+        );
     }
 
     #[test]

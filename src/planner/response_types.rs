@@ -18,8 +18,12 @@
 //! at the probe ([`Cues`]: over towards it, first to the merge point) and with
 //! `uncued_yield` when not; the posterior is multiplied by that likelihood,
 //! normalised, and mixed back towards the prior by `forgetting`, so that no
-//! type is ever ruled out for good. The game plays the agent's response types
-//! as cells of their own ([`super::prediction::AgentIntention`]).
+//! type is ever ruled out for good. A car first seen starts from what the cars
+//! observed so far say of this traffic (`pooled_prior_cars`): the mean of
+//! their posteriors, weighed against the prior counted as that many cars, so
+//! that in traffic where every car cooperates by arrival order the next car is
+//! expected to as well. The game plays the agent's response types as cells of
+//! their own ([`super::prediction::AgentIntention`]).
 
 use super::params::PlannerParams;
 use super::prediction::fitted_idm;
@@ -53,6 +57,10 @@ pub struct ResponseTypeParams {
     /// Prior of (offset, arrival order, ignores) of a car first seen; any
     /// non-negative weights, normalised.
     pub prior: [f64; 3],
+    /// A car first seen starts from the mean posterior of the cars observed
+    /// so far, with the prior counted as this many cars (0: the prior only,
+    /// every car learnt on its own), cars.
+    pub pooled_prior_cars: f64,
     /// The chance that a car yields when the ego gives the cue its type
     /// responds to ([`Cues`]).
     pub cued_yield: f64,
@@ -67,17 +75,23 @@ pub struct ResponseTypeParams {
     /// could reach the merge point first speeding up at this acceleration
     /// (up to the speed limit), m/s².
     pub arrival_accel_mps2: f64,
+    /// The gap tree keeps the previous replan's target gap unless another
+    /// gap's value exceeds its value by more than this share of it (0: the
+    /// paper's argmax every replan), a share.
+    pub keep_target_margin: f64,
 }
 
 impl Default for ResponseTypeParams {
     fn default() -> Self {
         Self {
             prior: [0.8, 0.1, 0.1],
+            pooled_prior_cars: 1.0,
             cued_yield: 0.8,
             uncued_yield: 0.1,
             forgetting: 0.05,
             over_from_m: 0.5,
             arrival_accel_mps2: 1.0,
+            keep_target_margin: 0.0,
         }
     }
 }
@@ -91,11 +105,13 @@ impl ResponseTypeParams {
         if self.prior.iter().sum::<f64>() <= 0.0 {
             return Err(ParamError::new("prior", "expected at least one positive weight"));
         }
+        in_range("pooled_prior_cars", self.pooled_prior_cars, 0.0, 1000.0)?;
         in_range_above("cued_yield", self.cued_yield, 0.0, 1.0)?;
         in_range("uncued_yield", self.uncued_yield, 0.0, self.cued_yield)?;
         in_range_above("forgetting", self.forgetting, 0.0, 1.0)?;
         in_range("over_from_m", self.over_from_m, 0.0, 10.0)?;
-        in_range_above("arrival_accel_mps2", self.arrival_accel_mps2, 0.0, 10.0)
+        in_range_above("arrival_accel_mps2", self.arrival_accel_mps2, 0.0, 10.0)?;
+        in_range("keep_target_margin", self.keep_target_margin, 0.0, 10.0)
     }
 
     /// The prior, normalised.
@@ -275,13 +291,29 @@ pub fn closest_following_idm(p: &PlannerParams, cars: &[CarState]) -> IdmParams 
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct TypePosteriors {
     values: BTreeMap<CarId, [f64; 3]>,
+    /// The sum of `values` over its cars.
+    total: [f64; 3],
 }
 
 impl TypePosteriors {
-    /// Car `car`'s posterior over (offset, arrival order, ignores): the
-    /// normalised prior if never updated.
+    /// Car `car`'s posterior over (offset, arrival order, ignores): where it
+    /// was never updated, [`Self::first_seen`].
     pub fn get(&self, rt: &ResponseTypeParams, car: CarId) -> [f64; 3] {
-        self.values.get(&car).copied().unwrap_or_else(|| rt.normalised_prior())
+        self.values.get(&car).copied().unwrap_or_else(|| self.first_seen(rt))
+    }
+
+    /// The posterior a car first seen starts from: the normalised prior with
+    /// `pooled_prior_cars` = 0 or before any car was observed, else the mean
+    /// of the observed cars' posteriors with the prior counted as
+    /// `pooled_prior_cars` cars.
+    pub fn first_seen(&self, rt: &ResponseTypeParams) -> [f64; 3] {
+        let prior = rt.normalised_prior();
+        let seen = self.values.len() as f64;
+        if rt.pooled_prior_cars <= 0.0 || seen == 0.0 {
+            return prior;
+        }
+        let weight = rt.pooled_prior_cars;
+        std::array::from_fn(|k| (weight * prior[k] + self.total[k]) / (weight + seen))
     }
 
     /// Applies one observation of `car` with likelihoods `likelihood` per type.
@@ -294,8 +326,13 @@ impl TypePosteriors {
             return;
         }
         let post = post.map(|x| x / total);
-        let mixed = std::array::from_fn(|k| (1.0 - rt.forgetting) * post[k] + rt.forgetting * prior[k]);
+        let mixed: [f64; 3] = std::array::from_fn(|k| (1.0 - rt.forgetting) * post[k] + rt.forgetting * prior[k]);
         self.values.insert(car, mixed);
+        // Summed afresh in the map's order: the same history, the same bits.
+        self.total = self
+            .values
+            .values()
+            .fold([0.0; 3], |acc, v| std::array::from_fn(|k| acc[k] + v[k]));
     }
 
     /// Observes the car behind the ego's centre nearest it (the probed car)
@@ -498,5 +535,41 @@ mod tests {
         // Nothing likely under any type: the posterior stays.
         post.update(&rt, CarId(1), [0.0; 3]);
         assert_eq!(post.get(&rt, CarId(1)), got);
+    }
+
+    #[test]
+    fn a_car_first_seen_starts_from_what_the_cars_before_it_showed() {
+        let pooled = ResponseTypeParams::default();
+        let alone = ResponseTypeParams {
+            pooled_prior_cars: 0.0,
+            ..ResponseTypeParams::default()
+        };
+        for rt in [&pooled, &alone] {
+            let mut post = TypePosteriors::default();
+            assert_eq!(post.get(rt, CarId(9)), rt.normalised_prior(), "no car seen yet");
+            // Four cars, each yielding when the ego would arrive first and
+            // only then: arrival-order cars.
+            for car in 1..=4 {
+                for step in 0..12 {
+                    let cues = CUES[step % 4];
+                    post.update(rt, CarId(car), likelihoods(rt, cues.first, cues));
+                }
+            }
+            let next = post.get(rt, CarId(9));
+            if rt.pooled_prior_cars > 0.0 {
+                assert!(
+                    next[1] > 0.5,
+                    "the next car is expected to cooperate by arrival: {next:?}"
+                );
+                assert!(
+                    next[1] < post.get(rt, CarId(1))[1],
+                    "but less surely than one observed: {next:?}"
+                );
+                let sum: f64 = next.iter().sum();
+                assert!((sum - 1.0).abs() < 1e-12, "a distribution: {next:?}");
+            } else {
+                assert_eq!(next, rt.normalised_prior(), "every car learnt on its own");
+            }
+        }
     }
 }
