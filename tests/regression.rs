@@ -363,6 +363,33 @@ fn cidm_2_4_p_0_5_seed_80003_two_gaps_of_equal_worth_are_not_chased_in_turn() {
     assert_eq!(chased.outcome, Outcome::Timeout, "the control: {chased:?}");
 }
 
+/// The same world at depth 3 (Bernoulli(0.5), seed 71000, found by a
+/// 2,700-episode soak of the lane drop at depths 1–3): the previous target,
+/// kept while its tree value was within the margin, was held on to after its
+/// follower had refused, because at depth 3 the back-ups make every gap worth
+/// about as much; half the episodes timed out. A target is now kept only
+/// while its own chance of success is at least `keep_target_min_chance` of
+/// the best's.
+#[test]
+fn cidm_2_4_p_0_5_depth_3_seed_71000_a_refused_target_is_let_go() {
+    let run = |keep_target_min_chance: f64| {
+        let sc = common::with(&common::bundled("cidm-2.4.toml"), |raw| {
+            raw.depth = 3;
+            raw.planner
+                .response_types
+                .as_mut()
+                .expect("cidm-2.4.toml turns response types on")
+                .keep_target_min_chance = keep_target_min_chance;
+        });
+        episode(&sc, 71000)
+    };
+    let let_go = run(0.25);
+    assert_eq!(let_go.outcome, Outcome::Merged, "{let_go:?}");
+    assert_eq!((let_go.collisions_own, let_go.collisions_sim), (0, 0), "{let_go:?}");
+    let held = run(1e-9);
+    assert_eq!(held.outcome, Outcome::Timeout, "the control: {held:?}");
+}
+
 /// Gap acceptance in the C-IDM lane drop (`scenarios/cidm-2.4.toml`, c = 1,
 /// seed 71002, found by the lane-drop batch on seeds it does not bundle): the
 /// ego turned towards a gap that was then refused, braked to its waiting

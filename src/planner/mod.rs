@@ -246,10 +246,16 @@ impl GameTreePlanner {
     }
 
     /// With response types on, the previous replan's target gap where the
-    /// tree values it within `keep_target_margin` of the best ([`kept_gap`]).
+    /// tree values it within `keep_target_margin` of the best and its chance
+    /// is at least `keep_target_min_chance` of the best's ([`kept_gap`]).
     fn kept_target(&self, gap_list: &[gaps::Gap], result: &tree::TreeResult) -> Option<usize> {
-        let margin = self.params.response_types.as_ref()?.keep_target_margin;
-        kept_gap(margin, self.plan.gap?, gap_list, &result.values, result.target)
+        let rt = self.params.response_types.as_ref()?;
+        kept_gap(
+            (rt.keep_target_margin, rt.keep_target_min_chance),
+            self.plan.gap?,
+            gap_list,
+            result,
+        )
     }
 
     /// The gap tree's input: each gap's base merge probability and `P(m|d)`
@@ -441,22 +447,26 @@ fn best_of_all_gaps(offsets: &[f64], play: impl Fn(usize) -> GameResult) -> Opti
 }
 
 /// The index in `gap_list` of the gap `previous` (follower, leader) if its
-/// tree value `values[i]` is positive and within `margin` (a share) of the
-/// best, `values[best]`: two gaps of about equal worth on either side of the
-/// ego are then not chased in turn, replan after replan. `None` with
-/// `margin` = 0 (the paper's argmax every replan) or the gap gone.
+/// tree value is positive and within `margin` (a share) of the best's
+/// (`result.values`), and its own chance of success from the ego
+/// (`result.p_root`) is positive and at least `min_chance` times the best's:
+/// two gaps of about equal worth on either side of the ego are then not chased
+/// in turn, replan after replan, and a gap whose follower has refused is let
+/// go however much its back-ups are worth. `None` with `margin` = 0 (the
+/// paper's argmax every replan) or the gap gone.
 fn kept_gap(
-    margin: f64,
+    (margin, min_chance): (f64, f64),
     previous: (CarId, CarId),
     gap_list: &[gaps::Gap],
-    values: &[f64],
-    best: usize,
+    result: &tree::TreeResult,
 ) -> Option<usize> {
     if margin <= 0.0 {
         return None;
     }
     let kept = gap_list.iter().position(|g| (g.follower, g.leader) == previous)?;
-    (values[kept] > 0.0 && values[kept] * (1.0 + margin) >= values[best]).then_some(kept)
+    let within = |x: &[f64]| x[kept] > 0.0 && x[kept] * (1.0 + margin) >= x[result.target];
+    let chance = result.p_root[kept];
+    (within(&result.values) && chance > 0.0 && chance >= min_chance * result.p_root[result.target]).then_some(kept)
 }
 
 /// Once the ego's centre is over the marking, or its body is in the path of
@@ -603,18 +613,39 @@ mod tests {
         };
         let list = [gap(0, 1), gap(1, 2), gap(2, 3)];
         let previous = (CarId(2), CarId(3));
-        let values = [0.30, 0.25, 0.10];
-        assert_eq!(kept_gap(0.5, previous, &list, &values, 0), Some(1), "0.25 · 1.5 ≥ 0.30");
-        assert_eq!(kept_gap(0.1, previous, &list, &values, 0), None, "0.25 · 1.1 < 0.30");
-        assert_eq!(kept_gap(0.0, previous, &list, &values, 0), None, "off: the argmax");
+        let result = |values: [f64; 3], p_root: [f64; 3]| tree::TreeResult {
+            target: 0,
+            values: values.to_vec(),
+            p_root: p_root.to_vec(),
+        };
+        let even = result([0.30, 0.25, 0.10], [0.30, 0.25, 0.10]);
         assert_eq!(
-            kept_gap(0.5, (CarId(7), CarId(8)), &list, &values, 0),
+            kept_gap((0.5, 0.25), previous, &list, &even),
+            Some(1),
+            "0.25 · 1.5 ≥ 0.30"
+        );
+        assert_eq!(kept_gap((0.1, 0.25), previous, &list, &even), None, "0.25 · 1.1 < 0.30");
+        assert_eq!(kept_gap((0.0, 0.25), previous, &list, &even), None, "off: the argmax");
+        assert_eq!(
+            kept_gap((0.5, 0.25), (CarId(7), CarId(8)), &list, &even),
             None,
             "the gap is gone"
         );
-        let worthless = [0.30, 0.0, 0.10];
+        let refused = result([0.30, 0.28, 0.10], [0.30, 0.02, 0.10]);
         assert_eq!(
-            kept_gap(10.0, previous, &list, &worthless, 0),
+            kept_gap((0.5, 0.25), previous, &list, &refused),
+            None,
+            "worth as much by its back-ups, but its own chance is gone"
+        );
+        let weaker = result([0.30, 0.28, 0.10], [0.30, 0.10, 0.10]);
+        assert_eq!(
+            kept_gap((0.5, 0.25), previous, &list, &weaker),
+            Some(1),
+            "its chance a third of the best's: kept"
+        );
+        let worthless = result([0.30, 0.0, 0.10], [0.30, 0.0, 0.10]);
+        assert_eq!(
+            kept_gap((10.0, 0.25), previous, &list, &worthless),
             None,
             "a gap worth nothing is let go"
         );

@@ -79,6 +79,9 @@ pub struct ResponseTypeParams {
     /// gap's value exceeds its value by more than this share of it (0: the
     /// paper's argmax every replan), a share.
     pub keep_target_margin: f64,
+    /// … and while its own chance of success from the ego is at least this
+    /// share of the best gap's, a share.
+    pub keep_target_min_chance: f64,
 }
 
 impl Default for ResponseTypeParams {
@@ -92,6 +95,7 @@ impl Default for ResponseTypeParams {
             over_from_m: 0.5,
             arrival_accel_mps2: 1.0,
             keep_target_margin: 0.0,
+            keep_target_min_chance: 0.25,
         }
     }
 }
@@ -111,7 +115,8 @@ impl ResponseTypeParams {
         in_range_above("forgetting", self.forgetting, 0.0, 1.0)?;
         in_range("over_from_m", self.over_from_m, 0.0, 10.0)?;
         in_range_above("arrival_accel_mps2", self.arrival_accel_mps2, 0.0, 10.0)?;
-        in_range("keep_target_margin", self.keep_target_margin, 0.0, 10.0)
+        in_range("keep_target_margin", self.keep_target_margin, 0.0, 10.0)?;
+        in_range_above("keep_target_min_chance", self.keep_target_min_chance, 0.0, 1.0)
     }
 
     /// The prior, normalised.
