@@ -1048,6 +1048,27 @@ fn onramp_threshold_depth_3_joint_seed_60037_keeps_behind_a_truck_wider_than_the
     assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
 }
 
+/// The bundled on-ramp, SUMO's IDM demand, response types on with the target
+/// kept (`keep_target_margin = 0.5`), depth 2, seed 60016 (found by a 120-episode
+/// probe of the types on the on-ramp): a truck overtook the waiting ego, which
+/// then steered into the truck's path 0.1 m behind its rear. Holding the truck's
+/// speed, it let the 0.1 m shrink by the truck's slowing over 16 s until its
+/// corner touched. Inside its point behind a car ahead a moving ego now falls
+/// back to it.
+#[test]
+fn onramp_idm_types_kept_target_seed_60016_falls_back_behind_a_truck_it_steered_in_behind() {
+    let sc = common::with(&common::bundled("onramp.toml"), |raw| {
+        raw.traffic.model = TrafficModelKind::Idm;
+        raw.planner.response_types = Some(densemerge::planner::response_types::ResponseTypeParams {
+            keep_target_margin: 0.5,
+            ..Default::default()
+        });
+    });
+    let r = episode(&sc, 60016);
+    assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
+    assert!(r.min_distance_m > 0.05, "{r:?}");
+}
+
 /// The OSM junction's straight ramp into free flow at 28 m/s, SUMO's IDM
 /// behind the ego, seed 70007 (issue #38): the ego probed with its body in the
 /// path of the stream, and a truck closing at 18 m/s from about 60 m back,

@@ -46,6 +46,11 @@ const MIN_CLOSING_ROOM_M: f64 = 0.1;
 /// matches that car's speed within this time at the least, s.
 const MATCH_AT_THE_POINT_S: f64 = 0.5;
 
+/// Inside its point behind the car ahead, the ego drives slower than that car
+/// by the depth it is inside divided by this, s: back at its point in about
+/// this time.
+const REOPEN_S: f64 = 4.0;
+
 /// Gain of the backing-out fallback's roll on its speed error, 1/s.
 const ROLL_GAIN_PER_S: f64 = 0.5;
 
@@ -292,7 +297,8 @@ pub fn roll_stop(s: &Situation, behind_m: f64) -> Option<Bound> {
 /// room to that point and, while that car brakes, stops behind where that car
 /// would stop at its present deceleration (at least [`MIN_CLOSING_ROOM_M`] of
 /// room is assumed, so a small excess close behind it is shed gently; at the
-/// point, within [`MATCH_AT_THE_POINT_S`]). None
+/// point, within [`MATCH_AT_THE_POINT_S`]; inside it, falling back to it within
+/// about [`REOPEN_S`]). None
 /// when neither applies, the body is beside its path or there is no car ahead.
 #[inline]
 pub fn car_ahead(s: &Situation, behind_m: f64) -> Option<Bound> {
@@ -301,7 +307,12 @@ pub fn car_ahead(s: &Situation, behind_m: f64) -> Option<Bound> {
         .filter(|g| (s.in_its_path || in_path_of_side(s.reach_m, g.ahead_side_d_m)) && g.ahead_rear_s_m.is_finite())?;
     let (ego, length_m) = (s.ego, s.model.length_m);
     let room = g.ahead_rear_s_m - behind_m - (ego.x_m + length_m / 2.0);
-    let excess = ego.speed_mps - g.ahead_speed_mps;
+    // Inside its point (steered into the car's path closer than `behind_m`
+    // behind it) a moving ego falls back to it, not merely holds its place:
+    // held, a car ahead that slows by hundredths of a m/s² closes the rest.
+    // A standing one stays (the roll's stop keeps it there).
+    let inside_m = if ego.speed_mps > 0.0 { (-room).max(0.0) } else { 0.0 };
+    let excess = ego.speed_mps - g.ahead_speed_mps + inside_m / REOPEN_S;
     let closing = if excess <= 0.0 {
         0.0
     } else if room > MIN_CLOSING_ROOM_M {
@@ -580,6 +591,41 @@ mod tests {
         // Well short of it the same excess is shed gently: the gap tracking
         // (0.036 m/s² here) brakes harder than the car ahead asks.
         assert_eq!(accel_at(FALLBACK_GAP_M + 2.0).1, Limit::Nominal);
+    }
+
+    /// The bundled on-ramp, SUMO's IDM demand, response types on with the
+    /// target kept, depth 2, seed 60016: a truck overtook the waiting ego,
+    /// which then steered into the truck's path 0.1 m behind its rear. At the
+    /// truck's speed nothing was shed, the held 0.1 m shrank by the truck's
+    /// slowing over 16 s, and the ego's corner touched it. Inside its point it
+    /// now falls back to it.
+    #[test]
+    fn inside_its_point_behind_the_car_ahead_the_ego_falls_back() {
+        let p = PlannerParams::default();
+        let model = ego_model();
+        let probe = p.intentions.iter().position(|i| i.name == "probe").unwrap();
+        let accel_at = |front_behind_rear_m: f64| {
+            let ego = BicycleState {
+                x_m: 50.0,
+                y_m: 1.0,
+                speed_mps: 4.2,
+                ..Default::default()
+            };
+            let rear = 50.0 + model.length_m / 2.0 + front_behind_rear_m;
+            let g = gap(50.0, 4.2, rear).map(|g| GapTrack {
+                ahead_speed_mps: 4.2,
+                ..g
+            });
+            let c = command_limited(&p, &model, Controller::Intention(probe), &ego, g);
+            (c.input.accel_mps2, c.binding)
+        };
+        let (a, binding) = accel_at(0.1);
+        assert_eq!(binding, Limit::CarAhead);
+        let fall_back = (FALLBACK_GAP_M - 0.1) / REOPEN_S;
+        assert!(a <= -fall_back / MATCH_AT_THE_POINT_S + 1e-12, "{a}");
+        // At its point, at the car's speed: held, no more.
+        let (a, _) = accel_at(FALLBACK_GAP_M + 1e-9);
+        assert!(a > -0.1, "{a}");
     }
 
     /// The bundled on-ramp, threshold model, depth 3 joint, seed 60037: the
