@@ -11,6 +11,7 @@ use densemerge::geom::contact::{car_box, EgoBody};
 use densemerge::planner::intentions::{Controller, EgoModel};
 use densemerge::planner::params::PlannerParams;
 use densemerge::planner::prediction::AgentIntention;
+use densemerge::planner::response_types::ResponseTypeParams;
 use densemerge::planner::rollout::{simulate, Interaction, RunSpec, SimWorld};
 use densemerge::runner::{run_scenario, RunOptions};
 use densemerge::scenario::{PolicyKind, TrafficModelKind};
@@ -316,25 +317,12 @@ fn cidm_9_6_c_1_gap_acceptance_seed_80000_no_car_ahead_stops_for_the_ego() {
 /// previous target let go each replan, the paper's argmax).
 #[test]
 fn cidm_2_4_c_1_seed_80000_the_next_car_is_expected_to_cooperate_as_the_last_ones_did() {
-    let run = |pooled_prior_cars: f64| {
-        let sc = common::with(&common::bundled("cidm-2.4.toml"), |raw| {
-            raw.cidm.c = Some(1.0);
-            let rt = raw
-                .planner
-                .response_types
-                .as_mut()
-                .expect("cidm-2.4.toml turns response types on");
-            rt.pooled_prior_cars = pooled_prior_cars;
-            // The target kept or not: the prior alone decides.
-            rt.keep_target_margin = 0.0;
-        });
-        episode(&sc, 80000)
+    let set = |rt: &mut ResponseTypeParams, pooled_prior_cars: f64| {
+        rt.pooled_prior_cars = pooled_prior_cars;
+        // The target kept or not: the prior alone decides.
+        rt.keep_target_margin = 0.0;
     };
-    let pooled = run(1.0);
-    assert_eq!(pooled.outcome, Outcome::Merged, "{pooled:?}");
-    assert_eq!((pooled.collisions_own, pooled.collisions_sim), (0, 0), "{pooled:?}");
-    let alone = run(0.0);
-    assert_eq!(alone.outcome, Outcome::Timeout, "the control: {alone:?}");
+    cidm_2_4_merges_with_and_not_without(80000, |raw| raw.cidm.c = Some(1.0), set, (1.0, 0.0));
 }
 
 /// The planner in the C-IDM lane drop with cooperation drawn per car
@@ -346,21 +334,8 @@ fn cidm_2_4_c_1_seed_80000_the_next_car_is_expected_to_cooperate_as_the_last_one
 /// (`keep_target_margin`, set in the scenario), it merges.
 #[test]
 fn cidm_2_4_p_0_5_seed_80003_two_gaps_of_equal_worth_are_not_chased_in_turn() {
-    let run = |keep_target_margin: f64| {
-        let sc = common::with(&common::bundled("cidm-2.4.toml"), |raw| {
-            raw.planner
-                .response_types
-                .as_mut()
-                .expect("cidm-2.4.toml turns response types on")
-                .keep_target_margin = keep_target_margin;
-        });
-        episode(&sc, 80003)
-    };
-    let kept = run(0.5);
-    assert_eq!(kept.outcome, Outcome::Merged, "{kept:?}");
-    assert_eq!((kept.collisions_own, kept.collisions_sim), (0, 0), "{kept:?}");
-    let chased = run(0.0);
-    assert_eq!(chased.outcome, Outcome::Timeout, "the control: {chased:?}");
+    let set = |rt: &mut ResponseTypeParams, margin: f64| rt.keep_target_margin = margin;
+    cidm_2_4_merges_with_and_not_without(80003, |_| {}, set, (0.5, 0.0));
 }
 
 /// The same world at depth 3 (Bernoulli(0.5), seed 71000, found by a
@@ -372,22 +347,38 @@ fn cidm_2_4_p_0_5_seed_80003_two_gaps_of_equal_worth_are_not_chased_in_turn() {
 /// the best's.
 #[test]
 fn cidm_2_4_p_0_5_depth_3_seed_71000_a_refused_target_is_let_go() {
-    let run = |keep_target_min_chance: f64| {
+    let set = |rt: &mut ResponseTypeParams, share: f64| rt.keep_target_min_chance = share;
+    cidm_2_4_merges_with_and_not_without(71000, |raw| raw.depth = 3, set, (0.25, 1e-9));
+}
+
+/// The planner's episode `seed` of `scenarios/cidm-2.4.toml` edited by
+/// `edit`, with `set` giving a response-type key the value `with` and then
+/// `without`: it merges without contact with the one and times out with the
+/// other (the control).
+fn cidm_2_4_merges_with_and_not_without(
+    seed: u64,
+    edit: impl Fn(&mut densemerge::scenario::RawScenario),
+    set: impl Fn(&mut ResponseTypeParams, f64),
+    (with, without): (f64, f64),
+) {
+    let run = |value: f64| {
         let sc = common::with(&common::bundled("cidm-2.4.toml"), |raw| {
-            raw.depth = 3;
-            raw.planner
-                .response_types
-                .as_mut()
-                .expect("cidm-2.4.toml turns response types on")
-                .keep_target_min_chance = keep_target_min_chance;
+            edit(raw);
+            set(
+                raw.planner
+                    .response_types
+                    .as_mut()
+                    .expect("cidm-2.4.toml turns response types on"),
+                value,
+            );
         });
-        episode(&sc, 71000)
+        episode(&sc, seed)
     };
-    let let_go = run(0.25);
-    assert_eq!(let_go.outcome, Outcome::Merged, "{let_go:?}");
-    assert_eq!((let_go.collisions_own, let_go.collisions_sim), (0, 0), "{let_go:?}");
-    let held = run(1e-9);
-    assert_eq!(held.outcome, Outcome::Timeout, "the control: {held:?}");
+    let on = run(with);
+    assert_eq!(on.outcome, Outcome::Merged, "{on:?}");
+    assert_eq!((on.collisions_own, on.collisions_sim), (0, 0), "{on:?}");
+    let off = run(without);
+    assert_eq!(off.outcome, Outcome::Timeout, "the control: {off:?}");
 }
 
 /// Gap acceptance in the C-IDM lane drop (`scenarios/cidm-2.4.toml`, c = 1,
@@ -1059,7 +1050,7 @@ fn onramp_threshold_depth_3_joint_seed_60037_keeps_behind_a_truck_wider_than_the
 fn onramp_idm_types_kept_target_seed_60016_falls_back_behind_a_truck_it_steered_in_behind() {
     let sc = common::with(&common::bundled("onramp.toml"), |raw| {
         raw.traffic.model = TrafficModelKind::Idm;
-        raw.planner.response_types = Some(densemerge::planner::response_types::ResponseTypeParams {
+        raw.planner.response_types = Some(ResponseTypeParams {
             keep_target_margin: 0.5,
             ..Default::default()
         });
