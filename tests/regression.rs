@@ -124,6 +124,19 @@ fn episode(sc: &densemerge::scenario::Scenario, seed: u64) -> densemerge::episod
         .result
 }
 
+/// The strongest braking `r` imposed on another car, m/s² (0 if none measured).
+fn imposed_mps2(r: &densemerge::episode::EpisodeResult) -> f64 {
+    r.metrics.imposed_max_decel_mps2.unwrap_or(0.0)
+}
+
+/// `r` merged, touched nothing and made no car brake at 8 m/s² or more.
+fn merges_without_emergency_braking(r: &densemerge::episode::EpisodeResult) {
+    assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
+    assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
+    let imposed = imposed_mps2(r);
+    assert!(imposed < 8.0, "no emergency braking: {imposed} m/s²");
+}
+
 /// Depth 1 at 9.6 m, seed 20389 (issue #12): the ego stood with its centre short
 /// of the marking, every intention inadmissible (a maintaining follower was
 /// predicted to ram it), `fallback` for 11 s; then the car behind it, no longer
@@ -1073,18 +1086,13 @@ fn osm_straight_free_28_idm_seed_70007_sees_a_truck_closing_from_beyond_50_m() {
     use densemerge::scenario::sensing::SensingRange;
     let sc = osm_straight_on("free-28", 28.0, 130.0, 150.0, TrafficModelKind::Idm);
     assert_eq!(sc.sensing_range_m(), 106.0);
-    let r = episode(&sc, 70007);
-    assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
-    assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
-    let imposed = r.metrics.imposed_max_decel_mps2.unwrap_or(0.0);
-    assert!(imposed < 8.0, "no emergency braking: {imposed} m/s²");
+    merges_without_emergency_braking(&episode(&sc, 70007));
     let before = common::with(&sc, |raw| {
         raw.sensing_range_m = SensingRange::Fixed(50.0);
         raw.planner.prediction_idm = PlannerParams::default().prediction_idm;
         raw.planner.prediction_from_demand = false;
     });
-    let b = episode(&before, 70007);
-    let imposed = b.metrics.imposed_max_decel_mps2.unwrap_or(0.0);
+    let imposed = imposed_mps2(&episode(&before, 70007));
     assert!(imposed >= 8.0, "the control: 50 m missed the truck ({imposed} m/s²)");
 }
 
@@ -1101,18 +1109,13 @@ fn osm_straight_free_28_idm_seed_70007_sees_a_truck_closing_from_beyond_50_m() {
 fn osm_straight_dense_20_idm_seed_70005_predicts_sumos_cars_with_their_min_gap() {
     let sc = osm_straight_on("dense-20", 20.0, 170.0, 150.0, TrafficModelKind::Idm);
     assert_eq!(sc.planner().prediction_idm.min_gap_m, 2.5, "the demand's minGap");
-    let r = episode(&sc, 70005);
-    assert_eq!(r.outcome, Outcome::Merged, "{r:?}");
-    assert_eq!((r.collisions_own, r.collisions_sim), (0, 0), "{r:?}");
-    let imposed = r.metrics.imposed_max_decel_mps2.unwrap_or(0.0);
-    assert!(imposed < 8.0, "no emergency braking: {imposed} m/s²");
+    merges_without_emergency_braking(&episode(&sc, 70005));
     let keys = common::with(&sc, |raw| {
         raw.planner.prediction_from_demand = false;
         raw.planner.prediction_idm = PlannerParams::default().prediction_idm;
     });
     assert_eq!(keys.planner().prediction_idm.min_gap_m, 1.0);
-    let b = episode(&keys, 70005);
-    let imposed = b.metrics.imposed_max_decel_mps2.unwrap_or(0.0);
+    let imposed = imposed_mps2(&episode(&keys, 70005));
     assert!(imposed >= 8.0, "the control: a 1 m s0 cut in at 1.1 m ({imposed} m/s²)");
 }
 

@@ -556,6 +556,31 @@ mod tests {
         assert_eq!(binding("commit", (50.0, -1.85, 0.0, 8.0), ahead), Limit::Nominal);
     }
 
+    /// The command (acceleration, m/s², and its binding limit) of `intention`
+    /// for an ego at 50 m, 1 m over the marking, at `speed_mps`, its front
+    /// `front_behind_rear_m` behind the rear of a car ahead at
+    /// `ahead_speed_mps` (the gap's speed too).
+    fn behind_the_car_ahead(
+        intention: &str,
+        speed_mps: f64,
+        ahead_speed_mps: f64,
+        front_behind_rear_m: f64,
+    ) -> (f64, Limit) {
+        let p = PlannerParams::default();
+        let model = ego_model();
+        let i = p.intentions.iter().position(|i| i.name == intention).unwrap();
+        let ego = BicycleState {
+            x_m: 50.0,
+            y_m: 1.0,
+            speed_mps,
+            ..Default::default()
+        };
+        let rear = 50.0 + model.length_m / 2.0 + front_behind_rear_m;
+        let g = gap(50.0, ahead_speed_mps, rear).map(|g| GapTrack { ahead_speed_mps, ..g });
+        let c = command_limited(&p, &model, Controller::Intention(i), &ego, g);
+        (c.input.accel_mps2, c.binding)
+    }
+
     /// The OSM junction's straight ramp, dense 5 m/s flow, threshold model,
     /// depth 2, seed 70004: probing beside the rear car, the ego's front
     /// reached its point 1 m behind a truck's rear and went on, 0.03 m/s
@@ -563,24 +588,7 @@ mod tests {
     /// caught up with; 30 s later its corner touched the truck's.
     #[test]
     fn at_its_point_behind_the_car_ahead_a_small_excess_is_shed_at_once() {
-        let p = PlannerParams::default();
-        let model = ego_model();
-        let commit = p.intentions.iter().position(|i| i.name == "commit").unwrap();
-        let accel_at = |front_behind_rear_m: f64| {
-            let ego = BicycleState {
-                x_m: 50.0,
-                y_m: 1.0,
-                speed_mps: 3.73,
-                ..Default::default()
-            };
-            let rear = 50.0 + model.length_m / 2.0 + front_behind_rear_m;
-            let g = gap(50.0, 3.7, rear).map(|g| GapTrack {
-                ahead_speed_mps: 3.70,
-                ..g
-            });
-            let c = command_limited(&p, &model, Controller::Intention(commit), &ego, g);
-            (c.input.accel_mps2, c.binding)
-        };
+        let accel_at = |front_behind_rear_m: f64| behind_the_car_ahead("commit", 3.73, 3.70, front_behind_rear_m);
         // At its point (0.5 or 1 m behind the rear, as the commit creeps or
         // not) and inside it: the 0.03 m/s within 0.5 s.
         for behind in [CREEP_GAP_M, 0.01] {
@@ -601,24 +609,7 @@ mod tests {
     /// now falls back to it.
     #[test]
     fn inside_its_point_behind_the_car_ahead_the_ego_falls_back() {
-        let p = PlannerParams::default();
-        let model = ego_model();
-        let probe = p.intentions.iter().position(|i| i.name == "probe").unwrap();
-        let accel_at = |front_behind_rear_m: f64| {
-            let ego = BicycleState {
-                x_m: 50.0,
-                y_m: 1.0,
-                speed_mps: 4.2,
-                ..Default::default()
-            };
-            let rear = 50.0 + model.length_m / 2.0 + front_behind_rear_m;
-            let g = gap(50.0, 4.2, rear).map(|g| GapTrack {
-                ahead_speed_mps: 4.2,
-                ..g
-            });
-            let c = command_limited(&p, &model, Controller::Intention(probe), &ego, g);
-            (c.input.accel_mps2, c.binding)
-        };
+        let accel_at = |front_behind_rear_m: f64| behind_the_car_ahead("probe", 4.2, 4.2, front_behind_rear_m);
         let (a, binding) = accel_at(0.1);
         assert_eq!(binding, Limit::CarAhead);
         let fall_back = (FALLBACK_GAP_M - 0.1) / REOPEN_S;

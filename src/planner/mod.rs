@@ -464,9 +464,11 @@ fn kept_gap(
         return None;
     }
     let kept = gap_list.iter().position(|g| (g.follower, g.leader) == previous)?;
-    let within = |x: &[f64]| x[kept] > 0.0 && x[kept] * (1.0 + margin) >= x[result.target];
-    let chance = result.p_root[kept];
-    (within(&result.values) && chance > 0.0 && chance >= min_chance * result.p_root[result.target]).then_some(kept)
+    let (value, best_value) = (result.values[kept], result.values[result.target]);
+    let (chance, best_chance) = (result.p_root[kept], result.p_root[result.target]);
+    let worth_it = value > 0.0 && value * (1.0 + margin) >= best_value;
+    let still_open = chance > 0.0 && chance >= min_chance * best_chance;
+    (worth_it && still_open).then_some(kept)
 }
 
 /// Once the ego's centre is over the marking, or its body is in the path of
