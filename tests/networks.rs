@@ -336,6 +336,27 @@ fn an_uncut_osm_import_passes_check_and_a_narrow_lane_on_the_route_is_refused() 
     );
 }
 
+/// SUMO's coordinate library finds the database SUMO ships: an episode on the
+/// geo-referenced OSM import printed "pj_obj_create: Cannot find proj.db" three
+/// times (every SUMO that loads the network), and a batch once per episode.
+#[test]
+fn an_osm_episode_finds_sumos_proj_database() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = tempfile::tempdir().expect("dir");
+    let out = dir.path().join("osm.csv");
+    let o = Command::new(env!("CARGO_BIN_EXE_densemerge"))
+        .args(["run", root.join("scenarios/osm-straight.toml").to_str().expect("utf8")])
+        .args(["--seed", "3", "--out", out.to_str().expect("utf8")])
+        .env_remove("PROJ_DATA")
+        .env_remove("PROJ_LIB")
+        .output()
+        .expect("binary runs");
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{stderr}");
+    assert!(!stderr.contains("proj.db"), "{stderr}");
+    assert!(std::fs::read_to_string(&out).expect("csv").lines().count() == 2);
+}
+
 /// With SUMO's own demand the queue's keys are not demanded (the code before
 /// refused a 25 m/s scenario: "traffic.desired_speed_mps: expected more than
 /// the queue's fastest speed"); what a scenario leaves out is taken from the

@@ -88,7 +88,24 @@ fn prepare() -> Result<(String, PathBuf), SimError> {
     // SUMO reads its data (and sumo-gui its settings) from here; a stale
     // value from the environment would point at another installation.
     std::env::set_var("SUMO_HOME", site_dir.join("sumo"));
+    point_proj_at_sumos_data(&site_dir.join("sumo"));
     Ok((version, site_dir))
+}
+
+/// The coordinate library inside SUMO (PROJ) looks for its database through
+/// `PROJ_DATA` (`PROJ_LIB` in older releases); unset, every SUMO that loads a
+/// geo-referenced network (an OSM import) prints "Cannot find proj.db". As the
+/// `eclipse-sumo` package does for its own programs, both are pointed at the
+/// database SUMO ships, unless the user has set either.
+fn point_proj_at_sumos_data(sumo_home: &Path) {
+    let proj = sumo_home.join("data").join("proj");
+    let user_set = ["PROJ_DATA", "PROJ_LIB"]
+        .iter()
+        .any(|v| std::env::var_os(v).is_some_and(|s| !s.is_empty()));
+    if !user_set && proj.join("proj.db").is_file() {
+        std::env::set_var("PROJ_DATA", &proj);
+        std::env::set_var("PROJ_LIB", &proj);
+    }
 }
 
 fn prepared() -> Result<(String, PathBuf), SimError> {
@@ -124,7 +141,9 @@ pub fn prepare_python(py: Python<'_>) -> Result<(), SimError> {
 }
 
 /// A SUMO program of the pinned installation (e.g. `netconvert`, `sumo-gui`).
+/// Checks the installation first, so the program inherits `SUMO_HOME` and PROJ's data.
 pub fn sumo_program(name: &str) -> Result<PathBuf, SimError> {
+    prepared()?;
     let venv = venv_dir();
     let bin = venv.join("bin").join(name);
     if bin.is_file() {
