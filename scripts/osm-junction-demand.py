@@ -28,10 +28,9 @@ def routes(per_lane, speed):
         f'top speed {speed} m/s -->',
         "<routes>",
         f'    <vType id="car" vClass="passenger" length="4.8" width="1.9" minGap="2.5" carFollowModel="IDM" '
-        f'accel="2.0" decel="4.5" tau="1.2" speedFactor="normc({f:.4f},{0.1 * f:.4f},{0.7 * f:.4f},{1.3 * f:.4f})" '
-        f'laneChangeModel="LC2013"/>',
+        f'accel="2.0" decel="4.5" tau="1.2" speedFactor="normc({f:.4f},{0.1 * f:.4f},{0.7 * f:.4f},{1.3 * f:.4f})"/>',
         f'    <vType id="truck" vClass="truck" length="12.0" width="2.5" minGap="2.5" carFollowModel="IDM" '
-        f'accel="1.0" decel="4.0" tau="1.5" maxSpeed="{truck}" laneChangeModel="LC2013"/>',
+        f'accel="1.0" decel="4.0" tau="1.5" maxSpeed="{truck}"/>',
         '    <route id="main" edges="1 2-AddedOnRampEdge 2 3-AddedOnRampEdge 3"/>',
         '    <route id="from_ramp" edges="4 2-AddedOnRampEdge 2 3-AddedOnRampEdge 3"/>',
         '    <route id="from_loop" edges="8 3-AddedOnRampEdge 3"/>',

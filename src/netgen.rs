@@ -342,8 +342,8 @@ pub fn demand_xml(p: &MergeNetParams, d: &DemandParams) -> String {
         let m = mean / p.speed_limit_mps;
         format!("normc({m:.4},{:.4},{:.4},{:.4})", dev * m, 0.6 * m, 1.4 * m)
     };
-    let _ = writeln!(x, "    <vType id=\"car\" vClass=\"passenger\" length=\"4.8\" width=\"1.9\" minGap=\"1.5\" carFollowModel=\"{cf}\" accel=\"1.5\" decel=\"2.0\" tau=\"0.5\" speedFactor=\"{}\" laneChangeModel=\"LC2013\"/>", factor(v, 0.1));
-    let _ = writeln!(x, "    <vType id=\"truck\" vClass=\"truck\" length=\"12.0\" width=\"2.5\" minGap=\"2.0\" carFollowModel=\"{cf}\" accel=\"1.0\" decel=\"2.0\" tau=\"0.8\" speedFactor=\"{}\" laneChangeModel=\"LC2013\"/>", factor(0.9 * v, 0.05));
+    let _ = writeln!(x, "    <vType id=\"car\" vClass=\"passenger\" length=\"4.8\" width=\"1.9\" minGap=\"1.5\" carFollowModel=\"{cf}\" accel=\"1.5\" decel=\"2.0\" tau=\"0.5\" speedFactor=\"{}\"/>", factor(v, 0.1));
+    let _ = writeln!(x, "    <vType id=\"truck\" vClass=\"truck\" length=\"12.0\" width=\"2.5\" minGap=\"2.0\" carFollowModel=\"{cf}\" accel=\"1.0\" decel=\"2.0\" tau=\"0.8\" speedFactor=\"{}\"/>", factor(0.9 * v, 0.05));
     let _ = writeln!(x, "    <route id=\"main\" edges=\"upstream merge downstream\"/>");
     // Main lanes on the upstream edge: 0 is the rightmost.
     for lane in 0..p.main_lanes {

@@ -258,6 +258,9 @@ pub fn sumo_options(scenario: &Scenario, seed: u64, opts: &RunOptions) -> SumoOp
         warmup_cache: opts.warmup_cache.clone(),
         lateral_resolution_m: (scenario.policy == PolicyKind::SumoSl2015)
             .then_some(scenario.sumo_lc.lateral_resolution_m),
+        lane_change_duration_s: (scenario.policy == PolicyKind::SumoLc2013
+            && scenario.sumo_lc.lane_change_duration_s > 0.0)
+            .then_some(scenario.sumo_lc.lane_change_duration_s),
         car_following: scenario.traffic.car_following,
     }
 }

@@ -251,3 +251,58 @@ fn cars_the_ego_never_meets_drive_the_same_whatever_the_policy() {
     }
     assert!(compared > 1000, "{compared} positions compared");
 }
+
+/// SUMO's LC2013 changes lanes within one step unless `--lanechange.duration`
+/// is given (`sumo_lc.lane_change_duration_s`): in the published C-IDM world
+/// (c = 1, seed 95001) its ego was wholly in the target lane 0.1 s after it
+/// left the ramp, 4.2 m sideways; crossing over 2 s it merges later, and only
+/// the sumo-lc2013 policy's SUMO gets the option.
+#[test]
+fn lc2013_with_a_lane_change_duration_crosses_over_time() {
+    let merge_time = |duration_s: f64, policy: PolicyKind| {
+        let sc = common::with(&common::bundled("cidm-published.toml"), |raw| {
+            raw.policy = policy;
+            raw.cidm.c = Some(1.0);
+            raw.sumo_lc.lane_change_duration_s = duration_s;
+        });
+        let report = run_scenario(&sc, 95001, &RunOptions::default(), Box::new(()), &mut ()).expect("runs");
+        let row = EpisodeRow::new(&sc, &report);
+        assert_eq!(row.outcome, Outcome::Merged, "{row:?}");
+        row.merge_time_s.expect("merged")
+    };
+    let (instant, over_2_s) = (
+        merge_time(0.0, PolicyKind::SumoLc2013),
+        merge_time(2.0, PolicyKind::SumoLc2013),
+    );
+    assert!(over_2_s >= instant + 1.0, "{instant} s → {over_2_s} s");
+    let rust_ego = merge_time(0.0, PolicyKind::GapAcceptance);
+    assert_eq!(
+        merge_time(2.0, PolicyKind::GapAcceptance),
+        rust_ego,
+        "Rust's ego ignores the key"
+    );
+}
+
+/// SL2015 needs SUMO's sublane model, which refuses a vType that names
+/// LC2013: every row of `sumo-sl2015` on a bundled SUMO demand was an error
+/// ("Lane change model 'LC2013' is not compatible with sublane simulation").
+/// The bundled demands leave the model to SUMO (LC2013 without the sublane
+/// model, SL2015 with it), and SL2015 merges in the published world.
+#[test]
+fn sumo_sl2015_runs_on_the_bundled_sumo_demand() {
+    let sc = common::with(&common::bundled("cidm-published.toml"), |raw| {
+        raw.policy = PolicyKind::SumoSl2015;
+        raw.cidm.c = Some(1.0);
+    });
+    let report = run_scenario(&sc, 95001, &RunOptions::default(), Box::new(()), &mut ()).expect("runs");
+    let row = EpisodeRow::new(&sc, &report);
+    assert_eq!(row.outcome, Outcome::Merged, "{row:?}");
+    for demand in [
+        "point/point.rou.xml",
+        "onramp/onramp.rou.xml",
+        "osm-junction/junction.rou.xml",
+    ] {
+        let text = std::fs::read_to_string(common::root().join("sumo_nets").join(demand)).expect("demand");
+        assert!(!text.contains("laneChangeModel"), "{demand} names a lane-change model");
+    }
+}

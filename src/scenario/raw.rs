@@ -181,6 +181,10 @@ pub struct SumoLcSpec {
     pub lc_speed_gain: f64,
     /// `--lateral-resolution` for `sumo-sl2015`, m (SL2015 needs the sublane model).
     pub lateral_resolution_m: f64,
+    /// `--lanechange.duration` for `sumo-lc2013`, s: how long its lane change
+    /// takes (SUMO's continuous lane change). 0 is SUMO's default, a change
+    /// within one step.
+    pub lane_change_duration_s: f64,
 }
 
 impl SumoLcSpec {
@@ -191,7 +195,8 @@ impl SumoLcSpec {
         in_range("lc_impatience", self.lc_impatience, -1.0, 1.0)?;
         in_range("lc_strategic", self.lc_strategic, -1.0, 100.0)?;
         in_range("lc_speed_gain", self.lc_speed_gain, 0.0, 100.0)?;
-        in_range_above("lateral_resolution_m", self.lateral_resolution_m, 0.0, 3.7)
+        in_range_above("lateral_resolution_m", self.lateral_resolution_m, 0.0, 3.7)?;
+        in_range("lane_change_duration_s", self.lane_change_duration_s, 0.0, 20.0)
     }
 }
 
@@ -204,6 +209,7 @@ impl Default for SumoLcSpec {
             lc_strategic: 1.0,
             lc_speed_gain: 1.0,
             lateral_resolution_m: 0.25,
+            lane_change_duration_s: 0.0,
         }
     }
 }

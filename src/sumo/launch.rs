@@ -37,6 +37,8 @@ pub struct SumoOptions {
     pub ego_driven_by_sumo: bool,
     /// `--lateral-resolution` (the sublane model), m; `None`: off.
     pub lateral_resolution_m: Option<f64>,
+    /// `--lanechange.duration` (SUMO's continuous lane change), s; `None`: off.
+    pub lane_change_duration_s: Option<f64>,
     /// The car-following model Rust drives SUMO's own cars with when it takes
     /// one over (the guard, the rear car, the hand-back): their IDM parameters
     /// come from their vType, this sets IDM or ACC.
@@ -267,6 +269,10 @@ pub(super) fn sumo_args(
         args.push("--lateral-resolution".into());
         args.push(format!("{res}"));
     }
+    if let Some(duration) = opts.lane_change_duration_s {
+        args.push("--lanechange.duration".into());
+        args.push(format!("{duration}"));
+    }
     if let Some(fcd) = &opts.fcd_output {
         args.push("--fcd-output".into());
         args.push(fcd.to_string_lossy().into_owned());
@@ -380,6 +386,7 @@ mod tests {
             ego_length_m: 4.8,
             ego_driven_by_sumo: false,
             lateral_resolution_m: None,
+            lane_change_duration_s: None,
             car_following: Default::default(),
             gui: None,
             warmup_cache: None,
@@ -426,6 +433,7 @@ mod tests {
             tripinfo_output: Some(PathBuf::from("out/trips.xml")),
             collision_output: Some(PathBuf::from("out/col.xml")),
             lateral_resolution_m: Some(0.8),
+            lane_change_duration_s: None,
             car_following: Default::default(),
             ego_depart_s: 157.0,
             ..options()

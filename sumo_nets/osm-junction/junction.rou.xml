@@ -3,8 +3,8 @@
      lanes (about 10 % trucks), 250 veh/h on each ramp. Cars drive at their
      speed factor times the 100 km/h limit, trucks at most 90 km/h. -->
 <routes>
-    <vType id="car" vClass="passenger" length="4.8" width="1.9" minGap="2.5" carFollowModel="IDM" accel="2.0" decel="4.5" tau="1.2" speedFactor="normc(1.0,0.1,0.7,1.3)" laneChangeModel="LC2013"/>
-    <vType id="truck" vClass="truck" length="12.0" width="2.5" minGap="2.5" carFollowModel="IDM" accel="1.0" decel="4.0" tau="1.5" maxSpeed="25" speedFactor="normc(1.0,0.05,0.8,1.2)" laneChangeModel="LC2013"/>
+    <vType id="car" vClass="passenger" length="4.8" width="1.9" minGap="2.5" carFollowModel="IDM" accel="2.0" decel="4.5" tau="1.2" speedFactor="normc(1.0,0.1,0.7,1.3)"/>
+    <vType id="truck" vClass="truck" length="12.0" width="2.5" minGap="2.5" carFollowModel="IDM" accel="1.0" decel="4.0" tau="1.5" maxSpeed="25" speedFactor="normc(1.0,0.05,0.8,1.2)"/>
     <route id="main" edges="1 2-AddedOnRampEdge 2 3-AddedOnRampEdge 3"/>
     <route id="from_ramp" edges="4 2-AddedOnRampEdge 2 3-AddedOnRampEdge 3"/>
     <route id="from_loop" edges="8 3-AddedOnRampEdge 3"/>

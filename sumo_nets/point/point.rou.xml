@@ -8,9 +8,9 @@
      slow cars. Used by scenarios/cidm-published.toml. -->
 <routes>
     <vTypeDistribution id="main">
-        <vType id="idm_4" probability="1" vClass="passenger" length="4.8" width="1.9" minGap="2.0" carFollowModel="IDM" accel="2.0" decel="2.0" tau="1.5" maxSpeed="4.0" speedFactor="1" speedDev="0" laneChangeModel="LC2013"/>
-        <vType id="idm_5" probability="1" vClass="passenger" length="4.8" width="1.9" minGap="2.0" carFollowModel="IDM" accel="2.0" decel="2.0" tau="1.5" maxSpeed="5.0" speedFactor="1" speedDev="0" laneChangeModel="LC2013"/>
-        <vType id="idm_6" probability="1" vClass="passenger" length="4.8" width="1.9" minGap="2.0" carFollowModel="IDM" accel="2.0" decel="2.0" tau="1.5" maxSpeed="6.0" speedFactor="1" speedDev="0" laneChangeModel="LC2013"/>
+        <vType id="idm_4" probability="1" vClass="passenger" length="4.8" width="1.9" minGap="2.0" carFollowModel="IDM" accel="2.0" decel="2.0" tau="1.5" maxSpeed="4.0" speedFactor="1" speedDev="0"/>
+        <vType id="idm_5" probability="1" vClass="passenger" length="4.8" width="1.9" minGap="2.0" carFollowModel="IDM" accel="2.0" decel="2.0" tau="1.5" maxSpeed="5.0" speedFactor="1" speedDev="0"/>
+        <vType id="idm_6" probability="1" vClass="passenger" length="4.8" width="1.9" minGap="2.0" carFollowModel="IDM" accel="2.0" decel="2.0" tau="1.5" maxSpeed="6.0" speedFactor="1" speedDev="0"/>
     </vTypeDistribution>
     <route id="main" edges="upstream merge downstream"/>
     <flow id="main" type="main" route="main" begin="0" end="86400" vehsPerHour="3600" departLane="0" departPos="700" departSpeed="desired"/>
