@@ -196,3 +196,45 @@ fn threshold_ranges_are_checked_at_load() {
         assert_refused(&run_to(&sc, &csv, &[]), &csv, needles);
     }
 }
+
+/// `sumo-sl2015` on a demand whose vType names LC2013: SUMO's sublane model
+/// quit in the warm-up of every episode; the scenario is refused at load,
+/// naming the route file, the vType and the attribute.
+#[test]
+fn sumo_sl2015_refuses_a_demand_that_names_lc2013() {
+    let dir = tempfile::tempdir().expect("dir");
+    let demand = std::fs::read_to_string(common::root().join("sumo_nets/point/point.rou.xml"))
+        .expect("demand")
+        .replacen(
+            "<vType id=\"idm_5\"",
+            "<vType id=\"idm_5\" laneChangeModel=\"LC2013\"",
+            1,
+        );
+    common::write(dir.path(), "lc2013.rou.xml", &demand);
+    let point = common::root().join("sumo_nets/point/point.sumocfg");
+    let body = format!(
+        "policy = \"sumo-sl2015\"\n[network]\nsumocfg = {:?}\n[ego]\nroute = [\"ramp\", \"merge\"]\ndepart_pos_m = 70.0\n[traffic]\nsource = \"routes\"\nroute_files = [\"lc2013.rou.xml\"]\nwarmup_s = 120.0\nspeed_mps = 5.0\n",
+        point.to_string_lossy()
+    );
+    let sc = scenario_with(dir.path(), &body);
+    let csv = dir.path().join("out.csv");
+    assert_refused(
+        &run_to(&sc, &csv, &[]),
+        &csv,
+        &[
+            "bad.toml",
+            "traffic.route_files",
+            "lc2013.rou.xml",
+            "'idm_5'",
+            "laneChangeModel=\"LC2013\"",
+        ],
+    );
+    let fine = body.replace("sumo-sl2015", "sumo-lc2013");
+    let sc = scenario_with(dir.path(), &fine);
+    let out = Command::new(env!("CARGO_BIN_EXE_densemerge"))
+        .arg("check")
+        .arg(&sc)
+        .output()
+        .expect("runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+}

@@ -29,6 +29,20 @@ pub struct DemandValues {
     pub decel_mps2: f64,
 }
 
+/// The first car `vType` of `text` (its id and model) that names a
+/// `laneChangeModel` other than SL2015: SUMO's sublane model, which the
+/// `sumo-sl2015` policy runs, refuses it ("not compatible with sublane
+/// simulation"). A `vType` that leaves the model out gets SL2015 there.
+pub fn sublane_refused_type(text: &str) -> Option<(String, String)> {
+    let doc = roxmltree::Document::parse(text).ok()?;
+    doc.descendants()
+        .filter(|n| n.has_tag_name("vType"))
+        .find_map(|t| match t.attribute("laneChangeModel") {
+            Some(model) if model != "SL2015" => Some((t.attribute("id").unwrap_or("").to_owned(), model.to_owned())),
+            _ => None,
+        })
+}
+
 impl DemandValues {
     /// The values of the route files' texts.
     pub fn of_texts<'a>(texts: impl IntoIterator<Item = &'a str>) -> Self {
@@ -98,6 +112,17 @@ impl DemandValues {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn only_a_named_model_other_than_sl2015_is_refused_by_the_sublane_model() {
+        let types = |attrs: &str| format!(r#"<routes><vType id="a"/><vType id="b" {attrs}/></routes>"#);
+        assert_eq!(sublane_refused_type(&types("")), None);
+        assert_eq!(sublane_refused_type(&types(r#"laneChangeModel="SL2015""#)), None);
+        assert_eq!(
+            sublane_refused_type(&types(r#"laneChangeModel="LC2013""#)),
+            Some(("b".to_owned(), "LC2013".to_owned()))
+        );
+    }
 
     const OSM: &str = r#"<routes>
         <vType id="car" vClass="passenger" minGap="2.5" accel="2.0" decel="4.5" tau="1.2"/>

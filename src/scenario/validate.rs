@@ -6,7 +6,7 @@
 
 use super::demand_types::DemandValues;
 use super::sensing::SightInputs;
-use super::{RawScenario, Scenario, ScenarioError};
+use super::{PolicyKind, RawScenario, Scenario, ScenarioError};
 use crate::checks::{in_range, in_range_above, positive, ParamError};
 use crate::network::{net_file_of_config, MergeNetwork};
 use crate::planner::params::PlannerParams;
@@ -64,6 +64,9 @@ fn on_network(
 ) -> Result<Scenario, ScenarioError> {
     fill_from_network(&mut raw, network);
     let route_files = route_files(file, &raw.traffic.route_files).map_err(|e| invalid(file, e))?;
+    if raw.policy == PolicyKind::SumoSl2015 {
+        check_sublane_demand(&route_files).map_err(|e| invalid(file, e))?;
+    }
     let mut planner = derived_planner(&raw, &route_files);
     let sensing_range_m = raw.sensing_range_m.resolve(&sight_inputs(&raw, &planner));
     raw.planner.open_road_m = sensing_range_m;
@@ -121,6 +124,26 @@ fn route_files(file: &Path, names: &[String]) -> Result<Vec<std::path::PathBuf>,
             }
         })
         .collect()
+}
+
+/// `sumo-sl2015` runs SUMO's sublane model, which quits on a `vType` naming
+/// another lane-change model: refused here, naming the file and the type.
+fn check_sublane_demand(route_files: &[std::path::PathBuf]) -> Result<(), ParamError> {
+    for path in route_files {
+        let Ok(text) = crate::files::read_text(path) else {
+            continue;
+        };
+        if let Some((id, model)) = super::demand_types::sublane_refused_type(&text) {
+            return Err(ParamError::new(
+                "traffic.route_files",
+                format!(
+                    "vTypes SUMO's sublane model takes (policy sumo-sl2015): {} has vType '{id}' with laneChangeModel=\"{model}\" (leave laneChangeModel out or set SL2015)",
+                    path.display()
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 fn invalid(file: &Path, e: ParamError) -> ScenarioError {
