@@ -183,8 +183,14 @@ pub struct SumoLcSpec {
     pub lateral_resolution_m: f64,
     /// `--lanechange.duration` for `sumo-lc2013`, s: how long its lane change
     /// takes (SUMO's continuous lane change). 0 is SUMO's default, a change
-    /// within one step.
+    /// within one step. Left out of the fingerprint at 0, so that the
+    /// scenarios from before the key keep their `config`.
+    #[serde(skip_serializing_if = "is_zero")]
     pub lane_change_duration_s: f64,
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
 }
 
 impl SumoLcSpec {
@@ -225,5 +231,18 @@ mod tests {
         assert_eq!(raw.ego.bicycle.lr_m, BicycleParams::default().lr_m);
         let bad = toml::from_str::<RawScenario>("[ego]\nlength_m = 4.0\nwheels = 3\n");
         assert!(bad.is_err_and(|e| e.to_string().contains("wheels")));
+    }
+
+    #[test]
+    fn a_lane_change_in_one_step_is_left_out_of_the_fingerprints_keys() {
+        let keys = |s: &SumoLcSpec| serde_json::to_string(s).unwrap_or_default();
+        let default = SumoLcSpec::default();
+        assert!(!keys(&default).contains("lane_change_duration_s"));
+        let over_2_s = SumoLcSpec {
+            lane_change_duration_s: 2.0,
+            ..default
+        };
+        assert!(keys(&over_2_s).contains("\"lane_change_duration_s\":2.0"));
+        assert_eq!(serde_json::from_str::<SumoLcSpec>(&keys(&default)).ok(), Some(default));
     }
 }
