@@ -273,6 +273,13 @@ pub(super) fn sumo_args(
         args.push("--lanechange.duration".into());
         args.push(format!("{duration}"));
     }
+    args.extend(output_args(opts));
+    Ok(args)
+}
+
+/// The options of the files SUMO writes for the user (FCD, trips, collisions).
+fn output_args(opts: &SumoOptions) -> Vec<String> {
+    let mut args = Vec::new();
     if let Some(fcd) = &opts.fcd_output {
         args.push("--fcd-output".into());
         args.push(fcd.to_string_lossy().into_owned());
@@ -292,7 +299,7 @@ pub(super) fn sumo_args(
             collisions.to_string_lossy().into_owned(),
         ]);
     }
-    Ok(args)
+    args
 }
 
 /// Steps SUMO until the ego is in (its departure step, after any warm-up, or
