@@ -238,3 +238,39 @@ fn sumo_sl2015_refuses_a_demand_that_names_lc2013() {
         .expect("runs");
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
 }
+
+/// `check` takes a batch spec: every scenario case it names is checked (a bad
+/// `[[vary]]` value is refused, naming the spec, the case and the key).
+#[test]
+fn check_takes_a_batch_spec_and_refuses_its_bad_case() {
+    let dir = tempfile::tempdir().expect("dir");
+    let scenario = common::root().join("scenarios/gap-2.4.toml");
+    let spec = |values: &str| {
+        format!(
+            "scenarios = [{:?}]\nseed_sets = 1\nepisodes_per_set = 2\n[[vary]]\nlabel = \"gap\"\nkey = \"traffic.gap_mean_m\"\nvalues = [{values}]\n",
+            scenario.to_string_lossy()
+        )
+    };
+    let check = |name: &str, values: &str| {
+        let file = common::write(dir.path(), name, &spec(values));
+        Command::new(env!("CARGO_BIN_EXE_densemerge"))
+            .arg("check")
+            .arg(file)
+            .output()
+            .expect("runs")
+    };
+    let good = check("good.toml", "2.4, 4.8");
+    let stdout = String::from_utf8_lossy(&good.stdout);
+    assert!(good.status.success(), "{}", String::from_utf8_lossy(&good.stderr));
+    assert!(
+        stdout.contains("batch spec 'good': 4 episodes; 2 scenario case(s) from 1 file(s) checked"),
+        "{stdout}"
+    );
+    let bad = check("bad.toml", "2.4, -1.0");
+    let stderr = String::from_utf8_lossy(&bad.stderr);
+    assert_eq!(bad.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("bad.toml") && stderr.contains("gap=-1") && stderr.contains("gap_mean_m"),
+        "{stderr}"
+    );
+}

@@ -23,10 +23,11 @@ use std::process::ExitCode;
 /// the approach's lanes drawn over the target lanes (an OSM ramp joining the
 /// motorway's centre line), where cars SUMO drives side by side overlap as
 /// drawn. Exits 0 when valid, 2 with a one-line
-/// reason when not.
+/// reason when not. Given a batch spec, checks the spec and every scenario
+/// case it names (each scenario under each `[[vary]]` case) the same way.
 #[derive(Debug, Args)]
 pub struct CheckArgs {
-    /// Scenario file (TOML).
+    /// Scenario file (TOML), or a batch spec (a file that lists `scenarios`).
     scenario: PathBuf,
 }
 
@@ -54,7 +55,44 @@ fn print_overlaps(file: &str, overlaps: &[densemerge::network::overlap::LaneOver
 }
 
 pub(super) fn run(args: CheckArgs) -> anyhow::Result<ExitCode> {
-    let sc = scenario::load(&args.scenario).map_err(bad_input)?;
+    if super::run::is_batch_spec(&args.scenario) {
+        return check_spec(&args.scenario);
+    }
+    check_scenario(&args.scenario)
+}
+
+/// A batch spec: it loads (every scenario under every case validated), and
+/// SUMO takes every case's configuration, network and demand.
+fn check_spec(file: &std::path::Path) -> anyhow::Result<ExitCode> {
+    let spec = densemerge::batch::spec::load(file).map_err(bad_input)?;
+    for ((_, case), sc) in &spec.scenarios {
+        let label = if case.is_empty() {
+            String::new()
+        } else {
+            format!(" [{case}]")
+        };
+        eprintln!("check: {}{label}: asking SUMO", sc.file().display());
+        probe_sumo(sc).map_err(sim_error_in(sc.file()))?;
+    }
+    let files: std::collections::BTreeSet<_> = spec
+        .scenarios
+        .keys()
+        .map(|(path, _)| path.display().to_string())
+        .collect();
+    println!(
+        "{}: ok — batch spec '{}': {} episodes; {} scenario case(s) from {} file(s) checked, and SUMO takes each ({})",
+        file.display(),
+        spec.name,
+        spec.jobs.len(),
+        spec.scenarios.len(),
+        files.len(),
+        files.into_iter().collect::<Vec<_>>().join(", ")
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+fn check_scenario(file: &std::path::Path) -> anyhow::Result<ExitCode> {
+    let sc = scenario::load(file).map_err(bad_input)?;
     probe_sumo(&sc).map_err(sim_error_in(sc.file()))?;
     let net = &sc.network();
     let traffic = if sc.traffic().from_routes() {

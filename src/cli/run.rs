@@ -115,7 +115,7 @@ fn gui_options(args: &RunArgs) -> anyhow::Result<Option<GuiOptions>> {
 }
 
 /// Whether `path` is a batch spec (it lists `scenarios`) rather than a scenario.
-fn is_batch_spec(path: &std::path::Path) -> bool {
+pub(super) fn is_batch_spec(path: &std::path::Path) -> bool {
     densemerge::files::read_text(path)
         .ok()
         .and_then(|text| text.parse::<toml::Table>().ok())
